@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(rfulab VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RFULAB_WERROR "Treat warnings as errors" ON)
+option(RFULAB_BUILD_TESTS "Build the test suite" ON)
+
+# Every target of the project compiles with the same warning set.
+add_library(rfulab_warnings INTERFACE)
+target_compile_options(rfulab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast)
+if(RFULAB_WERROR)
+  target_compile_options(rfulab_warnings INTERFACE -Werror)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(mujoco REQUIRED)  # its config names /usr/include/libqhull_r: libqhull-dev
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math
+
+# Version and the absolute path of the shipped models, baked into the binaries.
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/rfulab/version.h @ONLY)
+
+# Dependency direction (docs/architecture.md):
+#   rfu      <- Eigen, Ceres           (algorithms; never MuJoCo)
+#   dataset  <- rfu, nlohmann_json     (on-disk format v1: writer + validating reader)
+#   simgen   <- rfu, dataset, MuJoCo, yaml-cpp   (the only MuJoCo user)
+#   eval     <- rfu, dataset, Boost.Math          (scores any dataset)
+#   cli      <- all of the above (thin)
+add_subdirectory(rfu)
+add_subdirectory(dataset)
+add_subdirectory(simgen)
+add_subdirectory(eval)
+add_subdirectory(cli)
+
+if(RFULAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

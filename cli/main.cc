@@ -1,0 +1,124 @@
+// rfulab: the command-line interface. A thin layer over the libraries: parse, call, report.
+// Exit status: 0 success, 2 bad input (options, files, scenario, model, dataset), 1 anything else.
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "dataset/dataset.h"
+#include "eval/gimbal_study.h"
+#include "rfulab/version.h"
+#include "simgen/gimbal.h"
+#include "simgen/mujoco_model.h"
+#include "simgen/scenario.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Progress on a terminal only; silent when stderr is a file or pipe.
+void Progress(const char* what, int done, int total) {
+  if (!::isatty(2)) return;
+  std::fprintf(stderr, "\r%s: trial %d/%d%s", what, done, total, done == total ? "\n" : "");
+  std::fflush(stderr);
+}
+
+simgen::Scenario LoadWithSeed(const std::string& file, std::optional<long long> seed) {
+  simgen::Scenario s = simgen::LoadScenario(file);
+  if (seed) {
+    if (*seed < 0) throw simgen::ScenarioError(fmt::format("--seed: value {} must be >= 0", *seed));
+    s.seed = static_cast<std::uint64_t>(*seed);
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rfulab: simulated ground truth and validation for IMU-based joint angle estimation "
+               "and reference frame unification (Yi et al. 2021)"};
+  app.set_version_flag("--version", std::string("rfulab ") + rfulab::kVersion);
+  app.require_subcommand(1);
+
+  std::string scenario_file, out_dir, filter;
+  std::optional<long long> seed;
+  bool overwrite = false, no_figures = false;
+
+  auto* gen = app.add_subcommand("generate", "simulate a scenario into a dataset (format v1)");
+  gen->add_option("scenario", scenario_file, "scenario YAML")->required();
+  gen->add_option("--out", out_dir, "dataset directory to create")->required();
+  gen->add_option("--seed", seed, "replace the scenario's seed");
+  gen->add_flag("--overwrite", overwrite, "replace an existing output directory");
+
+  auto* study = app.add_subcommand("study", "generate, estimate, analyse and report");
+  study->add_option("scenario", scenario_file, "scenario YAML")->required();
+  study->add_option("--out", out_dir, "results directory to create")->required();
+  study->add_option("--seed", seed, "replace the scenario's seed");
+  study->add_option("--filter", filter, "orientation filter (default: the scenario's analysis.filter)")
+      ->check(CLI::IsMember({"complementary", "truth"}));
+  study->add_flag("--overwrite", overwrite, "replace an existing output directory");
+  study->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "rfulab: error: " << e.what() << " (see rfulab --help)\n";
+    return 2;
+  }
+
+  try {
+    if (gen->parsed()) {
+      const simgen::Scenario sc = LoadWithSeed(scenario_file, seed);
+      simgen::GenerateOptions opts;
+      opts.overwrite = overwrite;
+      opts.progress = [](int d, int t) { Progress("generate", d, t); };
+      simgen::GenerateGimbalDataset(sc, out_dir, opts);
+      std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials, sc.duration_s);
+      return 0;
+    }
+    if (study->parsed()) {
+      const simgen::Scenario sc = LoadWithSeed(scenario_file, seed);
+      dataset::StagedDir staged(out_dir, overwrite);
+      simgen::GenerateOptions opts;
+      opts.progress = [](int d, int t) { Progress("generate", d, t); };
+      simgen::GenerateGimbalDataset(sc, staged.path() / "dataset", opts);
+      eval::GimbalStudyOptions so;
+      so.filter = filter.empty() ? sc.analysis.filter : filter;
+      so.subset_s = sc.analysis.subset_s;
+      so.make_figures = !no_figures;
+      const eval::DeviationStudy result = eval::RunGimbalStudy(staged.path() / "dataset", staged.path(), so);
+      staged.Commit();
+      std::cout << eval::GimbalSummaryText(result, so.filter);
+      std::cout << fmt::format("results in {} (report.md)\n", out_dir);
+      return 0;
+    }
+  } catch (const simgen::ScenarioError& e) {
+    std::cerr << "rfulab: error: " << e.what() << '\n';
+    return 2;
+  } catch (const simgen::ModelError& e) {
+    std::cerr << "rfulab: error: " << e.what() << '\n';
+    return 2;
+  } catch (const dataset::FormatError& e) {
+    std::cerr << "rfulab: error: " << e.what() << '\n';
+    return 2;
+  } catch (const dataset::IoError& e) {
+    std::cerr << "rfulab: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "rfulab: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rfulab: internal error: " << e.what() << '\n';
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,229 @@
+#include "dataset/csv.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+
+namespace dataset {
+namespace {
+
+std::vector<std::string_view> SplitCommas(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      out.push_back(line.substr(start));
+      break;
+    }
+    out.push_back(line.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+bool ParseDouble(std::string_view s, double* out) {
+  if (s.empty()) return false;
+  std::string lower(s);
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (lower == "nan" || lower == "+nan" || lower == "-nan") {
+    *out = std::nan("");
+    return true;
+  }
+  if (lower == "inf" || lower == "+inf" || lower == "infinity") {
+    *out = HUGE_VAL;
+    return true;
+  }
+  if (lower == "-inf" || lower == "-infinity") {
+    *out = -HUGE_VAL;
+    return true;
+  }
+  const char* begin = s.data();
+  if (*begin == '+') ++begin;
+  const char* end = s.data() + s.size();
+  const auto [ptr, ec] = std::from_chars(begin, end, *out);
+  return ec == std::errc() && ptr == end;
+}
+
+// "gyr_x_rad_s" -> "gyr_x" for the unit check; known unit suffixes only.
+std::string Stem(const std::string& column) {
+  static const char* kSuffixes[] = {"_rad_s", "_m_s2", "_uT", "_s", "_deg", "_dps", "_g", "_mG", "_G",
+                                    "_T", "_nT", "_ms", "_rad", "_m", "_deg_s", "_mg"};
+  std::string best;
+  for (const char* suf : kSuffixes) {
+    const std::string s(suf);
+    if (column.size() > s.size() && column.compare(column.size() - s.size(), s.size(), s) == 0) {
+      const std::string stem = column.substr(0, column.size() - s.size());
+      if (best.empty() || stem.size() < best.size()) best = stem;
+    }
+  }
+  return best;
+}
+
+std::string Printable(std::string_view cell) {
+  std::string s(cell.substr(0, 40));
+  if (cell.size() > 40) s += "...";
+  return s;
+}
+
+}  // namespace
+
+bool Table::Has(const std::string& column) const {
+  return std::find(columns.begin(), columns.end(), column) != columns.end();
+}
+
+const std::vector<double>& Table::Col(const std::string& column) const {
+  const auto it = std::find(columns.begin(), columns.end(), column);
+  if (it == columns.end()) {
+    throw FormatError(fmt::format("{}: missing column '{}'", path.string(), column));
+  }
+  return values[static_cast<std::size_t>(it - columns.begin())];
+}
+
+Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FormatError(fmt::format("{}: cannot open file", path.string()));
+  Table table;
+  table.path = path;
+  std::string line;
+  if (!std::getline(in, line)) throw FormatError(fmt::format("{}: empty file (no header row)", path.string()));
+  if (line.size() >= 3 && static_cast<unsigned char>(line[0]) == 0xEF) line.erase(0, 3);  // UTF-8 BOM
+  for (const auto cell : SplitCommas(line)) {
+    const std::string name(Trim(cell));
+    if (name.empty()) throw FormatError(fmt::format("{}:1: empty column name in header", path.string()));
+    if (table.Has(name)) throw FormatError(fmt::format("{}:1: duplicate column '{}'", path.string(), name));
+    table.columns.push_back(name);
+  }
+  for (const auto& req : rules.required) {
+    if (table.Has(req)) continue;
+    if (rules.check_units) {
+      const std::string stem = Stem(req);
+      for (const auto& have : table.columns) {
+        if (!stem.empty() && Stem(have) == stem) {
+          throw FormatError(fmt::format("{}:1: column '{}' has the wrong unit: expected '{}'",
+                                        path.string(), have, req));
+        }
+      }
+    }
+    throw FormatError(fmt::format("{}:1: missing required column '{}'", path.string(), req));
+  }
+  const std::size_t ncols = table.columns.size();
+  std::vector<bool> nan_ok(ncols, rules.allow_nan_everywhere_else);
+  for (std::size_t c = 0; c < ncols; ++c) {
+    if (std::find(rules.nan_allowed.begin(), rules.nan_allowed.end(), table.columns[c]) !=
+        rules.nan_allowed.end()) {
+      nan_ok[c] = true;
+    }
+    if (std::find(rules.required.begin(), rules.required.end(), table.columns[c]) !=
+        rules.required.end() && std::find(rules.nan_allowed.begin(), rules.nan_allowed.end(),
+                                          table.columns[c]) == rules.nan_allowed.end()) {
+      nan_ok[c] = false;
+    }
+  }
+  int time_col = -1;
+  if (!rules.time_column.empty()) {
+    const auto it = std::find(table.columns.begin(), table.columns.end(), rules.time_column);
+    if (it != table.columns.end()) time_col = static_cast<int>(it - table.columns.begin());
+  }
+  table.values.assign(ncols, {});
+  std::size_t lineno = 1;
+  double prev_t = -HUGE_VAL;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::string_view trimmed = Trim(line);
+    if (trimmed.empty()) {
+      if (in.peek() == std::char_traits<char>::eof()) break;  // trailing newline
+      throw FormatError(fmt::format("{}:{}: empty row", path.string(), lineno));
+    }
+    const auto cells = SplitCommas(trimmed);
+    if (cells.size() != ncols) {
+      throw FormatError(fmt::format("{}:{}: row has {} cells, header has {} columns (truncated row?)",
+                                    path.string(), lineno, cells.size(), ncols));
+    }
+    for (std::size_t c = 0; c < ncols; ++c) {
+      double v = 0.0;
+      const std::string_view cell = Trim(cells[c]);
+      if (!ParseDouble(cell, &v)) {
+        throw FormatError(fmt::format("{}:{}: column '{}': value '{}' is not a number", path.string(),
+                                      lineno, table.columns[c], Printable(cell)));
+      }
+      if (!std::isfinite(v) && !nan_ok[c]) {
+        throw FormatError(fmt::format("{}:{}: column '{}': value '{}' is not finite", path.string(),
+                                      lineno, table.columns[c], Printable(cell)));
+      }
+      table.values[c].push_back(v);
+    }
+    if (time_col >= 0) {
+      const double t = table.values[static_cast<std::size_t>(time_col)].back();
+      if (!(t > prev_t)) {
+        throw FormatError(fmt::format("{}:{}: column '{}': time {} does not increase (previous {})",
+                                      path.string(), lineno, rules.time_column, FormatNumber(t),
+                                      FormatNumber(prev_t)));
+      }
+      prev_t = t;
+    }
+  }
+  if (table.rows() == 0) throw FormatError(fmt::format("{}: no data rows", path.string()));
+  return table;
+}
+
+std::string FormatNumber(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (v == 0.0) return "0";  // also folds -0 so that signs of zero never change the bytes
+  return fmt::format("{}", v);
+}
+
+CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns)
+    : path_(path), ncols_(columns.size()) {
+  out_.open(path, std::ios::binary | std::ios::trunc);
+  if (!out_) throw IoError(fmt::format("{}: cannot create file", path.string()));
+  std::string header;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (i) header += ',';
+    header += columns[i];
+  }
+  header += '\n';
+  out_ << header;
+}
+
+void CsvWriter::Row(std::span<const double> values) {
+  if (values.size() != ncols_) {
+    throw std::logic_error(fmt::format("{}: row with {} values for {} columns", path_.string(),
+                                       values.size(), ncols_));
+  }
+  line_.clear();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) line_ += ',';
+    line_ += FormatNumber(values[i]);
+  }
+  line_ += '\n';
+  out_ << line_;
+  ++rows_;
+}
+
+void CsvWriter::Close() {
+  if (!out_.is_open()) return;
+  out_.flush();
+  const bool ok = static_cast<bool>(out_);
+  out_.close();
+  if (!ok) throw IoError(fmt::format("{}: write failed", path_.string()));
+}
+
+CsvWriter::~CsvWriter() {
+  if (out_.is_open()) out_.close();
+}
+
+}  // namespace dataset

@@ -1,0 +1,9 @@
+# rfu: the algorithms library. Depends on Eigen and Ceres only; never on MuJoCo (it runs on real recordings).
+add_library(rfu
+  src/quat.cc
+  src/euler.cc
+  src/filter.cc
+  src/complementary_filter.cc
+)
+target_include_directories(rfu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rfu PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE rfulab_warnings)

@@ -1,0 +1,12 @@
+# simgen: the simulator. The only part of rfulab that links MuJoCo.
+add_library(simgen
+  src/rng.cc
+  src/magnetic_field.cc
+  src/imu_error_model.cc
+  src/motion.cc
+  src/mujoco_model.cc
+  src/scenario.cc
+  src/gimbal.cc
+)
+target_include_directories(simgen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(simgen PUBLIC rfu dataset mujoco::mujoco yaml-cpp fmt::fmt PRIVATE rfulab_warnings)

@@ -1,0 +1,69 @@
+#pragma once
+// RAII ownership of MuJoCo models and data, and exact IMU signals from prescribed kinematics.
+// simgen is the only part of rfulab that includes MuJoCo.
+
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "rfu/quat.h"
+
+namespace simgen {
+
+// A model that cannot be loaded or lacks what a scenario needs; the message names the file and element.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct MjModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct MjDataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
+using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+
+// Loads an MJCF file; throws ModelError with MuJoCo's own error text (never throws through MuJoCo).
+MjModelPtr LoadModel(const std::filesystem::path& mjcf);
+
+// Exact signals of one IMU site at one instant.
+struct SiteState {
+  rfu::Vec3 p_WS_W;  // site origin in W [m]
+  rfu::Quat q_WS;    // site orientation in W
+  rfu::Vec3 gyr;     // w_WS_S [rad/s]
+  rfu::Vec3 acc;     // specific force in S [m/s^2]
+};
+
+// Evaluates MuJoCo's kinematics and sensor stages for given qpos, qvel, qacc: mj_kinematics, mj_comPos,
+// mj_comVel, mj_sensorVel (gyro), then mj_sensorAcc (accelerometer, through mj_rnePostConstraint). This is
+// what mj_inverse would compute for these sensors, without the inverse dynamics.
+class KinematicSensors {
+ public:
+  // `sites`: names of IMU sites, each with a gyro and an accelerometer sensor in the model.
+  KinematicSensors(const mjModel* model, const std::filesystem::path& model_file,
+                   const std::vector<std::string>& sites);
+  // Sets the state and evaluates. Sizes must be model->nv (hinges only: nq == nv).
+  void Evaluate(const double* qpos, const double* qvel, const double* qacc);
+  SiteState Site(std::size_t i) const;
+  std::size_t num_sites() const { return site_ids_.size(); }
+  const mjModel* model() const { return model_; }
+  mjData* data() { return data_.get(); }
+
+ private:
+  const mjModel* model_;
+  MjDataPtr data_;
+  std::vector<int> site_ids_;
+  std::vector<int> gyro_adr_;
+  std::vector<int> acc_adr_;
+};
+
+// Id of a named element, or ModelError naming the file and element.
+int RequireId(const mjModel* m, const std::filesystem::path& file, mjtObj type, const std::string& name);
+
+}  // namespace simgen

@@ -1,0 +1,66 @@
+#pragma once
+// Scenarios: what to simulate, read from YAML (docs/scenarios.md). Every field has a documented default;
+// unknown keys are rejected with the closest valid key; every value is range-checked.
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "simgen/imu_error_model.h"
+#include "simgen/magnetic_field.h"
+#include "simgen/motion.h"
+
+namespace simgen {
+
+// Bad scenario input; the message is one line naming the file, field and value.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct EncoderParams {
+  double rate_hz = 500.0;     // Hall encoder sample rate (the paper: 500 Hz) [Hz]
+  int resolution_bits = 14;   // counts per turn = 2^bits (14 bits: AS5048-class magnetic encoders)
+  double noise_deg = 0.0;     // white noise before quantisation, 1 sigma [deg]
+};
+
+struct ImuScenario {
+  double sample_period_ms = 13.5;  // Delsys Trigno: 13.5 ms (74.074 Hz) [ms]
+  std::string preset = "mpu9250";
+  ImuErrorParams errors;           // the preset with the scenario's overrides applied
+};
+
+struct GimbalMotionScenario {
+  ManualMotionParams j1, j2, j3;   // per hinge; j2 is the paper's main axis
+};
+
+struct AnalysisScenario {
+  std::string filter = "complementary";  // orientation filter (or "truth")
+  double subset_s = 40.0;                // length of the subsets of the deviation analysis [s]
+};
+
+struct Scenario {
+  std::filesystem::path file;   // where it was read from
+  std::string name;
+  std::string kind = "gimbal";  // what is simulated (this version: gimbal)
+  std::filesystem::path model;  // resolved MJCF path
+  std::uint64_t seed = 1;
+  int trials = 5;
+  double duration_s = 120.0;
+  ImuScenario imu;
+  EncoderParams encoders;
+  EarthFieldParams field;
+  GimbalMotionScenario motion;
+  AnalysisScenario analysis;
+
+  // Everything resolved (defaults included), for the manifest.
+  nlohmann::json ToJson() const;
+};
+
+// Reads a scenario; throws ScenarioError naming the file, field and value.
+Scenario LoadScenario(const std::filesystem::path& file);
+
+}  // namespace simgen

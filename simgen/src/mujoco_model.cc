@@ -1,0 +1,90 @@
+#include "simgen/mujoco_model.h"
+
+#include <fmt/format.h>
+
+#include <array>
+
+namespace simgen {
+
+MjModelPtr LoadModel(const std::filesystem::path& mjcf) {
+  if (!std::filesystem::exists(mjcf)) {
+    throw ModelError(fmt::format("{}: model file does not exist", mjcf.string()));
+  }
+  std::array<char, 1024> error{};
+  mjModel* m = mj_loadXML(mjcf.string().c_str(), nullptr, error.data(), static_cast<int>(error.size()));
+  if (!m) {
+    std::string msg(error.data());
+    for (auto& c : msg) {
+      if (c == '\n') c = ' ';
+    }
+    throw ModelError(fmt::format("{}: MuJoCo cannot load the model: {}", mjcf.string(), msg));
+  }
+  return MjModelPtr(m);
+}
+
+int RequireId(const mjModel* m, const std::filesystem::path& file, mjtObj type, const std::string& name) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) {
+    throw ModelError(fmt::format("{}: no {} named '{}'", file.string(), mju_type2Str(type), name));
+  }
+  return id;
+}
+
+KinematicSensors::KinematicSensors(const mjModel* model, const std::filesystem::path& model_file,
+                                   const std::vector<std::string>& sites)
+    : model_(model), data_(mj_makeData(model)) {
+  if (model->nq != model->nv) {
+    throw ModelError(fmt::format("{}: nq = {} != nv = {}: only hinge/slide joints are supported here",
+                                 model_file.string(), model->nq, model->nv));
+  }
+  for (const auto& name : sites) {
+    const int sid = RequireId(model, model_file, mjOBJ_SITE, name);
+    int gyro = -1, acc = -1;
+    for (int s = 0; s < model->nsensor; ++s) {
+      if (model->sensor_objtype[s] != mjOBJ_SITE || model->sensor_objid[s] != sid) continue;
+      if (model->sensor_type[s] == mjSENS_GYRO) gyro = model->sensor_adr[s];
+      if (model->sensor_type[s] == mjSENS_ACCELEROMETER) acc = model->sensor_adr[s];
+    }
+    if (gyro < 0 || acc < 0) {
+      throw ModelError(fmt::format("{}: site '{}' needs a <gyro> and an <accelerometer> sensor",
+                                   model_file.string(), name));
+    }
+    site_ids_.push_back(sid);
+    gyro_adr_.push_back(gyro);
+    acc_adr_.push_back(acc);
+  }
+}
+
+void KinematicSensors::Evaluate(const double* qpos, const double* qvel, const double* qacc) {
+  mjData* d = data_.get();
+  const int n = model_->nv;
+  for (int i = 0; i < n; ++i) {
+    d->qpos[i] = qpos[i];
+    d->qvel[i] = qvel[i];
+    d->qacc[i] = qacc[i];
+  }
+  mj_kinematics(model_, d);
+  mj_comPos(model_, d);
+  mj_comVel(model_, d);
+  mj_sensorVel(model_, d);
+  mj_sensorAcc(model_, d);
+}
+
+SiteState KinematicSensors::Site(std::size_t i) const {
+  const mjData* d = data_.get();
+  const int sid = site_ids_[i];
+  SiteState s;
+  s.p_WS_W = rfu::Vec3(d->site_xpos[3 * sid], d->site_xpos[3 * sid + 1], d->site_xpos[3 * sid + 2]);
+  rfu::Mat3 R_WS;  // MuJoCo's xmat is row-major
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) R_WS(r, c) = d->site_xmat[9 * sid + 3 * r + c];
+  }
+  s.q_WS = rfu::QuatFromMatrix(R_WS);
+  const double* g = d->sensordata + gyro_adr_[i];
+  const double* a = d->sensordata + acc_adr_[i];
+  s.gyr = rfu::Vec3(g[0], g[1], g[2]);
+  s.acc = rfu::Vec3(a[0], a[1], a[2]);
+  return s;
+}
+
+}  // namespace simgen
