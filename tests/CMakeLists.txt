@@ -1,1 +1,20 @@
+# Tests mirror the source tree: tests/<library>/<module>_test.cc, one executable per module.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# rfulab_test(<name> <source> <libraries...>)
+function(rfulab_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock rfulab_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    RFULAB_BINARY="$<TARGET_FILE:rfulab>"
+    RFULAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
 add_subdirectory(rfu)
+add_subdirectory(dataset)
+add_subdirectory(simgen)
+add_subdirectory(eval)
+add_subdirectory(cli)
