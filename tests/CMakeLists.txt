@@ -13,8 +13,8 @@ function(rfulab_test name source)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-add_subdirectory(rfu)
-add_subdirectory(dataset)
-add_subdirectory(simgen)
-add_subdirectory(eval)
-add_subdirectory(cli)
+# Which test folders to build (all by default; a subset speeds up work on one library).
+set(RFULAB_TEST_DIRS rfu dataset simgen eval cli CACHE STRING "test folders to build")
+foreach(dir IN LISTS RFULAB_TEST_DIRS)
+  add_subdirectory(${dir})
+endforeach()

@@ -49,6 +49,7 @@ void ManualMotionParams::Validate(const char* where) const {
 
 ManualMotion::ManualMotion(const ManualMotionParams& p, double duration_s, std::uint64_t seed)
     : envelope_({}, p.ramp_s) {
+  p.Validate("motion");
   Rng rng(seed);
   // Component amplitudes: random positive weights normalised so that sum(a_i^2) = A^2, which gives the
   // signal an RMS of A / sqrt(2), like a sinusoid of amplitude A.

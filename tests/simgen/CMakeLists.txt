@@ -1,0 +1,5 @@
+rfulab_test(gimbal_model_test gimbal_model_test.cc simgen)
+rfulab_test(motion_test motion_test.cc simgen)
+rfulab_test(imu_error_model_test imu_error_model_test.cc simgen)
+rfulab_test(scenario_test scenario_test.cc simgen)
+rfulab_test(gimbal_test gimbal_test.cc simgen)

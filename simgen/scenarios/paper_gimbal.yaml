@@ -1,0 +1,28 @@
+# The paper's gimbal protocol (Yi et al. 2021, Sections 3.2-3.3): five trials of 120 s of "manually
+# activated" rotation about j2 (the other axes moved too), IMUs sampled every 13.5 ms (Delsys Trigno),
+# Hall encoders at 500 Hz, the deviation analysis in three 40-s subsets.
+# Every field is documented in docs/scenarios.md; omitted fields take their defaults.
+name: paper_gimbal
+kind: gimbal
+model: gimbal            # models/gimbal.xml
+seed: 20210314
+trials: 5
+duration_s: 120
+imu:
+  sample_period_ms: 13.5 # Delsys Trigno Avanti
+  preset: mpu9250        # white noise and turn-on biases of an MPU-9250-class part
+encoders:
+  rate_hz: 500
+  resolution_bits: 14
+  noise_deg: 0.0
+field:                   # a clean lab: the Earth field only
+  earth_strength_uT: 50
+  earth_inclination_deg: 60
+  earth_declination_deg: 0
+motion:
+  j1: {amplitude_deg: 15}
+  j2: {amplitude_deg: 45}   # the main, manually activated axis
+  j3: {amplitude_deg: 15}
+analysis:
+  filter: complementary
+  subset_s: 40

@@ -1,0 +1,114 @@
+// The rfulab executable: exit status 2 and a one-line message naming file/field/value for bad input, nothing
+// left behind that looks complete; the commands of the README work.
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sys/wait.h>
+
+#include "dataset/dataset.h"
+#include "test_util.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Run {
+  int status = -1;
+  std::string output;  // stdout and stderr together
+};
+
+Run Rfulab(const std::string& args) {
+  const std::string cmd = std::string(RFULAB_BINARY) + " " + args + " 2>&1";
+  Run r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+const std::string kTiny =
+    "name: cli\nseed: 2\ntrials: 1\nduration_s: 4\nanalysis: {subset_s: 2}\n"
+    "motion:\n  j2: {rest_start_s: 0.5, active_min_s: 1, active_max_s: 2}\n";
+
+TEST(Cli, UnknownOptionAndMissingArgumentsExitWith2) {
+  auto r = Rfulab("generate --bogus");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  r = Rfulab("frobnicate");
+  EXPECT_EQ(r.status, 2);
+  r = Rfulab("");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(Rfulab("--help").status, 0);
+  EXPECT_EQ(Rfulab("--version").status, 0);
+}
+
+TEST(Cli, MissingScenarioFileNamesIt) {
+  rfutest::TempDir dir;
+  const auto r = Rfulab("generate " + (dir / "nope.yaml").string() + " --out " + (dir / "o").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("nope.yaml"));
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "o"));
+}
+
+TEST(Cli, MalformedYamlAndBadValuesExitWith2AndOneLine) {
+  rfutest::TempDir dir;
+  std::ofstream(dir / "bad.yaml") << "trials: [1\n";
+  auto r = Rfulab("study " + (dir / "bad.yaml").string() + " --out " + (dir / "o").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("bad.yaml"));
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  std::ofstream(dir / "v.yaml") << "imu: {sample_period_ms: 0}\n";
+  r = Rfulab("generate " + (dir / "v.yaml").string() + " --out " + (dir / "o").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("imu.sample_period_ms"));
+  EXPECT_FALSE(fs::exists(dir / "o"));
+}
+
+TEST(Cli, AModelThatFailsToLoadLeavesNothingBehind) {
+  rfutest::TempDir dir;
+  std::ofstream(dir / "broken.xml") << "<mujoco><worldbody><body></worldbody></mujoco>";
+  std::ofstream(dir / "s.yaml") << kTiny << "model: broken.xml\n";
+  const auto r = Rfulab("study " + (dir / "s.yaml").string() + " --out " + (dir / "res").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("broken.xml"));
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "res"));
+  EXPECT_FALSE(fs::exists(dir / "res.partial"));
+}
+
+TEST(Cli, GenerateWritesAReadableDatasetAndRefusesToOverwriteSilently) {
+  rfutest::TempDir dir;
+  std::ofstream(dir / "s.yaml") << kTiny;
+  const std::string out = (dir / "d").string();
+  auto r = Rfulab("generate " + (dir / "s.yaml").string() + " --out " + out + " --seed 9");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto m = dataset::ReadManifest(out);
+  EXPECT_EQ(m.json.at("scenario").at("seed"), 9);
+  r = Rfulab("generate " + (dir / "s.yaml").string() + " --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("--overwrite"));
+  EXPECT_EQ(Rfulab("generate " + (dir / "s.yaml").string() + " --out " + out + " --overwrite").status, 0);
+}
+
+TEST(Cli, StudyWritesTheDocumentedFiles) {
+  rfutest::TempDir dir;
+  std::ofstream(dir / "s.yaml") << kTiny;
+  const auto r = Rfulab("study " + (dir / "s.yaml").string() + " --out " + (dir / "r").string() +
+                        " --filter truth --no-figures");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("dalpha"));
+  for (const char* f : {"deviation.csv", "deviation_range.csv", "anova.csv", "report.md", "summary.txt",
+                        "dataset/manifest.json"}) {
+    EXPECT_TRUE(fs::exists(dir / "r" / f)) << f;
+  }
+}
+
+}  // namespace
