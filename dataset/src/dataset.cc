@@ -30,7 +30,7 @@ json ConventionsJson() {
 }
 
 std::vector<std::string> TruthColumns() {
-  std::vector<std::string> cols = {"t_s"};
+  std::vector<std::string> cols = {"t_s", "t_true_s"};
   auto add = [&cols](const auto& names) { cols.insert(cols.end(), names.begin(), names.end()); };
   add(QuatColumns("q_WS"));
   add(VecColumns("p_WS_W", "m"));

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -26,6 +27,12 @@ nlohmann::json QuatJson(const Quat& q) {
 }
 
 nlohmann::json Vec3Json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json MatJson(const rfu::Mat3& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back({M(r, 0), M(r, 1), M(r, 2)});
+  return rows;
+}
 
 // The geometry the deviation analysis needs, read off the model at the null position.
 nlohmann::json GimbalGeometry(const mjModel* m, const fs::path& file, KinematicSensors& ks) {
@@ -79,6 +86,7 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
   const std::size_t n_imu = std::size(kGimbalImus);
 
   std::vector<std::unique_ptr<ImuErrorModel>> errors;
+  std::vector<Vec3> attached_uT(n_imu, Vec3::Zero());
   std::vector<std::unique_ptr<dataset::CsvWriter>> imu_out, truth_out;
   const std::vector<std::string> imu_cols(dataset::kImuColumns.begin(), dataset::kImuColumns.end());
   const std::vector<std::string> truth_cols = dataset::TruthColumns();
@@ -86,36 +94,48 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
   for (std::size_t i = 0; i < n_imu; ++i) {
     const std::string name = kGimbalImus[i];
     errors.push_back(std::make_unique<ImuErrorModel>(sc.imu.errors, period_s, DeriveSeed(trial_seed, "imu/" + name)));
+    for (const auto& a : sc.imu.attached) {
+      if (a.imu == name) attached_uT[i] += a.FieldAtSensor_uT();
+    }
+    errors.back()->SetBodyFixedField(attached_uT[i]);
     imu_out.push_back(std::make_unique<dataset::CsvWriter>(trial_dir / (name + ".csv"), imu_cols));
     truth_out.push_back(std::make_unique<dataset::CsvWriter>(trial_dir / ("truth_" + name + ".csv"), truth_cols));
     const ImuDevice& dev = errors.back()->device();
-    devices[name] = {{"gyr_bias_rad_s", Vec3Json(dev.gyr_bias)},
-                     {"acc_bias_m_s2", Vec3Json(dev.acc_bias)},
-                     {"mag_hard_iron_uT", Vec3Json(dev.mag_bias_uT)}};
+    devices[name] = {{"gyr_matrix", MatJson(dev.gyr_matrix)},
+                     {"acc_matrix", MatJson(dev.acc_matrix)},
+                     {"mag_soft_iron", MatJson(dev.mag_matrix)},
+                     {"gyr_g_sensitivity_rad_s_per_m_s2", MatJson(dev.g_sensitivity)},
+                     {"gyr_turn_on_bias_rad_s", Vec3Json(dev.gyr_bias0)},
+                     {"acc_turn_on_bias_m_s2", Vec3Json(dev.acc_bias0)},
+                     {"mag_hard_iron_uT", Vec3Json(dev.mag_bias_uT)},
+                     {"mag_attached_uT", Vec3Json(attached_uT[i])},
+                     {"clock_ppm", dev.clock_ppm}};
   }
   dataset::CsvWriter angles(trial_dir / "angles.csv", {"t_s", "j1_deg", "j2_deg", "j3_deg"});
 
   const auto nv = static_cast<std::size_t>(m->nv);
   std::vector<double> q(nv, 0.0), qd(nv, 0.0), qdd(nv, 0.0);
-  std::vector<double> row;
   for (std::size_t n = 0; n < n_samples; ++n) {
+    for (std::size_t i = 0; i < n_imu; ++i) {
+      // Each IMU samples at its own physical instant (clock error, jitter) and stamps it k T.
+      const double t_true = errors[i]->SampleInstant(n);
+      const double t_stamp = errors[i]->Timestamp(n);
+      state_at(t_true, q, qd, qdd);
+      ks.Evaluate(q.data(), qd.data(), qdd.data());
+      const SiteState s = ks.Site(i);
+      const ImuTruth truth{s.gyr, s.acc, s.q_WS.conjugate() * field.Eval(s.p_WS_W)};
+      const ImuReading r = errors[i]->Apply(truth);
+      imu_out[i]->Row({t_stamp, r.gyr.x(), r.gyr.y(), r.gyr.z(), r.acc.x(), r.acc.y(), r.acc.z(), r.mag_uT.x(),
+                       r.mag_uT.y(), r.mag_uT.z()});
+      const auto qw = rfu::QuatToWxyz(rfu::Canonical(s.q_WS));
+      truth_out[i]->Row({t_stamp, t_true, qw[0], qw[1], qw[2], qw[3], s.p_WS_W.x(), s.p_WS_W.y(), s.p_WS_W.z(),
+                         truth.gyr.x(), truth.gyr.y(), truth.gyr.z(), truth.acc.x(), truth.acc.y(), truth.acc.z(),
+                         truth.mag_uT.x(), truth.mag_uT.y(), truth.mag_uT.z(), r.gyr_bias.x(), r.gyr_bias.y(),
+                         r.gyr_bias.z(), r.acc_bias.x(), r.acc_bias.y(), r.acc_bias.z(), r.mag_bias_uT.x(),
+                         r.mag_bias_uT.y(), r.mag_bias_uT.z()});
+    }
     const double t = static_cast<double>(n) * period_s;
     state_at(t, q, qd, qdd);
-    ks.Evaluate(q.data(), qd.data(), qdd.data());
-    for (std::size_t i = 0; i < n_imu; ++i) {
-      const SiteState s = ks.Site(i);
-      const Vec3 mag_true = s.q_WS.conjugate() * field.Eval(s.p_WS_W);
-      Vec3 gyr, acc, mag;
-      errors[i]->Apply(s.gyr, s.acc, mag_true, &gyr, &acc, &mag);
-      imu_out[i]->Row({t, gyr.x(), gyr.y(), gyr.z(), acc.x(), acc.y(), acc.z(), mag.x(), mag.y(), mag.z()});
-      const auto qw = rfu::QuatToWxyz(rfu::Canonical(s.q_WS));
-      const ImuDevice& dev = errors[i]->device();
-      truth_out[i]->Row({t, qw[0], qw[1], qw[2], qw[3], s.p_WS_W.x(), s.p_WS_W.y(), s.p_WS_W.z(),
-                         s.gyr.x(), s.gyr.y(), s.gyr.z(), s.acc.x(), s.acc.y(), s.acc.z(),
-                         mag_true.x(), mag_true.y(), mag_true.z(), dev.gyr_bias.x(), dev.gyr_bias.y(),
-                         dev.gyr_bias.z(), dev.acc_bias.x(), dev.acc_bias.y(), dev.acc_bias.z(),
-                         dev.mag_bias_uT.x(), dev.mag_bias_uT.y(), dev.mag_bias_uT.z()});
-    }
     angles.Row({t, rfu::RadToDeg(q[static_cast<std::size_t>(qadr[0])]),
                 rfu::RadToDeg(q[static_cast<std::size_t>(qadr[1])]),
                 rfu::RadToDeg(q[static_cast<std::size_t>(qadr[2])])});
@@ -165,6 +185,12 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
 }  // namespace
 
 void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir, const GenerateOptions& options) {
+  for (const auto& a : sc.imu.attached) {
+    if (std::find(std::begin(kGimbalImus), std::end(kGimbalImus), a.imu) == std::end(kGimbalImus)) {
+      throw ScenarioError(fmt::format("{}: field 'imu.attached.{}': no such IMU (the gimbal has imu1..imu4)",
+                                      sc.file.string(), a.imu));
+    }
+  }
   const MjModelPtr model = LoadModel(sc.model);
   const mjModel* m = model.get();
   dataset::StagedDir staged(out_dir, options.overwrite);

@@ -1,5 +1,8 @@
 #include "simgen/imu_error_model.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -9,50 +12,170 @@ namespace simgen {
 namespace {
 
 void RequireNonNegative(const std::string& field, double v) {
+  if (!(v >= 0.0) || std::isnan(v)) {
+    throw std::invalid_argument(fmt::format("{} = {}: must be >= 0", field, v));
+  }
+}
+void RequireFiniteNonNegative(const std::string& field, double v) {
   if (!(v >= 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(field + " = " + std::to_string(v) + ": must be finite and >= 0");
+    throw std::invalid_argument(fmt::format("{} = {}: must be finite and >= 0", field, v));
   }
 }
 
-rfu::Vec3 Draw(Rng& rng, const rfu::Vec3& sigma) {
-  // Always draw three numbers so that the stream position never depends on which sigmas are zero.
+rfu::Vec3 Normal3(Rng& rng) {
   const double x = rng.Normal(), y = rng.Normal(), z = rng.Normal();
-  return {sigma.x() * x, sigma.y() * y, sigma.z() * z};
+  return {x, y, z};
 }
 
-constexpr double kStandardGravity = 9.80665;  // datasheets give accelerometer figures in g
+// diag(1 + s) + off-diagonal cross-axis terms; `symmetric` for soft iron.
+rfu::Mat3 DrawMatrix(Rng& rng, double scale_sigma, double cross_sigma, bool symmetric) {
+  rfu::Mat3 M = rfu::Mat3::Identity();
+  // Always draw 9 numbers so the stream never depends on which sigmas are zero.
+  double draws[9];
+  for (double& d : draws) d = rng.Normal();
+  for (int i = 0; i < 3; ++i) M(i, i) += scale_sigma * draws[i];
+  int k = 3;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (i == j) continue;
+      const double e = cross_sigma * draws[k++];
+      if (symmetric) {
+        if (j > i) M(i, j) = M(j, i) = e;
+      } else {
+        M(i, j) = e;
+      }
+    }
+  }
+  return M;
+}
+
+constexpr double kDps = rfu::kRadPerDeg;            // 1 deg/s in rad/s
+constexpr double kMilliG = 1e-3 * kStandardGravity;  // 1 mg in m/s^2
+constexpr double kMicroG = 1e-6 * kStandardGravity;
 
 }  // namespace
 
-void ImuErrorParams::Validate() const {
-  RequireNonNegative("gyr_noise_density", gyr_noise_density);
-  RequireNonNegative("acc_noise_density", acc_noise_density);
-  RequireNonNegative("mag_noise_rms_uT", mag_noise_rms_uT);
-  for (int i = 0; i < 3; ++i) {
-    RequireNonNegative("gyr_bias_sigma", gyr_bias_sigma[i]);
-    RequireNonNegative("acc_bias_sigma", acc_bias_sigma[i]);
-    RequireNonNegative("mag_hard_iron_sigma_uT", mag_hard_iron_sigma_uT[i]);
+void TriadErrorParams::Validate(const std::string& where) const {
+  RequireFiniteNonNegative(where + ".noise_density", noise_density);
+  RequireFiniteNonNegative(where + ".noise_rms", noise_rms);
+  for (int i = 0; i < 3; ++i) RequireFiniteNonNegative(where + ".bias_sigma", bias_sigma[i]);
+  RequireFiniteNonNegative(where + ".bias_instability", bias_instability);
+  if (!(bias_correlation_time_s > 0.0) || !std::isfinite(bias_correlation_time_s)) {
+    throw std::invalid_argument(fmt::format("{}.bias_correlation_time_s = {}: must be finite and > 0", where,
+                                            bias_correlation_time_s));
   }
+  RequireFiniteNonNegative(where + ".bias_random_walk", bias_random_walk);
+  RequireFiniteNonNegative(where + ".scale_sigma", scale_sigma);
+  RequireFiniteNonNegative(where + ".cross_axis_sigma", cross_axis_sigma);
+  RequireFiniteNonNegative(where + ".lsb", lsb);
+  RequireNonNegative(where + ".range", range);
+  if (!(range > 0.0)) throw std::invalid_argument(fmt::format("{}.range = {}: must be > 0", where, range));
+}
+
+void ImuErrorParams::Validate() const {
+  gyr.Validate("gyr");
+  acc.Validate("acc");
+  mag.Validate("mag");
+  RequireFiniteNonNegative("g_sensitivity_sigma", g_sensitivity_sigma);
+  RequireFiniteNonNegative("clock_ppm_sigma", clock_ppm_sigma);
+  RequireFiniteNonNegative("jitter_sigma_s", jitter_sigma_s);
 }
 
 ImuErrorParams ImuErrorParams::Ideal() { return {}; }
 
 ImuErrorParams ImuErrorParams::Mpu9250() {
+  // InvenSense PS-MPU-9250A-01 rev 1.1: gyro 0.01 dps/sqrt(Hz), ZRO +-5 dps, sensitivity tolerance +-3 %,
+  // cross-axis +-2 %, linear-acceleration sensitivity 0.1 dps/g, +-2000 dps 16-bit; accelerometer
+  // 300 ug/sqrt(Hz), zero-g +-60 mg (x, y) +-80 mg (z), +-3 %, +-2 %, +-16 g 16-bit; AK8963 magnetometer
+  // 0.15 uT/LSB, +-4800 uT. Datasheet tolerances are taken as 3 sigma. Not in the datasheet (recall, see
+  // docs): bias instability 0.005 dps with 100 s correlation, magnetometer noise 0.3 uT RMS, residual hard
+  // iron 1 uT and soft iron 1 % after a user calibration, 50 ppm clock.
   ImuErrorParams p;
-  p.gyr_noise_density = rfu::DegToRad(0.01);
-  p.acc_noise_density = 300e-6 * kStandardGravity;
-  p.mag_noise_rms_uT = 0.3;
-  p.gyr_bias_sigma = rfu::Vec3::Constant(rfu::DegToRad(5.0) / 3.0);
-  p.acc_bias_sigma = rfu::Vec3(0.060, 0.060, 0.080) * kStandardGravity / 3.0;
-  p.mag_hard_iron_sigma_uT = rfu::Vec3::Constant(1.0);
+  p.gyr.noise_density = 0.01 * kDps;
+  p.gyr.bias_sigma = rfu::Vec3::Constant(5.0 / 3.0 * kDps);
+  p.gyr.bias_instability = 0.005 * kDps;
+  p.gyr.bias_correlation_time_s = 100.0;
+  p.gyr.scale_sigma = 0.03 / 3.0;
+  p.gyr.cross_axis_sigma = 0.02 / 3.0;
+  p.gyr.range = 2000.0 * kDps;
+  p.gyr.lsb = p.gyr.range / 32768.0;
+  p.acc.noise_density = 300.0 * kMicroG;
+  p.acc.bias_sigma = rfu::Vec3(60.0, 60.0, 80.0) * kMilliG / 3.0;
+  p.acc.scale_sigma = 0.03 / 3.0;
+  p.acc.cross_axis_sigma = 0.02 / 3.0;
+  p.acc.range = 16.0 * kStandardGravity;
+  p.acc.lsb = p.acc.range / 32768.0;
+  p.mag.noise_rms = 0.3;
+  p.mag.bias_sigma = rfu::Vec3::Constant(1.0);
+  p.mag.scale_sigma = 0.01;
+  p.mag.cross_axis_sigma = 0.01;
+  p.mag.lsb = 0.15;
+  p.mag.range = 4800.0;
+  p.g_sensitivity_sigma = 0.1 * kDps / kStandardGravity;
+  p.clock_ppm_sigma = 50.0;
   return p;
 }
 
-std::vector<std::string> ImuErrorParams::PresetNames() { return {"ideal", "mpu9250"}; }
+ImuErrorParams ImuErrorParams::XsensMtw() {
+  // Xsens MTw Awinda class (factory calibrated; figures partly from the MTi-1/MTi-300 datasheets, recall):
+  // gyro 0.01 dps/sqrt(Hz), in-run bias stability 10 deg/h, residual turn-on bias 0.2 dps, +-2000 dps;
+  // accelerometer 200 ug/sqrt(Hz), +-160 m/s^2, residual bias 5 mg; calibrated scale/cross-axis 0.1 %;
+  // magnetometer 0.1 uT RMS, +-190 uT; 10 ppm clock.
+  ImuErrorParams p;
+  p.gyr.noise_density = 0.01 * kDps;
+  p.gyr.bias_sigma = rfu::Vec3::Constant(0.2 * kDps);
+  p.gyr.bias_instability = 10.0 / 3600.0 * kDps;
+  p.gyr.bias_correlation_time_s = 100.0;
+  p.gyr.scale_sigma = 0.001;
+  p.gyr.cross_axis_sigma = 0.001;
+  p.gyr.range = 2000.0 * kDps;
+  p.gyr.lsb = p.gyr.range / 32768.0;
+  p.acc.noise_density = 200.0 * kMicroG;
+  p.acc.bias_sigma = rfu::Vec3::Constant(5.0 * kMilliG);
+  p.acc.bias_instability = 0.04 * kMilliG;
+  p.acc.bias_correlation_time_s = 100.0;
+  p.acc.scale_sigma = 0.001;
+  p.acc.cross_axis_sigma = 0.001;
+  p.acc.range = 160.0;
+  p.acc.lsb = p.acc.range / 32768.0;
+  p.mag.noise_rms = 0.1;
+  p.mag.bias_sigma = rfu::Vec3::Constant(0.5);
+  p.mag.scale_sigma = 0.005;
+  p.mag.cross_axis_sigma = 0.005;
+  p.mag.range = 190.0;
+  p.mag.lsb = p.mag.range / 32768.0;
+  p.g_sensitivity_sigma = 0.05 * kDps / kStandardGravity;
+  p.clock_ppm_sigma = 10.0;
+  return p;
+}
+
+ImuErrorParams ImuErrorParams::TrignoAvanti() {
+  // Delsys Trigno Avanti (the paper's IMU): +-2000 dps, +-16 g, 16-bit, sampled every 13.5 ms (the sample
+  // period is a scenario field). Delsys publishes no noise figures: an MPU-9250-class part, factory
+  // calibrated, is the proxy; the bias and stability figures are the calibration of docs/calibration.md
+  // (the paper's gimbal deviations), not datasheet values.
+  ImuErrorParams p = Mpu9250();
+  p.gyr.bias_sigma = rfu::Vec3::Constant(0.5 * kDps);
+  p.gyr.bias_instability = 0.02 * kDps;
+  p.gyr.bias_correlation_time_s = 30.0;
+  p.gyr.scale_sigma = 0.005;
+  p.gyr.cross_axis_sigma = 0.005;
+  p.acc.bias_sigma = rfu::Vec3::Constant(10.0 * kMilliG);
+  p.acc.scale_sigma = 0.005;
+  p.acc.cross_axis_sigma = 0.005;
+  // The paper synchronised its IMUs and reference systems by trigger and time stamps (Section 3.2): no
+  // clock error relative to the encoders by default (mpu9250 and xsens_mtw keep theirs).
+  p.clock_ppm_sigma = 0.0;
+  return p;
+}
+
+std::vector<std::string> ImuErrorParams::PresetNames() { return {"ideal", "mpu9250", "xsens_mtw", "trigno_avanti"}; }
 
 ImuErrorParams ImuErrorParams::Preset(const std::string& name) {
   if (name == "ideal") return Ideal();
   if (name == "mpu9250") return Mpu9250();
+  if (name == "xsens_mtw") return XsensMtw();
+  if (name == "trigno_avanti") return TrignoAvanti();
   std::string known;
   for (const auto& n : PresetNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown IMU preset '" + name + "' (known: " + known + ")");
@@ -60,34 +183,88 @@ ImuErrorParams ImuErrorParams::Preset(const std::string& name) {
 
 ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_s, std::uint64_t seed)
     : params_(params),
+      period_s_(sample_period_s),
       gyr_noise_(DeriveSeed(seed, "gyr_noise")),
       acc_noise_(DeriveSeed(seed, "acc_noise")),
-      mag_noise_(DeriveSeed(seed, "mag_noise")) {
+      mag_noise_(DeriveSeed(seed, "mag_noise")),
+      gyr_gm_(DeriveSeed(seed, "gyr_bias_instability")),
+      gyr_rw_(DeriveSeed(seed, "gyr_bias_random_walk")),
+      acc_gm_(DeriveSeed(seed, "acc_bias_instability")),
+      acc_rw_(DeriveSeed(seed, "acc_bias_random_walk")),
+      jitter_(DeriveSeed(seed, "timing_jitter")) {
   params_.Validate();
-  if (!(sample_period_s > 0.0)) throw std::invalid_argument("sample period must be > 0");
+  if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s)) {
+    throw std::invalid_argument(fmt::format("sample period {} s: must be finite and > 0", sample_period_s));
+  }
   const double sqrt_fs = std::sqrt(1.0 / sample_period_s);
-  gyr_sigma_d_ = params_.gyr_noise_density * sqrt_fs;
-  acc_sigma_d_ = params_.acc_noise_density * sqrt_fs;
-  mag_sigma_d_ = params_.mag_noise_rms_uT;
+  gyr_sigma_d_ = params_.gyr.noise_density * sqrt_fs;
+  acc_sigma_d_ = params_.acc.noise_density * sqrt_fs;
+  mag_sigma_d_ = params_.mag.noise_rms;
+  // Per-device draws, each from its own stream.
   Rng gyr_bias(DeriveSeed(seed, "gyr_bias"));
   Rng acc_bias(DeriveSeed(seed, "acc_bias"));
   Rng mag_bias(DeriveSeed(seed, "mag_hard_iron"));
-  device_.gyr_bias = Draw(gyr_bias, params_.gyr_bias_sigma);
-  device_.acc_bias = Draw(acc_bias, params_.acc_bias_sigma);
-  device_.mag_bias_uT = Draw(mag_bias, params_.mag_hard_iron_sigma_uT);
+  device_.gyr_bias0 = params_.gyr.bias_sigma.cwiseProduct(Normal3(gyr_bias));
+  device_.acc_bias0 = params_.acc.bias_sigma.cwiseProduct(Normal3(acc_bias));
+  device_.mag_bias_uT = params_.mag.bias_sigma.cwiseProduct(Normal3(mag_bias));
+  Rng gyr_m(DeriveSeed(seed, "gyr_scale_cross_axis"));
+  Rng acc_m(DeriveSeed(seed, "acc_scale_cross_axis"));
+  Rng mag_m(DeriveSeed(seed, "mag_soft_iron"));
+  device_.gyr_matrix = DrawMatrix(gyr_m, params_.gyr.scale_sigma, params_.gyr.cross_axis_sigma, false);
+  device_.acc_matrix = DrawMatrix(acc_m, params_.acc.scale_sigma, params_.acc.cross_axis_sigma, false);
+  device_.mag_matrix = DrawMatrix(mag_m, params_.mag.scale_sigma, params_.mag.cross_axis_sigma, true);
+  Rng gsens(DeriveSeed(seed, "gyr_g_sensitivity"));
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) device_.g_sensitivity(i, j) = params_.g_sensitivity_sigma * gsens.Normal();
+  }
+  Rng clock(DeriveSeed(seed, "clock"));
+  device_.clock_ppm = params_.clock_ppm_sigma * clock.Normal();
+  // Gauss-Markov processes start in their stationary distribution.
+  gyr_bias_.gm = params_.gyr.bias_instability * Normal3(gyr_gm_);
+  acc_bias_.gm = params_.acc.bias_instability * Normal3(acc_gm_);
 }
 
-rfu::Vec3 ImuErrorModel::Noise(Rng& rng, double sigma) {
-  const double x = rng.Normal(), y = rng.Normal(), z = rng.Normal();
-  return sigma * rfu::Vec3(x, y, z);
+double ImuErrorModel::SampleInstant(std::uint64_t k) {
+  const double jitter = params_.jitter_sigma_s * jitter_.Normal();
+  return static_cast<double>(k) * period_s_ * (1.0 + device_.clock_ppm * 1e-6) + jitter;
 }
 
-void ImuErrorModel::Apply(const rfu::Vec3& gyr_true, const rfu::Vec3& acc_true,
-                          const rfu::Vec3& mag_true_uT, rfu::Vec3* gyr, rfu::Vec3* acc,
-                          rfu::Vec3* mag_uT) {
-  *gyr = gyr_true + device_.gyr_bias + Noise(gyr_noise_, gyr_sigma_d_);
-  *acc = acc_true + device_.acc_bias + Noise(acc_noise_, acc_sigma_d_);
-  *mag_uT = mag_true_uT + device_.mag_bias_uT + Noise(mag_noise_, mag_sigma_d_);
+double ImuErrorModel::Quantise(double v, double lsb) { return lsb > 0.0 ? std::round(v / lsb) * lsb : v; }
+
+double ImuErrorModel::Saturate(double v, double range) { return std::clamp(v, -range, range); }
+
+rfu::Vec3 ImuErrorModel::Finish(const rfu::Vec3& v, const TriadErrorParams& p) const {
+  rfu::Vec3 out;
+  for (int i = 0; i < 3; ++i) out[i] = Quantise(Saturate(v[i], p.range), p.lsb);
+  return out;
+}
+
+void ImuErrorModel::StepBias(BiasProcess& b, const TriadErrorParams& p, Rng& gm, Rng& rw) const {
+  const double dt = period_s_;
+  const double phi = std::exp(-dt / p.bias_correlation_time_s);
+  const rfu::Vec3 wg = Normal3(gm);
+  const rfu::Vec3 wr = Normal3(rw);
+  b.gm = phi * b.gm + p.bias_instability * std::sqrt(1.0 - phi * phi) * wg;
+  b.rw += p.bias_random_walk * std::sqrt(dt) * wr;
+}
+
+ImuReading ImuErrorModel::Apply(const ImuTruth& t) {
+  if (!first_) {
+    StepBias(gyr_bias_, params_.gyr, gyr_gm_, gyr_rw_);
+    StepBias(acc_bias_, params_.acc, acc_gm_, acc_rw_);
+  }
+  first_ = false;
+  ImuReading r;
+  r.gyr_bias = device_.gyr_bias0 + gyr_bias_.gm + gyr_bias_.rw;
+  r.acc_bias = device_.acc_bias0 + acc_bias_.gm + acc_bias_.rw;
+  r.mag_bias_uT = device_.mag_bias_uT + body_fixed_uT_;
+  const rfu::Vec3 ng = gyr_sigma_d_ * Normal3(gyr_noise_);
+  const rfu::Vec3 na = acc_sigma_d_ * Normal3(acc_noise_);
+  const rfu::Vec3 nm = mag_sigma_d_ * Normal3(mag_noise_);
+  r.gyr = Finish(device_.gyr_matrix * t.gyr + device_.g_sensitivity * t.acc + r.gyr_bias + ng, params_.gyr);
+  r.acc = Finish(device_.acc_matrix * t.acc + r.acc_bias + na, params_.acc);
+  r.mag_uT = Finish(device_.mag_matrix * t.mag_uT + r.mag_bias_uT + nm, params_.mag);
+  return r;
 }
 
 }  // namespace simgen

@@ -56,10 +56,32 @@ class Fields {
     double v = 0.0;
     const std::string text = n.IsScalar() ? n.Scalar() : "";
     if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) Fail(Path(key), text, "must be a number");
-    if (!std::isfinite(v)) Fail(Path(key), text, "must be finite");
+    // +inf is accepted only where the upper bound is +inf itself (e.g. "no saturation").
+    if (std::isnan(v) || (std::isinf(v) && !(std::isinf(hi) && v == hi))) Fail(Path(key), text, "must be finite");
     if (!(v >= lo && v <= hi)) Fail(Path(key), text, fmt::format("must be within [{}, {}]", lo, hi));
     return v;
   }
+
+  // The elements of a sequence, each as a Fields (a mapping) named key[i].
+  std::vector<Fields> Items(const std::string& key) {
+    const YAML::Node n = Get(key);
+    std::vector<Fields> out;
+    if (!n || n.IsNull()) return out;
+    if (!n.IsSequence()) Fail(Path(key), "", "must be a list");
+    for (std::size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], file_, fmt::format("{}[{}]", Path(key), i));
+    return out;
+  }
+
+  // The keys of a mapping whose keys are names (e.g. IMU names).
+  std::vector<std::string> Keys() const {
+    std::vector<std::string> out;
+    if (node_ && node_.IsMap()) {
+      for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+    }
+    return out;
+  }
+
+  bool Has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }
 
   long long Integer(const std::string& key, long long def, long long lo, long long hi) {
     const YAML::Node n = Get(key);
@@ -82,6 +104,25 @@ class Fields {
       Fail(Path(key), v, "must be one of: " + list);
     }
     return v;
+  }
+
+  rfu::Mat3 Matrix(const std::string& key, const rfu::Mat3& def) {
+    const YAML::Node n = Get(key);
+    if (!n || n.IsNull()) return def;
+    if (!n.IsSequence() || n.size() != 3) Fail(Path(key), "", "must be a 3x3 list of lists");
+    rfu::Mat3 out;
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!n[i].IsSequence() || n[i].size() != 3) Fail(fmt::format("{}[{}]", Path(key), i), "", "must be a list of 3 numbers");
+      for (std::size_t j = 0; j < 3; ++j) {
+        double v = 0.0;
+        const std::string text = n[i][j].IsScalar() ? n[i][j].Scalar() : "";
+        if (!n[i][j].IsScalar() || !YAML::convert<double>::decode(n[i][j], v) || !std::isfinite(v)) {
+          Fail(fmt::format("{}[{}][{}]", Path(key), i, j), text, "must be a finite number");
+        }
+        out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
+      }
+    }
+    return out;
   }
 
   rfu::Vec3 Vector(const std::string& key, const rfu::Vec3& def, double lo, double hi) {
@@ -155,6 +196,72 @@ ManualMotionParams ReadMotion(Fields f, const ManualMotionParams& def) {
   return p;
 }
 
+// IMU error overrides in user units (deg, dps, mg, ug, %, ppm, us), converted to SI once, here.
+ImuErrorParams ReadImuErrors(Fields& f, ImuErrorParams e) {
+  constexpr double kDps = rfu::kRadPerDeg;
+  constexpr double kMg = 1e-3 * kStandardGravity;
+  constexpr double kUg = 1e-6 * kStandardGravity;
+  {
+    Fields g = f.Sub("gyr");
+    auto& t = e.gyr;
+    t.noise_density = kDps * g.Number("noise_density_dps_rthz", t.noise_density / kDps, 0.0, 100.0);
+    t.bias_sigma = kDps * g.Vector("bias_sigma_dps", t.bias_sigma / kDps, 0.0, 1000.0);
+    t.bias_instability = kDps * g.Number("bias_instability_dps", t.bias_instability / kDps, 0.0, 100.0);
+    t.bias_correlation_time_s = g.Number("bias_correlation_time_s", t.bias_correlation_time_s, 1e-3, 1e9);
+    t.bias_random_walk = kDps * g.Number("bias_random_walk_dps_rts", t.bias_random_walk / kDps, 0.0, 100.0);
+    t.scale_sigma = 0.01 * g.Number("scale_sigma_pct", 100.0 * t.scale_sigma, 0.0, 50.0);
+    t.cross_axis_sigma = 0.01 * g.Number("cross_axis_sigma_pct", 100.0 * t.cross_axis_sigma, 0.0, 50.0);
+    t.lsb = kDps * g.Number("lsb_dps", t.lsb / kDps, 0.0, 100.0);
+    t.range = kDps * g.Number("range_dps", t.range / kDps, 1.0, kInf);
+    g.Finish();
+  }
+  {
+    Fields a = f.Sub("acc");
+    auto& t = e.acc;
+    t.noise_density = kUg * a.Number("noise_density_ug_rthz", t.noise_density / kUg, 0.0, 1e5);
+    t.bias_sigma = kMg * a.Vector("bias_sigma_mg", t.bias_sigma / kMg, 0.0, 1e4);
+    t.bias_instability = kMg * a.Number("bias_instability_mg", t.bias_instability / kMg, 0.0, 1e4);
+    t.bias_correlation_time_s = a.Number("bias_correlation_time_s", t.bias_correlation_time_s, 1e-3, 1e9);
+    t.bias_random_walk = kMg * a.Number("bias_random_walk_mg_rts", t.bias_random_walk / kMg, 0.0, 1e4);
+    t.scale_sigma = 0.01 * a.Number("scale_sigma_pct", 100.0 * t.scale_sigma, 0.0, 50.0);
+    t.cross_axis_sigma = 0.01 * a.Number("cross_axis_sigma_pct", 100.0 * t.cross_axis_sigma, 0.0, 50.0);
+    t.lsb = kMg * a.Number("lsb_mg", t.lsb / kMg, 0.0, 1e4);
+    t.range = kStandardGravity * a.Number("range_g", t.range / kStandardGravity, 0.1, kInf);
+    a.Finish();
+  }
+  {
+    Fields m = f.Sub("mag");
+    auto& t = e.mag;
+    t.noise_rms = m.Number("noise_rms_uT", t.noise_rms, 0.0, 1e3);
+    t.bias_sigma = m.Vector("hard_iron_sigma_uT", t.bias_sigma, 0.0, 1e4);
+    t.scale_sigma = 0.01 * m.Number("soft_iron_scale_sigma_pct", 100.0 * t.scale_sigma, 0.0, 50.0);
+    t.cross_axis_sigma = 0.01 * m.Number("soft_iron_cross_sigma_pct", 100.0 * t.cross_axis_sigma, 0.0, 50.0);
+    t.lsb = m.Number("lsb_uT", t.lsb, 0.0, 1e3);
+    t.range = m.Number("range_uT", t.range, 1.0, kInf);
+    m.Finish();
+  }
+  e.g_sensitivity_sigma =
+      (kDps / kStandardGravity) * f.Number("g_sensitivity_sigma_dps_per_g", e.g_sensitivity_sigma * kStandardGravity / kDps, 0.0, 100.0);
+  e.clock_ppm_sigma = f.Number("clock_ppm_sigma", e.clock_ppm_sigma, 0.0, 1e5);
+  e.jitter_sigma_s = 1e-6 * f.Number("jitter_sigma_us", 1e6 * e.jitter_sigma_s, 0.0, 1e5);
+  return e;
+}
+
+nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json TriadJson(const TriadErrorParams& t, const std::string& unit) {
+  return {{"noise_density_" + unit + "_rthz", t.noise_density},
+          {"noise_rms_" + unit, t.noise_rms},
+          {"bias_sigma_" + unit, {t.bias_sigma.x(), t.bias_sigma.y(), t.bias_sigma.z()}},
+          {"bias_instability_" + unit, t.bias_instability},
+          {"bias_correlation_time_s", t.bias_correlation_time_s},
+          {"bias_random_walk_" + unit + "_rts", t.bias_random_walk},
+          {"scale_sigma", t.scale_sigma},
+          {"cross_axis_sigma", t.cross_axis_sigma},
+          {"lsb_" + unit, t.lsb},
+          {"range_" + unit, NumberOrNull(t.range)}};
+}
+
 nlohmann::json MotionJson(const ManualMotionParams& p) {
   return {{"amplitude_deg", p.amplitude_deg}, {"f_min_hz", p.f_min_hz},         {"f_max_hz", p.f_max_hz},
           {"components", p.components},       {"rest_start_s", p.rest_start_s}, {"active_min_s", p.active_min_s},
@@ -195,17 +302,19 @@ Scenario LoadScenario(const fs::path& file) {
   {
     Fields f = top.Sub("imu");
     s.imu.sample_period_ms = f.Number("sample_period_ms", 13.5, 0.1, 1000.0);
-    s.imu.preset = f.String("preset", "mpu9250", ImuErrorParams::PresetNames());
-    ImuErrorParams e = ImuErrorParams::Preset(s.imu.preset);
-    // Overrides, in user units (deg, dps, mg): converted once here.
-    constexpr double kG = 9.80665;
-    e.gyr_noise_density = rfu::DegToRad(f.Number("gyr_noise_density_dps_rthz", rfu::RadToDeg(e.gyr_noise_density), 0.0, 10.0));
-    e.acc_noise_density = 1e-6 * kG * f.Number("acc_noise_density_ug_rthz", e.acc_noise_density / (1e-6 * kG), 0.0, 1e5);
-    e.mag_noise_rms_uT = f.Number("mag_noise_rms_uT", e.mag_noise_rms_uT, 0.0, 100.0);
-    e.gyr_bias_sigma = rfu::kRadPerDeg * f.Vector("gyr_bias_sigma_dps", e.gyr_bias_sigma * rfu::kDegPerRad, 0.0, 100.0);
-    e.acc_bias_sigma = 1e-3 * kG * f.Vector("acc_bias_sigma_mg", e.acc_bias_sigma / (1e-3 * kG), 0.0, 1000.0);
-    e.mag_hard_iron_sigma_uT = f.Vector("mag_hard_iron_sigma_uT", e.mag_hard_iron_sigma_uT, 0.0, 1000.0);
-    s.imu.errors = e;
+    s.imu.preset = f.String("preset", "trigno_avanti", ImuErrorParams::PresetNames());
+    s.imu.errors = ReadImuErrors(f, ImuErrorParams::Preset(s.imu.preset));
+    Fields att = f.Sub("attached");
+    for (const auto& name : att.Keys()) {
+      Fields a = att.Sub(name);
+      AttachedMagnet m;
+      m.imu = name;
+      m.moment_S = a.Vector("moment_Am2", rfu::Vec3::Zero(), -1e3, 1e3);
+      m.offset_S = a.Vector("offset_m", rfu::Vec3(0, 0, 0.02), -10.0, 10.0);
+      if (!(m.offset_S.norm() > 1e-3)) a.Fail(a.Path("offset_m"), "", "must be at least 1 mm from the sensor");
+      a.Finish();
+      s.imu.attached.push_back(m);
+    }
     f.Finish();
   }
   {
@@ -217,9 +326,29 @@ Scenario LoadScenario(const fs::path& file) {
   }
   {
     Fields f = top.Sub("field");
-    s.field.strength_uT = f.Number("earth_strength_uT", 50.0, 0.0, 1000.0);
-    s.field.inclination_deg = f.Number("earth_inclination_deg", 60.0, -90.0, 90.0);
-    s.field.declination_deg = f.Number("earth_declination_deg", 0.0, -180.0, 180.0);
+    EarthFieldParams earth;
+    earth.strength_uT = f.Number("earth_strength_uT", 50.0, 0.0, 1000.0);
+    earth.inclination_deg = f.Number("earth_inclination_deg", 60.0, -90.0, 90.0);
+    earth.declination_deg = f.Number("earth_declination_deg", 0.0, -180.0, 180.0);
+    s.field_preset = f.String("preset", "earth", FieldParams::PresetNames());
+    s.field = FieldParams::Preset(s.field_preset, earth);
+    for (Fields d : f.Items("dipoles")) {
+      Dipole dip;
+      dip.p_W = d.Vector("p_m", rfu::Vec3::Zero(), -1e4, 1e4);
+      dip.moment_W = d.Vector("moment_Am2", rfu::Vec3::Zero(), -1e6, 1e6);
+      d.Finish();
+      s.field.dipoles.push_back(dip);
+    }
+    s.field.gradient_uT_per_m += f.Matrix("gradient_uT_per_m", rfu::Mat3::Zero());
+    s.field.gradient_origin_W = f.Vector("gradient_origin_m", s.field.gradient_origin_W, -1e4, 1e4);
+    for (Fields z : f.Items("heading_zones")) {
+      HeadingZone hz;
+      hz.center_W = z.Vector("center_m", rfu::Vec3::Zero(), -1e4, 1e4);
+      hz.radius_m = z.Number("radius_m", 0.5, 1e-3, 1e4);
+      hz.rotation_deg = z.Number("rotation_deg", 20.0, -180.0, 180.0);
+      z.Finish();
+      s.field.heading_zones.push_back(hz);
+    }
     f.Finish();
   }
   {
@@ -248,6 +377,19 @@ Scenario LoadScenario(const fs::path& file) {
 
 nlohmann::json Scenario::ToJson() const {
   const auto& e = imu.errors;
+  nlohmann::json attached = nlohmann::json::array();
+  for (const auto& a : imu.attached) {
+    attached.push_back({{"imu", a.imu}, {"moment_Am2", VecJson(a.moment_S)}, {"offset_m", VecJson(a.offset_S)},
+                        {"field_at_sensor_uT", VecJson(a.FieldAtSensor_uT())}});
+  }
+  nlohmann::json dipoles = nlohmann::json::array();
+  for (const auto& d : field.dipoles) dipoles.push_back({{"p_m", VecJson(d.p_W)}, {"moment_Am2", VecJson(d.moment_W)}});
+  nlohmann::json zones = nlohmann::json::array();
+  for (const auto& z : field.heading_zones) {
+    zones.push_back({{"center_m", VecJson(z.center_W)}, {"radius_m", z.radius_m}, {"rotation_deg", z.rotation_deg}});
+  }
+  nlohmann::json gradient = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) gradient.push_back(VecJson(field.gradient_uT_per_m.row(i).transpose()));
   return {
       {"name", name},
       {"kind", kind},
@@ -258,21 +400,29 @@ nlohmann::json Scenario::ToJson() const {
       {"imu",
        {{"sample_period_ms", imu.sample_period_ms},
         {"preset", imu.preset},
-        {"gyr_noise_density_rad_s_rthz", e.gyr_noise_density},
-        {"acc_noise_density_m_s2_rthz", e.acc_noise_density},
-        {"mag_noise_rms_uT", e.mag_noise_rms_uT},
-        {"gyr_bias_sigma_rad_s", VecJson(e.gyr_bias_sigma)},
-        {"acc_bias_sigma_m_s2", VecJson(e.acc_bias_sigma)},
-        {"mag_hard_iron_sigma_uT", VecJson(e.mag_hard_iron_sigma_uT)}}},
+        {"gyr", TriadJson(e.gyr, "rad_s")},
+        {"acc", TriadJson(e.acc, "m_s2")},
+        {"mag", TriadJson(e.mag, "uT")},
+        {"g_sensitivity_sigma_rad_s_per_m_s2", e.g_sensitivity_sigma},
+        {"clock_ppm_sigma", e.clock_ppm_sigma},
+        {"jitter_sigma_s", e.jitter_sigma_s},
+        {"attached", attached}}},
       {"encoders",
        {{"rate_hz", encoders.rate_hz}, {"resolution_bits", encoders.resolution_bits}, {"noise_deg", encoders.noise_deg}}},
       {"field",
-       {{"earth_strength_uT", field.strength_uT},
-        {"earth_inclination_deg", field.inclination_deg},
-        {"earth_declination_deg", field.declination_deg}}},
+       {{"preset", field_preset},
+        {"earth_strength_uT", field.earth.strength_uT},
+        {"earth_inclination_deg", field.earth.inclination_deg},
+        {"earth_declination_deg", field.earth.declination_deg},
+        {"dipoles", dipoles},
+        {"gradient_uT_per_m", gradient},
+        {"gradient_origin_m", VecJson(field.gradient_origin_W)},
+        {"heading_zones", zones}}},
       {"motion", {{"j1", MotionJson(motion.j1)}, {"j2", MotionJson(motion.j2)}, {"j3", MotionJson(motion.j3)}}},
       {"analysis", {{"filter", analysis.filter}, {"subset_s", analysis.subset_s}}},
   };
 }
+
+rfu::Vec3 AttachedMagnet::FieldAtSensor_uT() const { return DipoleField_uT(moment_S, -offset_S); }
 
 }  // namespace simgen

@@ -18,7 +18,7 @@ class GimbalStudy : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new rfutest::TempDir;
     std::ofstream(*dir_ / "s.yaml")
-        << "name: study_test\nseed: 5\ntrials: 3\nduration_s: 30\nimu: {preset: mpu9250}\n"
+        << "name: study_test\nseed: 5\ntrials: 3\nduration_s: 30\nimu: {preset: mpu9250, clock_ppm_sigma: 0}\n"
            "analysis: {subset_s: 10}\nmotion:\n  j1: {rest_start_s: 2, active_min_s: 4, active_max_s: 8}\n"
            "  j2: {rest_start_s: 2, active_min_s: 4, active_max_s: 8}\n"
            "  j3: {rest_start_s: 2, active_min_s: 4, active_max_s: 8}\n";
@@ -38,7 +38,8 @@ TEST_F(GimbalStudy, TruthPseudoFilterGivesDeviationsBelowFiveHundredthsOfADegree
   o.make_figures = false;
   const auto study = eval::RunGimbalStudy(*dir_ / "data", out, o);
   ASSERT_EQ(study.trials.size(), 3u);
-  // The only error left is the 14-bit encoder's quantisation (+-0.011 deg) in theta.
+  // The only error left is the 14-bit encoder's quantisation (+-0.011 deg) in theta. (The scenario turns the
+  // clock error off: a drifting IMU clock is a real timing error between IMU and encoder, not the pipeline's.)
   constexpr double kPipelineTolDeg = 0.05;
   dataset::TableRules all_trials;  // t_s restarts with every trial
   all_trials.time_column = "";

@@ -1,5 +1,6 @@
 rfulab_test(gimbal_model_test gimbal_model_test.cc simgen)
 rfulab_test(motion_test motion_test.cc simgen)
+rfulab_test(magnetic_field_test magnetic_field_test.cc simgen)
 rfulab_test(imu_error_model_test imu_error_model_test.cc simgen)
 rfulab_test(scenario_test scenario_test.cc simgen)
 rfulab_test(gimbal_test gimbal_test.cc simgen)

@@ -44,19 +44,42 @@ TEST(Scenario, ShippedScenariosLoad) {
 
 TEST(Scenario, DefaultsAndOverridesInUserUnits) {
   rfutest::TempDir dir;
-  const auto s = simgen::LoadScenario(Write(dir, "seed: 3\nimu:\n  preset: mpu9250\n  gyr_noise_density_dps_rthz: 0.02\n"
-                                                 "  acc_bias_sigma_mg: [1, 2, 3]\n"));
+  const auto s = simgen::LoadScenario(
+      Write(dir, "seed: 3\nimu:\n  preset: mpu9250\n  gyr: {noise_density_dps_rthz: 0.02, range_dps: .inf}\n"
+                 "  acc: {bias_sigma_mg: [1, 2, 3], scale_sigma_pct: 0.5}\n  mag: {noise_rms_uT: 0.7}\n"
+                 "  clock_ppm_sigma: 30\n  jitter_sigma_us: 5\n  g_sensitivity_sigma_dps_per_g: 0.2\n"
+                 "  attached: {imu3: {moment_Am2: [0, 0, 0.01], offset_m: [0, 0, 0.05]}}\n"
+                 "field:\n  preset: lab\n  dipoles:\n    - {p_m: [1, 0, 0], moment_Am2: [0, 0, 2]}\n"
+                 "  heading_zones: [{center_m: [0, 0, 0], radius_m: 0.4, rotation_deg: 10}]\n"));
   EXPECT_EQ(s.seed, 3u);
   EXPECT_EQ(s.trials, 5);
-  EXPECT_NEAR(s.imu.errors.gyr_noise_density, rfu::DegToRad(0.02), 1e-15);
-  EXPECT_NEAR(s.imu.errors.acc_bias_sigma.z(), 3e-3 * 9.80665, 1e-15);
-  EXPECT_EQ(s.imu.errors.mag_noise_rms_uT, simgen::ImuErrorParams::Mpu9250().mag_noise_rms_uT);
+  const auto mpu = simgen::ImuErrorParams::Mpu9250();
+  EXPECT_NEAR(s.imu.errors.gyr.noise_density, rfu::DegToRad(0.02), 1e-15);
+  EXPECT_TRUE(std::isinf(s.imu.errors.gyr.range));
+  EXPECT_NEAR(s.imu.errors.acc.bias_sigma.z(), 3e-3 * 9.80665, 1e-15);
+  EXPECT_NEAR(s.imu.errors.acc.scale_sigma, 0.005, 1e-15);
+  EXPECT_EQ(s.imu.errors.acc.noise_density, mpu.acc.noise_density);  // untouched fields keep the preset's
+  EXPECT_EQ(s.imu.errors.mag.noise_rms, 0.7);
+  EXPECT_EQ(s.imu.errors.clock_ppm_sigma, 30.0);
+  EXPECT_NEAR(s.imu.errors.jitter_sigma_s, 5e-6, 1e-18);
+  EXPECT_NEAR(s.imu.errors.g_sensitivity_sigma, rfu::DegToRad(0.2) / 9.80665, 1e-15);
+  ASSERT_EQ(s.imu.attached.size(), 1u);
+  // 0.01 A m^2 on axis at 0.05 m: 2e-7 * 0.01 / 0.05^3 T = 16 uT along the moment.
+  EXPECT_TRUE(rfutest::VecNear(s.imu.attached[0].FieldAtSensor_uT(), rfu::Vec3(0, 0, 16.0), 1e-9));
+  EXPECT_EQ(s.field.dipoles.size(), simgen::FieldParams::Preset("lab", {}).dipoles.size() + 1);
+  EXPECT_EQ(s.field.heading_zones.size(), 1u);
   EXPECT_EQ(s.model, std::filesystem::path(rfulab::kModelsDir) / "gimbal.xml");
-  EXPECT_EQ(s.field.inclination_deg, 60.0);  // conventions: 50 uT, 60 deg down, declination 0
+  EXPECT_EQ(s.field.earth.inclination_deg, 60.0);  // conventions: 50 uT, 60 deg down, declination 0
+  EXPECT_EQ(s.imu.preset, "mpu9250");
+  EXPECT_EQ(simgen::LoadScenario(Write(dir, "seed: 1\n")).imu.preset, "trigno_avanti");
 }
 
 TEST(Scenario, UnknownKeySuggestsTheClosestValidKey) {
   rfutest::TempDir dir;
+  EXPECT_THAT(ErrorOf(Write(dir, "imu:\n  gyr: {noise_densty_dps_rthz: 1}\n")),
+              HasSubstr("did you mean 'imu.gyr.noise_density_dps_rthz'"));
+  EXPECT_THAT(ErrorOf(Write(dir, "field:\n  dipoles: [{p_m: [0, 0, 0], momnet_Am2: 1}]\n")),
+              HasSubstr("field.dipoles[0].momnet_Am2"));
   const std::string msg = ErrorOf(Write(dir, "imu:\n  sampel_period_ms: 10\n"));
   EXPECT_THAT(msg, HasSubstr("s.yaml:2"));
   EXPECT_THAT(msg, HasSubstr("imu.sampel_period_ms"));
@@ -84,6 +107,14 @@ TEST(Scenario, BadValuesNameFieldAndValue) {
   EXPECT_THAT(msg, HasSubstr("motion.j2.f_max_hz"));
   msg = ErrorOf(Write(dir, "duration_s: 20\nanalysis: {subset_s: 40}\n"));
   EXPECT_THAT(msg, HasSubstr("analysis.subset_s"));
+  msg = ErrorOf(Write(dir, "imu: {gyr: {range_dps: -5}}\n"));
+  EXPECT_THAT(msg, HasSubstr("imu.gyr.range_dps"));
+  msg = ErrorOf(Write(dir, "imu: {acc: {noise_density_ug_rthz: .inf}}\n"));
+  EXPECT_THAT(msg, HasSubstr("finite"));
+  msg = ErrorOf(Write(dir, "field: {preset: magnetic_storm}\n"));
+  EXPECT_THAT(msg, HasSubstr("steel_floor"));
+  msg = ErrorOf(Write(dir, "imu: {attached: {imu3: {moment_Am2: 1, offset_m: [0, 0, 0]}}}\n"));
+  EXPECT_THAT(msg, HasSubstr("imu.attached.imu3.offset_m"));
   msg = ErrorOf(Write(dir, "imu: 5\n"));
   EXPECT_THAT(msg, HasSubstr("imu"));
 }

@@ -1,10 +1,23 @@
 #pragma once
-// Virtual IMU error model (docs/simulation.md §3). This version has, per IMU and axis:
-//   white noise (continuous-time density, discretised here and only here: sigma_d = ND * sqrt(f_s)),
-//   a turn-on bias drawn once per device (gyro, accelerometer; hard iron for the magnetometer).
-// Every IMU draws its own device parameters from the preset's distributions with its own seeded streams.
+// Virtual IMU error model (docs/scenarios.md, "IMU error model"; docs/simulation.md §3).
+//
+// Per IMU, per channel triad (gyroscope, accelerometer, magnetometer) and axis, with continuous-time
+// parameters discretised here and only here (Gazebo/Kalibr/OpenVINS convention):
+//   white noise          sigma_d = ND * sqrt(f_s)                (magnetometer: RMS per sample)
+//   turn-on bias         b0 ~ N(0, bias_sigma^2), drawn once per device and trial (power-up)
+//   bias instability     first-order Gauss-Markov: b[k+1] = phi b[k] + sigma_gm sqrt(1 - phi^2) w, phi = exp(-dt/tau)
+//   bias random walk     b[k+1] = b[k] + sigma_rw sqrt(dt) w
+//   scale and cross-axis M = diag(1 + s) + E (E: off-diagonal cross-axis sensitivities), drawn per device
+//   g-sensitivity        gyro += G f (G drawn per device) [rad/s per m/s^2]
+//   quantisation         round to the LSB;  saturation: clamp to +-range (applied last, in that order: clamp, round)
+//   magnetometer         hard iron (the turn-on bias) and soft iron (symmetric I + S) instead of scale/cross-axis
+//   timing               device clock error (ppm, per device) and white timing jitter of the sampling instants
+// The measurement is
+//   gyr = Q(Sat(M_g w + G f + b_g(t) + n_g)),  acc = Q(Sat(M_a f + b_a(t) + n_a)),  mag = Q(Sat(S_m m + h + n_m)).
+// Every source has its own seeded stream, so switching one effect off never changes another's draws.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -13,55 +26,110 @@
 
 namespace simgen {
 
+inline constexpr double kStandardGravity = 9.80665;  // datasheets give accelerometer figures in g
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// One sensor triad. Units: gyro rad/s, accelerometer m/s^2, magnetometer uT ("unit" below).
+struct TriadErrorParams {
+  double noise_density = 0.0;              // [unit/sqrt(Hz)] (magnetometer: unused, see noise_rms)
+  double noise_rms = 0.0;                  // [unit] RMS per sample (magnetometer)
+  rfu::Vec3 bias_sigma = rfu::Vec3::Zero();  // turn-on bias / hard iron, 1 sigma per axis [unit]
+  double bias_instability = 0.0;           // Gauss-Markov steady-state 1 sigma [unit]
+  double bias_correlation_time_s = 100.0;  // Gauss-Markov correlation time [s]
+  double bias_random_walk = 0.0;           // random-walk density [unit/sqrt(s)]
+  double scale_sigma = 0.0;                // scale-factor error, 1 sigma [-] (magnetometer: soft-iron diagonal)
+  double cross_axis_sigma = 0.0;           // cross-axis sensitivity, 1 sigma [-] (magnetometer: soft-iron off-diagonal, symmetric)
+  double lsb = 0.0;                        // quantisation step [unit]; 0: none
+  double range = kInf;                     // saturation at +-range [unit]; inf: none
+  void Validate(const std::string& where) const;  // throws std::invalid_argument naming where.field and value
+};
+
 struct ImuErrorParams {
-  // White noise densities.
-  double gyr_noise_density = 0.0;  // [rad/s/sqrt(Hz)]
-  double acc_noise_density = 0.0;  // [m/s^2/sqrt(Hz)]
-  double mag_noise_rms_uT = 0.0;   // per-axis RMS per sample [uT] (magnetometers are specified so)
-  // Turn-on bias, 1-sigma per axis of the per-device draw.
-  rfu::Vec3 gyr_bias_sigma = rfu::Vec3::Zero();      // [rad/s]
-  rfu::Vec3 acc_bias_sigma = rfu::Vec3::Zero();      // [m/s^2]
-  rfu::Vec3 mag_hard_iron_sigma_uT = rfu::Vec3::Zero();  // [uT]
+  TriadErrorParams gyr;
+  TriadErrorParams acc;
+  TriadErrorParams mag;
+  double g_sensitivity_sigma = 0.0;  // gyro g-sensitivity, 1 sigma per matrix element [rad/s per m/s^2]
+  double clock_ppm_sigma = 0.0;      // device clock rate error, 1 sigma [ppm]
+  double jitter_sigma_s = 0.0;       // white jitter of the sampling instants, 1 sigma [s]
 
   // Throws std::invalid_argument naming the field and value.
   void Validate() const;
 
-  // Presets (sources in docs/simulation.md).
+  // Presets (sources in docs/scenarios.md).
   static ImuErrorParams Ideal();
-  // InvenSense MPU-9250 datasheet PS-MPU-9250A-01: gyro 0.01 dps/sqrt(Hz), ZRO +-5 dps (taken as 3 sigma),
-  // accel 300 ug/sqrt(Hz), zero-g offset +-60 mg (x, y) and +-80 mg (z) (3 sigma), magnetometer noise
-  // 0.3 uT RMS, residual hard iron 1 uT (1 sigma) after a user calibration.
-  static ImuErrorParams Mpu9250();
-  // Names the presets know, and lookup by name (throws std::invalid_argument with the known names).
+  static ImuErrorParams Mpu9250();       // InvenSense MPU-9250 datasheet, raw consumer MEMS
+  static ImuErrorParams XsensMtw();      // Xsens MTw Awinda class, factory calibrated research wearable
+  static ImuErrorParams TrignoAvanti();  // Delsys Trigno Avanti (the paper's IMU), calibrated to the paper
   static std::vector<std::string> PresetNames();
+  // Lookup by name; throws std::invalid_argument naming the value and the known presets.
   static ImuErrorParams Preset(const std::string& name);
 };
 
-// What one device drew: the truth a user needs to attribute an error to its cause.
+// What one device drew and its biases' current state: the truth a user needs to attribute an error.
 struct ImuDevice {
-  rfu::Vec3 gyr_bias = rfu::Vec3::Zero();       // [rad/s]
-  rfu::Vec3 acc_bias = rfu::Vec3::Zero();       // [m/s^2]
-  rfu::Vec3 mag_bias_uT = rfu::Vec3::Zero();    // hard iron [uT]
+  rfu::Mat3 gyr_matrix = rfu::Mat3::Identity();  // M_g (scale + cross-axis)
+  rfu::Mat3 acc_matrix = rfu::Mat3::Identity();  // M_a
+  rfu::Mat3 mag_matrix = rfu::Mat3::Identity();  // soft iron S_m
+  rfu::Mat3 g_sensitivity = rfu::Mat3::Zero();   // G [rad/s per m/s^2]
+  rfu::Vec3 gyr_bias0 = rfu::Vec3::Zero();       // turn-on biases [rad/s], [m/s^2], hard iron [uT]
+  rfu::Vec3 acc_bias0 = rfu::Vec3::Zero();
+  rfu::Vec3 mag_bias_uT = rfu::Vec3::Zero();
+  double clock_ppm = 0.0;                        // clock rate error [ppm]
 };
 
-// Applies the error model of one IMU to exact signals, sample by sample.
+// The exact signals at one sample, and what the device reports.
+struct ImuTruth {
+  rfu::Vec3 gyr;     // w_WS_S [rad/s]
+  rfu::Vec3 acc;     // specific force [m/s^2]
+  rfu::Vec3 mag_uT;  // m in S [uT]
+};
+struct ImuReading {
+  rfu::Vec3 gyr, acc, mag_uT;
+  rfu::Vec3 gyr_bias, acc_bias, mag_bias_uT;  // the total additive bias in effect (truth)
+};
+
 class ImuErrorModel {
  public:
-  // `seed` is this IMU's own seed (one per trial and IMU); `sample_period_s` fixes the discretisation.
+  // `seed` is this IMU's own seed (one per trial and IMU); `sample_period_s` is the nominal period.
   ImuErrorModel(const ImuErrorParams& params, double sample_period_s, std::uint64_t seed);
   const ImuDevice& device() const { return device_; }
-  // Measured = true + bias + white noise, each from its own stream.
-  void Apply(const rfu::Vec3& gyr_true, const rfu::Vec3& acc_true, const rfu::Vec3& mag_true_uT,
-             rfu::Vec3* gyr, rfu::Vec3* acc, rfu::Vec3* mag_uT);
+  const ImuErrorParams& params() const { return params_; }
+
+  // Physical sampling instant of sample k [s]: k T (1 + ppm 1e-6) + jitter_k. The device stamps it k T.
+  // Call once per k, in order (the jitter stream advances).
+  double SampleInstant(std::uint64_t k);
+  // The device's timestamp of sample k [s].
+  double Timestamp(std::uint64_t k) const { return static_cast<double>(k) * period_s_; }
+
+  // A field that moves with the sensor (a magnet on the housing), constant in S [uT]: it adds to the hard
+  // iron, and the reported mag bias includes it.
+  void SetBodyFixedField(const rfu::Vec3& m_S_uT) { body_fixed_uT_ = m_S_uT; }
+
+  // Applies the model to the exact signals of the next sample (advances bias processes and noise).
+  ImuReading Apply(const ImuTruth& truth);
+
+  // The pieces, public for tests that check each transform exactly.
+  static double Quantise(double v, double lsb);
+  static double Saturate(double v, double range);
 
  private:
-  rfu::Vec3 Noise(Rng& rng, double sigma);
+  struct BiasProcess {
+    rfu::Vec3 gm = rfu::Vec3::Zero();
+    rfu::Vec3 rw = rfu::Vec3::Zero();
+  };
+  rfu::Vec3 Finish(const rfu::Vec3& v, const TriadErrorParams& p) const;
+  void StepBias(BiasProcess& b, const TriadErrorParams& p, Rng& gm, Rng& rw) const;
+
   ImuErrorParams params_;
-  double gyr_sigma_d_ = 0.0;
-  double acc_sigma_d_ = 0.0;
-  double mag_sigma_d_ = 0.0;
+  double period_s_;
+  double gyr_sigma_d_ = 0.0, acc_sigma_d_ = 0.0, mag_sigma_d_ = 0.0;
   ImuDevice device_;
+  BiasProcess gyr_bias_, acc_bias_;
+  rfu::Vec3 body_fixed_uT_ = rfu::Vec3::Zero();
+  bool first_ = true;
   Rng gyr_noise_, acc_noise_, mag_noise_;
+  Rng gyr_gm_, gyr_rw_, acc_gm_, acc_rw_;
+  Rng jitter_;
 };
 
 }  // namespace simgen

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -27,10 +28,20 @@ struct EncoderParams {
   double noise_deg = 0.0;     // white noise before quantisation, 1 sigma [deg]
 };
 
+// A magnet (or any small permanent source) attached to one IMU's housing: it moves with the sensor, so its
+// field is constant in S and adds to that IMU's hard iron (BROAD's attached-magnet trials).
+struct AttachedMagnet {
+  std::string imu;                            // IMU name
+  rfu::Vec3 moment_S = rfu::Vec3::Zero();     // moment in the sensor frame [A m^2]
+  rfu::Vec3 offset_S = rfu::Vec3::Zero();     // position of the magnet in the sensor frame [m]
+  rfu::Vec3 FieldAtSensor_uT() const;         // its field at the sensor's origin, in S
+};
+
 struct ImuScenario {
   double sample_period_ms = 13.5;  // Delsys Trigno: 13.5 ms (74.074 Hz) [ms]
-  std::string preset = "mpu9250";
+  std::string preset = "trigno_avanti";
   ImuErrorParams errors;           // the preset with the scenario's overrides applied
+  std::vector<AttachedMagnet> attached;
 };
 
 struct GimbalMotionScenario {
@@ -52,7 +63,8 @@ struct Scenario {
   double duration_s = 120.0;
   ImuScenario imu;
   EncoderParams encoders;
-  EarthFieldParams field;
+  std::string field_preset = "earth";
+  FieldParams field;
   GimbalMotionScenario motion;
   AnalysisScenario analysis;
 
