@@ -92,12 +92,13 @@ int main(int argc, char** argv) {
       opts.progress = [](int d, int t) { Progress("generate", d, t); };
       simgen::GenerateGimbalDataset(sc, staged.path() / "dataset", opts);
       eval::GimbalStudyOptions so;
-      so.filter = filter.empty() ? sc.analysis.filter : filter;
+      so.filter.name = filter.empty() ? sc.analysis.filter : filter;
+      so.filter.complementary = sc.analysis.complementary;
       so.subset_s = sc.analysis.subset_s;
       so.make_figures = !no_figures;
       const eval::DeviationStudy result = eval::RunGimbalStudy(staged.path() / "dataset", staged.path(), so);
       staged.Commit();
-      std::cout << eval::GimbalSummaryText(result, so.filter);
+      std::cout << eval::GimbalSummaryText(result, so.filter.name);
       std::cout << fmt::format("results in {} (report.md)\n", out_dir);
       return 0;
     }

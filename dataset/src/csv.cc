@@ -34,7 +34,9 @@ std::string_view Trim(std::string_view s) {
   return s;
 }
 
-bool ParseDouble(std::string_view s, double* out) {
+}  // namespace
+
+bool ParseNumber(std::string_view s, double* out) {
   if (s.empty()) return false;
   std::string lower(s);
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -51,11 +53,16 @@ bool ParseDouble(std::string_view s, double* out) {
     return true;
   }
   const char* begin = s.data();
-  if (*begin == '+') ++begin;
+  if (*begin == '+') {
+    ++begin;
+    if (begin == s.data() + s.size() || *begin == '-' || *begin == '+') return false;  // "+", "+-1", "++1"
+  }
   const char* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(begin, end, *out);
   return ec == std::errc() && ptr == end;
 }
+
+namespace {
 
 // "gyr_x_rad_s" -> "gyr_x" for the unit check; known unit suffixes only.
 std::string Stem(const std::string& column) {
@@ -98,8 +105,8 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
   Table table;
   table.path = path;
   std::string line;
-  if (!std::getline(in, line)) throw FormatError(fmt::format("{}: empty file (no header row)", path.string()));
-  if (line.size() >= 3 && static_cast<unsigned char>(line[0]) == 0xEF) line.erase(0, 3);  // UTF-8 BOM
+  if (!std::getline(in, line)) throw FormatError(fmt::format("{}:1: empty file (no header row)", path.string()));
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark
   for (const auto cell : SplitCommas(line)) {
     const std::string name(Trim(cell));
     if (name.empty()) throw FormatError(fmt::format("{}:1: empty column name in header", path.string()));
@@ -155,7 +162,7 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
     for (std::size_t c = 0; c < ncols; ++c) {
       double v = 0.0;
       const std::string_view cell = Trim(cells[c]);
-      if (!ParseDouble(cell, &v)) {
+      if (!ParseNumber(cell, &v)) {
         throw FormatError(fmt::format("{}:{}: column '{}': value '{}' is not a number", path.string(),
                                       lineno, table.columns[c], Printable(cell)));
       }
@@ -175,7 +182,7 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
       prev_t = t;
     }
   }
-  if (table.rows() == 0) throw FormatError(fmt::format("{}: no data rows", path.string()));
+  if (table.rows() == 0) throw FormatError(fmt::format("{}:2: no data rows after the header", path.string()));
   return table;
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -74,7 +75,7 @@ Manifest ReadManifest(const fs::path& dir) {
   const json& format = Field(j, file, "format");
   if (format != kFormatName) Bad(file, "format", fmt::format("value {} is not \"{}\"", format.dump(), kFormatName));
   const json& version = Field(j, file, "format_version");
-  if (!version.is_number_integer() || version.get<int>() != kFormatVersion) {
+  if (!version.is_number_integer() || version != kFormatVersion) {
     Bad(file, "format_version",
         fmt::format("value {} is not supported (this reader reads version {})", version.dump(), kFormatVersion));
   }
@@ -109,6 +110,12 @@ Manifest ReadManifest(const fs::path& dir) {
     if (!t.contains("id") || !t.at("id").is_string()) Bad(file, where + ".id", "missing or not a string");
     TrialInfo info;
     info.id = t.at("id").get<std::string>();
+    if (info.id.empty() || info.id == "." || info.id == ".." || info.id.find_first_of("/\\") != std::string::npos) {
+      Bad(file, where + ".id", fmt::format("value \"{}\" is not a plain folder name", info.id));
+    }
+    for (const auto& seen : m.trials) {
+      if (seen.id == info.id) Bad(file, where + ".id", fmt::format("value \"{}\" appears twice", info.id));
+    }
     info.dir = m.dir / "trials" / info.id;
     if (!t.contains("duration_s") || !t.at("duration_s").is_number() || !(t.at("duration_s").get<double>() > 0)) {
       Bad(file, where + ".duration_s", "missing or not a positive number");
@@ -129,6 +136,10 @@ void WritePhases(const fs::path& path, const std::vector<Phase>& phases) {
   std::ostringstream out;
   out << "phase,t_start_s,t_end_s\n";
   for (const auto& p : phases) {
+    if (p.label.empty() || p.label.find_first_of(",\r\n") != std::string::npos) {
+      throw std::invalid_argument(fmt::format("{}: phase label \"{}\" must be non-empty without commas or line breaks",
+                                              path.string(), p.label));
+    }
     out << p.label << ',' << FormatNumber(p.t_start_s) << ',' << FormatNumber(p.t_end_s) << '\n';
   }
   WriteTextFile(path, out.str());
@@ -155,13 +166,9 @@ std::vector<Phase> ReadPhases(const fs::path& path) {
     if (!std::getline(row, p.label, ',') || !std::getline(row, a, ',') || !std::getline(row, b)) {
       throw FormatError(fmt::format("{}:{}: row '{}' does not have 3 cells", path.string(), lineno, line));
     }
-    try {
-      std::size_t ia = 0, ib = 0;
-      p.t_start_s = std::stod(a, &ia);
-      p.t_end_s = std::stod(b, &ib);
-      if (ia != a.size() || ib != b.size()) throw std::invalid_argument("trailing characters");
-    } catch (const std::exception&) {
-      throw FormatError(fmt::format("{}:{}: times '{}', '{}' are not numbers", path.string(), lineno, a, b));
+    if (!ParseNumber(a, &p.t_start_s) || !ParseNumber(b, &p.t_end_s) || !std::isfinite(p.t_start_s) ||
+        !std::isfinite(p.t_end_s)) {
+      throw FormatError(fmt::format("{}:{}: times '{}', '{}' are not finite numbers", path.string(), lineno, a, b));
     }
     if (!(p.t_end_s >= p.t_start_s)) {
       throw FormatError(fmt::format("{}:{}: phase '{}' ends ({}) before it starts ({})", path.string(),
@@ -231,11 +238,20 @@ void WriteTextFile(const fs::path& path, const std::string& text) {
     if (!out) throw IoError(fmt::format("{}: cannot create file", tmp.string()));
     out << text;
     out.flush();
-    if (!out) throw IoError(fmt::format("{}: write failed", tmp.string()));
+    if (!out) {
+      out.close();
+      std::error_code ignore;
+      fs::remove(tmp, ignore);
+      throw IoError(fmt::format("{}: write failed", tmp.string()));
+    }
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) throw IoError(fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
+  if (ec) {
+    std::error_code ignore;
+    fs::remove(tmp, ignore);
+    throw IoError(fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
+  }
 }
 
 void WriteJsonFile(const fs::path& path, const json& j) { WriteTextFile(path, j.dump(2) + "\n"); }

@@ -32,6 +32,15 @@ void WriteEstimates(const fs::path& path, const std::vector<double>& t, const st
   w.Close();
 }
 
+std::string FilterText(const FilterConfig& f) {
+  if (f.name != "complementary") return f.name;
+  const auto& p = f.complementary;
+  return fmt::format("complementary (acc time constant {} s, mag time constant {} s, |acc| tolerance {}, "
+                     "|mag| tolerance {}, dip tolerance {} deg)",
+                     p.acc_time_constant_s, p.mag_time_constant_s, p.acc_norm_tolerance, p.mag_norm_tolerance,
+                     p.mag_dip_tolerance_deg);
+}
+
 std::string PythonInterpreter() {
   if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";  // Debian's, where python3-matplotlib lives
   return "python3";
@@ -153,7 +162,7 @@ DeviationStudy RunGimbalStudy(const fs::path& dataset_dir, const fs::path& resul
   md << fmt::format("Scenario `{}` (seed {}), {} trials of {} s, IMU period {} ms, preset `{}`; filter `{}`; "
                     "rfulab {}.\n\n",
                     sc.value("name", "?"), sc.value("seed", 0), manifest.trials.size(), sc.value("duration_s", 0.0),
-                    sc.at("imu").value("sample_period_ms", 0.0), sc.at("imu").value("preset", "?"), options.filter,
+                    sc.at("imu").value("sample_period_ms", 0.0), sc.at("imu").value("preset", "?"), FilterText(options.filter),
                     rfulab::kVersion);
   md << "IMU2's estimate is expressed in IMU3's sensor frame through the mounting of the paper's Eq. 3 and the "
         "j2 encoder angle (Eq. 4), composed on the sensor side: `q_E2S3' = q_E2S2 * q_S2S3(theta)`. Both are "
@@ -209,7 +218,7 @@ DeviationStudy RunGimbalStudy(const fs::path& dataset_dir, const fs::path& resul
   md << "\n## Files\n\n`deviation.csv`, `deviation_range.csv`, `deviation_angle.csv`, `deviation_series.csv`, "
         "`anova.csv`, `posthoc.csv`, `estimates/` (docs/cli.md describes the columns).\n";
   dataset::WriteTextFile(results_dir / "report.md", md.str());
-  dataset::WriteTextFile(results_dir / "summary.txt", GimbalSummaryText(study, options.filter));
+  dataset::WriteTextFile(results_dir / "summary.txt", GimbalSummaryText(study, options.filter.name));
   return study;
 }
 

@@ -9,12 +9,12 @@
 namespace eval {
 
 std::vector<rfu::Quat> EstimateOrientation(const dataset::TrialData& trial, const std::string& imu,
-                                           const std::string& filter) {
+                                           const FilterConfig& filter) {
   const auto it = trial.imu.find(imu);
   if (it == trial.imu.end()) {
     throw dataset::FormatError(fmt::format("{}: trial has no IMU '{}'", trial.info.dir.string(), imu));
   }
-  if (filter == kTruthFilter) {
+  if (filter.name == kTruthFilter) {
     const auto tt = trial.truth.find(imu);
     if (tt == trial.truth.end()) {
       throw dataset::FormatError(fmt::format("{}: no truth_{}.csv: the 'truth' filter needs simulated data",
@@ -32,7 +32,11 @@ std::vector<rfu::Quat> EstimateOrientation(const dataset::TrialData& trial, cons
     for (std::size_t i = 0; i < t.rows(); ++i) out.push_back(rfu::QuatFromWxyz(w[i], x[i], y[i], z[i]));
     return out;
   }
-  auto f = rfu::MakeFilter(filter);
+  if (filter.name == "complementary") {
+    rfu::ComplementaryFilter f(filter.complementary);
+    return rfu::EstimateBatch(f, it->second.imu);
+  }
+  auto f = rfu::MakeFilter(filter.name);  // throws for unknown names
   return rfu::EstimateBatch(*f, it->second.imu);
 }
 

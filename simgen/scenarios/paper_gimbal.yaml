@@ -10,12 +10,13 @@ trials: 5
 duration_s: 120
 imu:
   sample_period_ms: 13.5 # Delsys Trigno Avanti
-  preset: mpu9250        # white noise and turn-on biases of an MPU-9250-class part
+  preset: trigno_avanti  # the paper's IMU (calibrated to the paper's deviations: docs/calibration.md)
 encoders:
   rate_hz: 500
   resolution_bits: 14
   noise_deg: 0.0
-field:                   # a clean lab: the Earth field only
+field:
+  preset: lab            # Earth field plus a lab bench's steel frame, a computer and the floor's gradient
   earth_strength_uT: 50
   earth_inclination_deg: 60
   earth_declination_deg: 0

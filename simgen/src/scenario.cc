@@ -366,6 +366,14 @@ Scenario LoadScenario(const fs::path& file) {
     Fields f = top.Sub("analysis");
     s.analysis.filter = f.String("filter", "complementary", {"complementary", "truth"});
     s.analysis.subset_s = f.Number("subset_s", 40.0, 0.1, 86400.0);
+    Fields c = f.Sub("complementary");
+    auto& cp = s.analysis.complementary;
+    cp.acc_time_constant_s = c.Number("acc_time_constant_s", cp.acc_time_constant_s, 1e-3, 1e6);
+    cp.mag_time_constant_s = c.Number("mag_time_constant_s", cp.mag_time_constant_s, 1e-3, 1e6);
+    cp.acc_norm_tolerance = c.Number("acc_norm_tolerance", cp.acc_norm_tolerance, 1e-6, 100.0);
+    cp.mag_norm_tolerance = c.Number("mag_norm_tolerance", cp.mag_norm_tolerance, 1e-6, 100.0);
+    cp.mag_dip_tolerance_deg = c.Number("mag_dip_tolerance_deg", cp.mag_dip_tolerance_deg, 1e-6, 180.0);
+    c.Finish();
     f.Finish();
   }
   top.Finish();
@@ -419,7 +427,15 @@ nlohmann::json Scenario::ToJson() const {
         {"gradient_origin_m", VecJson(field.gradient_origin_W)},
         {"heading_zones", zones}}},
       {"motion", {{"j1", MotionJson(motion.j1)}, {"j2", MotionJson(motion.j2)}, {"j3", MotionJson(motion.j3)}}},
-      {"analysis", {{"filter", analysis.filter}, {"subset_s", analysis.subset_s}}},
+      {"analysis",
+       {{"filter", analysis.filter},
+        {"subset_s", analysis.subset_s},
+        {"complementary",
+         {{"acc_time_constant_s", analysis.complementary.acc_time_constant_s},
+          {"mag_time_constant_s", analysis.complementary.mag_time_constant_s},
+          {"acc_norm_tolerance", analysis.complementary.acc_norm_tolerance},
+          {"mag_norm_tolerance", analysis.complementary.mag_norm_tolerance},
+          {"mag_dip_tolerance_deg", analysis.complementary.mag_dip_tolerance_deg}}}}},
   };
 }
 

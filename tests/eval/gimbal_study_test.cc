@@ -33,7 +33,7 @@ TEST_F(GimbalStudy, TruthPseudoFilterGivesDeviationsBelowFiveHundredthsOfADegree
   const fs::path out = *dir_ / "truth";
   fs::create_directories(out);
   eval::GimbalStudyOptions o;
-  o.filter = "truth";
+  o.filter.name = "truth";
   o.subset_s = 10;
   o.make_figures = false;
   const auto study = eval::RunGimbalStudy(*dir_ / "data", out, o);
@@ -56,7 +56,7 @@ TEST_F(GimbalStudy, ComplementaryFilterOnNoisyBiasedSensorsGivesTimeVaryingDevia
   const fs::path out = *dir_ / "cf";
   fs::create_directories(out);
   eval::GimbalStudyOptions o;
-  o.filter = "complementary";
+  o.filter.name = "complementary";
   o.subset_s = 10;
   o.make_figures = false;
   const auto study = eval::RunGimbalStudy(*dir_ / "data", out, o);
@@ -90,7 +90,7 @@ TEST_F(GimbalStudy, TheTruthFilterOnARecordingWithoutTruthIsAnError) {
   }
   fs::create_directories(*dir_ / "nt");
   eval::GimbalStudyOptions o;
-  o.filter = "truth";
+  o.filter.name = "truth";
   o.make_figures = false;
   o.subset_s = 10;
   try {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dataset/error.h"
@@ -58,6 +59,10 @@ class CsvWriter {
   std::ofstream out_;
   std::string line_;
 };
+
+// Parses one numeric cell: a decimal number, "nan", "inf", "-inf" (case-insensitive), an optional single
+// leading '+'. Returns false for anything else.
+bool ParseNumber(std::string_view cell, double* out);
 
 // Shortest round-trip text for a double ("nan", "inf", "-inf" for non-finite values).
 std::string FormatNumber(double v);

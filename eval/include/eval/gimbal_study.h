@@ -7,10 +7,12 @@
 
 #include "eval/gimbal_deviation.h"
 
+#include "eval/orientation.h"
+
 namespace eval {
 
 struct GimbalStudyOptions {
-  std::string filter = "complementary";  // or "truth"
+  FilterConfig filter;                   // "complementary" (with its parameters) or "truth"
   double subset_s = 40.0;
   bool make_figures = true;
 };

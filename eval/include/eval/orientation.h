@@ -6,16 +6,23 @@
 #include <vector>
 
 #include "dataset/dataset.h"
+#include "rfu/complementary_filter.h"
 #include "rfu/quat.h"
 
 namespace eval {
 
 inline constexpr const char* kTruthFilter = "truth";
 
+// Which filter, with which parameters.
+struct FilterConfig {
+  std::string name = "complementary";  // a name of rfu::FilterNames(), or "truth"
+  rfu::ComplementaryParams complementary;
+};
+
 // q_ES at every sample of `imu` in `trial`. Throws std::invalid_argument for an unknown filter, and
 // dataset::FormatError when "truth" is asked of a dataset without truth files (a real recording).
 std::vector<rfu::Quat> EstimateOrientation(const dataset::TrialData& trial, const std::string& imu,
-                                           const std::string& filter);
+                                           const FilterConfig& filter);
 
 // Linear interpolation of (t_src, v_src) at t_query (clamped at the ends); t_src strictly increasing.
 std::vector<double> InterpolateLinear(const std::vector<double>& t_src, const std::vector<double>& v_src,

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rfu/complementary_filter.h"
 #include "simgen/imu_error_model.h"
 #include "simgen/magnetic_field.h"
 #include "simgen/motion.h"
@@ -50,6 +51,7 @@ struct GimbalMotionScenario {
 
 struct AnalysisScenario {
   std::string filter = "complementary";  // orientation filter (or "truth")
+  rfu::ComplementaryParams complementary;  // its parameters
   double subset_s = 40.0;                // length of the subsets of the deviation analysis [s]
 };
 

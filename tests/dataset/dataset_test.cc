@@ -1,0 +1,563 @@
+// Tests of dataset/dataset.h: the manifest reader (accepts a hand-written v1 dataset, rejects each
+// defect with a message naming manifest.json, the field and the value), phases, StagedDir and the atomic
+// file writers.
+
+#include "dataset/dataset.h"
+
+#include <algorithm>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "test_util.h"
+
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+void WriteFile(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  ASSERT_TRUE(out) << path;
+  out << bytes;
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> Listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+template <class E>
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected another exception type, got: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "expected an exception, nothing was thrown";
+  return {};
+}
+
+constexpr const char* kImuCsv =
+    "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT\n"
+    "0,0.1,0.2,0.3,0,0,9.81,20,0,-40\n"
+    "0.005,0.1,0.2,0.3,0,0,9.81,20,0,-40\n";
+
+json MinimalManifest() {
+  return json{{"format", "rfulab-dataset"},
+              {"format_version", 1},
+              {"complete", true},
+              {"units", dataset::UnitsJson()},
+              {"model", {{"name", "gimbal"}}},
+              {"imus", json::array({{{"name", "imu_outer"}}})},
+              {"trials", json::array({{{"id", "trial_001"}, {"duration_s", 2.5}}})}};
+}
+
+// A minimal valid dataset, written by hand (not by the simulator), with `manifest` as manifest.json.
+class DatasetDir {
+ public:
+  DatasetDir() : dir_(tmp_ / "ds") {
+    fs::create_directories(dir_ / "trials" / "trial_001");
+    WriteFile(dir_ / "trials" / "trial_001" / "imu_outer.csv", kImuCsv);
+  }
+  void WriteManifest(const json& j) { WriteFile(manifest(), j.dump(2) + "\n"); }
+  const fs::path& dir() const { return dir_; }
+  fs::path manifest() const { return dir_ / "manifest.json"; }
+
+  // ReadManifest's error for `j`; checks the message is one line and names manifest.json.
+  std::string ManifestError(const json& j) {
+    WriteManifest(j);
+    return Error();
+  }
+  std::string Error() {
+    const std::string msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadManifest(dir_); });
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "error message is not one line: " << msg;
+    EXPECT_THAT(msg, HasSubstr(manifest().string()));
+    return msg;
+  }
+
+ private:
+  rfutest::TempDir tmp_;
+  fs::path dir_;
+};
+
+// ---------------------------------------------------------------------------------------------------
+// Manifest
+
+TEST(ReadManifest, AcceptsMinimalHandWrittenDataset) {
+  DatasetDir ds;
+  ds.WriteManifest(MinimalManifest());
+  const dataset::Manifest m = dataset::ReadManifest(ds.dir());
+  EXPECT_EQ(m.dir, fs::absolute(ds.dir()));
+  EXPECT_EQ(m.model, "gimbal");
+  EXPECT_THAT(m.imus, ElementsAre("imu_outer"));
+  ASSERT_EQ(m.trials.size(), 1u);
+  EXPECT_EQ(m.trials[0].id, "trial_001");
+  EXPECT_EQ(m.trials[0].duration_s, 2.5);
+  EXPECT_EQ(m.trials[0].dir, fs::absolute(ds.dir()) / "trials" / "trial_001");
+  EXPECT_TRUE(m.trials[0].dir.is_absolute());
+  EXPECT_EQ(m.json, MinimalManifest());
+}
+
+TEST(ReadManifest, KeepsOrderOfImusAndTrials) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j["imus"] = json::array({{{"name", "imu_outer"}}, {{"name", "imu_inner"}}});
+  j["trials"].push_back({{"id", "trial_000"}, {"duration_s", 1}});
+  for (const char* t : {"trial_001", "trial_000"}) {
+    fs::create_directories(ds.dir() / "trials" / t);
+    for (const char* imu : {"imu_outer", "imu_inner"}) WriteFile(ds.dir() / "trials" / t / (std::string(imu) + ".csv"), kImuCsv);
+  }
+  ds.WriteManifest(j);
+  const dataset::Manifest m = dataset::ReadManifest(ds.dir());
+  EXPECT_THAT(m.imus, ElementsAre("imu_outer", "imu_inner"));
+  ASSERT_EQ(m.trials.size(), 2u);
+  EXPECT_EQ(m.trials[0].id, "trial_001");
+  EXPECT_EQ(m.trials[1].id, "trial_000");
+  EXPECT_EQ(m.trials[1].duration_s, 1.0);
+}
+
+TEST(ReadManifest, ReadTrialOfMinimalDataset) {
+  DatasetDir ds;
+  ds.WriteManifest(MinimalManifest());
+  dataset::WritePhases(ds.dir() / "trials" / "trial_001" / "phases.csv", {{"still", 0.0, 0.005}});
+  const dataset::Manifest m = dataset::ReadManifest(ds.dir());
+  const dataset::TrialData d = dataset::ReadTrial(m, m.trials[0]);
+  ASSERT_EQ(d.imu.count("imu_outer"), 1u);
+  EXPECT_EQ(d.imu.at("imu_outer").imu.size(), 2u);
+  EXPECT_EQ(d.imu.at("imu_outer").imu.acc[1].z(), 9.81);
+  EXPECT_TRUE(d.truth.empty());
+  ASSERT_EQ(d.phases.size(), 1u);
+  EXPECT_EQ(d.phases[0].label, "still");
+}
+
+TEST(ReadManifestError, FormatVersion2) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j["format_version"] = 2;
+  const std::string msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'format_version'"));
+  EXPECT_THAT(msg, HasSubstr("value 2"));
+}
+
+TEST(ReadManifestError, FormatVersionNotAnInteger) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j["format_version"] = "1";
+  std::string msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'format_version'"));
+  EXPECT_THAT(msg, HasSubstr("\"1\""));
+  j["format_version"] = 1.5;
+  msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'format_version'"));
+  EXPECT_THAT(msg, HasSubstr("1.5"));
+}
+
+// 2^32 + 1 is not version 1 (it must not be truncated to int before the comparison).
+TEST(ReadManifestError, FormatVersionThatWrapsAroundToOne) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j["format_version"] = 4294967297LL;
+  ds.WriteManifest(j);
+  const std::string msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadManifest(ds.dir()); });
+  EXPECT_THAT(msg, HasSubstr("'format_version'"));
+  EXPECT_THAT(msg, HasSubstr("4294967297"));
+}
+
+TEST(ReadManifestError, WrongFormatName) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j["format"] = "broad";
+  const std::string msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'format'"));
+  EXPECT_THAT(msg, HasSubstr("\"broad\""));
+}
+
+TEST(ReadManifestError, NotComplete) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j["complete"] = false;
+  const std::string msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'complete'"));
+  EXPECT_THAT(msg, HasSubstr("false"));
+}
+
+TEST(ReadManifestError, CompleteMissing) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j.erase("complete");
+  const std::string msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'complete'"));
+  EXPECT_THAT(msg, HasSubstr("missing"));
+}
+
+TEST(ReadManifestError, UnitChanged) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j["units"]["magnetic_field"] = "T";
+  const std::string msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'units.magnetic_field'"));
+  EXPECT_THAT(msg, HasSubstr("\"T\""));
+  EXPECT_THAT(msg, HasSubstr("\"uT\""));
+}
+
+TEST(ReadManifestError, EveryUnitIsChecked) {
+  const json units = dataset::UnitsJson();
+  for (const auto& item : units.items()) {
+    const std::string key = item.key();
+    SCOPED_TRACE(key);
+    DatasetDir ds;
+    json j = MinimalManifest();
+    j["units"][key] = "furlong";
+    std::string msg = ds.ManifestError(j);
+    EXPECT_THAT(msg, HasSubstr("'units." + key + "'"));
+    EXPECT_THAT(msg, HasSubstr("\"furlong\""));
+    j["units"].erase(key);
+    msg = ds.ManifestError(j);
+    EXPECT_THAT(msg, HasSubstr("'units." + key + "'"));
+    EXPECT_THAT(msg, HasSubstr("missing"));
+  }
+}
+
+TEST(ReadManifestError, MissingTrials) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j.erase("trials");
+  std::string msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'trials'"));
+  EXPECT_THAT(msg, HasSubstr("missing"));
+  j["trials"] = json::array();
+  msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'trials'"));
+}
+
+TEST(ReadManifestError, BadTrialEntries) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j["trials"][0].erase("duration_s");
+  std::string msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'trials[0].duration_s'"));
+  j["trials"][0]["duration_s"] = -1;
+  msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'trials[0].duration_s'"));
+  j = MinimalManifest();
+  j["trials"][0]["id"] = 7;
+  msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'trials[0].id'"));
+  j = MinimalManifest();
+  j["trials"].push_back({{"id", "trial_404"}, {"duration_s", 1.0}});
+  msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'trials[1].id'"));
+  EXPECT_THAT(msg, HasSubstr("trial_404"));
+}
+
+TEST(ReadManifestError, MissingModelOrImus) {
+  DatasetDir ds;
+  json j = MinimalManifest();
+  j["model"].erase("name");
+  std::string msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'model.name'"));
+  j = MinimalManifest();
+  j["imus"] = json::array();
+  msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'imus'"));
+  j["imus"] = json::array({{{"label", "x"}}});
+  msg = ds.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("'imus[0].name'"));
+}
+
+TEST(ReadManifestError, MissingImuFile) {
+  DatasetDir ds;
+  ds.WriteManifest(MinimalManifest());
+  const fs::path imu = ds.dir() / "trials" / "trial_001" / "imu_outer.csv";
+  fs::remove(imu);
+  const std::string msg = ds.Error();
+  EXPECT_THAT(msg, HasSubstr("'trials[0]'"));
+  EXPECT_THAT(msg, HasSubstr((fs::absolute(ds.dir()) / "trials" / "trial_001" / "imu_outer.csv").string()));
+  EXPECT_THAT(msg, HasSubstr("missing"));
+}
+
+TEST(ReadManifestError, MalformedJson) {
+  DatasetDir ds;
+  WriteFile(ds.manifest(), "{\"format\": \"rfulab-dataset\", \"format_version\": 1,, }\n");
+  const std::string msg = ds.Error();
+  EXPECT_THAT(msg, HasSubstr("malformed JSON"));
+  WriteFile(ds.manifest(), "");
+  EXPECT_THAT(ds.Error(), HasSubstr("malformed JSON"));
+  WriteFile(ds.manifest(), "[1, 2, 3]\n");  // valid JSON, but not an object
+  EXPECT_THAT(ds.Error(), HasSubstr("'format'"));
+}
+
+TEST(ReadManifestError, NoManifest) {
+  DatasetDir ds;
+  const std::string msg = ds.Error();
+  EXPECT_THAT(msg, HasSubstr("no manifest"));
+}
+
+TEST(ReadManifestError, NotADirectory) {
+  rfutest::TempDir tmp;
+  const std::string msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadManifest(tmp / "nowhere"); });
+  EXPECT_THAT(msg, HasSubstr((tmp / "nowhere").string()));
+}
+
+TEST(UnitsJson, Values) {
+  const json u = dataset::UnitsJson();
+  EXPECT_EQ(u.at("time"), "s");
+  EXPECT_EQ(u.at("angular_rate"), "rad/s");
+  EXPECT_EQ(u.at("specific_force"), "m/s^2");
+  EXPECT_EQ(u.at("magnetic_field"), "uT");
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Phases
+
+TEST(Phases, RoundTrip) {
+  rfutest::TempDir tmp;
+  const std::vector<dataset::Phase> phases = {
+      {"still", 0.0, 1.5}, {"rotate_z", 1.5, 10.0 / 3.0}, {"instant", 4.0, 4.0}, {"tap", 0.1, 0.30000000000000004}};
+  dataset::WritePhases(tmp / "phases.csv", phases);
+  EXPECT_EQ(Listing(tmp.path()), std::vector<std::string>{"phases.csv"});
+  const std::vector<dataset::Phase> back = dataset::ReadPhases(tmp / "phases.csv");
+  ASSERT_EQ(back.size(), phases.size());
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    EXPECT_EQ(back[i].label, phases[i].label);
+    EXPECT_EQ(back[i].t_start_s, phases[i].t_start_s) << phases[i].label;
+    EXPECT_EQ(back[i].t_end_s, phases[i].t_end_s) << phases[i].label;
+  }
+  EXPECT_EQ(ReadFile(tmp / "phases.csv").substr(0, 39), "phase,t_start_s,t_end_s\nstill,0,1.5\nrot");
+}
+
+TEST(Phases, EmptyListRoundTrips) {
+  rfutest::TempDir tmp;
+  dataset::WritePhases(tmp / "phases.csv", {});
+  EXPECT_EQ(ReadFile(tmp / "phases.csv"), "phase,t_start_s,t_end_s\n");
+  EXPECT_TRUE(dataset::ReadPhases(tmp / "phases.csv").empty());
+}
+
+TEST(Phases, CrlfAccepted) {
+  rfutest::TempDir tmp;
+  WriteFile(tmp / "p.csv", "phase,t_start_s,t_end_s\r\nstill,0,1\r\nmove,1,2.5\r\n");
+  const auto p = dataset::ReadPhases(tmp / "p.csv");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[1].label, "move");
+  EXPECT_EQ(p[1].t_end_s, 2.5);
+}
+
+TEST(PhasesError, EndsBeforeItStarts) {
+  rfutest::TempDir tmp;
+  const fs::path p = tmp / "phases.csv";
+  WriteFile(p, "phase,t_start_s,t_end_s\nstill,0,1\nwalk,2.5,1.25\n");
+  const std::string msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadPhases(p); });
+  EXPECT_THAT(msg, HasSubstr(p.string() + ":3:"));
+  EXPECT_THAT(msg, HasSubstr("'walk'"));
+  EXPECT_THAT(msg, HasSubstr("2.5"));
+  EXPECT_THAT(msg, HasSubstr("1.25"));
+  EXPECT_EQ(msg.find('\n'), std::string::npos);
+}
+
+TEST(PhasesError, BadHeaderAndCells) {
+  rfutest::TempDir tmp;
+  const fs::path p = tmp / "phases.csv";
+  WriteFile(p, "label,start,end\nstill,0,1\n");
+  std::string msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadPhases(p); });
+  EXPECT_THAT(msg, HasSubstr(p.string() + ":1:"));
+  EXPECT_THAT(msg, HasSubstr("'label,start,end'"));
+  WriteFile(p, "phase,t_start_s,t_end_s\nstill,0\n");
+  msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadPhases(p); });
+  EXPECT_THAT(msg, HasSubstr(p.string() + ":2:"));
+  WriteFile(p, "phase,t_start_s,t_end_s\nstill,0,soon\n");
+  msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadPhases(p); });
+  EXPECT_THAT(msg, HasSubstr(p.string() + ":2:"));
+  EXPECT_THAT(msg, HasSubstr("'soon'"));
+  msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadPhases(tmp / "absent.csv"); });
+  EXPECT_THAT(msg, HasSubstr((tmp / "absent.csv").string()));
+}
+
+// What WritePhases writes, ReadPhases reads back: a label the format cannot hold must be refused when
+// writing, not produce a file the reader rejects (or misreads).
+TEST(Phases, LabelWithCommaOrLineBreakIsRefused) {
+  rfutest::TempDir tmp;
+  const fs::path p = tmp / "phases.csv";
+  for (const char* label : {"walk, fast", "walk\nfast", ""}) {
+    EXPECT_THROW(dataset::WritePhases(p, {{label, 0.0, 1.0}}), std::invalid_argument) << label;
+    EXPECT_FALSE(fs::exists(p));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// StagedDir
+
+TEST(StagedDir, CommitMovesIntoPlace) {
+  rfutest::TempDir tmp;
+  const fs::path final_dir = tmp / "out";
+  {
+    dataset::StagedDir s(final_dir, false);
+    EXPECT_EQ(s.final_path(), final_dir);
+    EXPECT_EQ(s.path(), tmp / "out.partial");
+    EXPECT_TRUE(fs::is_directory(s.path()));
+    EXPECT_FALSE(fs::exists(final_dir));
+    WriteFile(s.path() / "manifest.json", "{}\n");
+    fs::create_directories(s.path() / "trials" / "t1");
+    WriteFile(s.path() / "trials" / "t1" / "imu.csv", "t_s\n0\n");
+    s.Commit();
+    EXPECT_TRUE(fs::is_directory(final_dir));
+    EXPECT_FALSE(fs::exists(tmp / "out.partial"));
+  }
+  // Still there after the StagedDir is gone.
+  EXPECT_EQ(ReadFile(final_dir / "manifest.json"), "{}\n");
+  EXPECT_EQ(ReadFile(final_dir / "trials" / "t1" / "imu.csv"), "t_s\n0\n");
+  EXPECT_FALSE(fs::exists(tmp / "out.partial"));
+  EXPECT_EQ(Listing(tmp.path()), std::vector<std::string>{"out"});
+}
+
+TEST(StagedDir, NestedFinalDirParentsAreCreated) {
+  rfutest::TempDir tmp;
+  const fs::path final_dir = tmp / "a" / "b" / "ds";
+  dataset::StagedDir s(final_dir, false);
+  WriteFile(s.path() / "x", "1");
+  s.Commit();
+  EXPECT_EQ(ReadFile(final_dir / "x"), "1");
+}
+
+TEST(StagedDir, TrailingSlash) {
+  rfutest::TempDir tmp;
+  dataset::StagedDir s(tmp.path() / "out" / "", false);
+  EXPECT_EQ(s.final_path(), tmp / "out");
+  EXPECT_EQ(s.path(), tmp / "out.partial");
+  s.Commit();
+  EXPECT_TRUE(fs::is_directory(tmp / "out"));
+}
+
+TEST(StagedDir, WithoutCommitLeavesNothing) {
+  rfutest::TempDir tmp;
+  const fs::path final_dir = tmp / "out";
+  {
+    dataset::StagedDir s(final_dir, false);
+    WriteFile(s.path() / "manifest.json", "{}\n");
+  }
+  EXPECT_FALSE(fs::exists(final_dir));
+  EXPECT_FALSE(fs::exists(tmp / "out.partial"));
+  EXPECT_TRUE(Listing(tmp.path()).empty());
+}
+
+TEST(StagedDir, ExceptionBeforeCommitLeavesNothing) {
+  rfutest::TempDir tmp;
+  const fs::path final_dir = tmp / "out";
+  try {
+    dataset::StagedDir s(final_dir, false);
+    WriteFile(s.path() / "half.csv", "t_s\n");
+    throw std::runtime_error("simulation failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_TRUE(Listing(tmp.path()).empty());
+}
+
+TEST(StagedDir, ExistingFinalWithoutOverwriteThrows) {
+  rfutest::TempDir tmp;
+  const fs::path final_dir = tmp / "out";
+  fs::create_directories(final_dir);
+  WriteFile(final_dir / "keep.txt", "old");
+  const std::string msg = ErrorOf<dataset::IoError>([&] { dataset::StagedDir s(final_dir, false); });
+  EXPECT_THAT(msg, HasSubstr(final_dir.string()));
+  EXPECT_THAT(msg, HasSubstr("--overwrite"));
+  EXPECT_EQ(ReadFile(final_dir / "keep.txt"), "old");
+  EXPECT_FALSE(fs::exists(tmp / "out.partial"));
+}
+
+TEST(StagedDir, OverwriteReplacesOnlyOnCommit) {
+  rfutest::TempDir tmp;
+  const fs::path final_dir = tmp / "out";
+  fs::create_directories(final_dir / "trials" / "t0");
+  WriteFile(final_dir / "old.txt", "old");
+  WriteFile(final_dir / "trials" / "t0" / "imu.csv", "t_s\n0\n");
+  {
+    dataset::StagedDir s(final_dir, true);
+    WriteFile(s.path() / "new.txt", "new");
+    // Before Commit the old dataset is untouched.
+    EXPECT_EQ(ReadFile(final_dir / "old.txt"), "old");
+    EXPECT_EQ(ReadFile(final_dir / "trials" / "t0" / "imu.csv"), "t_s\n0\n");
+    EXPECT_FALSE(fs::exists(final_dir / "new.txt"));
+    s.Commit();
+  }
+  EXPECT_EQ(ReadFile(final_dir / "new.txt"), "new");
+  EXPECT_FALSE(fs::exists(final_dir / "old.txt"));
+  EXPECT_FALSE(fs::exists(tmp / "out.partial"));
+  EXPECT_EQ(Listing(final_dir), std::vector<std::string>{"new.txt"});
+}
+
+TEST(StagedDir, OverwriteWithoutCommitKeepsOld) {
+  rfutest::TempDir tmp;
+  const fs::path final_dir = tmp / "out";
+  fs::create_directories(final_dir);
+  WriteFile(final_dir / "old.txt", "old");
+  {
+    dataset::StagedDir s(final_dir, true);
+    WriteFile(s.path() / "new.txt", "new");
+  }
+  EXPECT_EQ(Listing(final_dir), std::vector<std::string>{"old.txt"});
+  EXPECT_FALSE(fs::exists(tmp / "out.partial"));
+}
+
+TEST(StagedDir, LeftoverPartialIsCleared) {
+  rfutest::TempDir tmp;
+  fs::create_directories(tmp / "out.partial");
+  WriteFile(tmp / "out.partial" / "stale.csv", "t_s\n");
+  dataset::StagedDir s(tmp / "out", false);
+  EXPECT_TRUE(fs::is_directory(s.path()));
+  EXPECT_TRUE(Listing(s.path()).empty());
+  s.Commit();
+  EXPECT_TRUE(Listing(tmp / "out").empty());
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Atomic writers
+
+TEST(WriteTextFile, WritesAndLeavesNoTemporary) {
+  rfutest::TempDir tmp;
+  dataset::WriteTextFile(tmp / "a.txt", "hello\nworld\n");
+  EXPECT_EQ(ReadFile(tmp / "a.txt"), "hello\nworld\n");
+  EXPECT_EQ(Listing(tmp.path()), std::vector<std::string>{"a.txt"});
+  dataset::WriteTextFile(tmp / "a.txt", "replaced");
+  EXPECT_EQ(ReadFile(tmp / "a.txt"), "replaced");
+  EXPECT_EQ(Listing(tmp.path()), std::vector<std::string>{"a.txt"});
+}
+
+TEST(WriteTextFile, CannotCreateIsIoError) {
+  rfutest::TempDir tmp;
+  EXPECT_THROW(dataset::WriteTextFile(tmp / "no_dir" / "a.txt", "x"), dataset::IoError);
+  EXPECT_TRUE(Listing(tmp.path()).empty());
+}
+
+// When the final rename fails (here: the target is a non-empty directory) the temporary is removed too.
+TEST(WriteTextFile, FailedRenameLeavesNoTemporary) {
+  rfutest::TempDir tmp;
+  fs::create_directories(tmp / "target" / "inside");
+  EXPECT_THROW(dataset::WriteTextFile(tmp / "target", "x"), dataset::IoError);
+  EXPECT_EQ(Listing(tmp.path()), std::vector<std::string>{"target"});
+}
+
+TEST(WriteJsonFile, TwoSpaceIndentAndNewline) {
+  rfutest::TempDir tmp;
+  const json j = MinimalManifest();
+  dataset::WriteJsonFile(tmp / "manifest.json", j);
+  const std::string text = ReadFile(tmp / "manifest.json");
+  EXPECT_EQ(text, j.dump(2) + "\n");
+  EXPECT_EQ(json::parse(text), j);
+  EXPECT_EQ(Listing(tmp.path()), std::vector<std::string>{"manifest.json"});
+}
+
+}  // namespace
