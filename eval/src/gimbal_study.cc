@@ -169,13 +169,33 @@ DeviationStudy RunGimbalStudy(const fs::path& dataset_dir, const fs::path& resul
         "decomposed intrinsic X-Y'-Z'' (alpha, beta, gamma) and differenced (IMU2 via j2 minus IMU3). With "
         "perfect estimates every difference is zero.\n\n";
   md << "## Ranges of the Euler-angle differences over each trial\n\n";
-  md << "| axis | mean ± SD over trials (deg) | max (deg) | paper (deg) | simulated / paper |\n|---|---|---|---|---|\n";
+  md << "| axis | mean ± SD over trials (deg) | max (deg) | paper (deg) | simulated / paper | within 1.5× |\n"
+        "|---|---|---|---|---|---|\n";
   for (std::size_t a = 0; a < 3; ++a) {
     std::vector<double> r;
     for (const auto& t : study.trials) r.push_back(RadToDeg(t.range_rad[a]));
     const double mx = *std::max_element(r.begin(), r.end());
-    md << fmt::format("| Δ{} | {} ± {} | {} | {} | {} |\n", kDeviationAxes[a], Fixed(Mean(r)), Fixed(SampleSd(r)),
-                      Fixed(mx), Fixed(kPaperRangeDeg[a]), Fixed(Mean(r) / kPaperRangeDeg[a], 2));
+    const double ratio = Mean(r) / kPaperRangeDeg[a];
+    md << fmt::format("| Δ{} | {} ± {} | {} | {} | {} | {} |\n", kDeviationAxes[a], Fixed(Mean(r)), Fixed(SampleSd(r)),
+                      Fixed(mx), Fixed(kPaperRangeDeg[a]), Fixed(ratio, 2),
+                      ratio <= 1.5 && ratio >= 1.0 / 1.5 ? "yes" : "no");
+  }
+  {
+    const auto& imu = sc.at("imu");
+    md << fmt::format(
+        "\nThe simulated IMU errors (resolved from preset `{}` and the scenario): gyro constant bias σ {} °/s, "
+        "bias instability {} °/s (Gauss–Markov, {} s), white noise {} °/s/√Hz; accelerometer bias σ {} mg, "
+        "white noise {} µg/√Hz; magnetometer hard iron σ {} µT, noise {} µT; field preset `{}`. How these "
+        "choices bring the deviations to the paper's size, and how much they vary with the device draw (the "
+        "seed): docs/calibration.md.\n",
+        imu.value("preset", "?"), Fixed(rfu::RadToDeg(imu.at("gyr").at("bias_sigma_rad_s")[0].get<double>()), 3),
+        Fixed(rfu::RadToDeg(imu.at("gyr").value("bias_instability_rad_s", 0.0)), 3),
+        imu.at("gyr").value("bias_correlation_time_s", 0.0),
+        Fixed(rfu::RadToDeg(imu.at("gyr").value("noise_density_rad_s_rthz", 0.0)), 4),
+        Fixed(imu.at("acc").at("bias_sigma_m_s2")[0].get<double>() / 9.80665e-3, 1),
+        Fixed(imu.at("acc").value("noise_density_m_s2_rthz", 0.0) / 9.80665e-6, 0),
+        Fixed(imu.at("mag").at("bias_sigma_uT")[0].get<double>(), 2), Fixed(imu.at("mag").value("noise_rms_uT", 0.0), 2),
+        sc.at("field").value("preset", "?"));
   }
   md << "\n## RMSE of the differences per " << Fixed(options.subset_s, 0) << "-s subset (mean ± SD over trials, deg)\n\n";
   md << "| axis |";

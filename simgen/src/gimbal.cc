@@ -93,7 +93,8 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
   nlohmann::json devices = nlohmann::json::object();
   for (std::size_t i = 0; i < n_imu; ++i) {
     const std::string name = kGimbalImus[i];
-    errors.push_back(std::make_unique<ImuErrorModel>(sc.imu.errors, period_s, DeriveSeed(trial_seed, "imu/" + name)));
+    errors.push_back(std::make_unique<ImuErrorModel>(sc.imu.errors, period_s, DeriveSeed(sc.seed, "device/" + name),
+                                                     DeriveSeed(trial_seed, "imu/" + name)));
     for (const auto& a : sc.imu.attached) {
       if (a.imu == name) attached_uT[i] += a.FieldAtSensor_uT();
     }
@@ -105,8 +106,8 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
                      {"acc_matrix", MatJson(dev.acc_matrix)},
                      {"mag_soft_iron", MatJson(dev.mag_matrix)},
                      {"gyr_g_sensitivity_rad_s_per_m_s2", MatJson(dev.g_sensitivity)},
-                     {"gyr_turn_on_bias_rad_s", Vec3Json(dev.gyr_bias0)},
-                     {"acc_turn_on_bias_m_s2", Vec3Json(dev.acc_bias0)},
+                     {"gyr_bias0_rad_s", Vec3Json(dev.gyr_bias0)},
+                     {"acc_bias0_m_s2", Vec3Json(dev.acc_bias0)},
                      {"mag_hard_iron_uT", Vec3Json(dev.mag_bias_uT)},
                      {"mag_attached_uT", Vec3Json(attached_uT[i])},
                      {"clock_ppm", dev.clock_ppm}};

@@ -58,7 +58,10 @@ constexpr double kMicroG = 1e-6 * kStandardGravity;
 void TriadErrorParams::Validate(const std::string& where) const {
   RequireFiniteNonNegative(where + ".noise_density", noise_density);
   RequireFiniteNonNegative(where + ".noise_rms", noise_rms);
-  for (int i = 0; i < 3; ++i) RequireFiniteNonNegative(where + ".bias_sigma", bias_sigma[i]);
+  for (int i = 0; i < 3; ++i) {
+    RequireFiniteNonNegative(where + ".bias_sigma", bias_sigma[i]);
+    RequireFiniteNonNegative(where + ".turn_on_sigma", turn_on_sigma[i]);
+  }
   RequireFiniteNonNegative(where + ".bias_instability", bias_instability);
   if (!(bias_correlation_time_s > 0.0) || !std::isfinite(bias_correlation_time_s)) {
     throw std::invalid_argument(fmt::format("{}.bias_correlation_time_s = {}: must be finite and > 0", where,
@@ -155,12 +158,13 @@ ImuErrorParams ImuErrorParams::TrignoAvanti() {
   // calibrated, is the proxy; the bias and stability figures are the calibration of docs/calibration.md
   // (the paper's gimbal deviations), not datasheet values.
   ImuErrorParams p = Mpu9250();
-  p.gyr.bias_sigma = rfu::Vec3::Constant(0.5 * kDps);
-  p.gyr.bias_instability = 0.02 * kDps;
+  p.gyr.bias_sigma = rfu::Vec3::Constant(0.1 * kDps);
+  p.gyr.bias_instability = 0.01 * kDps;
   p.gyr.bias_correlation_time_s = 30.0;
   p.gyr.scale_sigma = 0.005;
   p.gyr.cross_axis_sigma = 0.005;
-  p.acc.bias_sigma = rfu::Vec3::Constant(10.0 * kMilliG);
+  p.acc.bias_sigma = rfu::Vec3::Constant(15.0 * kMilliG);
+  p.mag.bias_sigma = rfu::Vec3::Constant(0.3);
   p.acc.scale_sigma = 0.005;
   p.acc.cross_axis_sigma = 0.005;
   // The paper synchronised its IMUs and reference systems by trigger and time stamps (Section 3.2): no
@@ -181,7 +185,8 @@ ImuErrorParams ImuErrorParams::Preset(const std::string& name) {
   throw std::invalid_argument("unknown IMU preset '" + name + "' (known: " + known + ")");
 }
 
-ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_s, std::uint64_t seed)
+ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_s, std::uint64_t device_seed,
+                             std::uint64_t seed)
     : params_(params),
       period_s_(sample_period_s),
       gyr_noise_(DeriveSeed(seed, "gyr_noise")),
@@ -200,24 +205,31 @@ ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_
   gyr_sigma_d_ = params_.gyr.noise_density * sqrt_fs;
   acc_sigma_d_ = params_.acc.noise_density * sqrt_fs;
   mag_sigma_d_ = params_.mag.noise_rms;
-  // Per-device draws, each from its own stream.
-  Rng gyr_bias(DeriveSeed(seed, "gyr_bias"));
-  Rng acc_bias(DeriveSeed(seed, "acc_bias"));
-  Rng mag_bias(DeriveSeed(seed, "mag_hard_iron"));
+  // Per-device draws (device seed), each from its own stream.
+  Rng gyr_bias(DeriveSeed(device_seed, "gyr_bias"));
+  Rng acc_bias(DeriveSeed(device_seed, "acc_bias"));
+  Rng mag_bias(DeriveSeed(device_seed, "mag_hard_iron"));
   device_.gyr_bias0 = params_.gyr.bias_sigma.cwiseProduct(Normal3(gyr_bias));
   device_.acc_bias0 = params_.acc.bias_sigma.cwiseProduct(Normal3(acc_bias));
   device_.mag_bias_uT = params_.mag.bias_sigma.cwiseProduct(Normal3(mag_bias));
-  Rng gyr_m(DeriveSeed(seed, "gyr_scale_cross_axis"));
-  Rng acc_m(DeriveSeed(seed, "acc_scale_cross_axis"));
-  Rng mag_m(DeriveSeed(seed, "mag_soft_iron"));
+  // Power-up repeatability (trial seed).
+  Rng gyr_on(DeriveSeed(seed, "gyr_turn_on"));
+  Rng acc_on(DeriveSeed(seed, "acc_turn_on"));
+  Rng mag_on(DeriveSeed(seed, "mag_turn_on"));
+  device_.gyr_bias0 += params_.gyr.turn_on_sigma.cwiseProduct(Normal3(gyr_on));
+  device_.acc_bias0 += params_.acc.turn_on_sigma.cwiseProduct(Normal3(acc_on));
+  device_.mag_bias_uT += params_.mag.turn_on_sigma.cwiseProduct(Normal3(mag_on));
+  Rng gyr_m(DeriveSeed(device_seed, "gyr_scale_cross_axis"));
+  Rng acc_m(DeriveSeed(device_seed, "acc_scale_cross_axis"));
+  Rng mag_m(DeriveSeed(device_seed, "mag_soft_iron"));
   device_.gyr_matrix = DrawMatrix(gyr_m, params_.gyr.scale_sigma, params_.gyr.cross_axis_sigma, false);
   device_.acc_matrix = DrawMatrix(acc_m, params_.acc.scale_sigma, params_.acc.cross_axis_sigma, false);
   device_.mag_matrix = DrawMatrix(mag_m, params_.mag.scale_sigma, params_.mag.cross_axis_sigma, true);
-  Rng gsens(DeriveSeed(seed, "gyr_g_sensitivity"));
+  Rng gsens(DeriveSeed(device_seed, "gyr_g_sensitivity"));
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) device_.g_sensitivity(i, j) = params_.g_sensitivity_sigma * gsens.Normal();
   }
-  Rng clock(DeriveSeed(seed, "clock"));
+  Rng clock(DeriveSeed(device_seed, "clock"));
   device_.clock_ppm = params_.clock_ppm_sigma * clock.Normal();
   // Gauss-Markov processes start in their stationary distribution.
   gyr_bias_.gm = params_.gyr.bias_instability * Normal3(gyr_gm_);

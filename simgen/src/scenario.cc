@@ -206,6 +206,7 @@ ImuErrorParams ReadImuErrors(Fields& f, ImuErrorParams e) {
     auto& t = e.gyr;
     t.noise_density = kDps * g.Number("noise_density_dps_rthz", t.noise_density / kDps, 0.0, 100.0);
     t.bias_sigma = kDps * g.Vector("bias_sigma_dps", t.bias_sigma / kDps, 0.0, 1000.0);
+    t.turn_on_sigma = kDps * g.Vector("turn_on_sigma_dps", t.turn_on_sigma / kDps, 0.0, 1000.0);
     t.bias_instability = kDps * g.Number("bias_instability_dps", t.bias_instability / kDps, 0.0, 100.0);
     t.bias_correlation_time_s = g.Number("bias_correlation_time_s", t.bias_correlation_time_s, 1e-3, 1e9);
     t.bias_random_walk = kDps * g.Number("bias_random_walk_dps_rts", t.bias_random_walk / kDps, 0.0, 100.0);
@@ -220,6 +221,7 @@ ImuErrorParams ReadImuErrors(Fields& f, ImuErrorParams e) {
     auto& t = e.acc;
     t.noise_density = kUg * a.Number("noise_density_ug_rthz", t.noise_density / kUg, 0.0, 1e5);
     t.bias_sigma = kMg * a.Vector("bias_sigma_mg", t.bias_sigma / kMg, 0.0, 1e4);
+    t.turn_on_sigma = kMg * a.Vector("turn_on_sigma_mg", t.turn_on_sigma / kMg, 0.0, 1e4);
     t.bias_instability = kMg * a.Number("bias_instability_mg", t.bias_instability / kMg, 0.0, 1e4);
     t.bias_correlation_time_s = a.Number("bias_correlation_time_s", t.bias_correlation_time_s, 1e-3, 1e9);
     t.bias_random_walk = kMg * a.Number("bias_random_walk_mg_rts", t.bias_random_walk / kMg, 0.0, 1e4);
@@ -234,6 +236,7 @@ ImuErrorParams ReadImuErrors(Fields& f, ImuErrorParams e) {
     auto& t = e.mag;
     t.noise_rms = m.Number("noise_rms_uT", t.noise_rms, 0.0, 1e3);
     t.bias_sigma = m.Vector("hard_iron_sigma_uT", t.bias_sigma, 0.0, 1e4);
+    t.turn_on_sigma = m.Vector("turn_on_sigma_uT", t.turn_on_sigma, 0.0, 1e4);
     t.scale_sigma = 0.01 * m.Number("soft_iron_scale_sigma_pct", 100.0 * t.scale_sigma, 0.0, 50.0);
     t.cross_axis_sigma = 0.01 * m.Number("soft_iron_cross_sigma_pct", 100.0 * t.cross_axis_sigma, 0.0, 50.0);
     t.lsb = m.Number("lsb_uT", t.lsb, 0.0, 1e3);
@@ -253,6 +256,7 @@ nlohmann::json TriadJson(const TriadErrorParams& t, const std::string& unit) {
   return {{"noise_density_" + unit + "_rthz", t.noise_density},
           {"noise_rms_" + unit, t.noise_rms},
           {"bias_sigma_" + unit, {t.bias_sigma.x(), t.bias_sigma.y(), t.bias_sigma.z()}},
+          {"turn_on_sigma_" + unit, {t.turn_on_sigma.x(), t.turn_on_sigma.y(), t.turn_on_sigma.z()}},
           {"bias_instability_" + unit, t.bias_instability},
           {"bias_correlation_time_s", t.bias_correlation_time_s},
           {"bias_random_walk_" + unit + "_rts", t.bias_random_walk},

@@ -102,3 +102,37 @@ TEST_F(GimbalStudy, TheTruthFilterOnARecordingWithoutTruthIsAnError) {
 }
 
 }  // namespace
+
+namespace {
+
+// The realism calibration of issue "virtual IMUs" (docs/calibration.md): the shipped paper scenario with the
+// trigno_avanti preset gives deviation ranges within a factor of 1.5 of the paper's (2.071, 6.836, 7.082 deg)
+// and subset RMSEs that differ significantly on at least one axis. This is the acceptance criterion itself,
+// so its tolerance is the criterion's; a change of the error model or the filter that breaks it must
+// recalibrate and update docs/calibration.md.
+TEST(GimbalStudyCalibration, PaperScenarioMatchesThePapersDeviationSizes) {
+  rfutest::TempDir dir;
+  const auto sc = simgen::LoadScenario(fs::path(RFULAB_SOURCE_DIR) / "simgen/scenarios/paper_gimbal.yaml");
+  simgen::GenerateGimbalDataset(sc, dir / "data");
+  fs::create_directories(dir / "r");
+  eval::GimbalStudyOptions o;
+  o.filter.name = sc.analysis.filter;
+  o.filter.complementary = sc.analysis.complementary;
+  o.subset_s = sc.analysis.subset_s;
+  o.make_figures = false;
+  const auto study = eval::RunGimbalStudy(dir / "data", dir / "r", o);
+  const double paper[3] = {2.071, 6.836, 7.082};
+  double min_p = 1.0;
+  for (std::size_t a = 0; a < 3; ++a) {
+    std::vector<double> r;
+    for (const auto& t : study.trials) r.push_back(rfu::RadToDeg(t.range_rad[a]));
+    const double ratio = eval::Mean(r) / paper[a];
+    EXPECT_GE(ratio, 1 / 1.5) << eval::kDeviationAxes[a];
+    EXPECT_LE(ratio, 1.5) << eval::kDeviationAxes[a];
+    ASSERT_TRUE(study.anova[a].defined);
+    min_p = std::min(min_p, study.anova[a].p);
+  }
+  EXPECT_LT(min_p, 0.05);
+}
+
+}  // namespace

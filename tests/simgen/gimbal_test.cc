@@ -139,7 +139,7 @@ TEST(GimbalGenerate, ManifestRecordsGeometryUnitsConventionsAndDevices) {
                                     rfu::QuatFromWxyz(0.5, -0.5, -0.5, -0.5), 1e-12));
   EXPECT_NEAR(g.at("j2_S3")[1].get<double>(), 1.0, 1e-12);
   EXPECT_EQ(m.json.at("units").at("magnetic_field"), "uT");
-  EXPECT_EQ(m.json.at("trials")[0].at("devices").at("imu2").at("gyr_turn_on_bias_rad_s").size(), 3u);
+  EXPECT_EQ(m.json.at("trials")[0].at("devices").at("imu2").at("gyr_bias0_rad_s").size(), 3u);
   EXPECT_EQ(m.json.at("trials")[0].at("devices").at("imu2").at("acc_matrix").size(), 3u);
   EXPECT_TRUE(m.json.at("conventions").contains("quaternion"));
 }

@@ -4,7 +4,8 @@
 // Per IMU, per channel triad (gyroscope, accelerometer, magnetometer) and axis, with continuous-time
 // parameters discretised here and only here (Gazebo/Kalibr/OpenVINS convention):
 //   white noise          sigma_d = ND * sqrt(f_s)                (magnetometer: RMS per sample)
-//   turn-on bias         b0 ~ N(0, bias_sigma^2), drawn once per device and trial (power-up)
+//   constant bias        b_dev ~ N(0, bias_sigma^2), drawn once per device (device-to-device spread)
+//   turn-on bias         b_on ~ N(0, turn_on_sigma^2), drawn per device and trial (run-to-run repeatability)
 //   bias instability     first-order Gauss-Markov: b[k+1] = phi b[k] + sigma_gm sqrt(1 - phi^2) w, phi = exp(-dt/tau)
 //   bias random walk     b[k+1] = b[k] + sigma_rw sqrt(dt) w
 //   scale and cross-axis M = diag(1 + s) + E (E: off-diagonal cross-axis sensitivities), drawn per device
@@ -15,6 +16,9 @@
 // The measurement is
 //   gyr = Q(Sat(M_g w + G f + b_g(t) + n_g)),  acc = Q(Sat(M_a f + b_a(t) + n_a)),  mag = Q(Sat(S_m m + h + n_m)).
 // Every source has its own seeded stream, so switching one effect off never changes another's draws.
+// Device parameters (matrices, constant biases, g-sensitivity, clock) come from the device seed, the same for
+// every trial of a scenario (the paper used the same two IMUs throughout); power-up biases, bias processes,
+// noise and jitter come from the trial seed.
 
 #include <cstdint>
 #include <limits>
@@ -33,7 +37,8 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 struct TriadErrorParams {
   double noise_density = 0.0;              // [unit/sqrt(Hz)] (magnetometer: unused, see noise_rms)
   double noise_rms = 0.0;                  // [unit] RMS per sample (magnetometer)
-  rfu::Vec3 bias_sigma = rfu::Vec3::Zero();  // turn-on bias / hard iron, 1 sigma per axis [unit]
+  rfu::Vec3 bias_sigma = rfu::Vec3::Zero();  // constant bias / hard iron of a device, 1 sigma per axis [unit]
+  rfu::Vec3 turn_on_sigma = rfu::Vec3::Zero();  // run-to-run (power-up) bias repeatability, 1 sigma [unit]
   double bias_instability = 0.0;           // Gauss-Markov steady-state 1 sigma [unit]
   double bias_correlation_time_s = 100.0;  // Gauss-Markov correlation time [s]
   double bias_random_walk = 0.0;           // random-walk density [unit/sqrt(s)]
@@ -71,7 +76,7 @@ struct ImuDevice {
   rfu::Mat3 acc_matrix = rfu::Mat3::Identity();  // M_a
   rfu::Mat3 mag_matrix = rfu::Mat3::Identity();  // soft iron S_m
   rfu::Mat3 g_sensitivity = rfu::Mat3::Zero();   // G [rad/s per m/s^2]
-  rfu::Vec3 gyr_bias0 = rfu::Vec3::Zero();       // turn-on biases [rad/s], [m/s^2], hard iron [uT]
+  rfu::Vec3 gyr_bias0 = rfu::Vec3::Zero();       // constant + this trial's turn-on bias [rad/s], [m/s^2]
   rfu::Vec3 acc_bias0 = rfu::Vec3::Zero();
   rfu::Vec3 mag_bias_uT = rfu::Vec3::Zero();
   double clock_ppm = 0.0;                        // clock rate error [ppm]
@@ -90,8 +95,13 @@ struct ImuReading {
 
 class ImuErrorModel {
  public:
-  // `seed` is this IMU's own seed (one per trial and IMU); `sample_period_s` is the nominal period.
-  ImuErrorModel(const ImuErrorParams& params, double sample_period_s, std::uint64_t seed);
+  // `device_seed`: this IMU's own seed (the same in every trial); `trial_seed`: this IMU in this trial.
+  // `sample_period_s` is the nominal period.
+  ImuErrorModel(const ImuErrorParams& params, double sample_period_s, std::uint64_t device_seed,
+                std::uint64_t trial_seed);
+  // One seed for both (tests, single-trial use).
+  ImuErrorModel(const ImuErrorParams& params, double sample_period_s, std::uint64_t seed)
+      : ImuErrorModel(params, sample_period_s, seed, seed) {}
   const ImuDevice& device() const { return device_; }
   const ImuErrorParams& params() const { return params_; }
 
