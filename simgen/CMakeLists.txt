@@ -6,7 +6,10 @@ add_library(simgen
   src/motion.cc
   src/mujoco_model.cc
   src/scenario.cc
+  src/trial_writer.cc
   src/gimbal.cc
+  src/gait_cycle.cc
+  src/gait_cycle_coefficients.cc
 )
 target_include_directories(simgen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(simgen PUBLIC rfu dataset mujoco::mujoco yaml-cpp fmt::fmt PRIVATE rfulab_warnings)

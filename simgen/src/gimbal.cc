@@ -13,6 +13,7 @@
 #include "rfulab/version.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/rng.h"
+#include "simgen/trial_writer.h"
 
 namespace simgen {
 namespace fs = std::filesystem;
@@ -20,19 +21,6 @@ using rfu::Quat;
 using rfu::Vec3;
 
 namespace {
-
-nlohmann::json QuatJson(const Quat& q) {
-  const auto w = rfu::QuatToWxyz(q);
-  return {w[0], w[1], w[2], w[3]};
-}
-
-nlohmann::json Vec3Json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-
-nlohmann::json MatJson(const rfu::Mat3& M) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 3; ++r) rows.push_back({M(r, 0), M(r, 1), M(r, 2)});
-  return rows;
-}
 
 // The geometry the deviation analysis needs, read off the model at the null position.
 nlohmann::json GimbalGeometry(const mjModel* m, const fs::path& file, KinematicSensors& ks) {
@@ -59,8 +47,6 @@ struct TrialResult {
 
 TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& trial_dir, int index,
                           std::uint64_t trial_seed) {
-  fs::create_directories(trial_dir);
-  KinematicSensors ks(m, sc.model, {std::begin(kGimbalImus), std::end(kGimbalImus)});
   std::array<int, 3> qadr{};
   for (int j = 0; j < 3; ++j) {
     const int jid = RequireId(m, sc.model, mjOBJ_JOINT, kGimbalJoints[j]);
@@ -70,7 +56,24 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
       ManualMotion(sc.motion.j1, sc.duration_s, DeriveSeed(trial_seed, "motion/j1")),
       ManualMotion(sc.motion.j2, sc.duration_s, DeriveSeed(trial_seed, "motion/j2")),
       ManualMotion(sc.motion.j3, sc.duration_s, DeriveSeed(trial_seed, "motion/j3"))};
-  auto state_at = [&](double t, std::vector<double>& q, std::vector<double>& qd, std::vector<double>& qdd) {
+
+  const MagneticField field(sc.field);
+  TrialSpec spec;
+  spec.model = m;
+  spec.model_file = sc.model;
+  spec.errors = sc.imu.errors;
+  spec.field = &field;
+  spec.duration_s = sc.duration_s;
+  spec.period_s = sc.imu.sample_period_ms * 1e-3;
+  for (const char* name : kGimbalImus) {
+    TrialImu imu{name, name, DeriveSeed(sc.seed, std::string("device/") + name),
+                 DeriveSeed(trial_seed, std::string("imu/") + name), Vec3::Zero()};
+    for (const auto& a : sc.imu.attached) {
+      if (a.imu == name) imu.attached_uT += a.FieldAtSensor_uT();
+    }
+    spec.imus.push_back(imu);
+  }
+  spec.state = [&](double t, double* q, double* qd, double* qdd) {
     for (std::size_t j = 0; j < 3; ++j) {
       const Kin1 k = motion[j].Eval(t);
       const auto a = static_cast<std::size_t>(qadr[j]);
@@ -79,71 +82,14 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
       qdd[a] = k.qdd;
     }
   };
-
-  const MagneticField field(sc.field);
-  const double period_s = sc.imu.sample_period_ms * 1e-3;
-  const auto n_samples = static_cast<std::size_t>(std::floor(sc.duration_s / period_s + 1e-9)) + 1;
-  const std::size_t n_imu = std::size(kGimbalImus);
-
-  std::vector<std::unique_ptr<ImuErrorModel>> errors;
-  std::vector<Vec3> attached_uT(n_imu, Vec3::Zero());
-  std::vector<std::unique_ptr<dataset::CsvWriter>> imu_out, truth_out;
-  const std::vector<std::string> imu_cols(dataset::kImuColumns.begin(), dataset::kImuColumns.end());
-  const std::vector<std::string> truth_cols = dataset::TruthColumns();
-  nlohmann::json devices = nlohmann::json::object();
-  for (std::size_t i = 0; i < n_imu; ++i) {
-    const std::string name = kGimbalImus[i];
-    errors.push_back(std::make_unique<ImuErrorModel>(sc.imu.errors, period_s, DeriveSeed(sc.seed, "device/" + name),
-                                                     DeriveSeed(trial_seed, "imu/" + name)));
-    for (const auto& a : sc.imu.attached) {
-      if (a.imu == name) attached_uT[i] += a.FieldAtSensor_uT();
-    }
-    errors.back()->SetBodyFixedField(attached_uT[i]);
-    imu_out.push_back(std::make_unique<dataset::CsvWriter>(trial_dir / (name + ".csv"), imu_cols));
-    truth_out.push_back(std::make_unique<dataset::CsvWriter>(trial_dir / ("truth_" + name + ".csv"), truth_cols));
-    const ImuDevice& dev = errors.back()->device();
-    devices[name] = {{"gyr_matrix", MatJson(dev.gyr_matrix)},
-                     {"acc_matrix", MatJson(dev.acc_matrix)},
-                     {"mag_soft_iron", MatJson(dev.mag_matrix)},
-                     {"gyr_g_sensitivity_rad_s_per_m_s2", MatJson(dev.g_sensitivity)},
-                     {"gyr_bias0_rad_s", Vec3Json(dev.gyr_bias0)},
-                     {"acc_bias0_m_s2", Vec3Json(dev.acc_bias0)},
-                     {"mag_hard_iron_uT", Vec3Json(dev.mag_bias_uT)},
-                     {"mag_attached_uT", Vec3Json(attached_uT[i])},
-                     {"clock_ppm", dev.clock_ppm}};
-  }
-  dataset::CsvWriter angles(trial_dir / "angles.csv", {"t_s", "j1_deg", "j2_deg", "j3_deg"});
-
-  const auto nv = static_cast<std::size_t>(m->nv);
-  std::vector<double> q(nv, 0.0), qd(nv, 0.0), qdd(nv, 0.0);
-  for (std::size_t n = 0; n < n_samples; ++n) {
-    for (std::size_t i = 0; i < n_imu; ++i) {
-      // Each IMU samples at its own physical instant (clock error, jitter) and stamps it k T.
-      const double t_true = errors[i]->SampleInstant(n);
-      const double t_stamp = errors[i]->Timestamp(n);
-      state_at(t_true, q, qd, qdd);
-      ks.Evaluate(q.data(), qd.data(), qdd.data());
-      const SiteState s = ks.Site(i);
-      const ImuTruth truth{s.gyr, s.acc, s.q_WS.conjugate() * field.Eval(s.p_WS_W)};
-      const ImuReading r = errors[i]->Apply(truth);
-      imu_out[i]->Row({t_stamp, r.gyr.x(), r.gyr.y(), r.gyr.z(), r.acc.x(), r.acc.y(), r.acc.z(), r.mag_uT.x(),
-                       r.mag_uT.y(), r.mag_uT.z()});
-      const auto qw = rfu::QuatToWxyz(rfu::Canonical(s.q_WS));
-      truth_out[i]->Row({t_stamp, t_true, qw[0], qw[1], qw[2], qw[3], s.p_WS_W.x(), s.p_WS_W.y(), s.p_WS_W.z(),
-                         truth.gyr.x(), truth.gyr.y(), truth.gyr.z(), truth.acc.x(), truth.acc.y(), truth.acc.z(),
-                         truth.mag_uT.x(), truth.mag_uT.y(), truth.mag_uT.z(), r.gyr_bias.x(), r.gyr_bias.y(),
-                         r.gyr_bias.z(), r.acc_bias.x(), r.acc_bias.y(), r.acc_bias.z(), r.mag_bias_uT.x(),
-                         r.mag_bias_uT.y(), r.mag_bias_uT.z()});
-    }
-    const double t = static_cast<double>(n) * period_s;
-    state_at(t, q, qd, qdd);
-    angles.Row({t, rfu::RadToDeg(q[static_cast<std::size_t>(qadr[0])]),
-                rfu::RadToDeg(q[static_cast<std::size_t>(qadr[1])]),
-                rfu::RadToDeg(q[static_cast<std::size_t>(qadr[2])])});
-  }
-  for (auto& w : imu_out) w->Close();
-  for (auto& w : truth_out) w->Close();
-  angles.Close();
+  spec.angle_columns = {"j1_deg", "j2_deg", "j3_deg"};
+  spec.angles = [&](const double* q, double* out) {
+    for (std::size_t j = 0; j < 3; ++j) out[j] = rfu::RadToDeg(q[static_cast<std::size_t>(qadr[j])]);
+  };
+  const TrialOutput written = WriteTrial(spec, trial_dir);
+  const std::size_t n_samples = written.imu_samples;
+  const double period_s = spec.period_s;
+  const nlohmann::json& devices = written.devices;
 
   // Virtual Hall encoders: the hinge angles sampled at their own rate, with noise and quantisation.
   {

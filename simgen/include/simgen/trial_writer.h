@@ -1,0 +1,55 @@
+#pragma once
+// Simulates and writes one trial's IMU and truth files for any model with prescribed joint motion: each IMU
+// samples at its own physical instants (clock error, jitter), MuJoCo's kinematics and sensor stages give the
+// exact signals there, the magnetic field is evaluated at the sensor's position, the IMU's error model turns
+// them into readings. Files (docs/dataset_format.md): <imu>.csv, truth_<imu>.csv, angles.csv.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "simgen/imu_error_model.h"
+#include "simgen/magnetic_field.h"
+#include "simgen/mujoco_model.h"
+
+namespace simgen {
+
+struct TrialImu {
+  std::string name;          // file name stem
+  std::string site;          // MuJoCo site
+  std::uint64_t device_seed; // the same in every trial
+  std::uint64_t trial_seed;  // this trial
+  rfu::Vec3 attached_uT = rfu::Vec3::Zero();  // body-fixed field (attached magnet), in S
+};
+
+struct TrialSpec {
+  const mjModel* model = nullptr;
+  std::filesystem::path model_file;
+  std::vector<TrialImu> imus;
+  ImuErrorParams errors;
+  const MagneticField* field = nullptr;
+  double duration_s = 0.0;
+  double period_s = 0.0;
+  // Joint state at time t (arrays of model->nv).
+  std::function<void(double t, double* q, double* qd, double* qdd)> state;
+  // Ground-truth angle columns of angles.csv (besides t_s) and how to get them from qpos [deg].
+  std::vector<std::string> angle_columns;
+  std::function<void(const double* q, double* angles_deg)> angles;
+};
+
+struct TrialOutput {
+  std::size_t imu_samples = 0;
+  nlohmann::json devices;  // per IMU: the drawn device parameters
+};
+
+TrialOutput WriteTrial(const TrialSpec& spec, const std::filesystem::path& trial_dir);
+
+nlohmann::json Vec3Json(const rfu::Vec3& v);
+nlohmann::json MatJson(const rfu::Mat3& M);
+nlohmann::json QuatJson(const rfu::Quat& q);
+
+}  // namespace simgen

@@ -1,0 +1,95 @@
+#include "simgen/trial_writer.h"
+
+#include <cmath>
+#include <memory>
+
+#include "dataset/dataset.h"
+
+namespace simgen {
+namespace fs = std::filesystem;
+using rfu::Vec3;
+
+nlohmann::json Vec3Json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json MatJson(const rfu::Mat3& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back({M(r, 0), M(r, 1), M(r, 2)});
+  return rows;
+}
+
+nlohmann::json QuatJson(const rfu::Quat& q) {
+  const auto w = rfu::QuatToWxyz(rfu::Canonical(q));
+  return {w[0], w[1], w[2], w[3]};
+}
+
+TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir) {
+  fs::create_directories(trial_dir);
+  const mjModel* m = spec.model;
+  std::vector<std::string> sites;
+  for (const auto& imu : spec.imus) sites.push_back(imu.site);
+  KinematicSensors ks(m, spec.model_file, sites);
+  const std::size_t n_imu = spec.imus.size();
+  const auto n_samples = static_cast<std::size_t>(std::floor(spec.duration_s / spec.period_s + 1e-9)) + 1;
+
+  std::vector<std::unique_ptr<ImuErrorModel>> errors;
+  std::vector<std::unique_ptr<dataset::CsvWriter>> imu_out, truth_out;
+  const std::vector<std::string> imu_cols(dataset::kImuColumns.begin(), dataset::kImuColumns.end());
+  const std::vector<std::string> truth_cols = dataset::TruthColumns();
+  TrialOutput out;
+  out.imu_samples = n_samples;
+  out.devices = nlohmann::json::object();
+  for (const auto& imu : spec.imus) {
+    errors.push_back(std::make_unique<ImuErrorModel>(spec.errors, spec.period_s, imu.device_seed, imu.trial_seed));
+    errors.back()->SetBodyFixedField(imu.attached_uT);
+    imu_out.push_back(std::make_unique<dataset::CsvWriter>(trial_dir / (imu.name + ".csv"), imu_cols));
+    truth_out.push_back(std::make_unique<dataset::CsvWriter>(trial_dir / ("truth_" + imu.name + ".csv"), truth_cols));
+    const ImuDevice& dev = errors.back()->device();
+    out.devices[imu.name] = {{"gyr_matrix", MatJson(dev.gyr_matrix)},
+                             {"acc_matrix", MatJson(dev.acc_matrix)},
+                             {"mag_soft_iron", MatJson(dev.mag_matrix)},
+                             {"gyr_g_sensitivity_rad_s_per_m_s2", MatJson(dev.g_sensitivity)},
+                             {"gyr_bias0_rad_s", Vec3Json(dev.gyr_bias0)},
+                             {"acc_bias0_m_s2", Vec3Json(dev.acc_bias0)},
+                             {"mag_hard_iron_uT", Vec3Json(dev.mag_bias_uT)},
+                             {"mag_attached_uT", Vec3Json(imu.attached_uT)},
+                             {"clock_ppm", dev.clock_ppm}};
+  }
+  std::vector<std::string> angle_cols = {"t_s"};
+  angle_cols.insert(angle_cols.end(), spec.angle_columns.begin(), spec.angle_columns.end());
+  dataset::CsvWriter angles(trial_dir / "angles.csv", angle_cols);
+
+  const auto nv = static_cast<std::size_t>(m->nv);
+  std::vector<double> q(nv, 0.0), qd(nv, 0.0), qdd(nv, 0.0);
+  std::vector<double> angle_row(angle_cols.size(), 0.0);
+  for (std::size_t n = 0; n < n_samples; ++n) {
+    for (std::size_t i = 0; i < n_imu; ++i) {
+      // Each IMU samples at its own physical instant (clock error, jitter) and stamps it k T.
+      const double t_true = errors[i]->SampleInstant(n);
+      const double t_stamp = errors[i]->Timestamp(n);
+      spec.state(t_true, q.data(), qd.data(), qdd.data());
+      ks.Evaluate(q.data(), qd.data(), qdd.data());
+      const SiteState s = ks.Site(i);
+      const ImuTruth truth{s.gyr, s.acc, s.q_WS.conjugate() * spec.field->Eval(s.p_WS_W)};
+      const ImuReading r = errors[i]->Apply(truth);
+      imu_out[i]->Row({t_stamp, r.gyr.x(), r.gyr.y(), r.gyr.z(), r.acc.x(), r.acc.y(), r.acc.z(), r.mag_uT.x(),
+                       r.mag_uT.y(), r.mag_uT.z()});
+      const auto qw = rfu::QuatToWxyz(rfu::Canonical(s.q_WS));
+      truth_out[i]->Row({t_stamp, t_true, qw[0], qw[1], qw[2], qw[3], s.p_WS_W.x(), s.p_WS_W.y(), s.p_WS_W.z(),
+                         truth.gyr.x(), truth.gyr.y(), truth.gyr.z(), truth.acc.x(), truth.acc.y(), truth.acc.z(),
+                         truth.mag_uT.x(), truth.mag_uT.y(), truth.mag_uT.z(), r.gyr_bias.x(), r.gyr_bias.y(),
+                         r.gyr_bias.z(), r.acc_bias.x(), r.acc_bias.y(), r.acc_bias.z(), r.mag_bias_uT.x(),
+                         r.mag_bias_uT.y(), r.mag_bias_uT.z()});
+    }
+    const double t = static_cast<double>(n) * spec.period_s;
+    spec.state(t, q.data(), qd.data(), qdd.data());
+    angle_row[0] = t;
+    spec.angles(q.data(), angle_row.data() + 1);
+    angles.Row(angle_row);
+  }
+  for (auto& w : imu_out) w->Close();
+  for (auto& w : truth_out) w->Close();
+  angles.Close();
+  return out;
+}
+
+}  // namespace simgen
