@@ -13,6 +13,7 @@
 #include "dataset/dataset.h"
 #include "eval/gimbal_study.h"
 #include "rfulab/version.h"
+#include "simgen/generate.h"
 #include "simgen/gimbal.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/scenario.h"
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
 
   std::string scenario_file, out_dir, filter;
   std::optional<long long> seed;
+  int jobs = 0;
   bool overwrite = false, no_figures = false;
 
   auto* gen = app.add_subcommand("generate", "simulate a scenario into a dataset (format v1)");
@@ -54,6 +56,8 @@ int main(int argc, char** argv) {
   gen->add_option("--out", out_dir, "dataset directory to create")->required();
   gen->add_option("--seed", seed, "replace the scenario's seed");
   gen->add_flag("--overwrite", overwrite, "replace an existing output directory");
+  gen->add_option("--jobs", jobs, "worker threads (default: all cores; the output is the same for any value)")
+      ->check(CLI::Range(0, 1024));
 
   auto* study = app.add_subcommand("study", "generate, estimate, analyse and report");
   study->add_option("scenario", scenario_file, "scenario YAML")->required();
@@ -81,12 +85,18 @@ int main(int argc, char** argv) {
       simgen::GenerateOptions opts;
       opts.overwrite = overwrite;
       opts.progress = [](int d, int t) { Progress("generate", d, t); };
-      simgen::GenerateGimbalDataset(sc, out_dir, opts);
+      opts.jobs = jobs;
+      simgen::GenerateDataset(sc, out_dir, opts);
       std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials, sc.duration_s);
       return 0;
     }
     if (study->parsed()) {
       const simgen::Scenario sc = LoadWithSeed(scenario_file, seed);
+      if (sc.kind != "gimbal") {
+        throw simgen::ScenarioError(fmt::format("{}: field 'kind': value '{}': 'study' runs gimbal scenarios in this "
+                                                "version (use 'generate' for walking datasets)",
+                                                scenario_file, sc.kind));
+      }
       dataset::StagedDir staged(out_dir, overwrite);
       simgen::GenerateOptions opts;
       opts.progress = [](int d, int t) { Progress("generate", d, t); };

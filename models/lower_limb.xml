@@ -33,6 +33,7 @@
   </default>
   <worldbody>
     <body name="root" pos="0 0 0">
+      <inertial pos="0 0 0" mass="0.01" diaginertia="1e-5 1e-5 1e-5"/>
       <joint name="pelvis_tx" type="slide" axis="1 0 0"/>
       <joint name="pelvis_ty" type="slide" axis="0 1 0"/>
       <joint name="pelvis_tz" type="slide" axis="0 0 1"/>

@@ -9,6 +9,8 @@ add_library(simgen
   src/trial_writer.cc
   src/gimbal.cc
   src/gait_cycle.cc
+  src/walking.cc
+  src/generate.cc
   src/gait_cycle_coefficients.cc
 )
 target_include_directories(simgen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

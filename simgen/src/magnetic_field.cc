@@ -44,7 +44,7 @@ void FieldParams::Validate() const {
 }
 
 std::vector<std::string> FieldParams::PresetNames() {
-  return {"earth", "lab", "steel_floor", "plates_walkway", "direction_only", "norm_dip"};
+  return {"earth", "lab", "steel_floor", "plates_walkway", "plates_treadmill", "direction_only", "norm_dip"};
 }
 
 FieldParams FieldParams::Preset(const std::string& name, const EarthFieldParams& earth) {
@@ -82,6 +82,17 @@ FieldParams FieldParams::Preset(const std::string& name, const EarthFieldParams&
       f.dipoles.push_back({Vec3(x, -0.25, 0.55), Vec3(0.0, 1.2, 0.4)});
       f.dipoles.push_back({Vec3(x + 0.7, -0.25, 0.30), Vec3(0.3, -1.0, 0.5)});
     }
+    return f;
+  }
+  if (name == "plates_treadmill") {
+    // Ferromagnetic plates fixed beside a treadmill (the subject walks in place towards +x, their right is
+    // -y): at thigh (0.55 m) and shank (0.3 m) height, 0.27 m to the right of the right leg, at the front,
+    // middle and back of the stride, so the field at the thigh, shank and foot IMUs changes as the leg swings.
+    for (const double x : {-0.35, 0.0, 0.35}) {
+      f.dipoles.push_back({Vec3(x, -0.35, 0.55), Vec3(0.2, 0.8, 0.5)});
+      f.dipoles.push_back({Vec3(x + 0.1, -0.35, 0.30), Vec3(-0.3, 0.9, 0.4)});
+    }
+    f.dipoles.push_back({Vec3(0.1, -0.3, 0.05), Vec3(0.0, 0.5, 1.0)});  // a steel treadmill frame near the foot
     return f;
   }
   if (name == "direction_only") {

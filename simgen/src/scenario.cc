@@ -150,8 +150,13 @@ class Fields {
 
   void Finish() const {
     if (!node_ || !node_.IsMap()) return;
+    std::set<std::string> seen;
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
+      if (!seen.insert(key).second) {
+        throw ScenarioError(fmt::format("{}:{}: key '{}' appears twice", file_.string(), kv.first.Mark().line + 1,
+                                        Path(key)));
+      }
       if (known_.count(key)) continue;
       std::string best;
       std::size_t best_d = 1000;
@@ -290,8 +295,9 @@ Scenario LoadScenario(const fs::path& file) {
   s.file = file;
   Fields top(root, file, "");
   s.name = top.String("name", file.stem().string());
-  s.kind = top.String("kind", "gimbal", {"gimbal"});
-  const std::string model = top.String("model", "gimbal");
+  s.kind = top.String("kind", "gimbal", {"gimbal", "walking"});
+  const bool walking = s.kind == "walking";
+  const std::string model = top.String("model", walking ? "lower_limb" : "gimbal");
   // A bare name is a shipped model (models/<name>.xml); anything else is a path relative to the scenario.
   if (model.find('/') == std::string::npos && model.find(".xml") == std::string::npos) {
     s.model = fs::path(rfulab::kModelsDir) / (model + ".xml");
@@ -301,7 +307,35 @@ Scenario LoadScenario(const fs::path& file) {
   }
   s.seed = static_cast<std::uint64_t>(top.Integer("seed", 1, 0, (1LL << 62)));
   s.trials = static_cast<int>(top.Integer("trials", 5, 1, 10000));
-  s.duration_s = top.Number("duration_s", 120.0, 1.0, 86400.0);
+  // Gimbal: the trial length; walking: the length of the walking phase (the protocol adds the calibrations).
+  s.duration_s = top.Number("duration_s", walking ? 180.0 : 120.0, 1.0, 86400.0);
+  s.subjects = static_cast<int>(top.Integer("subjects", 10, 1, 10000));
+  if (walking) {
+    Fields w = top.Sub("walking");
+    auto& p = s.walking;
+    p.mode = w.String("mode", p.mode, {"treadmill", "overground"});
+    p.speed_m_s = w.Number("speed_m_s", p.speed_m_s, 0.3, 3.0);
+    p.speed_sd_m_s = w.Number("speed_sd_m_s", p.speed_sd_m_s, 0.0, 1.0);
+    p.stride_variability_pct = w.Number("stride_variability_pct", p.stride_variability_pct, 0.0, 20.0);
+    p.amplitude_sd_pct = w.Number("amplitude_sd_pct", p.amplitude_sd_pct, 0.0, 40.0);
+    p.offset_sd_deg = w.Number("offset_sd_deg", p.offset_sd_deg, 0.0, 20.0);
+    p.misalignment_min_deg = w.Number("misalignment_min_deg", p.misalignment_min_deg, 0.0, 90.0);
+    p.misalignment_max_deg = w.Number("misalignment_max_deg", p.misalignment_max_deg, 0.0, 90.0);
+    if (p.misalignment_max_deg < p.misalignment_min_deg) {
+      w.Fail(w.Path("misalignment_max_deg"), fmt::format("{}", p.misalignment_max_deg), "must be >= misalignment_min_deg");
+    }
+    p.static_s = w.Number("static_s", p.static_s, 0.5, 600.0);
+    p.functional_s = w.Number("functional_s", p.functional_s, 2.0, 600.0);
+    p.hip_abduction_s = w.Number("hip_abduction_s", p.hip_abduction_s, 2.0, 600.0);
+    p.transition_s = w.Number("transition_s", p.transition_s, 0.0, 600.0);
+    const std::string mot = w.String("motion_file", "");
+    if (!mot.empty()) {
+      const fs::path mp(mot);
+      p.motion_file = mp.is_absolute() ? mp : fs::absolute(file).parent_path() / mp;
+      if (!fs::exists(p.motion_file)) w.Fail(w.Path("motion_file"), mot, "file does not exist");
+    }
+    w.Finish();
+  }
 
   {
     Fields f = top.Sub("imu");
@@ -381,7 +415,7 @@ Scenario LoadScenario(const fs::path& file) {
     f.Finish();
   }
   top.Finish();
-  if (s.analysis.subset_s > s.duration_s) {
+  if (!walking && s.analysis.subset_s > s.duration_s) {
     top.Fail("analysis.subset_s", fmt::format("{}", s.analysis.subset_s), "must not exceed duration_s");
   }
   return s;
@@ -431,6 +465,21 @@ nlohmann::json Scenario::ToJson() const {
         {"gradient_origin_m", VecJson(field.gradient_origin_W)},
         {"heading_zones", zones}}},
       {"motion", {{"j1", MotionJson(motion.j1)}, {"j2", MotionJson(motion.j2)}, {"j3", MotionJson(motion.j3)}}},
+      {"subjects", subjects},
+      {"walking",
+       {{"mode", walking.mode},
+        {"speed_m_s", walking.speed_m_s},
+        {"speed_sd_m_s", walking.speed_sd_m_s},
+        {"stride_variability_pct", walking.stride_variability_pct},
+        {"amplitude_sd_pct", walking.amplitude_sd_pct},
+        {"offset_sd_deg", walking.offset_sd_deg},
+        {"misalignment_min_deg", walking.misalignment_min_deg},
+        {"misalignment_max_deg", walking.misalignment_max_deg},
+        {"static_s", walking.static_s},
+        {"functional_s", walking.functional_s},
+        {"hip_abduction_s", walking.hip_abduction_s},
+        {"transition_s", walking.transition_s},
+        {"motion_file", walking.motion_file.string()}}},
       {"analysis",
        {{"filter", analysis.filter},
         {"subset_s", analysis.subset_s},

@@ -115,6 +115,12 @@ TEST(Scenario, BadValuesNameFieldAndValue) {
   EXPECT_THAT(msg, HasSubstr("steel_floor"));
   msg = ErrorOf(Write(dir, "imu: {attached: {imu3: {moment_Am2: 1, offset_m: [0, 0, 0]}}}\n"));
   EXPECT_THAT(msg, HasSubstr("imu.attached.imu3.offset_m"));
+  msg = ErrorOf(Write(dir, "seed: 1\nseed: 2\n"));
+  EXPECT_THAT(msg, HasSubstr("'seed' appears twice"));
+  msg = ErrorOf(Write(dir, "kind: walking\nwalking: {mode: moonwalk}\n"));
+  EXPECT_THAT(msg, HasSubstr("walking.mode"));
+  msg = ErrorOf(Write(dir, "kind: walking\nwalking: {motion_file: nope.mot}\n"));
+  EXPECT_THAT(msg, HasSubstr("walking.motion_file"));
   msg = ErrorOf(Write(dir, "imu: 5\n"));
   EXPECT_THAT(msg, HasSubstr("imu"));
 }

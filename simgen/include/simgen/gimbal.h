@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 
+#include "simgen/generate.h"
 #include "simgen/scenario.h"
 
 namespace simgen {
@@ -13,12 +14,6 @@ namespace simgen {
 // IMU sites of models/gimbal.xml, one per segment, and its hinges.
 inline constexpr const char* kGimbalImus[] = {"imu1", "imu2", "imu3", "imu4"};
 inline constexpr const char* kGimbalJoints[] = {"j1", "j2", "j3"};
-
-struct GenerateOptions {
-  bool overwrite = false;
-  // Called after each trial with (trials done, trials total); may be empty.
-  std::function<void(int, int)> progress;
-};
 
 // Simulates every trial of a gimbal scenario into `out_dir` (staged, then moved into place).
 void GenerateGimbalDataset(const Scenario& scenario, const std::filesystem::path& out_dir,

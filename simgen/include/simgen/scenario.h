@@ -14,6 +14,7 @@
 #include "simgen/imu_error_model.h"
 #include "simgen/magnetic_field.h"
 #include "simgen/motion.h"
+#include "simgen/walking.h"
 
 namespace simgen {
 
@@ -56,9 +57,11 @@ struct AnalysisScenario {
 };
 
 struct Scenario {
+  int subjects = 10;            // walking: population size
+  WalkingParams walking;        // walking: protocol and gait
   std::filesystem::path file;   // where it was read from
   std::string name;
-  std::string kind = "gimbal";  // what is simulated (this version: gimbal)
+  std::string kind = "gimbal";  // what is simulated: "gimbal" or "walking"
   std::filesystem::path model;  // resolved MJCF path
   std::uint64_t seed = 1;
   int trials = 5;

@@ -1,0 +1,610 @@
+#include "simgen/walking.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "dataset/dataset.h"
+#include "rfu/euler.h"
+#include "rfu/units.h"
+#include "rfulab/version.h"
+#include "simgen/gait_cycle.h"
+#include "simgen/generate.h"
+#include "simgen/mujoco_model.h"
+#include "simgen/rng.h"
+#include "simgen/scenario.h"
+#include "simgen/trial_writer.h"
+
+namespace simgen {
+namespace fs = std::filesystem;
+using rfu::DegToRad;
+using rfu::Quat;
+using rfu::Vec3;
+
+namespace {
+
+constexpr std::size_t kNumDofs = kLimbDofs.size();
+constexpr double kNominalHeight = 1.75;       // models/lower_limb.xml is built for this stature
+constexpr double kNominalThigh = 0.424, kNominalShank = 0.436, kNominalFoot = 0.259;
+constexpr const char* kImuSites[] = {"pelvis_imu", "thigh_imu", "shank_imu", "foot_imu"};
+constexpr const char* kImuBodies[] = {"pelvis", "thigh", "shank", "foot"};
+
+std::size_t Dof(std::string_view name) {
+  for (std::size_t i = 0; i < kNumDofs; ++i) {
+    if (name == kLimbDofs[i]) return i;
+  }
+  throw std::logic_error("no DoF " + std::string(name));
+}
+
+// Ankle inversion and rotation during gait: no source data in the fitted set, so small assumed first-harmonic
+// curves (a few degrees, inversion peaking in swing), documented in docs/walking.md.
+const GaitCurve kAnkleAdduction{"ankle_adduction", {0.0, 2.0, -2.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}};
+const GaitCurve kAnkleRotation{"ankle_rotation", {0.0, 1.5, 1.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}};
+
+// Smoothstep-quintic ramp and its integral, for the activity envelopes.
+struct Ramp {
+  double s, ds, dds, integral;  // integral of s over [0, u] in units of u
+};
+Ramp Smoother(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return {u * u * u * (u * (6 * u - 15) + 10), 30 * u * u * (u - 1) * (u - 1), 60 * u * (2 * u * u - 3 * u + 1),
+          u * u * u * u * (u * (u - 3) + 2.5)};
+}
+
+// A 0 -> 1 -> 0 envelope over [a, b] with ramps of r at both ends; value, derivatives and integral from a.
+struct Envelope {
+  double a, b, r;
+  void Eval(double t, double* e, double* de, double* dde, double* integral) const {
+    *e = *de = *dde = 0.0;
+    *integral = 0.0;
+    if (t <= a) return;
+    if (t < a + r) {
+      const Ramp k = Smoother((t - a) / r);
+      *e = k.s, *de = k.ds / r, *dde = k.dds / (r * r), *integral = r * k.integral;
+      return;
+    }
+    const double up = r * 0.5;
+    if (t < b - r) {
+      *e = 1.0, *integral = up + (t - a - r);
+      return;
+    }
+    const double flat = up + (b - r - a - r);
+    if (t < b) {
+      const double u = (t - (b - r)) / r;
+      const Ramp k = Smoother(u);
+      *e = 1 - k.s, *de = -k.ds / r, *dde = -k.dds / (r * r), *integral = flat + r * (u - k.integral);
+      return;
+    }
+    *integral = flat + r * 0.5;
+  }
+};
+
+struct Sines {  // sum of w_i sin(omega_i t + psi_i)
+  std::vector<std::array<double, 3>> terms;
+  static Sines Draw(Rng& rng, int n, double f_lo_hz, double f_hi_hz) {
+    Sines s;
+    double sum2 = 0;
+    for (int i = 0; i < n; ++i) {
+      const double w = rng.Uniform(0.5, 1.0);
+      s.terms.push_back({w, 2 * rfu::kPi * rng.Uniform(f_lo_hz, f_hi_hz), rng.Uniform(0, 2 * rfu::kPi)});
+      sum2 += w * w;
+    }
+    for (auto& t : s.terms) t[0] *= std::sqrt(2.0 / sum2);  // RMS 1
+    return s;
+  }
+  void Eval(double t, double* v, double* dv, double* ddv, double* integral_from0) const {
+    *v = *dv = *ddv = *integral_from0 = 0;
+    for (const auto& [w, om, ps] : terms) {
+      *v += w * std::sin(om * t + ps);
+      *dv += w * om * std::cos(om * t + ps);
+      *ddv -= w * om * om * std::sin(om * t + ps);
+      *integral_from0 += w * (std::cos(ps) - std::cos(om * t + ps)) / om;
+    }
+  }
+};
+
+}  // namespace
+
+std::vector<std::string> JointAngleColumns() {
+  std::vector<std::string> out;
+  for (const char* j : {"hip", "knee", "ankle"}) {
+    for (const char* a : {"flexion", "adduction", "rotation"}) out.push_back(fmt::format("{}_{}_deg", j, a));
+  }
+  return out;
+}
+
+std::vector<Subject> MakePopulation(int n, const WalkingParams& p, std::uint64_t seed) {
+  std::vector<Subject> out;
+  const int males = static_cast<int>(std::lround(0.7 * n));
+  for (int i = 0; i < n; ++i) {
+    Subject s;
+    Rng rng(DeriveSeed(seed, fmt::format("subject/{}", i + 1)));
+    s.id = fmt::format("s{:02d}", i + 1);
+    s.sex = i < males ? "male" : "female";
+    s.age_years = 20 + static_cast<int>(std::floor(rng.Uniform(0, 11)));
+    // Heights spread over the paper's 155-184 cm (women 155-172, men 165-184), BMI 19-26.5 within 50-90 kg.
+    s.height_m = s.sex == "male" ? rng.Uniform(1.65, 1.84) : rng.Uniform(1.55, 1.72);
+    s.mass_kg = std::clamp(rng.Uniform(19.0, 26.5) * s.height_m * s.height_m, 50.0, 90.0);
+    s.speed_m_s = std::max(0.6, p.speed_m_s + p.speed_sd_m_s * rng.Normal());
+    // Cadence from speed and stature: stride frequency ~ 1.0 Hz (120 steps/min) at 1.3 m/s for 1.75 m, growing with
+    // sqrt(speed) and falling with sqrt(height) (Froude scaling of natural cadence).
+    s.stride_hz = 1.0 * std::sqrt(s.speed_m_s / 1.3) * std::sqrt(kNominalHeight / s.height_m);
+    // de Leva 1996 segment lengths as fractions of stature.
+    const bool m = s.sex == "male";
+    s.thigh_m = (m ? 0.2425 : 0.2124) * s.height_m;
+    s.shank_m = (m ? 0.2493 : 0.2492) * s.height_m;
+    s.foot_m = (m ? 0.1482 : 0.1316) * s.height_m;
+    for (std::size_t d = 0; d < kNumDofs; ++d) {
+      s.offset_deg[d] = d < 3 ? 0.0 : p.offset_sd_deg * rng.Normal();
+      s.amplitude[d] = std::max(0.5, 1.0 + 0.01 * p.amplitude_sd_pct * rng.Normal());
+    }
+    for (std::size_t k = 0; k < kLimbImus.size(); ++k) {
+      const Vec3 axis(rng.Normal(), rng.Normal(), rng.Normal());
+      const double angle = DegToRad(rng.Uniform(p.misalignment_min_deg, p.misalignment_max_deg));
+      s.q_BS[k] = rfu::QuatFromAxisAngle(axis, angle);  // applied on top of the nominal mounting
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<ProtocolPhase> WalkingProtocol(const WalkingParams& p, double walking_s) {
+  std::vector<ProtocolPhase> out;
+  double t = 0;
+  auto add = [&](const char* label, double d) {
+    out.push_back({label, t, t + d});
+    t += d + p.transition_s;
+  };
+  add("static_pre", p.static_s);
+  add("functional_pre", p.functional_s);
+  add("hip_abduction_pre", p.hip_abduction_s);
+  add("walking", walking_s);
+  add("static_post", p.static_s);
+  add("functional_post", p.functional_s);
+  add("hip_abduction_post", p.hip_abduction_s);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// MotFile
+
+MotFile::MotFile(const fs::path& path) : path_(path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(fmt::format("{}: cannot open motion file", path.string()));
+  std::string line;
+  std::size_t lineno = 0;
+  bool degrees = true, header_done = false;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line == "endheader") {
+      header_done = true;
+      break;
+    }
+    if (line.rfind("inDegrees=", 0) == 0) degrees = line.substr(10) == "yes";
+  }
+  if (!header_done) throw ScenarioError(fmt::format("{}: no 'endheader' line (not an OpenSim .mot file)", path.string()));
+  if (!std::getline(in, line)) throw ScenarioError(fmt::format("{}:{}: no column names", path.string(), lineno + 1));
+  ++lineno;
+  {
+    std::istringstream names(line);
+    std::string c;
+    while (names >> c) columns_.push_back(c);
+  }
+  if (columns_.empty() || columns_.front() != "time") {
+    throw ScenarioError(fmt::format("{}:{}: the first column must be 'time'", path.string(), lineno));
+  }
+  std::vector<std::vector<double>> cols(columns_.size());
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream row(line);
+    for (std::size_t c = 0; c < columns_.size(); ++c) {
+      std::string cell;
+      double v = 0;
+      if (!(row >> cell) || !dataset::ParseNumber(cell, &v) || !std::isfinite(v)) {
+        throw ScenarioError(fmt::format("{}:{}: column '{}': value '{}' is not a finite number", path.string(), lineno,
+                                        columns_[c], cell));
+      }
+      cols[c].push_back(v);
+    }
+    if (cols[0].size() > 1 && !(cols[0].back() > cols[0][cols[0].size() - 2])) {
+      throw ScenarioError(fmt::format("{}:{}: column 'time': value {} does not increase", path.string(), lineno,
+                                      cols[0].back()));
+    }
+  }
+  if (cols[0].size() < 4) throw ScenarioError(fmt::format("{}: needs at least 4 rows, has {}", path.string(), cols[0].size()));
+  t_ = cols[0];
+  const double t0 = t_.front();
+  for (auto& t : t_) t -= t0;
+  const std::size_t n = t_.size();
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    Spline s;
+    s.y = cols[c];
+    const std::string& name = columns_[c];
+    const bool translation = name.size() > 3 && name[name.size() - 3] == '_' && name[name.size() - 2] == 't' &&
+                             (name.back() == 'x' || name.back() == 'y' || name.back() == 'z');
+    if (degrees && !translation && c > 0) {
+      for (auto& v : s.y) v = DegToRad(v);
+    }
+    // Natural cubic spline: second derivatives m with m_0 = m_{n-1} = 0 (tridiagonal solve).
+    s.m.assign(n, 0.0);
+    std::vector<double> cp(n, 0.0), dp(n, 0.0);
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+      const double h0 = t_[i] - t_[i - 1], h1 = t_[i + 1] - t_[i];
+      const double a = h0, b = 2 * (h0 + h1), cc = h1;
+      const double d = 6 * ((s.y[i + 1] - s.y[i]) / h1 - (s.y[i] - s.y[i - 1]) / h0);
+      const double denom = b - a * cp[i - 1];
+      cp[i] = cc / denom;
+      dp[i] = (d - a * dp[i - 1]) / denom;
+    }
+    for (std::size_t i = n - 2; i >= 1; --i) {
+      s.m[i] = dp[i] - cp[i] * s.m[i + 1];
+      if (i == 1) break;
+    }
+    splines_.push_back(std::move(s));
+  }
+}
+
+bool MotFile::Has(const std::string& column) const {
+  return std::find(columns_.begin(), columns_.end(), column) != columns_.end();
+}
+
+Kin1 MotFile::Eval(const std::string& column, double t) const {
+  const auto it = std::find(columns_.begin(), columns_.end(), column);
+  if (it == columns_.end()) return {};
+  const Spline& s = splines_[static_cast<std::size_t>(it - columns_.begin())];
+  t = std::clamp(t, t_.front(), t_.back());
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin());
+  i = std::clamp<std::size_t>(i, 1, t_.size() - 1);
+  const double h = t_[i] - t_[i - 1];
+  const double A = (t_[i] - t) / h, B = (t - t_[i - 1]) / h;
+  const double y0 = s.y[i - 1], y1 = s.y[i], m0 = s.m[i - 1], m1 = s.m[i];
+  Kin1 k;
+  k.q = A * y0 + B * y1 + ((A * A * A - A) * m0 + (B * B * B - B) * m1) * h * h / 6;
+  k.qd = (y1 - y0) / h + (-(3 * A * A - 1) * m0 + (3 * B * B - 1) * m1) * h / 6;
+  k.qdd = A * m0 + B * m1;
+  return k;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// WalkingMotion
+
+struct WalkingMotion::Impl {
+  Subject subject;
+  WalkingParams params;
+  std::vector<ProtocolPhase> phases;
+  Envelope walk_env{0, 0, 2.0};
+  std::vector<Envelope> calib_env;       // functional_pre, hip_abduction_pre, functional_post, hip_abduction_post
+  std::vector<bool> calib_is_functional;
+  Sines stride;                          // stride-frequency variation (RMS 1)
+  std::array<Sines, kNumDofs> amp_mod;   // amplitude variation per DoF (RMS 1)
+  std::array<const GaitCurve*, kNumDofs> curve{};
+  std::shared_ptr<MotFile> mot;
+
+  void Eval(double t, double* q, double* qd, double* qdd) const {
+    for (std::size_t d = 0; d < kNumDofs; ++d) q[d] = qd[d] = qdd[d] = 0.0;
+    // Calibration movements (Palermo et al. 2014 functional flexion; hip ab/adduction with the knee locked).
+    for (std::size_t c = 0; c < calib_env.size(); ++c) {
+      double e, de, dde, ie;
+      calib_env[c].Eval(t, &e, &de, &dde, &ie);
+      if (e == 0.0 && de == 0.0 && dde == 0.0) continue;
+      const double tau = t - calib_env[c].a;
+      const double om = 2 * rfu::kPi * 0.4;
+      // p(t) = A (1 - cos om tau): a flexion from neutral and back, 0.4 Hz.
+      auto add = [&](std::size_t d, double amp_rad, bool one_minus_cos) {
+        const double p = one_minus_cos ? amp_rad * (1 - std::cos(om * tau)) : amp_rad * std::sin(om * tau);
+        const double dp = one_minus_cos ? amp_rad * om * std::sin(om * tau) : amp_rad * om * std::cos(om * tau);
+        const double ddp = one_minus_cos ? amp_rad * om * om * std::cos(om * tau) : -amp_rad * om * om * std::sin(om * tau);
+        q[d] += e * p;
+        qd[d] += de * p + e * dp;
+        qdd[d] += dde * p + 2 * de * dp + e * ddp;
+      };
+      if (calib_is_functional[c]) {
+        add(Dof("hip_flexion"), DegToRad(15), true);     // 0..30 deg
+        add(Dof("knee_flexion"), -DegToRad(30), true);   // knee flexion 0..60 deg (qpos = -flexion)
+        add(Dof("ankle_flexion"), DegToRad(10), false);  // +-10 deg
+      } else {
+        add(Dof("hip_adduction"), -DegToRad(10), true);  // abduction 0..20 deg, knee locked
+      }
+    }
+    // Walking.
+    double e, de, dde, ie;
+    walk_env.Eval(t, &e, &de, &dde, &ie);
+    if (e == 0.0 && de == 0.0 && dde == 0.0 && ie == 0.0) return;
+    const double tau = t - walk_env.a;
+    if (mot) {
+      EvalMot(tau, e, de, dde, q, qd, qdd);
+      return;
+    }
+    // Stride phase with slowly varying frequency: phi' = 2 pi f (1 + eps v(t)).
+    const double eps = 0.01 * params.stride_variability_pct;
+    double v, dv, ddv, iv, v0, dv0, ddv0, iv0;
+    stride.Eval(t, &v, &dv, &ddv, &iv);
+    stride.Eval(walk_env.a, &v0, &dv0, &ddv0, &iv0);
+    const double w = 2 * rfu::kPi * subject.stride_hz;
+    const double phi = w * (tau + eps * (iv - iv0));  // integral of the frequency since walking started
+    const double dphi = w * (1 + eps * v);
+    const double ddphi = w * eps * dv;
+    constexpr double kAmpVar = 0.03;  // stride-to-stride amplitude variation, 1 sigma
+    for (std::size_t d = 3; d < kNumDofs; ++d) {
+      const GaitCurve* c = curve[d];
+      const CurveValue f = EvalCurve(*c, phi);
+      double a, da, dda, ia;
+      amp_mod[d].Eval(t, &a, &da, &dda, &ia);
+      const double A = subject.amplitude[d] * (1 + kAmpVar * a);
+      const double dA = subject.amplitude[d] * kAmpVar * da;
+      const double ddA = subject.amplitude[d] * kAmpVar * dda;
+      const double sign = kLimbDofs[d] == std::string_view("knee_flexion") ? -1.0 : 1.0;
+      const double a0 = c->coef_deg[0];
+      // g = a0 + offset + A (F - a0) [deg], then radians (and the knee's sign).
+      const double g = sign * DegToRad(a0 + subject.offset_deg[d] + A * (f.f - a0));
+      const double dg = sign * DegToRad(dA * (f.f - a0) + A * f.df * dphi);
+      const double ddg = sign * DegToRad(ddA * (f.f - a0) + 2 * dA * f.df * dphi + A * (f.ddf * dphi * dphi + f.df * ddphi));
+      q[d] += e * g;
+      qd[d] += de * g + e * dg;
+      qdd[d] += dde * g + 2 * de * dg + e * ddg;
+    }
+    // Pelvis translation: vertical (2 per stride), lateral (1 per stride), fore-aft (2 per stride), plus the
+    // progression overground.
+    struct Osc {
+      std::size_t dof;
+      double amp_m, harmonic, phase, mean_m;
+    };
+    const Osc osc[] = {{Dof("pelvis_tz"), 0.012, 2, 0.0, -0.02},
+                       {Dof("pelvis_ty"), 0.02, 1, 0.0, 0.0},
+                       {Dof("pelvis_tx"), 0.01, 2, 1.0, 0.0}};
+    const double scale = subject.height_m / kNominalHeight;
+    for (const auto& o : osc) {
+      const double arg = o.harmonic * phi + o.phase;
+      const double g = scale * (o.mean_m + o.amp_m * std::cos(arg));
+      const double dg = -scale * o.amp_m * std::sin(arg) * o.harmonic * dphi;
+      const double ddg = -scale * o.amp_m * (std::cos(arg) * o.harmonic * o.harmonic * dphi * dphi +
+                                             std::sin(arg) * o.harmonic * ddphi);
+      q[o.dof] += e * g;
+      qd[o.dof] += de * g + e * dg;
+      qdd[o.dof] += dde * g + 2 * de * dg + e * ddg;
+    }
+    if (params.mode == "overground") {
+      const std::size_t x = Dof("pelvis_tx");
+      q[x] += subject.speed_m_s * ie;
+      qd[x] += subject.speed_m_s * e;
+      qdd[x] += subject.speed_m_s * de;
+    }
+  }
+
+  void EvalMot(double tau, double e, double de, double dde, double* q, double* qd, double* qdd) const {
+    struct Map {
+      const char* column;
+      const char* dof;
+      double sign;
+      bool relative;  // translations relative to the first row
+    };
+    static const Map kMap[] = {
+        {"pelvis_tilt", "pelvis_tilt", 1, false},       {"pelvis_list", "pelvis_list", 1, false},
+        {"pelvis_rotation", "pelvis_rotation", 1, false}, {"pelvis_tx", "pelvis_tx", 1, true},
+        {"pelvis_ty", "pelvis_tz", 1, true},            {"pelvis_tz", "pelvis_ty", -1, true},
+        {"hip_flexion_r", "hip_flexion", 1, false},     {"hip_adduction_r", "hip_adduction", 1, false},
+        {"hip_rotation_r", "hip_rotation", 1, false},   {"knee_angle_r", "knee_flexion", 1, false},
+        {"ankle_angle_r", "ankle_flexion", 1, false},   {"subtalar_angle_r", "ankle_adduction", 1, false},
+    };
+    for (const auto& m : kMap) {
+      if (!mot->Has(m.column)) continue;
+      Kin1 k = mot->Eval(m.column, tau);
+      if (m.relative) k.q -= mot->Eval(m.column, 0.0).q;
+      const std::size_t d = Dof(m.dof);
+      const double g = m.sign * k.q, dg = m.sign * k.qd, ddg = m.sign * k.qdd;
+      q[d] += e * g;
+      qd[d] += de * g + e * dg;
+      qdd[d] += dde * g + 2 * de * dg + e * ddg;
+    }
+  }
+};
+
+WalkingMotion::WalkingMotion(const Subject& subject, const WalkingParams& params, double walking_s, std::uint64_t seed) {
+  auto impl = std::make_shared<Impl>();
+  impl->subject = subject;
+  impl->params = params;
+  if (!params.motion_file.empty()) {
+    impl->mot = std::make_shared<MotFile>(params.motion_file);
+    walking_s = impl->mot->duration_s();
+  }
+  phases_ = WalkingProtocol(params, walking_s);
+  impl->phases = phases_;
+  for (const auto& p : phases_) {
+    if (p.label == "walking") impl->walk_env = {p.t_start_s, p.t_end_s, std::min(2.0, 0.25 * (p.t_end_s - p.t_start_s))};
+    const bool functional = p.label.rfind("functional", 0) == 0;
+    const bool abduction = p.label.rfind("hip_abduction", 0) == 0;
+    if (functional || abduction) {
+      impl->calib_env.push_back({p.t_start_s, p.t_end_s, std::min(1.0, 0.25 * (p.t_end_s - p.t_start_s))});
+      impl->calib_is_functional.push_back(functional);
+    }
+  }
+  Rng rng(seed);
+  impl->stride = Sines::Draw(rng, 4, 0.01, 0.1);
+  for (auto& m : impl->amp_mod) m = Sines::Draw(rng, 3, 0.05, 0.3);
+  for (std::size_t d = 3; d < kNumDofs; ++d) {
+    const std::string_view name = kLimbDofs[d];
+    if (name == "ankle_adduction") impl->curve[d] = &kAnkleAdduction;
+    else if (name == "ankle_rotation") impl->curve[d] = &kAnkleRotation;
+    else impl->curve[d] = &NormativeGaitCurve(name);
+  }
+  impl_ = impl;
+}
+
+void WalkingMotion::Eval(double t, double* q, double* qd, double* qdd) const { impl_->Eval(t, q, qd, qdd); }
+
+// ---------------------------------------------------------------------------------------------------------
+// Generation
+
+namespace {
+
+// A copy of the nominal model scaled to the subject and with the subject's IMU mountings.
+MjModelPtr SubjectModel(const mjModel* base, const fs::path& file, const Subject& s,
+                        std::array<Quat, kLimbImus.size()>* q_BS_out) {
+  MjModelPtr m(mj_copyModel(nullptr, base));
+  const double k = s.height_m / kNominalHeight;
+  const double kt = s.thigh_m / kNominalThigh, ks = s.shank_m / kNominalShank, kf = s.foot_m / kNominalFoot;
+  auto body = [&](const char* name) { return RequireId(m.get(), file, mjOBJ_BODY, name); };
+  const int pelvis = body("pelvis"), thigh = body("thigh"), shank = body("shank"), foot = body("foot");
+  // Hip joint centre offset scales with stature; the knee and ankle sit at the end of their segments.
+  for (int i = 0; i < 3; ++i) m->body_pos[3 * thigh + i] *= k;
+  m->body_pos[3 * shank + 1] = -s.thigh_m;
+  m->body_pos[3 * foot + 1] = -s.shank_m;
+  const double ankle_height = 0.039 * s.height_m;
+  m->body_pos[3 * pelvis + 2] = -m->body_pos[3 * thigh + 1] + s.thigh_m + s.shank_m + ankle_height;
+  for (std::size_t i = 0; i < kLimbImus.size(); ++i) {
+    const int sid = RequireId(m.get(), file, mjOBJ_SITE, kImuSites[i]);
+    const double along = i == 1 ? kt : i == 2 ? ks : i == 3 ? kf : k;  // along the segment's long axis
+    m->site_pos[3 * sid + 0] *= i == 3 ? kf : k;
+    m->site_pos[3 * sid + 1] *= i == 3 ? k : along;
+    m->site_pos[3 * sid + 2] *= k;
+    const Quat nominal(m->site_quat[4 * sid], m->site_quat[4 * sid + 1], m->site_quat[4 * sid + 2],
+                       m->site_quat[4 * sid + 3]);  // MuJoCo stores w, x, y, z
+    const Quat q_BS = (nominal * s.q_BS[i]).normalized();
+    m->site_quat[4 * sid] = q_BS.w();
+    m->site_quat[4 * sid + 1] = q_BS.x();
+    m->site_quat[4 * sid + 2] = q_BS.y();
+    m->site_quat[4 * sid + 3] = q_BS.z();
+    (*q_BS_out)[i] = q_BS;
+  }
+  return m;
+}
+
+}  // namespace
+
+void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir, const GenerateOptions& options) {
+  for (const auto& a : sc.imu.attached) {
+    if (std::find(kLimbImus.begin(), kLimbImus.end(), a.imu) == kLimbImus.end()) {
+      throw ScenarioError(fmt::format("{}: field 'imu.attached.{}': no such IMU (the limb has pelvis, thigh, shank, foot)",
+                                      sc.file.string(), a.imu));
+    }
+  }
+  const MjModelPtr base = LoadModel(sc.model);
+  std::array<int, kNumDofs> qadr{};
+  for (std::size_t d = 0; d < kNumDofs; ++d) {
+    qadr[d] = base->jnt_qposadr[RequireId(base.get(), sc.model, mjOBJ_JOINT, kLimbDofs[d])];
+  }
+  if (base->nv != static_cast<int>(kNumDofs)) {
+    throw ModelError(fmt::format("{}: expected {} degrees of freedom, found {}", sc.model.string(), kNumDofs, base->nv));
+  }
+  if (!sc.walking.motion_file.empty()) MotFile check(sc.walking.motion_file);  // fail early, before any output
+  dataset::StagedDir staged(out_dir, options.overwrite);
+  const std::vector<Subject> subjects = MakePopulation(sc.subjects, sc.walking, DeriveSeed(sc.seed, "population"));
+  const MagneticField field(sc.field);
+  const int n_trials = sc.subjects * sc.trials;
+  std::vector<nlohmann::json> trial_json(static_cast<std::size_t>(n_trials));
+  std::vector<std::array<Quat, kLimbImus.size()>> mountings(subjects.size());
+  std::mutex progress_mutex;
+  int done = 0;
+  const std::vector<std::string> angle_cols = JointAngleColumns();
+
+  ParallelFor(n_trials, options.jobs, [&](int k) {
+    const std::size_t si = static_cast<std::size_t>(k / sc.trials);
+    const int ti = k % sc.trials;
+    const Subject& subj = subjects[si];
+    const std::string id = fmt::format("{}_t{}", subj.id, ti + 1);
+    const std::uint64_t trial_seed = DeriveSeed(sc.seed, id);
+    std::array<Quat, kLimbImus.size()> q_BS;
+    const MjModelPtr model = SubjectModel(base.get(), sc.model, subj, &q_BS);
+    if (ti == 0) mountings[si] = q_BS;
+    const WalkingMotion motion(subj, sc.walking, sc.duration_s, DeriveSeed(trial_seed, "motion"));
+
+    TrialSpec spec;
+    spec.model = model.get();
+    spec.model_file = sc.model;
+    spec.errors = sc.imu.errors;
+    spec.field = &field;
+    spec.duration_s = motion.duration_s();
+    spec.period_s = sc.imu.sample_period_ms * 1e-3;
+    for (std::size_t i = 0; i < kLimbImus.size(); ++i) {
+      const std::string name = kLimbImus[i];
+      TrialImu imu{name, kImuSites[i], DeriveSeed(sc.seed, fmt::format("device/{}/{}", subj.id, name)),
+                   DeriveSeed(trial_seed, "imu/" + name), Vec3::Zero()};
+      for (const auto& a : sc.imu.attached) {
+        if (a.imu == name) imu.attached_uT += a.FieldAtSensor_uT();
+      }
+      spec.imus.push_back(imu);
+    }
+    spec.state = [&](double t, double* q, double* qd, double* qdd) {
+      std::array<double, kNumDofs> a{}, b{}, c{};
+      motion.Eval(t, a.data(), b.data(), c.data());
+      for (std::size_t d = 0; d < kNumDofs; ++d) {
+        const auto i = static_cast<std::size_t>(qadr[d]);
+        q[i] = a[d];
+        qd[i] = b[d];
+        qdd[i] = c[d];
+      }
+    };
+    spec.angle_columns = angle_cols;
+    spec.angles = [&](const double* q, double* out) {
+      const std::size_t first = Dof("hip_flexion");
+      for (std::size_t j = 0; j < 9; ++j) {
+        const double v = rfu::RadToDeg(q[static_cast<std::size_t>(qadr[first + j])]);
+        out[j] = kLimbDofs[first + j] == std::string_view("knee_flexion") ? -v : v;  // clinical knee flexion
+      }
+    };
+    const fs::path dir = staged.path() / "trials" / id;
+    const TrialOutput written = WriteTrial(spec, dir);
+    std::vector<dataset::Phase> phases;
+    for (const auto& p : motion.phases()) phases.push_back({p.label, p.t_start_s, p.t_end_s});
+    dataset::WritePhases(dir / "phases.csv", phases);
+    trial_json[static_cast<std::size_t>(k)] = {{"id", id},
+                                              {"subject", subj.id},
+                                              {"index", ti},
+                                              {"seed", trial_seed},
+                                              {"duration_s", motion.duration_s()},
+                                              {"imu_samples", written.imu_samples},
+                                              {"imu_sample_period_s", spec.period_s},
+                                              {"devices", written.devices}};
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    if (options.progress) options.progress(done, n_trials);
+  });
+
+  nlohmann::json subj_json = nlohmann::json::array();
+  for (std::size_t i = 0; i < subjects.size(); ++i) {
+    const Subject& s = subjects[i];
+    nlohmann::json mount = nlohmann::json::object();
+    for (std::size_t k = 0; k < kLimbImus.size(); ++k) {
+      mount[kLimbImus[k]] = {{"segment", kImuBodies[k]},
+                             {"q_SB", QuatJson(mountings[i][k].conjugate())},
+                             {"misalignment_deg", rfu::RadToDeg(rfu::RotationAngle(s.q_BS[k]))}};
+    }
+    subj_json.push_back({{"id", s.id},           {"sex", s.sex},         {"age_years", s.age_years},
+                         {"height_m", s.height_m}, {"mass_kg", s.mass_kg}, {"speed_m_s", s.speed_m_s},
+                         {"stride_hz", s.stride_hz}, {"thigh_m", s.thigh_m}, {"shank_m", s.shank_m},
+                         {"foot_m", s.foot_m},       {"mountings", mount}});
+  }
+  nlohmann::json imus = nlohmann::json::array();
+  for (std::size_t k = 0; k < kLimbImus.size(); ++k) {
+    imus.push_back({{"name", kLimbImus[k]}, {"site", kImuSites[k]}, {"body", kImuBodies[k]}});
+  }
+  nlohmann::json manifest = {
+      {"format", dataset::kFormatName},
+      {"format_version", dataset::kFormatVersion},
+      {"complete", true},
+      {"software", {{"name", "rfulab"}, {"version", rfulab::kVersion}, {"mujoco", mj_versionString()}}},
+      {"conventions", dataset::ConventionsJson()},
+      {"units", dataset::UnitsJson()},
+      {"scenario", sc.ToJson()},
+      {"seeds", {{"scenario", sc.seed}, {"derivation", "trial seed = DeriveSeed(scenario seed, trial id); devices = "
+                                                       "DeriveSeed(scenario seed, device/<subject>/<imu>)"}}},
+      {"model", {{"name", "lower_limb"}, {"file", sc.model.filename().string()},
+                 {"scaling", "body_pos and site_pos of the compiled model scaled per subject (de Leva 1996)"}}},
+      {"imus", imus},
+      {"pairs", {{{"joint", "hip"}, {"proximal", "pelvis"}, {"distal", "thigh"}},
+                 {{"joint", "knee"}, {"proximal", "thigh"}, {"distal", "shank"}},
+                 {{"joint", "ankle"}, {"proximal", "shank"}, {"distal", "foot"}}}},
+      {"subjects", subj_json},
+      {"trials", trial_json},
+  };
+  dataset::WriteJsonFile(staged.path() / "manifest.json", manifest);
+  staged.Commit();
+}
+
+}  // namespace simgen

@@ -1,0 +1,292 @@
+// Walking: the hinge angles are exactly the ISB joint angles, the signals are the derivatives of the poses,
+// the motion looks like gait, the population and protocol are the paper's, and a user's .mot file drives it.
+
+#include <fstream>
+#include <iterator>
+
+#include "dataset/dataset.h"
+#include "rfu/euler.h"
+#include "rfulab/version.h"
+#include "simgen/generate.h"
+#include "simgen/mujoco_model.h"
+#include "simgen/scenario.h"
+#include "simgen/walking.h"
+#include "test_util.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using rfu::Quat;
+using rfu::Vec3;
+
+const fs::path kModel = fs::path(rfulab::kModelsDir) / "lower_limb.xml";
+constexpr std::size_t kN = simgen::kLimbDofs.size();
+
+simgen::Scenario Quick(const rfutest::TempDir& dir, const std::string& extra = "",
+                       const std::string& walking_extra = "") {
+  std::ofstream(dir / "w.yaml") << "kind: walking\nseed: 4\nsubjects: 2\ntrials: 1\nduration_s: 12\n"
+                                   "field: {preset: plates_treadmill}\n"
+                                   "walking: {static_s: 2, functional_s: 6, hip_abduction_s: 5, transition_s: 1"
+                                << walking_extra << "}\n"
+                                << extra;
+  return simgen::LoadScenario(dir / "w.yaml");
+}
+
+class WalkingModel : public ::testing::Test {
+ protected:
+  WalkingModel()
+      : model_(simgen::LoadModel(kModel)),
+        ks_(model_.get(), kModel, {"pelvis_imu", "thigh_imu", "shank_imu", "foot_imu"}) {
+    // kLimbDofs is the model's joint order, one qpos per joint.
+    for (std::size_t d = 0; d < kN; ++d) {
+      const int j = mj_name2id(model_.get(), mjOBJ_JOINT, simgen::kLimbDofs[d]);
+      EXPECT_EQ(model_->jnt_qposadr[j], static_cast<int>(d));
+    }
+  }
+  Quat BodyQuat(const char* name) {
+    const int b = mj_name2id(model_.get(), mjOBJ_BODY, name);
+    const double* q = ks_.data()->xquat + 4 * b;
+    return Quat(q[0], q[1], q[2], q[3]);
+  }
+  simgen::MjModelPtr model_;
+  simgen::KinematicSensors ks_;
+};
+
+TEST_F(WalkingModel, NullPoseHasIsbSegmentFramesFacingPlusX) {
+  std::array<double, kN> z{};
+  ks_.Evaluate(z.data(), z.data(), z.data());
+  // Segment X anterior = +x_W (walking direction), Y superior = +z_W, Z right = -y_W.
+  const rfu::Mat3 R = BodyQuat("thigh").toRotationMatrix();
+  EXPECT_TRUE(rfutest::VecNear(R.col(0), Vec3::UnitX(), 1e-12));
+  EXPECT_TRUE(rfutest::VecNear(R.col(1), Vec3::UnitZ(), 1e-12));
+  EXPECT_TRUE(rfutest::VecNear(R.col(2), -Vec3::UnitY(), 1e-12));
+  // Standing IMUs read +g along their "up" axis: thigh and shank x_S point down (-9.81), foot z_S up.
+  EXPECT_NEAR(ks_.Site(1).acc.x(), -9.81, 1e-9);
+  EXPECT_NEAR(ks_.Site(3).acc.z(), 9.81, 1e-9);
+}
+
+TEST_F(WalkingModel, HingeAnglesAreExactlyTheIsbJointAngles) {
+  simgen::WalkingParams p;
+  const auto subjects = simgen::MakePopulation(1, p, 3);
+  const simgen::WalkingMotion motion(subjects[0], p, 30, 5);
+  for (const double t : {33.0, 40.1, 47.77, 52.3}) {  // inside the walking phase
+    std::array<double, kN> q{}, qd{}, qdd{};
+    motion.Eval(t, q.data(), qd.data(), qdd.data());
+    ks_.Evaluate(q.data(), qd.data(), qdd.data());
+    const struct {
+      rfu::Joint joint;
+      const char *prox, *dist;
+      std::size_t first;
+    } joints[] = {{rfu::Joint::kHip, "pelvis", "thigh", 6}, {rfu::Joint::kKnee, "thigh", "shank", 9},
+                  {rfu::Joint::kAnkle, "shank", "foot", 12}};
+    for (const auto& j : joints) {
+      const Quat q_BpBd = BodyQuat(j.prox).conjugate() * BodyQuat(j.dist);
+      const rfu::JointAngles a = rfu::JointAnglesFromQuat(j.joint, q_BpBd);
+      const double sign = j.joint == rfu::Joint::kKnee ? -1.0 : 1.0;  // knee qpos = -flexion
+      EXPECT_NEAR(a.flexion_rad, sign * q[j.first], 1e-9) << t;
+      EXPECT_NEAR(a.adduction_rad, q[j.first + 1], 1e-9) << t;
+      EXPECT_NEAR(a.rotation_rad, q[j.first + 2], 1e-9) << t;
+    }
+  }
+}
+
+// Central differences, h = 1e-4 s: truncation ~ h^2 |jerk| and rounding ~ eps |p| / h^2 stay below these.
+TEST_F(WalkingModel, GyroAndAccelerometerMatchFiniteDifferencesOfPoses) {
+  simgen::WalkingParams p;
+  p.mode = "overground";
+  const auto subjects = simgen::MakePopulation(1, p, 8);
+  const simgen::WalkingMotion motion(subjects[0], p, 20, 9);
+  constexpr double h = 1e-4, kGyroTol = 1e-5, kAccTol = 2e-3;
+  auto at = [&](double t) {
+    std::array<double, kN> q{}, qd{}, qdd{};
+    motion.Eval(t, q.data(), qd.data(), qdd.data());
+    ks_.Evaluate(q.data(), qd.data(), qdd.data());
+  };
+  // Calibration movements, gait initiation and steady walking.
+  for (const double t : {7.3, 9.9, 24.0, 33.5, 39.2, 47.1}) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      at(t - h);
+      const auto a = ks_.Site(i);
+      at(t + h);
+      const auto b = ks_.Site(i);
+      at(t);
+      const auto c = ks_.Site(i);
+      const Vec3 w = rfu::RotationVector(a.q_WS.conjugate() * b.q_WS) / (2 * h);
+      EXPECT_TRUE(rfutest::VecNear(c.gyr, w, kGyroTol)) << "site " << i << " t " << t;
+      const Vec3 acc_W = (b.p_WS_W - 2 * c.p_WS_W + a.p_WS_W) / (h * h);
+      EXPECT_TRUE(rfutest::VecNear(c.acc, c.q_WS.conjugate() * (acc_W - Vec3(0, 0, -9.81)), kAccTol))
+          << "site " << i << " t " << t;
+    }
+  }
+}
+
+TEST(Walking, PopulationMatchesThePaper) {
+  simgen::WalkingParams p;
+  const auto s = simgen::MakePopulation(10, p, 1);
+  ASSERT_EQ(s.size(), 10u);
+  int males = 0;
+  for (const auto& x : s) {
+    males += x.sex == "male";
+    EXPECT_GE(x.age_years, 20);
+    EXPECT_LE(x.age_years, 30);
+    EXPECT_GE(x.height_m, 1.55);
+    EXPECT_LE(x.height_m, 1.84);
+    EXPECT_GE(x.mass_kg, 50.0);
+    EXPECT_LE(x.mass_kg, 90.0);
+    for (const auto& q : x.q_BS) {
+      EXPECT_GE(rfu::RadToDeg(rfu::RotationAngle(q)), 3.0 - 1e-9);
+      EXPECT_LE(rfu::RadToDeg(rfu::RotationAngle(q)), 15.0 + 1e-9);
+    }
+  }
+  EXPECT_EQ(males, 7);
+  EXPECT_EQ(simgen::MakePopulation(10, p, 1)[4].height_m, s[4].height_m);  // seeded
+}
+
+TEST(Walking, GeneratedDatasetLooksLikeGaitAndFollowsTheProtocol) {
+  rfutest::TempDir dir;
+  simgen::GenerateDataset(Quick(dir), dir / "d");
+  const auto m = dataset::ReadManifest(dir / "d");
+  ASSERT_EQ(m.trials.size(), 2u);
+  const auto trial = dataset::ReadTrial(m, m.trials[0]);
+  std::vector<std::string> labels;
+  for (const auto& p : trial.phases) labels.push_back(p.label);
+  EXPECT_EQ(labels, (std::vector<std::string>{"static_pre", "functional_pre", "hip_abduction_pre", "walking",
+                                              "static_post", "functional_post", "hip_abduction_post"}));
+  const auto& walk = trial.phases[3];
+  const auto& t = trial.angles.Col("t_s");
+  auto range = [&](const std::string& col, double a, double b) {
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] < a || t[i] > b) continue;
+      lo = std::min(lo, trial.angles.Col(col)[i]);
+      hi = std::max(hi, trial.angles.Col(col)[i]);
+    }
+    return std::pair{lo, hi};
+  };
+  const double a = walk.t_start_s + 3, b = walk.t_end_s - 3;  // steady walking
+  const auto hip = range("hip_flexion_deg", a, b), knee = range("knee_flexion_deg", a, b),
+             ankle = range("ankle_flexion_deg", a, b);
+  // Normal gait (SIMULATION.md §2): hip ROM ~40 deg, knee ~0-60 deg, ankle ~-20..+12 deg.
+  EXPECT_NEAR(hip.second - hip.first, 40, 10);
+  EXPECT_GT(knee.second, 45);
+  EXPECT_LT(knee.first, 15);
+  EXPECT_NEAR(ankle.second - ankle.first, 22, 10);
+  // Shank gyro peak (norm) roughly 300-400 deg/s and |acc| roughly 4-20 m/s^2 during walking.
+  const auto& shank = trial.imu.at("shank").imu;
+  double peak = 0, acc_lo = 1e9, acc_hi = 0;
+  for (std::size_t i = 0; i < shank.size(); ++i) {
+    if (shank.t_s[i] < a || shank.t_s[i] > b) continue;
+    peak = std::max(peak, rfu::RadToDeg(shank.gyr[i].norm()));
+    acc_lo = std::min(acc_lo, shank.acc[i].norm());
+    acc_hi = std::max(acc_hi, shank.acc[i].norm());
+  }
+  EXPECT_GT(peak, 250);
+  EXPECT_LT(peak, 450);
+  EXPECT_GT(acc_lo, 3);
+  EXPECT_LT(acc_hi, 25);
+  // Hip ab/adduction with the knee locked: the knee stays straight, the hip abducts.
+  const auto& abd = trial.phases[2];
+  const auto knee_abd = range("knee_flexion_deg", abd.t_start_s, abd.t_end_s);
+  const auto hip_abd = range("hip_adduction_deg", abd.t_start_s, abd.t_end_s);
+  EXPECT_NEAR(knee_abd.first, 0, 1e-9);
+  EXPECT_NEAR(knee_abd.second, 0, 1e-9);
+  EXPECT_LT(hip_abd.first, -15);
+  // Static: every angle zero.
+  for (const auto& col : simgen::JointAngleColumns()) {
+    const auto r = range(col, trial.phases[0].t_start_s, trial.phases[0].t_end_s);
+    EXPECT_EQ(r.first, 0.0);
+    EXPECT_EQ(r.second, 0.0);
+  }
+}
+
+TEST(Walking, TrueMountingsAndThePlatesFieldAreRecorded) {
+  rfutest::TempDir dir;
+  simgen::GenerateDataset(Quick(dir, "imu: {preset: ideal}\n"), dir / "d");
+  const auto m = dataset::ReadManifest(dir / "d");
+  const auto& subj = m.json.at("subjects")[0];
+  ASSERT_TRUE(subj.at("mountings").contains("shank"));
+  const auto& q = subj.at("mountings").at("shank").at("q_SB");
+  const Quat q_SB = rfu::QuatFromWxyz(q[0], q[1], q[2], q[3]);
+  // At the static pose the segment frame is W-aligned up to the ISB turn: q_WB = Rx(90 deg). Hence the true
+  // q_WS from the truth file must equal q_WB * q_SB*.
+  const auto trial = dataset::ReadTrial(m, m.trials[0]);
+  const auto& tr = trial.truth.at("shank");
+  const Quat q_WS = rfu::QuatFromWxyz(tr.Col("q_WS_qw")[0], tr.Col("q_WS_qx")[0], tr.Col("q_WS_qy")[0], tr.Col("q_WS_qz")[0]);
+  const Quat q_WB = rfu::QuatFromAxisAngle(Vec3::UnitX(), M_PI / 2);
+  EXPECT_TRUE(rfutest::SameRotation(q_WS, q_WB * q_SB.conjugate(), 1e-9));
+  const double mis = subj.at("mountings").at("shank").at("misalignment_deg").get<double>();
+  EXPECT_GE(mis, 3.0 - 1e-9);
+  EXPECT_LE(mis, 15.0 + 1e-9);
+  // With plates beside the treadmill the field at the shank changes as the leg swings.
+  const auto& walk = trial.phases[3];
+  double lo = 1e9, hi = 0;
+  for (std::size_t i = 0; i < tr.rows(); ++i) {
+    if (tr.Col("t_s")[i] < walk.t_start_s + 2 || tr.Col("t_s")[i] > walk.t_end_s - 2) continue;
+    const double n = Vec3(tr.Col("mag_true_x_uT")[i], tr.Col("mag_true_y_uT")[i], tr.Col("mag_true_z_uT")[i]).norm();
+    lo = std::min(lo, n);
+    hi = std::max(hi, n);
+  }
+  EXPECT_GT(hi - lo, 2.0);  // uT
+}
+
+TEST(Walking, OutputIsByteIdenticalForAnyNumberOfJobs) {
+  rfutest::TempDir dir;
+  const auto sc = Quick(dir);
+  simgen::GenerateOptions one, two;
+  one.jobs = 1;
+  two.jobs = 2;
+  simgen::GenerateDataset(sc, dir / "a", one);
+  simgen::GenerateDataset(sc, dir / "b", two);
+  for (const auto& e : fs::recursive_directory_iterator(dir / "a")) {
+    if (!e.is_regular_file()) continue;
+    const auto rel = fs::relative(e.path(), dir / "a");
+    std::ifstream fa(e.path(), std::ios::binary), fb(dir / "b" / rel, std::ios::binary);
+    const std::string sa(std::istreambuf_iterator<char>(fa), {}), sb(std::istreambuf_iterator<char>(fb), {});
+    EXPECT_EQ(sa, sb) << rel;
+  }
+}
+
+TEST(Walking, AnOpenSimMotFileDrivesTheWalkingPhase) {
+  rfutest::TempDir dir;
+  {
+    std::ofstream mot(dir / "walk.mot");
+    mot << "test\nversion=1\nnRows=301\nnColumns=3\ninDegrees=yes\nendheader\n";
+    mot << "time\thip_flexion_r\tknee_angle_r\n";
+    for (int i = 0; i <= 300; ++i) {
+      const double t = 0.01 * i;
+      mot << t << '\t' << 20 * std::sin(2 * M_PI * t) << '\t' << -30 * (1 - std::cos(2 * M_PI * t)) << '\n';
+    }
+  }
+  simgen::GenerateDataset(Quick(dir, "", ", motion_file: walk.mot"), dir / "d");
+  const auto m = dataset::ReadManifest(dir / "d");
+  const auto trial = dataset::ReadTrial(m, m.trials[0]);
+  const auto& walk = trial.phases[3];
+  EXPECT_NEAR(walk.t_end_s - walk.t_start_s, 3.0, 1e-12);  // the file's duration
+  const auto& t = trial.angles.Col("t_s");
+  int checked = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double tau = t[i] - walk.t_start_s;
+    if (tau < 0.8 || tau > 2.2) continue;  // outside the start/end ramps (0.75 s each for a 3-s file)
+    // Spline interpolation of 100-Hz samples of a 1-Hz sinusoid: error ~ (2 pi f h)^4 / 384 of the amplitude.
+    EXPECT_NEAR(trial.angles.Col("hip_flexion_deg")[i], 20 * std::sin(2 * M_PI * tau), 1e-3);
+    EXPECT_NEAR(trial.angles.Col("knee_flexion_deg")[i], 30 * (1 - std::cos(2 * M_PI * tau)), 1e-3);
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+}
+
+TEST(Walking, BadMotFilesAreRejectedWithFileAndLine) {
+  rfutest::TempDir dir;
+  std::ofstream(dir / "bad.mot") << "x\nendheader\ntime\thip_flexion_r\n0\t1\n0.1\tabc\n";
+  try {
+    simgen::MotFile f(dir / "bad.mot");
+    FAIL();
+  } catch (const simgen::ScenarioError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("bad.mot:5"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("abc"));
+  }
+  std::ofstream(dir / "nohdr.mot") << "time\thip\n";
+  EXPECT_THROW(simgen::MotFile(dir / "nohdr.mot"), simgen::ScenarioError);
+}
+
+}  // namespace
