@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"complementary", "truth"}));
   study->add_flag("--overwrite", overwrite, "replace an existing output directory");
   study->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
+  study->add_option("--jobs", jobs, "worker threads (default: all cores; the output is the same for any value)")
+      ->check(CLI::Range(0, 1024));
 
   try {
     app.parse(argc, argv);
@@ -87,7 +89,12 @@ int main(int argc, char** argv) {
       opts.progress = [](int d, int t) { Progress("generate", d, t); };
       opts.jobs = jobs;
       simgen::GenerateDataset(sc, out_dir, opts);
-      std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials, sc.duration_s);
+      if (sc.kind == "walking") {
+        std::cout << fmt::format("wrote dataset {} ({} subjects x {} trials, {} s of walking each)\n", out_dir,
+                                 sc.subjects, sc.trials, sc.duration_s);
+      } else {
+        std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials, sc.duration_s);
+      }
       return 0;
     }
     if (study->parsed()) {
@@ -100,6 +107,7 @@ int main(int argc, char** argv) {
       dataset::StagedDir staged(out_dir, overwrite);
       simgen::GenerateOptions opts;
       opts.progress = [](int d, int t) { Progress("generate", d, t); };
+      opts.jobs = jobs;
       simgen::GenerateGimbalDataset(sc, staged.path() / "dataset", opts);
       eval::GimbalStudyOptions so;
       so.filter.name = filter.empty() ? sc.analysis.filter : filter;

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "dataset/dataset.h"
@@ -150,12 +151,18 @@ void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir, const Ge
   }
 
   nlohmann::json trials = nlohmann::json::array();
-  for (int k = 0; k < sc.trials; ++k) {
+  std::vector<nlohmann::json> per_trial(static_cast<std::size_t>(sc.trials));
+  std::mutex progress_mutex;
+  int done = 0;
+  ParallelFor(sc.trials, options.jobs, [&](int k) {
     const std::string id = fmt::format("trial{:02d}", k + 1);
     const std::uint64_t trial_seed = DeriveSeed(sc.seed, id);
-    trials.push_back(SimulateTrial(sc, m, staged.path() / "trials" / id, k, trial_seed).json);
-    if (options.progress) options.progress(k + 1, sc.trials);
-  }
+    per_trial[static_cast<std::size_t>(k)] = SimulateTrial(sc, m, staged.path() / "trials" / id, k, trial_seed).json;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    if (options.progress) options.progress(done, sc.trials);
+  });
+  for (auto& t : per_trial) trials.push_back(std::move(t));
 
   nlohmann::json manifest = {
       {"format", dataset::kFormatName},

@@ -39,11 +39,14 @@ std::vector<fs::path> Files(const fs::path& root) {
   return out;
 }
 
-TEST(GimbalGenerate, SameSeedGivesByteIdenticalDatasetsOtherSeedDiffers) {
+TEST(GimbalGenerate, SameSeedGivesByteIdenticalDatasetsForAnyJobsOtherSeedDiffers) {
   rfutest::TempDir dir;
   auto sc = Tiny(dir);
-  simgen::GenerateGimbalDataset(sc, dir / "a");
-  simgen::GenerateGimbalDataset(sc, dir / "b");
+  simgen::GenerateOptions one, two;
+  one.jobs = 1;
+  two.jobs = 2;
+  simgen::GenerateGimbalDataset(sc, dir / "a", one);
+  simgen::GenerateGimbalDataset(sc, dir / "b", two);
   const auto files = Files(dir / "a");
   ASSERT_EQ(files, Files(dir / "b"));
   ASSERT_GE(files.size(), 2u * 11u + 1u);  // per trial: 4 IMU + 4 truth + angles + encoders + phases
