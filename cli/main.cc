@@ -11,7 +11,9 @@
 #include <optional>
 
 #include "dataset/dataset.h"
+#include "eval/filter_eval.h"
 #include "eval/gimbal_study.h"
+#include "rfu/filter.h"
 #include "rfulab/version.h"
 #include "simgen/generate.h"
 #include "simgen/gimbal.h"
@@ -70,6 +72,14 @@ int main(int argc, char** argv) {
   study->add_option("--jobs", jobs, "worker threads (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
 
+  std::string eval_dir;
+  std::vector<std::string> filters;
+  auto* feval = app.add_subcommand("filter-eval", "score the orientation filters on recordings with a reference "
+                                                   "(BROAD layout and error metric)");
+  feval->add_option("dir", eval_dir, "folder of IMU CSVs with ref_qw..ref_qz and movement columns")->required();
+  feval->add_option("--out", out_dir, "results folder (filter_eval.csv, filter_eval_summary.csv)")->required();
+  feval->add_option("--filters", filters, "comma-separated filter names (default: all)")->delimiter(',');
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -95,6 +105,17 @@ int main(int argc, char** argv) {
       } else {
         std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials, sc.duration_s);
       }
+      return 0;
+    }
+    if (feval->parsed()) {
+      if (filters.empty()) filters = rfu::FilterNames();
+      const auto rows = eval::RunFilterEval(eval_dir, out_dir, filters);
+      std::cout << fmt::format("{:<40} {:<14} {:>9} {:>9} {:>9}\n", "trial", "filter", "total", "heading", "incl.");
+      for (const auto& r : rows) {
+        std::cout << fmt::format("{:<40} {:<14} {:>9.3f} {:>9.3f} {:>9.3f}\n", r.trial, r.filter,
+                                 r.error.total_rmse_deg, r.error.heading_rmse_deg, r.error.inclination_rmse_deg);
+      }
+      std::cout << fmt::format("wrote {}/filter_eval.csv (RMSE in deg)\n", out_dir);
       return 0;
     }
     if (study->parsed()) {

@@ -4,6 +4,9 @@ add_library(rfu
   src/euler.cc
   src/filter.cc
   src/complementary_filter.cc
+  src/madgwick_filter.cc
+  src/mahony_filter.cc
+  src/robust_filter.cc
 )
 target_include_directories(rfu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rfu PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE rfulab_warnings)

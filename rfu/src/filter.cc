@@ -4,6 +4,9 @@
 #include <string>
 
 #include "rfu/complementary_filter.h"
+#include "rfu/madgwick_filter.h"
+#include "rfu/mahony_filter.h"
+#include "rfu/robust_filter.h"
 
 namespace rfu {
 
@@ -43,10 +46,13 @@ std::vector<Quat> EstimateBatch(OrientationFilter& filter, const ImuSeries& imu)
   return out;
 }
 
-std::vector<std::string> FilterNames() { return {"complementary"}; }
+std::vector<std::string> FilterNames() { return {"complementary", "madgwick", "mahony", "robust"}; }
 
 std::unique_ptr<OrientationFilter> MakeFilter(std::string_view name) {
   if (name == "complementary") return std::make_unique<ComplementaryFilter>();
+  if (name == "madgwick") return std::make_unique<MadgwickFilter>();
+  if (name == "mahony") return std::make_unique<MahonyFilter>();
+  if (name == "robust") return std::make_unique<RobustFilter>();
   std::string known;
   for (const auto& n : FilterNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown filter '" + std::string(name) + "' (known: " + known + ")");

@@ -1,0 +1,39 @@
+#pragma once
+// Real-data check of the orientation filters with the BROAD error metric (Laidig et al. 2021, Data 6:72;
+// docs/methods.md): error quaternion in the earth frame q_err = q_ES_est (x) q_ES_ref*; total error
+// 2 acos|w|, heading error 2 atan(|z/w|), inclination error 2 acos(sqrt(w^2 + z^2)); RMSE over the samples
+// with movement = 1 and a valid (finite) reference. Filters start from the first samples and never see the
+// reference.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rfu/quat.h"
+
+namespace eval {
+
+struct OrientationError {
+  double total_rmse_deg = 0.0;
+  double heading_rmse_deg = 0.0;
+  double inclination_rmse_deg = 0.0;
+  std::size_t samples = 0;  // samples scored
+};
+
+// `valid[i]`: the sample counts (movement = 1 and a finite reference).
+OrientationError BroadError(const std::vector<rfu::Quat>& q_ES_est, const std::vector<rfu::Quat>& q_ES_ref,
+                            const std::vector<bool>& valid);
+
+struct FilterEvalRow {
+  std::string trial, filter;
+  OrientationError error;
+};
+
+// Runs every filter in `filters` on every *.csv in `dir` (BROAD layout: the IMU columns, ref_qw..ref_qz,
+// movement) and writes <out_dir>/filter_eval.csv (trial,filter,total_rmse_deg,heading_rmse_deg,
+// inclination_rmse_deg) and filter_eval_summary.csv (filter,mean_total_rmse_deg,...). Throws
+// dataset::FormatError for bad files, std::invalid_argument for unknown filters.
+std::vector<FilterEvalRow> RunFilterEval(const std::filesystem::path& dir, const std::filesystem::path& out_dir,
+                                         const std::vector<std::string>& filters);
+
+}  // namespace eval

@@ -1,0 +1,99 @@
+#include "eval/filter_eval.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "dataset/dataset.h"
+#include "dataset/imu_csv.h"
+#include "rfu/filter.h"
+#include "rfu/units.h"
+
+namespace eval {
+namespace fs = std::filesystem;
+
+OrientationError BroadError(const std::vector<rfu::Quat>& est, const std::vector<rfu::Quat>& ref,
+                            const std::vector<bool>& valid) {
+  OrientationError e;
+  double s_total = 0, s_heading = 0, s_incl = 0;
+  for (std::size_t i = 0; i < est.size() && i < ref.size() && i < valid.size(); ++i) {
+    if (!valid[i]) continue;
+    const rfu::Quat q = rfu::Canonical((est[i] * ref[i].conjugate()).normalized());
+    const double w = std::min(1.0, std::abs(q.w()));
+    const double total = 2.0 * std::acos(w);
+    const double heading = 2.0 * std::atan(std::abs(q.z() / q.w()));
+    const double incl = 2.0 * std::acos(std::min(1.0, std::sqrt(q.w() * q.w() + q.z() * q.z())));
+    s_total += total * total;
+    s_heading += heading * heading;
+    s_incl += incl * incl;
+    ++e.samples;
+  }
+  if (e.samples > 0) {
+    const double n = static_cast<double>(e.samples);
+    e.total_rmse_deg = rfu::RadToDeg(std::sqrt(s_total / n));
+    e.heading_rmse_deg = rfu::RadToDeg(std::sqrt(s_heading / n));
+    e.inclination_rmse_deg = rfu::RadToDeg(std::sqrt(s_incl / n));
+  }
+  return e;
+}
+
+std::vector<FilterEvalRow> RunFilterEval(const fs::path& dir, const fs::path& out_dir,
+                                         const std::vector<std::string>& filters) {
+  for (const auto& f : filters) rfu::MakeFilter(f);  // unknown names fail before any work
+  if (!fs::is_directory(dir)) throw dataset::FormatError(fmt::format("{}: not a directory", dir.string()));
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".csv") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw dataset::FormatError(fmt::format("{}: no .csv files", dir.string()));
+  std::vector<FilterEvalRow> rows;
+  for (const auto& file : files) {
+    const dataset::ImuRecording rec = dataset::ReadImuCsv(file);
+    for (const char* c : {"ref_qw", "ref_qx", "ref_qy", "ref_qz", "movement"}) {
+      if (!rec.extra.count(c)) {
+        throw dataset::FormatError(fmt::format("{}:1: missing column '{}' (a BROAD-style reference)", file.string(), c));
+      }
+    }
+    const auto &w = rec.extra.at("ref_qw"), &x = rec.extra.at("ref_qx"), &y = rec.extra.at("ref_qy"),
+               &z = rec.extra.at("ref_qz"), &mv = rec.extra.at("movement");
+    std::vector<rfu::Quat> ref;
+    std::vector<bool> valid;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      const bool ok = std::isfinite(w[i]) && std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i]) &&
+                      mv[i] == 1.0;
+      valid.push_back(ok);
+      ref.push_back(ok ? rfu::QuatFromWxyz(w[i], x[i], y[i], z[i]) : rfu::Quat::Identity());
+    }
+    for (const auto& name : filters) {
+      auto f = rfu::MakeFilter(name);
+      const auto est = rfu::EstimateBatch(*f, rec.imu);
+      rows.push_back({file.stem().string(), name, BroadError(est, ref, valid)});
+    }
+  }
+  std::ostringstream csv, summary;
+  csv << "trial,filter,total_rmse_deg,heading_rmse_deg,inclination_rmse_deg\n";
+  std::map<std::string, std::array<double, 4>> sums;
+  for (const auto& r : rows) {
+    csv << r.trial << ',' << r.filter << ',' << dataset::FormatNumber(r.error.total_rmse_deg) << ','
+        << dataset::FormatNumber(r.error.heading_rmse_deg) << ',' << dataset::FormatNumber(r.error.inclination_rmse_deg)
+        << '\n';
+    auto& s = sums[r.filter];
+    s[0] += r.error.total_rmse_deg, s[1] += r.error.heading_rmse_deg, s[2] += r.error.inclination_rmse_deg, s[3] += 1;
+  }
+  summary << "filter,trials,mean_total_rmse_deg,mean_heading_rmse_deg,mean_inclination_rmse_deg\n";
+  for (const auto& name : filters) {
+    const auto& s = sums[name];
+    summary << name << ',' << s[3] << ',' << dataset::FormatNumber(s[0] / s[3]) << ',' << dataset::FormatNumber(s[1] / s[3])
+            << ',' << dataset::FormatNumber(s[2] / s[3]) << '\n';
+  }
+  fs::create_directories(out_dir);
+  dataset::WriteTextFile(out_dir / "filter_eval.csv", csv.str());
+  dataset::WriteTextFile(out_dir / "filter_eval_summary.csv", summary.str());
+  return rows;
+}
+
+}  // namespace eval

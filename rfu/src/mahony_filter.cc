@@ -1,0 +1,68 @@
+#include "rfu/mahony_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rfu {
+namespace {
+void RequireNonNegative(const char* field, double v) {
+  if (!(v >= 0.0) || !std::isfinite(v)) {
+    throw std::invalid_argument(std::string("MahonyParams.") + field + " = " + std::to_string(v) +
+                                ": must be finite and >= 0");
+  }
+}
+}  // namespace
+
+void MahonyParams::Validate() const {
+  RequireNonNegative("kp_acc", kp_acc);
+  RequireNonNegative("kp_mag", kp_mag);
+  RequireNonNegative("ki", ki);
+  RequireNonNegative("max_bias", max_bias);
+}
+
+MahonyFilter::MahonyFilter(MahonyParams params) : params_(params) { params_.Validate(); }
+
+void MahonyFilter::Reset() {
+  q_ES_ = Quat::Identity();
+  bias_ = Vec3::Zero();
+  initialized_ = false;
+}
+
+void MahonyFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, double dt_s) {
+  if (!initialized_) {
+    q_ES_ = TriadInit(acc, mag_uT);
+    initialized_ = true;
+    return;
+  }
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
+  // Predict with the bias-corrected gyro, then correct toward this sample's measured directions (so exact data
+  // leave no one-sample lag).
+  q_ES_ = IntegrateBodyRate(q_ES_, gyr - bias_, dt_s);
+  Vec3 e = Vec3::Zero();
+  const double na = acc.norm();
+  if (na > 1e-6) {
+    const Vec3 up_S = q_ES_.conjugate() * Vec3::UnitZ();  // predicted
+    e += params_.kp_acc * (acc / na).cross(up_S);
+  }
+  const double nm = mag_uT.norm();
+  if (nm > 1e-9) {
+    const Vec3 m = mag_uT / nm;
+    const Vec3 h_E = q_ES_ * m;
+    const double hxy = h_E.head<2>().norm();
+    if (hxy > 1e-6) {
+      // Heading only: compare the measured horizontal direction with North, both projected off the vertical.
+      const Vec3 north_S = q_ES_.conjugate() * Vec3(0, hxy, h_E.z());
+      e += params_.kp_mag * m.cross(north_S);
+    }
+  }
+  // Integral term (sign: the bias estimate moves against the correction).
+  if (params_.ki > 0.0) {
+    bias_ -= params_.ki * e * dt_s;
+    bias_ = bias_.cwiseMax(-params_.max_bias).cwiseMin(params_.max_bias);
+  }
+  q_ES_ = IntegrateBodyRate(q_ES_, e, dt_s);
+}
+
+}  // namespace rfu

@@ -1,0 +1,80 @@
+// The BROAD error metric on planted errors, and filter-eval on a small recording the test writes.
+
+#include <filesystem>
+namespace fs = std::filesystem;
+
+#include <fstream>
+
+#include "dataset/dataset.h"
+#include "eval/filter_eval.h"
+#include "rfu/euler.h"
+#include "test_util.h"
+
+namespace {
+
+using rfu::Quat;
+using rfu::Vec3;
+
+TEST(BroadError, PlantedHeadingAndInclinationErrorsAreSeparated) {
+  std::mt19937_64 rng(1);
+  std::vector<Quat> ref, heading, tilt;
+  for (int i = 0; i < 100; ++i) {
+    const Quat r = rfutest::RandomQuat(rng);
+    ref.push_back(r);
+    heading.push_back(rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(5)) * r);  // about E's vertical
+    tilt.push_back(rfu::QuatFromAxisAngle(Vec3::UnitX(), rfu::DegToRad(3)) * r);
+  }
+  const std::vector<bool> all(100, true);
+  const auto h = eval::BroadError(heading, ref, all);
+  EXPECT_NEAR(h.total_rmse_deg, 5, 1e-9);
+  EXPECT_NEAR(h.heading_rmse_deg, 5, 1e-9);
+  EXPECT_NEAR(h.inclination_rmse_deg, 0, 1e-6);
+  const auto t = eval::BroadError(tilt, ref, all);
+  EXPECT_NEAR(t.total_rmse_deg, 3, 1e-9);
+  EXPECT_NEAR(t.heading_rmse_deg, 0, 1e-6);
+  EXPECT_NEAR(t.inclination_rmse_deg, 3, 1e-9);
+  // Invalid samples are skipped: half of them perfect and invalid, the RMSE is that of the valid half.
+  std::vector<Quat> mixed = heading;
+  std::vector<bool> valid(100, true);
+  for (int i = 0; i < 50; ++i) {
+    mixed[static_cast<std::size_t>(i)] = ref[static_cast<std::size_t>(i)];
+    valid[static_cast<std::size_t>(i)] = false;
+  }
+  const auto m = eval::BroadError(mixed, ref, valid);
+  EXPECT_EQ(m.samples, 50u);
+  EXPECT_NEAR(m.total_rmse_deg, 5, 1e-9);
+}
+
+TEST(FilterEval, WritesTheDocumentedTableForARecordingLikeBroad) {
+  rfutest::TempDir dir;
+  fs::create_directories(dir / "in");
+  {
+    std::ofstream f(dir / "in/rec.csv");
+    f << "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT,"
+         "ref_qw,ref_qx,ref_qy,ref_qz,movement\n";
+    const Quat q = rfu::QuatFromCardanZXY(0.3, 0.1, 0.0);
+    const Vec3 a = q.conjugate() * Vec3(0, 0, 9.81), m = q.conjugate() * Vec3(0, 25, -43.3);
+    for (int i = 0; i < 400; ++i) {
+      f << 0.01 * i << ",0,0,0," << a.x() << ',' << a.y() << ',' << a.z() << ',' << m.x() << ',' << m.y() << ','
+        << m.z() << ',';
+      if (i % 10 == 0) f << "nan,nan,nan,nan,1\n";
+      else f << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z() << ',' << (i > 100 ? 1 : 0) << '\n';
+    }
+  }
+  const auto rows = eval::RunFilterEval(dir / "in", dir / "out", {"complementary", "madgwick"});
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.trial, "rec");
+    EXPECT_LT(r.error.total_rmse_deg, 0.1);  // a static sensor with exact readings
+    // movement = 1 for i = 101..399 (299 samples), minus the 29 with a NaN reference (i = 110, 120, ..., 390).
+    EXPECT_EQ(r.error.samples, 270u);
+  }
+  std::ifstream in(dir / "out/filter_eval.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "trial,filter,total_rmse_deg,heading_rmse_deg,inclination_rmse_deg");
+  EXPECT_THROW(eval::RunFilterEval(dir / "in", dir / "out", {"nope"}), std::invalid_argument);
+  EXPECT_THROW(eval::RunFilterEval(dir / "empty", dir / "out", {"madgwick"}), dataset::FormatError);
+}
+
+}  // namespace
