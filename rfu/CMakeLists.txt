@@ -8,6 +8,7 @@ add_library(rfu
   src/mahony_filter.cc
   src/robust_filter.cc
   src/joint_axis.cc
+  src/alignment.cc
 )
 target_include_directories(rfu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rfu PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE rfulab_warnings)

@@ -1,0 +1,60 @@
+#include "rfu/alignment.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+
+namespace rfu {
+
+AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static, const std::vector<Vec3>& gyr_functional,
+                             const Vec3& z_hint) {
+  AlignmentResult out;
+  Vec3 mean = Vec3::Zero();
+  std::size_t n = 0;
+  for (const auto& a : acc_static) {
+    if (!a.allFinite()) continue;
+    mean += a;
+    ++n;
+  }
+  if (n == 0 || !(mean.norm() > 1e-6 * static_cast<double>(n))) return out;
+  const Vec3 y = mean.normalized();
+  Mat3 scatter = Mat3::Zero();
+  for (const auto& w : gyr_functional) {
+    if (w.allFinite()) scatter += w * w.transpose();
+  }
+  const double energy = scatter.trace();
+  if (!(energy > 1e-6 * static_cast<double>(std::max<std::size_t>(1, gyr_functional.size())))) {
+    out.status = AlignmentStatus::kNoMotion;
+    return out;
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(scatter);
+  Vec3 z = eig.eigenvectors().col(2);
+  out.axis_share = eig.eigenvalues()(2) / energy;
+  if (z.dot(z_hint) < 0) z = -z;
+  out.y_z_angle_rad = std::acos(std::clamp(std::abs(y.dot(z)), 0.0, 1.0));
+  const Vec3 x_raw = y.cross(z);
+  if (!(x_raw.norm() > 1e-3)) {  // within ~0.06 deg of parallel
+    out.status = AlignmentStatus::kDegenerate;
+    return out;
+  }
+  const Vec3 x = x_raw.normalized();
+  const Vec3 z_orth = x.cross(y);
+  Mat3 R_SB;  // columns: the segment's axes in the sensor frame
+  R_SB.col(0) = x;
+  R_SB.col(1) = y;
+  R_SB.col(2) = z_orth;
+  out.q_SB = QuatFromMatrix(R_SB);
+  out.status = AlignmentStatus::kOk;
+  return out;
+}
+
+JointAngles JointAnglesFromEstimates(Joint joint, const Quat& q_EpSp, const Quat& q_SpBp, const Quat& q_EpEd,
+                                     const Quat& q_EdSd, const Quat& q_SdBd) {
+  const Quat q_EpBp = q_EpSp * q_SpBp;
+  const Quat q_EdBd = q_EdSd * q_SdBd;
+  const Quat q_BpBd = q_EpBp.conjugate() * q_EpEd * q_EdBd;
+  return JointAnglesFromQuat(joint, q_BpBd.normalized());
+}
+
+}  // namespace rfu
