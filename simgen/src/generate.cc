@@ -29,6 +29,7 @@ void ParallelFor(int n, int jobs, const std::function<void(int)>& task) {
   }
   std::atomic<int> next{0};
   std::exception_ptr error;
+  int error_index = n;  // the lowest failing index wins, so the error does not depend on the thread count
   std::mutex error_mutex;
   std::vector<std::thread> pool;
   for (int w = 0; w < jobs; ++w) {
@@ -36,15 +37,14 @@ void ParallelFor(int n, int jobs, const std::function<void(int)>& task) {
       while (true) {
         const int i = next.fetch_add(1);
         if (i >= n) return;
-        {
-          std::lock_guard<std::mutex> lock(error_mutex);
-          if (error) return;
-        }
         try {
           task(i);
         } catch (...) {
           std::lock_guard<std::mutex> lock(error_mutex);
-          if (!error) error = std::current_exception();
+          if (i < error_index) {
+            error = std::current_exception();
+            error_index = i;
+          }
         }
       }
     });

@@ -335,6 +335,8 @@ Scenario LoadScenario(const fs::path& file) {
       if (!fs::exists(p.motion_file)) w.Fail(w.Path("motion_file"), mot, "file does not exist");
     }
     w.Finish();
+    // The walking phase lasts as long as the motion file (a malformed file is reported here, naming it).
+    if (!p.motion_file.empty()) s.duration_s = MotFile(p.motion_file).duration_s();
   }
 
   {

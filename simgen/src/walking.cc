@@ -143,9 +143,10 @@ std::vector<Subject> MakePopulation(int n, const WalkingParams& p, std::uint64_t
       s.amplitude[d] = std::max(0.5, 1.0 + 0.01 * p.amplitude_sd_pct * rng.Normal());
     }
     for (std::size_t k = 0; k < kLimbImus.size(); ++k) {
-      const Vec3 axis(rng.Normal(), rng.Normal(), rng.Normal());
+      const double ax = rng.Normal(), ay = rng.Normal(), az = rng.Normal();  // sequenced: same draws everywhere
+      const Vec3 axis(ax, ay, az);
       const double angle = DegToRad(rng.Uniform(p.misalignment_min_deg, p.misalignment_max_deg));
-      s.q_BS[k] = rfu::QuatFromAxisAngle(axis, angle);  // applied on top of the nominal mounting
+      s.misalignment[k] = rfu::QuatFromAxisAngle(axis, angle);  // applied on top of the nominal mounting
     }
     out.push_back(s);
   }
@@ -285,6 +286,7 @@ struct WalkingMotion::Impl {
   std::array<Sines, kNumDofs> amp_mod;   // amplitude variation per DoF (RMS 1)
   std::array<const GaitCurve*, kNumDofs> curve{};
   std::shared_ptr<MotFile> mot;
+  double mot_rotation_mean = 0.0;  // mean pelvis_rotation of the file [rad]
 
   void Eval(double t, double* q, double* qd, double* qdd) const {
     for (std::size_t d = 0; d < kNumDofs; ++d) q[d] = qd[d] = qdd[d] = 0.0;
@@ -318,7 +320,7 @@ struct WalkingMotion::Impl {
     if (e == 0.0 && de == 0.0 && dde == 0.0 && ie == 0.0) return;
     const double tau = t - walk_env.a;
     if (mot) {
-      EvalMot(tau, e, de, dde, q, qd, qdd);
+      EvalMot(tau, e, de, dde, ie, q, qd, qdd);
       return;
     }
     // Stride phase with slowly varying frequency: phi' = 2 pi f (1 + eps v(t)).
@@ -355,8 +357,10 @@ struct WalkingMotion::Impl {
       std::size_t dof;
       double amp_m, harmonic, phase, mean_m;
     };
-    const Osc osc[] = {{Dof("pelvis_tz"), 0.012, 2, 0.0, -0.02},
-                       {Dof("pelvis_ty"), 0.02, 1, 0.0, 0.0},
+    // Phase 0 is right heel strike: the pelvis is lowest in double support (cos(2 phi + pi)) and furthest to
+    // the right (-y) at right mid-stance (cos(phi + pi/2) = -sin(phi)).
+    const Osc osc[] = {{Dof("pelvis_tz"), 0.012, 2, rfu::kPi, -0.02},
+                       {Dof("pelvis_ty"), 0.02, 1, 0.5 * rfu::kPi, 0.0},
                        {Dof("pelvis_tx"), 0.01, 2, 1.0, 0.0}};
     const double scale = subject.height_m / kNominalHeight;
     for (const auto& o : osc) {
@@ -377,7 +381,7 @@ struct WalkingMotion::Impl {
     }
   }
 
-  void EvalMot(double tau, double e, double de, double dde, double* q, double* qd, double* qdd) const {
+  void EvalMot(double tau, double e, double de, double dde, double ie, double* q, double* qd, double* qdd) const {
     struct Map {
       const char* column;
       const char* dof;
@@ -392,15 +396,31 @@ struct WalkingMotion::Impl {
         {"hip_rotation_r", "hip_rotation", 1, false},   {"knee_angle_r", "knee_flexion", 1, false},
         {"ankle_angle_r", "ankle_flexion", 1, false},   {"subtalar_angle_r", "ankle_adduction", 1, false},
     };
+    const double T = mot->duration_s();
     for (const auto& m : kMap) {
       if (!mot->Has(m.column)) continue;
       Kin1 k = mot->Eval(m.column, tau);
-      if (m.relative) k.q -= mot->Eval(m.column, 0.0).q;
+      double v_mean = 0.0;  // translations: the mean velocity over the file (progression)
+      if (m.relative) {
+        const double x0 = mot->Eval(m.column, 0.0).q;
+        v_mean = (mot->Eval(m.column, T).q - x0) / T;
+        // What the envelope scales is the oscillation about the mean progression; the progression itself goes
+        // through the envelope's integral (as the parametric overground mode), so the walker never jumps back.
+        k.q -= x0 + v_mean * tau;
+        k.qd -= v_mean;
+      } else if (std::string_view(m.column) == "pelvis_rotation") {
+        k.q -= mot_rotation_mean;  // the file's lab heading is not the subject's: keep the swing about it
+      }
       const std::size_t d = Dof(m.dof);
       const double g = m.sign * k.q, dg = m.sign * k.qd, ddg = m.sign * k.qdd;
       q[d] += e * g;
       qd[d] += de * g + e * dg;
       qdd[d] += dde * g + 2 * de * dg + e * ddg;
+      if (m.relative && params.mode == "overground") {
+        q[d] += m.sign * v_mean * ie;
+        qd[d] += m.sign * v_mean * e;
+        qdd[d] += m.sign * v_mean * de;
+      }
     }
   }
 };
@@ -412,6 +432,11 @@ WalkingMotion::WalkingMotion(const Subject& subject, const WalkingParams& params
   if (!params.motion_file.empty()) {
     impl->mot = std::make_shared<MotFile>(params.motion_file);
     walking_s = impl->mot->duration_s();
+    if (impl->mot->Has("pelvis_rotation")) {
+      double sum = 0;
+      for (int i = 0; i <= 200; ++i) sum += impl->mot->Eval("pelvis_rotation", walking_s * i / 200.0).q;
+      impl->mot_rotation_mean = sum / 201.0;
+    }
   }
   phases_ = WalkingProtocol(params, walking_s);
   impl->phases = phases_;
@@ -465,7 +490,7 @@ MjModelPtr SubjectModel(const mjModel* base, const fs::path& file, const Subject
     m->site_pos[3 * sid + 2] *= k;
     const Quat nominal(m->site_quat[4 * sid], m->site_quat[4 * sid + 1], m->site_quat[4 * sid + 2],
                        m->site_quat[4 * sid + 3]);  // MuJoCo stores w, x, y, z
-    const Quat q_BS = (nominal * s.q_BS[i]).normalized();
+    const Quat q_BS = (nominal * s.misalignment[i]).normalized();
     m->site_quat[4 * sid] = q_BS.w();
     m->site_quat[4 * sid + 1] = q_BS.x();
     m->site_quat[4 * sid + 2] = q_BS.y();
@@ -573,7 +598,7 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir, const G
     for (std::size_t k = 0; k < kLimbImus.size(); ++k) {
       mount[kLimbImus[k]] = {{"segment", kImuBodies[k]},
                              {"q_SB", QuatJson(mountings[i][k].conjugate())},
-                             {"misalignment_deg", rfu::RadToDeg(rfu::RotationAngle(s.q_BS[k]))}};
+                             {"misalignment_deg", rfu::RadToDeg(rfu::RotationAngle(s.misalignment[k]))}};
     }
     subj_json.push_back({{"id", s.id},           {"sex", s.sex},         {"age_years", s.age_years},
                          {"height_m", s.height_m}, {"mass_kg", s.mass_kg}, {"speed_m_s", s.speed_m_s},

@@ -133,7 +133,7 @@ TEST(Walking, PopulationMatchesThePaper) {
     EXPECT_LE(x.height_m, 1.84);
     EXPECT_GE(x.mass_kg, 50.0);
     EXPECT_LE(x.mass_kg, 90.0);
-    for (const auto& q : x.q_BS) {
+    for (const auto& q : x.misalignment) {
       EXPECT_GE(rfu::RadToDeg(rfu::RotationAngle(q)), 3.0 - 1e-9);
       EXPECT_LE(rfu::RadToDeg(rfu::RotationAngle(q)), 15.0 + 1e-9);
     }
@@ -287,6 +287,72 @@ TEST(Walking, BadMotFilesAreRejectedWithFileAndLine) {
   }
   std::ofstream(dir / "nohdr.mot") << "time\thip\n";
   EXPECT_THROW(simgen::MotFile(dir / "nohdr.mot"), simgen::ScenarioError);
+}
+
+}  // namespace
+
+namespace {
+
+// Stance on a treadmill: with the pelvis lowest in double support and highest at mid-stance (the inverted
+// pendulum), the right ankle moves little vertically between 10 % and 40 % of the cycle (a wrongly phased
+// pelvis bob adds its 2.4 cm peak-to-peak to the ankle instead).
+TEST_F(WalkingModel, TheStanceAnkleStaysLowWhenThePelvisBobsInPhase) {
+  simgen::WalkingParams p;
+  p.stride_variability_pct = 0;
+  p.amplitude_sd_pct = 0;
+  p.offset_sd_deg = 0;
+  auto s = simgen::MakePopulation(1, p, 2)[0];
+  s.height_m = 1.75;  // the model's nominal stature (no rescaling needed for this check)
+  s.stride_hz = 1.0;
+  s.amplitude.fill(1.0);
+  s.offset_deg.fill(0.0);
+  const simgen::WalkingMotion motion(s, p, 40, 3);
+  const double t_walk = motion.phases()[3].t_start_s;
+  const int foot = mj_name2id(model_.get(), mjOBJ_BODY, "foot");
+  double lo = 1e9, hi = -1e9;
+  for (int cycle = 10; cycle < 20; ++cycle) {
+    for (double pct = 0.10; pct <= 0.40; pct += 0.02) {
+      std::array<double, kN> q{}, qd{}, qdd{};
+      // Amplitude modulation (3 %) is the only variation left.
+      motion.Eval(t_walk + cycle + pct, q.data(), qd.data(), qdd.data());
+      ks_.Evaluate(q.data(), qd.data(), qdd.data());
+      const double z = ks_.data()->xpos[3 * foot + 2];
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+  }
+  EXPECT_LT(hi - lo, 0.025);  // m
+}
+
+TEST(Walking, AnOvergroundMotFileProgressesWithoutJumpingBack) {
+  rfutest::TempDir dir;
+  {
+    std::ofstream mot(dir / "over.mot");
+    mot << "over\ninDegrees=yes\nendheader\ntime\tpelvis_tx\tpelvis_rotation\thip_flexion_r\n";
+    for (int i = 0; i <= 1000; ++i) {
+      const double t = 0.01 * i;
+      mot << t << '\t' << 2.0 + 1.3 * t + 0.01 * std::sin(2 * M_PI * t) << '\t' << 170 + 3 * std::sin(2 * M_PI * t)
+          << '\t' << 20 * std::sin(2 * M_PI * t) << '\n';
+    }
+  }
+  simgen::WalkingParams p;
+  p.mode = "overground";
+  p.motion_file = dir / "over.mot";
+  const simgen::WalkingMotion motion(simgen::MakePopulation(1, p, 1)[0], p, 0, 1);
+  const auto& walk = motion.phases()[3];
+  EXPECT_NEAR(walk.t_end_s - walk.t_start_s, 10.0, 1e-12);
+  double max_speed = 0, max_rot = 0;
+  for (double t = walk.t_start_s - 1; t < walk.t_end_s + 5; t += 0.01) {
+    std::array<double, kN> q{}, qd{}, qdd{};
+    motion.Eval(t, q.data(), qd.data(), qdd.data());
+    max_speed = std::max(max_speed, std::abs(qd[0]));
+    max_rot = std::max(max_rot, std::abs(q[5]));
+  }
+  std::array<double, kN> q{}, qd{}, qdd{};
+  motion.Eval(walk.t_end_s + 3, q.data(), qd.data(), qdd.data());
+  EXPECT_LT(max_speed, 1.5);                   // the file's 1.3 m/s, never a jump back to the start
+  EXPECT_NEAR(q[0], 1.3 * (10.0 - 2.0), 0.2);  // progression: the mean speed over the envelope's integral
+  EXPECT_LT(rfu::RadToDeg(max_rot), 4.0);      // the lab heading (170 deg) is removed; the 3-deg swing stays
 }
 
 }  // namespace

@@ -58,7 +58,9 @@ struct Subject {
   double thigh_m = 0, shank_m = 0, foot_m = 0;  // segment lengths (de Leva 1996)
   std::array<double, kLimbDofs.size()> offset_deg{};     // per DoF (root translations unused)
   std::array<double, kLimbDofs.size()> amplitude{};      // per DoF scale of the range (1 = normative)
-  std::array<rfu::Quat, kLimbImus.size()> q_BS;          // true mounting: sensor in segment
+  // Mounting misalignment of each IMU, a rotation applied on top of the model's nominal site orientation:
+  // the true mounting is q_BS = q_BS_nominal * misalignment (recorded in the manifest as q_SB).
+  std::array<rfu::Quat, kLimbImus.size()> misalignment;
 };
 
 // The population: n subjects, 70 % male (7 of 10), 20-30 years, 155-184 cm, 50-90 kg (the paper's), seeded.
