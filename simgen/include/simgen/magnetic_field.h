@@ -47,8 +47,8 @@ struct FieldParams {
   std::vector<HeadingZone> heading_zones;
   void Validate() const;
 
-  // Named presets (docs/scenarios.md): "earth", "lab", "steel_floor", "plates_walkway", "direction_only",
-  // "norm_dip". Throws std::invalid_argument naming the value and the known names.
+  // Named presets (docs/scenarios.md): "earth", "lab", "steel_floor", "plates_walkway", "plates_treadmill",
+  // "direction_only", "norm_dip". Throws std::invalid_argument naming the value and the known names.
   static FieldParams Preset(const std::string& name, const EarthFieldParams& earth);
   static std::vector<std::string> PresetNames();
 };
