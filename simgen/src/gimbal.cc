@@ -164,21 +164,14 @@ void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir, const Ge
   });
   for (auto& t : per_trial) trials.push_back(std::move(t));
 
-  nlohmann::json manifest = {
-      {"format", dataset::kFormatName},
-      {"format_version", dataset::kFormatVersion},
-      {"complete", true},
-      {"software", {{"name", "rfulab"}, {"version", rfulab::kVersion}, {"mujoco", mj_versionString()}}},
-      {"conventions", dataset::ConventionsJson()},
-      {"units", dataset::UnitsJson()},
-      {"scenario", sc.ToJson()},
-      {"seeds", {{"scenario", sc.seed}, {"derivation", "trial seed = DeriveSeed(scenario seed, trial id); "
-                                                       "streams = DeriveSeed(trial seed, stream name)"}}},
-      {"model", {{"name", "gimbal"}, {"file", sc.model.filename().string()}}},
-      {"imus", imus},
-      {"gimbal", GimbalGeometry(m, sc.model, geometry_probe)},
-      {"trials", trials},
-  };
+  nlohmann::json manifest = ManifestHeader(sc.ToJson(), sc.seed,
+                                           "trial seed = DeriveSeed(scenario seed, trial id); device seed = "
+                                           "DeriveSeed(scenario seed, device/<imu>); streams = DeriveSeed(trial "
+                                           "seed, stream name)");
+  manifest["model"] = {{"name", "gimbal"}, {"file", sc.model.filename().string()}};
+  manifest["imus"] = imus;
+  manifest["gimbal"] = GimbalGeometry(m, sc.model, geometry_probe);
+  manifest["trials"] = trials;
   dataset::WriteJsonFile(staged.path() / "manifest.json", manifest);
   staged.Commit();
 }

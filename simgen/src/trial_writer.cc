@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "dataset/dataset.h"
+#include "rfulab/version.h"
 
 namespace simgen {
 namespace fs = std::filesystem;
@@ -20,6 +21,17 @@ nlohmann::json MatJson(const rfu::Mat3& M) {
 nlohmann::json QuatJson(const rfu::Quat& q) {
   const auto w = rfu::QuatToWxyz(rfu::Canonical(q));
   return {w[0], w[1], w[2], w[3]};
+}
+
+nlohmann::json ManifestHeader(const nlohmann::json& scenario, std::uint64_t seed, const std::string& seed_derivation) {
+  return {{"format", dataset::kFormatName},
+          {"format_version", dataset::kFormatVersion},
+          {"complete", true},
+          {"software", {{"name", "rfulab"}, {"version", rfulab::kVersion}, {"mujoco", mj_versionString()}}},
+          {"conventions", dataset::ConventionsJson()},
+          {"units", dataset::UnitsJson()},
+          {"scenario", scenario},
+          {"seeds", {{"scenario", seed}, {"derivation", seed_derivation}}}};
 }
 
 TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir) {

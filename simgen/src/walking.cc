@@ -609,25 +609,18 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir, const G
   for (std::size_t k = 0; k < kLimbImus.size(); ++k) {
     imus.push_back({{"name", kLimbImus[k]}, {"site", kImuSites[k]}, {"body", kImuBodies[k]}});
   }
-  nlohmann::json manifest = {
-      {"format", dataset::kFormatName},
-      {"format_version", dataset::kFormatVersion},
-      {"complete", true},
-      {"software", {{"name", "rfulab"}, {"version", rfulab::kVersion}, {"mujoco", mj_versionString()}}},
-      {"conventions", dataset::ConventionsJson()},
-      {"units", dataset::UnitsJson()},
-      {"scenario", sc.ToJson()},
-      {"seeds", {{"scenario", sc.seed}, {"derivation", "trial seed = DeriveSeed(scenario seed, trial id); devices = "
-                                                       "DeriveSeed(scenario seed, device/<subject>/<imu>)"}}},
-      {"model", {{"name", "lower_limb"}, {"file", sc.model.filename().string()},
-                 {"scaling", "body_pos and site_pos of the compiled model scaled per subject (de Leva 1996)"}}},
-      {"imus", imus},
-      {"pairs", {{{"joint", "hip"}, {"proximal", "pelvis"}, {"distal", "thigh"}},
-                 {{"joint", "knee"}, {"proximal", "thigh"}, {"distal", "shank"}},
-                 {{"joint", "ankle"}, {"proximal", "shank"}, {"distal", "foot"}}}},
-      {"subjects", subj_json},
-      {"trials", trial_json},
-  };
+  nlohmann::json manifest = ManifestHeader(sc.ToJson(), sc.seed,
+                                           "trial seed = DeriveSeed(scenario seed, trial id); device seed = "
+                                           "DeriveSeed(scenario seed, device/<subject>/<imu>); population = "
+                                           "DeriveSeed(scenario seed, population)");
+  manifest["model"] = {{"name", "lower_limb"}, {"file", sc.model.filename().string()},
+                       {"scaling", "body_pos and site_pos of the compiled model scaled per subject (de Leva 1996)"}};
+  manifest["imus"] = imus;
+  manifest["pairs"] = {{{"joint", "hip"}, {"proximal", "pelvis"}, {"distal", "thigh"}},
+                       {{"joint", "knee"}, {"proximal", "thigh"}, {"distal", "shank"}},
+                       {{"joint", "ankle"}, {"proximal", "shank"}, {"distal", "foot"}}};
+  manifest["subjects"] = subj_json;
+  manifest["trials"] = trial_json;
   dataset::WriteJsonFile(staged.path() / "manifest.json", manifest);
   staged.Commit();
 }

@@ -22,17 +22,9 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
-
-void WriteFile(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  ASSERT_TRUE(out) << path;
-  out << bytes;
-}
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using rfutest::Listing;
+using rfutest::ReadFile;
+using rfutest::WriteFile;
 
 // The message of the FormatError `f` throws; a test failure if it throws nothing or something else.
 std::string FormatErrorOf(const std::function<void()>& f) {

@@ -15,10 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using rfutest::ReadFile;
 
 simgen::Scenario Tiny(const rfutest::TempDir& dir, const std::string& extra = "") {
   const auto p = dir / "tiny.yaml";
@@ -50,10 +47,10 @@ TEST(GimbalGenerate, SameSeedGivesByteIdenticalDatasetsForAnyJobsOtherSeedDiffer
   const auto files = Files(dir / "a");
   ASSERT_EQ(files, Files(dir / "b"));
   ASSERT_GE(files.size(), 2u * 11u + 1u);  // per trial: 4 IMU + 4 truth + angles + encoders + phases
-  for (const auto& f : files) EXPECT_EQ(Slurp(dir / "a" / f), Slurp(dir / "b" / f)) << f;
+  for (const auto& f : files) EXPECT_EQ(ReadFile(dir / "a" / f), ReadFile(dir / "b" / f)) << f;
   sc.seed = 12;
   simgen::GenerateGimbalDataset(sc, dir / "c");
-  EXPECT_NE(Slurp(dir / "a/trials/trial01/imu2.csv"), Slurp(dir / "c/trials/trial01/imu2.csv"));
+  EXPECT_NE(ReadFile(dir / "a/trials/trial01/imu2.csv"), ReadFile(dir / "c/trials/trial01/imu2.csv"));
 }
 
 TEST(GimbalGenerate, ExistingOutputNeedsOverwriteAndFailuresLeaveNothing) {

@@ -48,6 +48,10 @@ struct TrialOutput {
 
 TrialOutput WriteTrial(const TrialSpec& spec, const std::filesystem::path& trial_dir);
 
+// The fields every dataset manifest starts with: format, version, completeness, software, conventions, units,
+// the resolved scenario and the scenario seed with `seed_derivation` (how trial and device seeds follow).
+nlohmann::json ManifestHeader(const nlohmann::json& scenario, std::uint64_t seed, const std::string& seed_derivation);
+
 nlohmann::json Vec3Json(const rfu::Vec3& v);
 nlohmann::json MatJson(const rfu::Mat3& M);
 nlohmann::json QuatJson(const rfu::Quat& q);
