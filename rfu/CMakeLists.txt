@@ -9,6 +9,7 @@ add_library(rfu
   src/robust_filter.cc
   src/joint_axis.cc
   src/alignment.cc
+  src/rfu_methods.cc
 )
 target_include_directories(rfu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rfu PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE rfulab_warnings)

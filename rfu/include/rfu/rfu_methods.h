@@ -1,0 +1,78 @@
+#pragma once
+// Reference frame unification (RFU): estimate the correction q_E1E2(t) between the reference frames of two
+// IMUs' own orientation estimates (docs/conventions.md: q_S1S2 = q_E1S1* q_E1E2 q_E2S2; identity = no
+// correction). Methods (docs/methods.md §4): none, static (Favre et al. 2008), linear (Brennan et al. 2011),
+// joint_axis (after Vitali et al. 2017), gravity (after Fasel et al. 2017), fixed_fusion (after Seel & Ruppin
+// 2017), heading (Laidig, Schauer, Seel 2017), yi2021 (Yi et al. 2021, as restated in docs/methods.md).
+//
+// Batch API: a whole series in, q_E1E2 at every sample out. Every method is causal except joint_axis, static
+// and linear (which use calibration phases or centred windows). Degenerate inputs give a defined result and a
+// status, never NaN.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rfu/quat.h"
+
+namespace rfu {
+
+struct Interval {
+  double t_start_s = 0.0;
+  double t_end_s = 0.0;
+};
+
+// One proximal (1) / distal (2) pair, sampled together.
+struct PairData {
+  std::vector<double> t_s;
+  std::vector<Quat> q_E1S1, q_E2S2;              // orientation estimates
+  std::vector<Vec3> gyr1, gyr2;                  // [rad/s], sensor frames
+  std::vector<Vec3> acc1, acc2;                  // [m/s^2]
+  std::vector<Vec3> mag1_uT, mag2_uT;            // [uT]
+  Vec3 j1_S1 = Vec3::UnitZ(), j2_S2 = Vec3::UnitZ();  // joint axis in each sensor (rfu::IdentifyJointAxis)
+  // Calibration movements in which both segments rotate together (e.g. hip ab/adduction with the knee locked),
+  // in time order: the first is "before", the last "after" the trial.
+  std::vector<Interval> together;
+  void Validate() const;  // throws std::invalid_argument naming the field whose length differs
+};
+
+struct RfuParams {
+  double smoothing_time_s = 1.0;      // gravity, joint_axis: low-pass of the pointwise correction [s]
+  double fixed_weight = 0.5;          // fixed_fusion: weight of q_mag (1 - weight on q_acc) [-]
+  double joint_axis_window_s = 3.0;   // joint_axis: centred window of joint-axis vector pairs [s]
+  double heading_window_s = 4.0;      // heading: window of the least-squares heading offset [s]
+  double heading_time_constant_s = 4.0;  // heading: filter of the windowed estimates, scaled by their rating [s]
+  int yi_window = 200;                // yi2021: N, samples of the cost window
+  int yi_interval = 100;              // yi2021: I_n, samples between refits
+  double yi_initial_weight = 0.5;     // yi2021: the fusion weight before the first fit
+  void Validate() const;              // throws std::invalid_argument naming the field and value
+};
+
+enum class RfuStatus {
+  kOk,
+  kNoCalibration,       // static/linear: no calibration movement: identity
+  kOneCalibration,      // linear: only one calibration movement: constant (static) correction
+  kDegenerate,          // some windows/samples were unobservable (parallel or zero vectors, vertical axis): held
+};
+
+struct RfuResult {
+  std::vector<Quat> q_E1E2;
+  RfuStatus status = RfuStatus::kOk;
+  std::vector<double> weight;  // yi2021: the fusion weight lambda in effect at each sample (else empty)
+};
+
+std::vector<std::string> RfuMethodNames();
+// Throws std::invalid_argument for an unknown method (naming it and the known ones) or invalid data.
+RfuResult EstimateCorrection(std::string_view method, const PairData& data, const RfuParams& params = {});
+
+// The rotation q (a = q b) minimising sum w |a_i - q b_i|^2 (Wahba's problem, SVD). `rank_ok` is false when the
+// vector pairs do not span two directions (the rotation is then not unique; the result is the SVD's choice).
+Quat WahbaSolve(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<double>& w, bool* rank_ok);
+
+// normalize(lambda q_mag + (1 - lambda) q_acc) after putting q_mag in q_acc's hemisphere (Eq. 8, restated).
+Quat FuseCorrections(const Quat& q_acc, const Quat& q_mag, double lambda);
+
+// The ideal correction of simulation: q_E1E2 = q_E1S1 q_WS1* q_WS2 q_E2S2* (docs/conventions.md).
+Quat IdealCorrection(const Quat& q_E1S1, const Quat& q_WS1, const Quat& q_WS2, const Quat& q_E2S2);
+
+}  // namespace rfu

@@ -1,0 +1,316 @@
+#include "rfu/rfu_methods.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "rfu/units.h"
+
+namespace rfu {
+namespace {
+
+Quat SameHemisphere(const Quat& q, const Quat& ref) {
+  return q.coeffs().dot(ref.coeffs()) < 0.0 ? Quat(-q.w(), -q.x(), -q.y(), -q.z()) : q;
+}
+
+// Causal low-pass on the rotation group: q_s <- slerp(q_s, q, 1 - exp(-dt/tau)).
+std::vector<Quat> Smooth(const std::vector<Quat>& q, const std::vector<double>& t, double tau) {
+  std::vector<Quat> out(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (i == 0) {
+      out[i] = q[i];
+      continue;
+    }
+    const double f = 1.0 - std::exp(-(t[i] - t[i - 1]) / tau);
+    out[i] = out[i - 1].slerp(f, SameHemisphere(q[i], out[i - 1])).normalized();
+  }
+  return out;
+}
+
+std::vector<std::size_t> IndicesIn(const std::vector<double>& t, const Interval& iv) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] >= iv.t_start_s && t[i] <= iv.t_end_s) out.push_back(i);
+  }
+  return out;
+}
+
+// static: angular rates of both segments agree (in E1) while they rotate together.
+Quat RateWahba(const PairData& d, const Interval& iv, bool* ok) {
+  std::vector<Vec3> a, b;
+  std::vector<double> w;
+  for (const std::size_t i : IndicesIn(d.t_s, iv)) {
+    a.push_back(d.q_E1S1[i] * d.gyr1[i]);
+    b.push_back(d.q_E2S2[i] * d.gyr2[i]);
+    w.push_back(1.0);
+  }
+  return WahbaSolve(a, b, w, ok);
+}
+
+// Heading (about E1's vertical) that turns b onto a in the horizontal plane, weighted least squares; rating in
+// [0, 1]: the resultant length of the weighted unit angle vectors.
+void HeadingLsq(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double* delta, double* rating) {
+  double s = 0.0, c = 0.0, wsum = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Eigen::Vector2d ah = a[i].head<2>(), bh = b[i].head<2>();
+    const double w = ah.norm() * bh.norm();
+    s += bh.x() * ah.y() - bh.y() * ah.x();  // (b x a)_z
+    c += bh.dot(ah);
+    wsum += w;
+  }
+  *delta = std::atan2(s, c);
+  *rating = wsum > 1e-12 ? std::hypot(s, c) / wsum : 0.0;
+}
+
+struct YiCost {
+  YiCost(const Quat& q_acc, const Quat& q_mag, const Vec3& axis1_E1, const Vec3& axis2_E2)
+      : qa(q_acc), qm(q_mag), a1(axis1_E1), a2(axis2_E2) {}
+  template <typename T>
+  bool operator()(const T* const lambda, T* r) const {
+    const T l = lambda[0];
+    const T w = l * T(qm.w()) + (T(1) - l) * T(qa.w());
+    const T x = l * T(qm.x()) + (T(1) - l) * T(qa.x());
+    const T y = l * T(qm.y()) + (T(1) - l) * T(qa.y());
+    const T z = l * T(qm.z()) + (T(1) - l) * T(qa.z());
+    const T n = sqrt(w * w + x * x + y * y + z * z);
+    const T qw = w / n, qx = x / n, qy = y / n, qz = z / n;
+    // v' = q v q*: v + 2 qw (u x v) + 2 u x (u x v)
+    const T v[3] = {T(a2.x()), T(a2.y()), T(a2.z())};
+    const T c1[3] = {qy * v[2] - qz * v[1], qz * v[0] - qx * v[2], qx * v[1] - qy * v[0]};
+    const T c2[3] = {qy * c1[2] - qz * c1[1], qz * c1[0] - qx * c1[2], qx * c1[1] - qy * c1[0]};
+    for (int k = 0; k < 3; ++k) r[k] = T(a1[k]) - (v[k] + T(2) * qw * c1[k] + T(2) * c2[k]);
+    return true;
+  }
+  Quat qa, qm;
+  Vec3 a1, a2;
+};
+
+}  // namespace
+
+void PairData::Validate() const {
+  const std::size_t n = t_s.size();
+  auto check = [n](const char* name, std::size_t m) {
+    if (m != n) {
+      throw std::invalid_argument(std::string("PairData.") + name + ": " + std::to_string(m) + " samples, t_s has " +
+                                  std::to_string(n));
+    }
+  };
+  check("q_E1S1", q_E1S1.size());
+  check("q_E2S2", q_E2S2.size());
+  check("gyr1", gyr1.size());
+  check("gyr2", gyr2.size());
+  check("acc1", acc1.size());
+  check("acc2", acc2.size());
+  check("mag1_uT", mag1_uT.size());
+  check("mag2_uT", mag2_uT.size());
+}
+
+void RfuParams::Validate() const {
+  auto positive = [](const char* f, double v) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("RfuParams.") + f + " = " + std::to_string(v) + ": must be > 0");
+  };
+  positive("smoothing_time_s", smoothing_time_s);
+  positive("joint_axis_window_s", joint_axis_window_s);
+  positive("heading_window_s", heading_window_s);
+  positive("heading_time_constant_s", heading_time_constant_s);
+  if (!(fixed_weight >= 0.0 && fixed_weight <= 1.0)) throw std::invalid_argument("RfuParams.fixed_weight = " + std::to_string(fixed_weight) + ": must be in [0, 1]");
+  if (!(yi_initial_weight >= 0.0 && yi_initial_weight <= 1.0)) throw std::invalid_argument("RfuParams.yi_initial_weight = " + std::to_string(yi_initial_weight) + ": must be in [0, 1]");
+  if (yi_window < 2) throw std::invalid_argument("RfuParams.yi_window = " + std::to_string(yi_window) + ": must be >= 2");
+  if (yi_interval < 1) throw std::invalid_argument("RfuParams.yi_interval = " + std::to_string(yi_interval) + ": must be >= 1");
+}
+
+std::vector<std::string> RfuMethodNames() {
+  return {"none", "static", "linear", "joint_axis", "gravity", "fixed_fusion", "heading", "yi2021"};
+}
+
+Quat WahbaSolve(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<double>& w, bool* rank_ok) {
+  Mat3 B = Mat3::Zero();
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    const double wi = i < w.size() ? w[i] : 1.0;
+    if (a[i].allFinite() && b[i].allFinite()) B += wi * a[i] * b[i].transpose();
+  }
+  const Eigen::JacobiSVD<Mat3> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d s = svd.singularValues();
+  if (rank_ok) *rank_ok = s(0) > 0.0 && s(1) > 1e-6 * s(0);
+  if (!(s(0) > 0.0)) return Quat::Identity();
+  Mat3 M = Mat3::Identity();
+  M(2, 2) = (svd.matrixU().determinant() * svd.matrixV().determinant()) < 0 ? -1.0 : 1.0;
+  return QuatFromMatrix(svd.matrixU() * M * svd.matrixV().transpose());
+}
+
+Quat FuseCorrections(const Quat& q_acc, const Quat& q_mag, double lambda) {
+  const Quat m = SameHemisphere(q_mag, q_acc);
+  Quat q;
+  q.coeffs() = lambda * m.coeffs() + (1.0 - lambda) * q_acc.coeffs();
+  const double n = q.norm();
+  return n > 1e-12 ? Quat(q.coeffs() / n) : q_acc;  // opposite rotations with lambda = 1/2: fall back to q_acc
+}
+
+Quat IdealCorrection(const Quat& q_E1S1, const Quat& q_WS1, const Quat& q_WS2, const Quat& q_E2S2) {
+  return (q_E1S1 * q_WS1.conjugate() * q_WS2 * q_E2S2.conjugate()).normalized();
+}
+
+RfuResult EstimateCorrection(std::string_view method, const PairData& d, const RfuParams& p) {
+  d.Validate();
+  p.Validate();
+  const std::size_t n = d.t_s.size();
+  RfuResult r;
+  r.q_E1E2.assign(n, Quat::Identity());
+  if (n == 0) return r;
+  auto shortest = [&](const Vec3& from, const Vec3& to, bool* degenerate) {
+    ArcStatus st;
+    const Quat q = ShortestArc(from, to, &st);
+    if (st != ArcStatus::kOk) *degenerate = true;
+    return q;
+  };
+
+  if (method == "none") return r;
+
+  if (method == "static" || method == "linear") {
+    if (d.together.empty()) {
+      r.status = RfuStatus::kNoCalibration;
+      return r;
+    }
+    bool ok1 = true, ok2 = true;
+    const Quat q1 = RateWahba(d, d.together.front(), &ok1);
+    if (method == "static" || d.together.size() < 2) {
+      r.q_E1E2.assign(n, q1);
+      r.status = !ok1 ? RfuStatus::kDegenerate : (method == "linear" ? RfuStatus::kOneCalibration : RfuStatus::kOk);
+      return r;
+    }
+    const Quat q2 = SameHemisphere(RateWahba(d, d.together.back(), &ok2), q1);
+    // Each calibration's correction holds at its movement; between the end of the first and the start of the
+    // last the correction is interpolated (slerp, linear in time), outside it is held.
+    const double m1 = d.together.front().t_end_s, m2 = d.together.back().t_start_s;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double u = m2 > m1 ? std::clamp((d.t_s[i] - m1) / (m2 - m1), 0.0, 1.0) : 0.0;
+      r.q_E1E2[i] = q1.slerp(u, q2).normalized();
+    }
+    if (!ok1 || !ok2) r.status = RfuStatus::kDegenerate;
+    return r;
+  }
+
+  // Joint axis and vector directions in each estimate's frame.
+  std::vector<Vec3> ax1(n), ax2(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    ax1[i] = d.q_E1S1[i] * d.j1_S1.normalized();
+    ax2[i] = d.q_E2S2[i] * d.j2_S2.normalized();
+  }
+
+  if (method == "joint_axis") {
+    // Wahba over a centred window of joint-axis pairs (the axis sweeps directions as the segments move);
+    // windows whose axes do not span two directions are unobservable and take the nearest good solution.
+    const double half = 0.5 * p.joint_axis_window_s;
+    const std::size_t step = std::max<std::size_t>(1, n / 2000);
+    std::vector<std::size_t> centres;
+    std::vector<Quat> sol;
+    std::size_t lo = 0, hi = 0;
+    for (std::size_t c = 0; c < n; c += step) {
+      while (lo < n && d.t_s[lo] < d.t_s[c] - half) ++lo;
+      while (hi < n && d.t_s[hi] <= d.t_s[c] + half) ++hi;
+      std::vector<Vec3> a(ax1.begin() + static_cast<long>(lo), ax1.begin() + static_cast<long>(hi));
+      std::vector<Vec3> b(ax2.begin() + static_cast<long>(lo), ax2.begin() + static_cast<long>(hi));
+      bool ok = false;
+      const Quat q = WahbaSolve(a, b, {}, &ok);
+      if (ok) {
+        centres.push_back(c);
+        sol.push_back(sol.empty() ? q : SameHemisphere(q, sol.back()));
+      } else {
+        r.status = RfuStatus::kDegenerate;
+      }
+    }
+    if (sol.empty()) return r;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      while (k + 1 < centres.size() && centres[k + 1] <= i) ++k;
+      if (i <= centres.front()) r.q_E1E2[i] = sol.front();
+      else if (k + 1 >= centres.size()) r.q_E1E2[i] = sol.back();
+      else {
+        const double u = static_cast<double>(i - centres[k]) / static_cast<double>(centres[k + 1] - centres[k]);
+        r.q_E1E2[i] = sol[k].slerp(u, sol[k + 1]).normalized();
+      }
+    }
+    return r;
+  }
+
+  bool degenerate = false;
+  std::vector<Quat> q_acc(n), q_mag(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    q_acc[i] = shortest(d.q_E2S2[i] * d.acc2[i], d.q_E1S1[i] * d.acc1[i], &degenerate);
+    q_mag[i] = shortest(d.q_E2S2[i] * d.mag2_uT[i], d.q_E1S1[i] * d.mag1_uT[i], &degenerate);
+  }
+  if (degenerate) r.status = RfuStatus::kDegenerate;
+
+  if (method == "gravity") {
+    r.q_E1E2 = Smooth(q_acc, d.t_s, p.smoothing_time_s);
+    return r;
+  }
+  if (method == "fixed_fusion") {
+    for (std::size_t i = 0; i < n; ++i) r.q_E1E2[i] = FuseCorrections(q_acc[i], q_mag[i], p.fixed_weight);
+    return r;
+  }
+  if (method == "heading") {
+    // Causal windows of joint-axis pairs; each window's heading offset is rated by its consistency and filtered.
+    double delta_f = 0.0;
+    bool have = false;
+    std::size_t lo = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      while (lo < i && d.t_s[lo] < d.t_s[i] - p.heading_window_s) ++lo;
+      std::vector<Vec3> a(ax1.begin() + static_cast<long>(lo), ax1.begin() + static_cast<long>(i + 1));
+      std::vector<Vec3> b(ax2.begin() + static_cast<long>(lo), ax2.begin() + static_cast<long>(i + 1));
+      double delta = 0.0, rating = 0.0;
+      HeadingLsq(a, b, &delta, &rating);
+      if (rating > 0.1) {
+        if (!have) {
+          delta_f = delta;
+          have = true;
+        } else {
+          const double dt = i ? d.t_s[i] - d.t_s[i - 1] : 0.0;
+          delta_f += rating * (1.0 - std::exp(-dt / p.heading_time_constant_s)) * WrapPi(delta - delta_f);
+        }
+      } else {
+        r.status = RfuStatus::kDegenerate;  // a (nearly) vertical joint axis: the heading offset is held
+      }
+      r.q_E1E2[i] = QuatFromAxisAngle(Vec3::UnitZ(), delta_f);
+    }
+    return r;
+  }
+  if (method == "yi2021") {
+    // Coefficients fitted on the last N samples are used for the following interval I_n (Fig. 9).
+    r.weight.assign(n, p.yi_initial_weight);
+    double lambda = p.yi_initial_weight;
+    const auto N = static_cast<std::size_t>(p.yi_window), I = static_cast<std::size_t>(p.yi_interval);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i >= N && (i - N) % I == 0) {
+        double x = lambda;
+        ceres::Problem problem;
+        for (std::size_t k = i - N; k < i; ++k) {
+          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<YiCost, 3, 1>(new YiCost(q_acc[k], SameHemisphere(q_mag[k], q_acc[k]), ax1[k], ax2[k])),
+                                   nullptr, &x);
+        }
+        problem.SetParameterLowerBound(&x, 0, 0.0);
+        problem.SetParameterUpperBound(&x, 0, 1.0);
+        ceres::Solver::Options opts;
+        opts.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+        opts.linear_solver_type = ceres::DENSE_QR;
+        opts.max_num_iterations = 50;
+        opts.logging_type = ceres::SILENT;
+        ceres::Solver::Summary summary;
+        ceres::Solve(opts, &problem, &summary);
+        if (std::isfinite(x)) lambda = std::clamp(x, 0.0, 1.0);
+      }
+      r.weight[i] = lambda;
+      r.q_E1E2[i] = FuseCorrections(q_acc[i], q_mag[i], lambda);
+    }
+    return r;
+  }
+  std::string known;
+  for (const auto& m : RfuMethodNames()) known += (known.empty() ? "" : ", ") + m;
+  throw std::invalid_argument("unknown RFU method '" + std::string(method) + "' (known: " + known + ")");
+}
+
+}  // namespace rfu

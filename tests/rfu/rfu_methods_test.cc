@@ -1,0 +1,234 @@
+// Every RFU method against a correction planted where its assumption holds exactly: a hinge chain moving in
+// the world, IMU 1's estimate exact (E1 = W), IMU 2's estimate off by a planted q_E2W, accelerations without
+// lever arms and a uniform field. The ideal correction is then q_E1E2 = q_E2W*.
+
+#include <cmath>
+#include <functional>
+
+#include "rfu/euler.h"
+#include "rfu/rfu_methods.h"
+#include "test_util.h"
+
+namespace {
+
+using rfu::Quat;
+using rfu::Vec3;
+
+const Vec3 kG_W(0, 0, 9.81);
+const Vec3 kM_W = 50.0 * Vec3(0, std::cos(M_PI / 3), -std::sin(M_PI / 3));
+constexpr double kDt = 0.01;
+constexpr double kT = 40.0;
+const rfu::Interval kPre{2.0, 6.0}, kPost{34.0, 38.0};
+
+struct Synthetic {
+  rfu::PairData d;
+  std::vector<Quat> ideal;          // q_E1E2 at each sample
+  std::vector<Quat> q_WS1, q_WS2;
+  Vec3 axis_W_at0;
+};
+
+Quat Seg1(double t) {
+  return rfu::QuatFromCardanZXY(1.2 * std::sin(0.31 * t), 0.5 * std::sin(0.53 * t + 0.3), 0.4 * std::sin(0.71 * t + 1.1));
+}
+
+// While rotating together (inside the calibration windows, padded) the hinge angle is frozen.
+double Hinge(double t) {
+  auto inside = [](double x, const rfu::Interval& iv) {
+    const double a = iv.t_start_s - 0.5, b = iv.t_end_s + 0.5;  // frozen on [a, b], linear ramps of 0.5 s
+    if (x <= a - 0.5 || x >= b + 0.5) return 0.0;
+    if (x < a) return (x - (a - 0.5)) / 0.5;
+    if (x > b) return ((b + 0.5) - x) / 0.5;
+    return 1.0;
+  };
+  const double w = std::max(inside(t, kPre), inside(t, kPost));
+  return 0.7 * std::sin(1.3 * t) * (1.0 - w) + 0.3;
+}
+
+// q_E2W(t): the planted error of IMU 2's reference frame.
+Synthetic Make(const std::function<Quat(double)>& q_E2W, const Vec3& j2_S2 = Vec3(0.2, 0.3, 0.93)) {
+  Synthetic s;
+  const Quat q0 = rfu::QuatFromCardanZXY(0.3, -0.4, 1.0);  // S2 relative to S1 at zero hinge angle
+  const Vec3 j2 = j2_S2.normalized();
+  s.d.j2_S2 = j2;
+  s.d.j1_S1 = q0 * j2;
+  s.d.together = {kPre, kPost};
+  const int n = static_cast<int>(kT / kDt);
+  auto q2_of = [&](double t) { return Seg1(t) * q0 * rfu::QuatFromAxisAngle(j2, Hinge(t)); };
+  for (int i = 0; i < n; ++i) {
+    const double t = i * kDt;
+    const Quat w1 = Seg1(t), w2 = q2_of(t);
+    s.q_WS1.push_back(w1);
+    s.q_WS2.push_back(w2);
+    s.d.t_s.push_back(t);
+    // Body rates over the next step (consistent with the sampled orientations).
+    s.d.gyr1.push_back(rfu::RotationVector(w1.conjugate() * Seg1(t + kDt)) / kDt);
+    s.d.gyr2.push_back(rfu::RotationVector(w2.conjugate() * q2_of(t + kDt)) / kDt);
+    s.d.acc1.push_back(w1.conjugate() * kG_W);
+    s.d.acc2.push_back(w2.conjugate() * kG_W);
+    s.d.mag1_uT.push_back(w1.conjugate() * kM_W);
+    s.d.mag2_uT.push_back(w2.conjugate() * kM_W);
+    const Quat e2 = q_E2W(t);
+    s.d.q_E1S1.push_back(w1);       // E1 = W
+    s.d.q_E2S2.push_back(e2 * w2);  // q_E2S2 = q_E2W q_WS2
+    s.ideal.push_back(rfu::IdealCorrection(s.d.q_E1S1.back(), w1, w2, s.d.q_E2S2.back()));
+  }
+  return s;
+}
+
+double MaxErrorDeg(const std::vector<Quat>& a, const std::vector<Quat>& b, double from_s = 0.0, double to_s = kT) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double t = static_cast<double>(i) * kDt;
+    if (t < from_s || t > to_s) continue;
+    worst = std::max(worst, rfu::AngleBetween(a[i], b[i]));
+  }
+  return rfu::RadToDeg(worst);
+}
+
+const Quat kPlanted = rfu::QuatFromCardanZXY(0.35, -0.12, 0.2);  // an arbitrary 3-D error of E2
+
+TEST(RfuMethods, IdealCorrectionIsTheInverseOfThePlantedError) {
+  const auto s = Make([](double) { return kPlanted; });
+  EXPECT_TRUE(rfutest::SameRotation(s.ideal[123], kPlanted.conjugate(), 1e-12));
+}
+
+TEST(RfuMethods, NoneIsIdentity) {
+  const auto s = Make([](double) { return kPlanted; });
+  const auto r = rfu::EstimateCorrection("none", s.d);
+  for (const auto& q : r.q_E1E2) ASSERT_TRUE(rfutest::SameRotation(q, Quat::Identity(), 0.0));
+}
+
+TEST(RfuMethods, StaticRecoversAConstantCorrectionFromTheCalibrationMovement) {
+  const auto s = Make([](double) { return kPlanted; });
+  const auto r = rfu::EstimateCorrection("static", s.d);
+  EXPECT_EQ(r.status, rfu::RfuStatus::kOk);
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal), 1e-7);
+  auto no_cal = s.d;
+  no_cal.together.clear();
+  const auto n = rfu::EstimateCorrection("static", no_cal);
+  EXPECT_EQ(n.status, rfu::RfuStatus::kNoCalibration);
+  EXPECT_TRUE(rfutest::SameRotation(n.q_E1E2[5], Quat::Identity(), 0.0));
+}
+
+TEST(RfuMethods, LinearRecoversAPlantedLinearDrift) {
+  const Quat a = kPlanted, b = rfu::QuatFromCardanZXY(0.5, 0.05, -0.1);
+  const auto s = Make([&](double t) {
+    const double u = std::clamp((t - kPre.t_end_s) / (kPost.t_start_s - kPre.t_end_s), 0.0, 1.0);
+    return a.slerp(u, b);
+  });
+  const auto r = rfu::EstimateCorrection("linear", s.d);
+  EXPECT_EQ(r.status, rfu::RfuStatus::kOk);
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal), 1e-6);
+  // static cannot follow it.
+  EXPECT_GT(MaxErrorDeg(rfu::EstimateCorrection("static", s.d).q_E1E2, s.ideal), 5.0);
+  auto one = s.d;
+  one.together = {kPre};
+  EXPECT_EQ(rfu::EstimateCorrection("linear", one).status, rfu::RfuStatus::kOneCalibration);
+}
+
+TEST(RfuMethods, JointAxisRecoversAConstantCorrectionOfAPerfectHinge) {
+  const auto s = Make([](double) { return kPlanted; });
+  const auto r = rfu::EstimateCorrection("joint_axis", s.d);
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal), 1e-6);
+}
+
+TEST(RfuMethods, GravityRecoversATiltWithoutLeverArms) {
+  const Quat tilt = rfu::QuatFromAxisAngle(Vec3(1, 0.4, 0), rfu::DegToRad(6));  // a rotation about a horizontal axis
+  const auto s = Make([&](double) { return tilt; });
+  const auto r = rfu::EstimateCorrection("gravity", s.d);
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal), 1e-7);
+  // A heading error is invisible to gravity: it stays uncorrected.
+  const auto h = Make([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(10)); });
+  EXPECT_NEAR(MaxErrorDeg(rfu::EstimateCorrection("gravity", h.d).q_E1E2, h.ideal), 10.0, 1e-6);
+}
+
+TEST(RfuMethods, FixedFusionRecoversARotationSeenAlikeByGravityAndField) {
+  // About East (x), the axis orthogonal to both gravity and the field: both shortest arcs are the correction.
+  const Quat q = rfu::QuatFromAxisAngle(Vec3::UnitX(), rfu::DegToRad(7));
+  const auto s = Make([&](double) { return q; });
+  EXPECT_LT(MaxErrorDeg(rfu::EstimateCorrection("fixed_fusion", s.d).q_E1E2, s.ideal), 1e-7);
+}
+
+TEST(RfuMethods, HeadingRecoversAPlantedHeadingOffsetOfAPerfectHinge) {
+  const auto s = Make([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(12)); });
+  const auto r = rfu::EstimateCorrection("heading", s.d);
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal, 0.5, kT), 1e-6);  // exact as soon as the first window has data
+}
+
+TEST(RfuMethods, Yi2021RecoversAPlantedCorrectionAndFusionWeight) {
+  // Planted correction: a rotation gamma about East. The accelerometer of IMU 2 is corrupted so that its
+  // shortest arc is gamma + alpha, the magnetometer so that its arc is gamma - beta (both about East). The
+  // fused normalize(l q_mag + (1 - l) q_acc) equals the correction for l* = sin(a/2) / (sin(a/2) + sin(b/2)),
+  // and only there do the joint axes agree.
+  const double gamma = rfu::DegToRad(8), alpha = rfu::DegToRad(10), beta = rfu::DegToRad(20);
+  const Quat planted = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma);
+  auto s = Make([&](double) { return planted.conjugate(); });
+  const Quat arc_acc = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma + alpha);
+  const Quat arc_mag = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma - beta);
+  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
+    s.d.acc2[i] = s.d.q_E2S2[i].conjugate() * (arc_acc.conjugate() * kG_W);
+    s.d.mag2_uT[i] = s.d.q_E2S2[i].conjugate() * (arc_mag.conjugate() * kM_W);
+  }
+  const double l_star = std::sin(alpha / 2) / (std::sin(alpha / 2) + std::sin(beta / 2));
+  const auto r = rfu::EstimateCorrection("yi2021", s.d);
+  ASSERT_EQ(r.weight.size(), s.d.t_s.size());
+  EXPECT_DOUBLE_EQ(r.weight[50], 0.5);                         // the initial weight, before the first window
+  EXPECT_NEAR(r.weight.back(), l_star, 1e-6);                  // the planted weight (0.334)
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal, 3.0, kT), 1e-4);    // after the first fit (N = 200 samples)
+  // A fixed weight of 0.5 misses it by |(1/2)(alpha - beta)| / 2 ~ 2.5 deg.
+  EXPECT_GT(MaxErrorDeg(rfu::EstimateCorrection("fixed_fusion", s.d).q_E1E2, s.ideal, 3.0, kT), 2.0);
+}
+
+TEST(RfuMethods, DegenerateInputsGiveAStatusNeverNaN) {
+  auto s = Make([](double) { return kPlanted; });
+  for (auto& m : s.d.mag2_uT) m = Vec3::Zero();  // no field
+  for (const char* method : {"fixed_fusion", "yi2021", "gravity"}) {
+    const auto r = rfu::EstimateCorrection(method, s.d);
+    for (const auto& q : r.q_E1E2) ASSERT_TRUE(q.coeffs().allFinite()) << method;
+  }
+  EXPECT_EQ(rfu::EstimateCorrection("fixed_fusion", s.d).status, rfu::RfuStatus::kDegenerate);
+  // A vertical joint axis: heading cannot be observed from it.
+  auto v = Make([](double) { return kPlanted; });
+  for (std::size_t i = 0; i < v.d.t_s.size(); ++i) {
+    v.d.j1_S1 = Vec3::UnitZ();
+    v.d.q_E1S1[i] = Quat::Identity();
+    v.d.q_E2S2[i] = Quat::Identity();
+  }
+  v.d.j2_S2 = Vec3::UnitZ();
+  const auto h = rfu::EstimateCorrection("heading", v.d);
+  EXPECT_EQ(h.status, rfu::RfuStatus::kDegenerate);
+  for (const auto& q : h.q_E1E2) ASSERT_TRUE(q.coeffs().allFinite());
+  const auto j = rfu::EstimateCorrection("joint_axis", v.d);  // a constant axis never spans two directions
+  EXPECT_EQ(j.status, rfu::RfuStatus::kDegenerate);
+  for (const auto& q : j.q_E1E2) ASSERT_TRUE(q.coeffs().allFinite());
+}
+
+TEST(RfuMethods, BadInputIsRejected) {
+  auto s = Make([](double) { return kPlanted; });
+  EXPECT_THROW(rfu::EstimateCorrection("magic", s.d), std::invalid_argument);
+  s.d.gyr2.pop_back();
+  try {
+    rfu::EstimateCorrection("static", s.d);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("gyr2"));
+  }
+  EXPECT_EQ(rfu::RfuMethodNames().size(), 8u);
+}
+
+TEST(Wahba, RecoversARotationAndFlagsRankDeficiency) {
+  std::mt19937_64 rng(2);
+  const Quat q = rfutest::RandomQuat(rng);
+  std::vector<Vec3> a, b;
+  for (const Vec3& v : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0.3, 0.2, 1)}) {
+    b.push_back(v);
+    a.push_back(q * v);
+  }
+  bool ok = false;
+  EXPECT_TRUE(rfutest::SameRotation(rfu::WahbaSolve(a, b, {}, &ok), q, 1e-12));
+  EXPECT_TRUE(ok);
+  rfu::WahbaSolve({a[0], 2 * a[0]}, {b[0], 2 * b[0]}, {}, &ok);
+  EXPECT_FALSE(ok);
+}
+
+}  // namespace
