@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "dataset/dataset.h"
+#include "eval/estimate.h"
 #include "eval/filter_eval.h"
 #include "eval/gimbal_study.h"
 #include "rfu/filter.h"
@@ -80,6 +81,20 @@ int main(int argc, char** argv) {
   feval->add_option("--out", out_dir, "results folder (filter_eval.csv, filter_eval_summary.csv)")->required();
   feval->add_option("--filters", filters, "comma-separated filter names (default: all)")->delimiter(',');
 
+  std::string dataset_dir;
+  std::vector<std::string> methods;
+  std::string est_filter = "complementary";
+  auto* est = app.add_subcommand("estimate", "filters, joint axes, alignment, every RFU method and joint angles over "
+                                             "a dataset (simulated or recorded)");
+  est->add_option("dataset", dataset_dir, "dataset directory (format v1)")->required();
+  est->add_option("--out", out_dir, "estimates directory to create")->required();
+  est->add_option("--methods", methods, "comma-separated RFU methods (default: all)")->delimiter(',');
+  est->add_option("--filter", est_filter, "orientation filter (complementary, madgwick, mahony, robust, truth)")
+      ->check(CLI::IsMember({"complementary", "madgwick", "mahony", "robust", "truth"}));
+  est->add_flag("--overwrite", overwrite, "replace an existing output directory");
+  est->add_option("--jobs", jobs, "trials in parallel (default: all cores; the output is the same for any value)")
+      ->check(CLI::Range(0, 1024));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -105,6 +120,16 @@ int main(int argc, char** argv) {
       } else {
         std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials, sc.duration_s);
       }
+      return 0;
+    }
+    if (est->parsed()) {
+      eval::EstimateOptions eo;
+      eo.filter.name = est_filter;
+      if (!methods.empty()) eo.methods = methods;
+      eo.overwrite = overwrite;
+      eo.jobs = jobs;
+      eval::RunEstimate(dataset_dir, out_dir, eo);
+      std::cout << fmt::format("wrote estimates {} (filter {}, {} methods)\n", out_dir, est_filter, eo.methods.size());
       return 0;
     }
     if (feval->parsed()) {

@@ -10,6 +10,8 @@ add_library(rfu
   src/joint_axis.cc
   src/alignment.cc
   src/rfu_methods.cc
+  src/parallel.cc
 )
 target_include_directories(rfu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rfu PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE rfulab_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(rfu PUBLIC Eigen3::Eigen Ceres::ceres Threads::Threads PRIVATE rfulab_warnings)

@@ -8,7 +8,7 @@
 namespace rfu {
 
 AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static, const std::vector<Vec3>& gyr_functional,
-                             const Vec3& z_hint) {
+                             const Vec3& z_hint, double min_rms_rate) {
   AlignmentResult out;
   Vec3 mean = Vec3::Zero();
   std::size_t n = 0;
@@ -24,7 +24,8 @@ AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static, const std::vec
     if (w.allFinite()) scatter += w * w.transpose();
   }
   const double energy = scatter.trace();
-  if (!(energy > 1e-6 * static_cast<double>(std::max<std::size_t>(1, gyr_functional.size())))) {
+  const double samples = static_cast<double>(std::max<std::size_t>(1, gyr_functional.size()));
+  if (!(energy > 1e-12) || !(std::sqrt(energy / samples) >= min_rms_rate)) {
     out.status = AlignmentStatus::kNoMotion;
     return out;
   }

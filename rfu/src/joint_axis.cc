@@ -109,20 +109,28 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector
     corr += g1[i].dot(j1) * g2[i].dot(j2);
     sum_g1sq += g1[i].squaredNorm();
   }
-  if (corr < 0.0) j2 = -j2;
-  // Global sign: the hints (j1's, else j2's), else j1's largest component positive.
-  double flip = 1.0;
-  if (hint1 && hint1->norm() > 0) {
-    flip = j1.dot(*hint1) < 0 ? -1.0 : 1.0;
-  } else if (hint2 && hint2->norm() > 0) {
-    flip = j2.dot(*hint2) < 0 ? -1.0 : 1.0;
+  const bool has1 = hint1 && hint1->norm() > 0, has2 = hint2 && hint2->norm() > 0;
+  if (has1 && has2) {
+    // Both placements known: each axis takes its own hint's sign (the rate correlation is unreliable when one
+    // segment barely rotates about the axis, e.g. the pelvis at the hip).
+    out.j1_S1 = j1.dot(*hint1) < 0 ? -j1 : j1;
+    out.j2_S2 = j2.dot(*hint2) < 0 ? -j2 : j2;
   } else {
-    Eigen::Index k;
-    j1.cwiseAbs().maxCoeff(&k);
-    flip = j1[k] < 0 ? -1.0 : 1.0;
+    if (corr < 0.0) j2 = -j2;  // relative sign from the rates
+    // Global sign: the hint (j1's, else j2's), else j1's largest component positive.
+    double flip = 1.0;
+    if (has1) {
+      flip = j1.dot(*hint1) < 0 ? -1.0 : 1.0;
+    } else if (has2) {
+      flip = j2.dot(*hint2) < 0 ? -1.0 : 1.0;
+    } else {
+      Eigen::Index k;
+      j1.cwiseAbs().maxCoeff(&k);
+      flip = j1[k] < 0 ? -1.0 : 1.0;
+    }
+    out.j1_S1 = flip * j1;
+    out.j2_S2 = flip * j2;
   }
-  out.j1_S1 = flip * j1;
-  out.j2_S2 = flip * j2;
   out.rms_residual_rad_s = std::sqrt(2.0 * best_cost / static_cast<double>(used.size()));
   out.relative_residual = out.rms_residual_rad_s / std::sqrt(sum_g1sq / static_cast<double>(used.size()));
   out.status = any_converged ? JointAxisStatus::kOk : JointAxisStatus::kNoConvergence;

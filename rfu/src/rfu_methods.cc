@@ -39,14 +39,29 @@ std::vector<std::size_t> IndicesIn(const std::vector<double>& t, const Interval&
   return out;
 }
 
-// static: angular rates of both segments agree (in E1) while they rotate together.
+// static (Favre et al. 2008): while both segments rotate together their angular rates agree, and (a slow
+// movement) both accelerometers measure gravity. A single-axis movement fixes only two of the three degrees of
+// freedom through the rates; gravity fixes the rotation about the movement's axis. Directions are compared as
+// unit vectors, rates weighted by their magnitude relative to the largest (slow samples are noisy).
 Quat RateWahba(const PairData& d, const Interval& iv, bool* ok) {
   std::vector<Vec3> a, b;
   std::vector<double> w;
-  for (const std::size_t i : IndicesIn(d.t_s, iv)) {
-    a.push_back(d.q_E1S1[i] * d.gyr1[i]);
-    b.push_back(d.q_E2S2[i] * d.gyr2[i]);
-    w.push_back(1.0);
+  const auto idx = IndicesIn(d.t_s, iv);
+  double max_rate = 0.0;
+  for (const std::size_t i : idx) max_rate = std::max(max_rate, d.gyr1[i].norm());
+  for (const std::size_t i : idx) {
+    const Vec3 r1 = d.q_E1S1[i] * d.gyr1[i], r2 = d.q_E2S2[i] * d.gyr2[i];
+    if (max_rate > 0.0 && r1.norm() > 1e-9 && r2.norm() > 1e-9) {
+      a.push_back(r1.normalized());
+      b.push_back(r2.normalized());
+      w.push_back(r1.norm() / max_rate);
+    }
+    const Vec3 g1 = d.q_E1S1[i] * d.acc1[i], g2 = d.q_E2S2[i] * d.acc2[i];
+    if (g1.norm() > 1e-9 && g2.norm() > 1e-9) {
+      a.push_back(g1.normalized());
+      b.push_back(g2.normalized());
+      w.push_back(1.0);
+    }
   }
   return WahbaSolve(a, b, w, ok);
 }
@@ -114,7 +129,7 @@ void RfuParams::Validate() const {
     if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("RfuParams.") + f + " = " + std::to_string(v) + ": must be > 0");
   };
   positive("smoothing_time_s", smoothing_time_s);
-  positive("joint_axis_window_s", joint_axis_window_s);
+  positive("joint_axis_min_rate_rad_s", joint_axis_min_rate_rad_s);
   positive("heading_window_s", heading_window_s);
   positive("heading_time_constant_s", heading_time_constant_s);
   if (!(fixed_weight >= 0.0 && fixed_weight <= 1.0)) throw std::invalid_argument("RfuParams.fixed_weight = " + std::to_string(fixed_weight) + ": must be in [0, 1]");
@@ -202,38 +217,36 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
   }
 
   if (method == "joint_axis") {
-    // Wahba over a centred window of joint-axis pairs (the axis sweeps directions as the segments move);
-    // windows whose axes do not span two directions are unobservable and take the nearest good solution.
-    const double half = 0.5 * p.joint_axis_window_s;
-    const std::size_t step = std::max<std::size_t>(1, n / 2000);
-    std::vector<std::size_t> centres;
-    std::vector<Quat> sol;
-    std::size_t lo = 0, hi = 0;
-    for (std::size_t c = 0; c < n; c += step) {
-      while (lo < n && d.t_s[lo] < d.t_s[c] - half) ++lo;
-      while (hi < n && d.t_s[hi] <= d.t_s[c] + half) ++hi;
-      std::vector<Vec3> a(ax1.begin() + static_cast<long>(lo), ax1.begin() + static_cast<long>(hi));
-      std::vector<Vec3> b(ax2.begin() + static_cast<long>(lo), ax2.begin() + static_cast<long>(hi));
-      bool ok = false;
-      const Quat q = WahbaSolve(a, b, {}, &ok);
-      if (ok) {
-        centres.push_back(c);
-        sol.push_back(sol.empty() ? q : SameHemisphere(q, sol.back()));
-      } else {
-        r.status = RfuStatus::kDegenerate;
-      }
+    // After Vitali et al. 2017: the joint axis seen from both estimates must coincide, j1_E1 = q_E1E2 j2_E2.
+    // Pointwise shortest arc where the hinge assumption holds (the joint rotates: relative rate above
+    // min_relative_rate), slerp-interpolated (held at the ends) elsewhere, then low-passed like gravity.
+    std::vector<std::size_t> good;
+    std::vector<Quat> arc;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 rel = d.q_E2S2[i] * d.gyr2[i] - d.q_E1S1[i] * d.gyr1[i];  // approximate: frames differ slightly
+      if (rel.norm() < p.joint_axis_min_rate_rad_s) continue;
+      ArcStatus st;
+      const Quat q = ShortestArc(ax2[i], ax1[i], &st);
+      if (st != ArcStatus::kOk) continue;
+      good.push_back(i);
+      arc.push_back(arc.empty() ? q : SameHemisphere(q, arc.back()));
     }
-    if (sol.empty()) return r;
+    if (good.empty()) {
+      r.status = RfuStatus::kDegenerate;
+      return r;
+    }
+    std::vector<Quat> filled(n);
     std::size_t k = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      while (k + 1 < centres.size() && centres[k + 1] <= i) ++k;
-      if (i <= centres.front()) r.q_E1E2[i] = sol.front();
-      else if (k + 1 >= centres.size()) r.q_E1E2[i] = sol.back();
+      while (k + 1 < good.size() && good[k + 1] <= i) ++k;
+      if (i <= good.front()) filled[i] = arc.front();
+      else if (k + 1 >= good.size()) filled[i] = arc.back();
       else {
-        const double u = static_cast<double>(i - centres[k]) / static_cast<double>(centres[k + 1] - centres[k]);
-        r.q_E1E2[i] = sol[k].slerp(u, sol[k + 1]).normalized();
+        const double u = (d.t_s[i] - d.t_s[good[k]]) / (d.t_s[good[k + 1]] - d.t_s[good[k]]);
+        filled[i] = arc[k].slerp(u, arc[k + 1]).normalized();
       }
     }
+    r.q_E1E2 = Smooth(filled, d.t_s, p.smoothing_time_s);
     return r;
   }
 

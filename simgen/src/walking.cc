@@ -607,7 +607,13 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir, const G
   }
   nlohmann::json imus = nlohmann::json::array();
   for (std::size_t k = 0; k < kLimbImus.size(); ++k) {
-    imus.push_back({{"name", kLimbImus[k]}, {"site", kImuSites[k]}, {"body", kImuBodies[k]}});
+    // What an experimenter knows of the placement: the segment's lateral (ISB Z) axis in the sensor frame for
+    // the nominal mounting (without the subject's misalignment). Estimation uses it to fix axis signs.
+    const int sid = RequireId(base.get(), sc.model, mjOBJ_SITE, kImuSites[k]);
+    const Quat nominal_BS(base->site_quat[4 * sid], base->site_quat[4 * sid + 1], base->site_quat[4 * sid + 2],
+                          base->site_quat[4 * sid + 3]);
+    imus.push_back({{"name", kLimbImus[k]}, {"site", kImuSites[k]}, {"body", kImuBodies[k]},
+                    {"lateral_hint_S", Vec3Json(nominal_BS.conjugate() * Vec3::UnitZ())}});
   }
   nlohmann::json manifest = ManifestHeader(sc.ToJson(), sc.seed,
                                            "trial seed = DeriveSeed(scenario seed, trial id); device seed = "

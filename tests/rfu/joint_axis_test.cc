@@ -147,3 +147,18 @@ TEST(JointAxis, RecoversTheSimulatedKneeAxesDuringWalking) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(JointAxis, WithAHintForEachSensorEachAxisTakesItsOwnSign) {
+  // A joint whose proximal segment barely turns about the axis while its rate along the axis anti-correlates
+  // with the distal one (like the pelvis at the hip): the correlation rule would flip j2, the hints do not.
+  const Hinge h = MakeHinge(rfu::QuatFromAxisAngle(Vec3(0, 1, 0), 0.4), Vec3(0, 0, 1));
+  const auto r = rfu::IdentifyJointAxis(h.g1, h.g2, {}, h.j1, h.j2);
+  EXPECT_LT(AngleDeg(r.j1_S1, h.j1), kExactDeg);
+  EXPECT_LT(AngleDeg(r.j2_S2, h.j2), kExactDeg);
+  const auto flipped = rfu::IdentifyJointAxis(h.g1, h.g2, {}, h.j1, -h.j2);
+  EXPECT_LT(AngleDeg(flipped.j2_S2, -h.j2), kExactDeg);  // the caller's placement knowledge wins
+}
+
+}  // namespace

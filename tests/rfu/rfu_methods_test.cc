@@ -126,10 +126,33 @@ TEST(RfuMethods, LinearRecoversAPlantedLinearDrift) {
   EXPECT_EQ(rfu::EstimateCorrection("linear", one).status, rfu::RfuStatus::kOneCalibration);
 }
 
-TEST(RfuMethods, JointAxisRecoversAConstantCorrectionOfAPerfectHinge) {
-  const auto s = Make([](double) { return kPlanted; });
+TEST(RfuMethods, JointAxisRecoversACorrectionOrthogonalToTheAxisOfAPerfectHinge) {
+  // The pointwise shortest arc between the two estimates' joint axes is the correction when the correction
+  // turns about an axis orthogonal to the joint axis. Segment 1 held still, so the joint axis stays fixed in W.
+  auto s = Make([](double) { return Quat::Identity(); });
+  const Vec3 axis_W = s.q_WS1[0] * s.d.j1_S1;
+  const Vec3 u = axis_W.cross(Vec3(0.3, -0.2, 0.9)).normalized();  // orthogonal to the joint axis
+  const Quat planted = rfu::QuatFromAxisAngle(u, rfu::DegToRad(9));
+  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
+    s.q_WS2[i] = s.q_WS1[0] * s.q_WS1[i].conjugate() * s.q_WS2[i];  // the same hinge angle, segment 1 still
+    s.q_WS1[i] = s.q_WS1[0];
+    s.d.q_E1S1[i] = s.q_WS1[i];
+    s.d.q_E2S2[i] = planted.conjugate() * s.q_WS2[i];
+    s.d.gyr1[i] = Vec3::Zero();
+    s.ideal[i] = planted;
+  }
+  for (std::size_t i = 0; i + 1 < s.d.t_s.size(); ++i) {
+    s.d.gyr2[i] = rfu::RotationVector(s.q_WS2[i].conjugate() * s.q_WS2[i + 1]) / kDt;
+  }
   const auto r = rfu::EstimateCorrection("joint_axis", s.d);
-  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal), 1e-6);
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal), 1e-7);
+  // A correction about the joint axis itself is invisible to it.
+  const Quat about = rfu::QuatFromAxisAngle(axis_W, rfu::DegToRad(9));
+  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
+    s.d.q_E2S2[i] = about.conjugate() * s.q_WS2[i];
+    s.ideal[i] = about;
+  }
+  EXPECT_NEAR(MaxErrorDeg(rfu::EstimateCorrection("joint_axis", s.d).q_E1E2, s.ideal), 9.0, 1e-6);
 }
 
 TEST(RfuMethods, GravityRecoversATiltWithoutLeverArms) {
@@ -198,7 +221,10 @@ TEST(RfuMethods, DegenerateInputsGiveAStatusNeverNaN) {
   const auto h = rfu::EstimateCorrection("heading", v.d);
   EXPECT_EQ(h.status, rfu::RfuStatus::kDegenerate);
   for (const auto& q : h.q_E1E2) ASSERT_TRUE(q.coeffs().allFinite());
-  const auto j = rfu::EstimateCorrection("joint_axis", v.d);  // a constant axis never spans two directions
+  auto still = v.d;  // no rotation at all: the hinge never "holds"
+  for (auto& g : still.gyr1) g = Vec3::Zero();
+  for (auto& g : still.gyr2) g = Vec3::Zero();
+  const auto j = rfu::EstimateCorrection("joint_axis", still);
   EXPECT_EQ(j.status, rfu::RfuStatus::kDegenerate);
   for (const auto& q : j.q_E1E2) ASSERT_TRUE(q.coeffs().allFinite());
 }

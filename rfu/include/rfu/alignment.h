@@ -28,8 +28,10 @@ struct AlignmentResult {
   double y_z_angle_rad = 0.0;    // angle between the gravity and rotation directions before orthogonalising
 };
 
+// `min_rms_rate_rad_s`: below this RMS rate the functional movement did not rotate the segment (kNoMotion;
+// a gyro bias would otherwise pass for the rotation axis).
 AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static_S, const std::vector<Vec3>& gyr_functional_S,
-                             const Vec3& z_hint_S);
+                             const Vec3& z_hint_S, double min_rms_rate_rad_s = 0.2);
 
 // q_BpBd = (q_EpSp q_SpBp)* q_EpEd (q_EdSd q_SdBd), decomposed with the ISB conventions of `joint`.
 // q_EpEd is the reference frame correction q_E1E2 of the pair (identity: no unification).

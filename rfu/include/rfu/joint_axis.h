@@ -5,10 +5,11 @@
 // angles are fitted by Levenberg-Marquardt (Ceres, automatic derivatives) from several starts (the cost has
 // local minima), skipping samples with little rotation.
 //
-// The cost is invariant to flipping either axis. Signs are fixed afterwards: the relative sign so that the
-// axis components of the two rates correlate positively over the data, sum (gyr1.j1)(gyr2.j2) > 0; the global
-// sign by a caller's hint (e.g. "to the subject's right" from a nominal mounting), else so that j1's largest
-// component is positive. A flip of one sensor's mounting by 180 deg therefore flips its axis with it.
+// The cost is invariant to flipping either axis. Signs are fixed afterwards: with a hint for each sensor (e.g.
+// "to the subject's right" from the nominal placements) each axis takes its hint's sign; otherwise the relative
+// sign makes the axis components of the two rates correlate positively, sum (gyr1.j1)(gyr2.j2) > 0, and the
+// global sign follows the one hint given, else j1's largest component is made positive. A flip of one sensor's
+// mounting by 180 deg therefore flips its axis with it.
 
 #include <cstdint>
 #include <optional>

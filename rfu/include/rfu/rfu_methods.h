@@ -5,8 +5,9 @@
 // joint_axis (after Vitali et al. 2017), gravity (after Fasel et al. 2017), fixed_fusion (after Seel & Ruppin
 // 2017), heading (Laidig, Schauer, Seel 2017), yi2021 (Yi et al. 2021, as restated in docs/methods.md).
 //
-// Batch API: a whole series in, q_E1E2 at every sample out. Every method is causal except joint_axis, static
-// and linear (which use calibration phases or centred windows). Degenerate inputs give a defined result and a
+// Batch API: a whole series in, q_E1E2 at every sample out. Every method is causal except static and linear
+// (which use the calibration phases) and joint_axis (which interpolates between the samples where the hinge
+// holds). Degenerate inputs give a defined result and a
 // status, never NaN.
 
 #include <string>
@@ -39,7 +40,7 @@ struct PairData {
 struct RfuParams {
   double smoothing_time_s = 1.0;      // gravity, joint_axis: low-pass of the pointwise correction [s]
   double fixed_weight = 0.5;          // fixed_fusion: weight of q_mag (1 - weight on q_acc) [-]
-  double joint_axis_window_s = 3.0;   // joint_axis: centred window of joint-axis vector pairs [s]
+  double joint_axis_min_rate_rad_s = 0.5;  // joint_axis: the hinge "holds" where the relative rate exceeds this [rad/s]
   double heading_window_s = 4.0;      // heading: window of the least-squares heading offset [s]
   double heading_time_constant_s = 4.0;  // heading: filter of the windowed estimates, scaled by their rating [s]
   int yi_window = 200;                // yi2021: N, samples of the cost window

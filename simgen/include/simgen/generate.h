@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <functional>
 
+#include "rfu/parallel.h"
+
 namespace simgen {
 
 struct Scenario;
@@ -18,7 +20,6 @@ struct GenerateOptions {
 // Dispatches on scenario.kind ("gimbal", "walking").
 void GenerateDataset(const Scenario& scenario, const std::filesystem::path& out_dir, const GenerateOptions& options = {});
 
-// Runs task(i) for i in [0, n) on `jobs` threads (0 = hardware concurrency); rethrows the first exception.
-void ParallelFor(int n, int jobs, const std::function<void(int)>& task);
+using rfu::ParallelFor;
 
 }  // namespace simgen

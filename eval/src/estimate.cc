@@ -1,0 +1,246 @@
+#include "eval/estimate.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+
+#include "dataset/dataset.h"
+#include "rfu/alignment.h"
+#include "rfu/joint_axis.h"
+#include "rfu/parallel.h"
+#include "rfu/units.h"
+#include "rfulab/version.h"
+
+namespace eval {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using rfu::Quat;
+using rfu::Vec3;
+
+namespace {
+
+struct Pair {
+  std::string name;  // hip, knee, ankle (walking) or the gimbal's joint
+  std::string proximal, distal;
+  Vec3 hint1 = Vec3::UnitZ(), hint2 = Vec3::UnitZ();  // joint-axis sign hints in each sensor
+  bool joint_angles = false;
+  rfu::Joint joint = rfu::Joint::kKnee;
+};
+
+Vec3 JsonVec(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+json VecJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+json QuatJson(const Quat& q) {
+  const auto w = rfu::QuatToWxyz(rfu::Canonical(q));
+  return {w[0], w[1], w[2], w[3]};
+}
+
+std::vector<Pair> PairsOf(const dataset::Manifest& m) {
+  const std::string file = (m.dir / "manifest.json").string();
+  std::vector<Pair> out;
+  if (m.json.contains("pairs")) {
+    std::map<std::string, Vec3> hint;
+    for (const auto& imu : m.json.at("imus")) {
+      if (imu.contains("lateral_hint_S")) hint[imu.at("name").get<std::string>()] = JsonVec(imu.at("lateral_hint_S"));
+    }
+    for (const auto& p : m.json.at("pairs")) {
+      Pair q;
+      q.name = p.at("joint").get<std::string>();
+      q.proximal = p.at("proximal").get<std::string>();
+      q.distal = p.at("distal").get<std::string>();
+      if (hint.count(q.proximal)) q.hint1 = hint[q.proximal];
+      if (hint.count(q.distal)) q.hint2 = hint[q.distal];
+      q.joint_angles = true;
+      q.joint = q.name == "hip" ? rfu::Joint::kHip : q.name == "knee" ? rfu::Joint::kKnee : rfu::Joint::kAnkle;
+      out.push_back(q);
+    }
+  } else if (m.json.contains("gimbal")) {
+    const auto& g = m.json.at("gimbal");
+    Pair q;
+    q.name = g.at("joint").get<std::string>();
+    q.proximal = g.at("proximal_imu").get<std::string>();
+    q.distal = g.at("distal_imu").get<std::string>();
+    const auto& qs = g.at("q_S3S2_null");
+    const Quat q_S3S2 = rfu::QuatFromWxyz(qs[0], qs[1], qs[2], qs[3]);
+    q.hint2 = JsonVec(g.at("j2_S3"));
+    q.hint1 = q_S3S2.conjugate() * q.hint2;
+    out.push_back(q);
+  } else {
+    throw dataset::FormatError(fmt::format("{}: field 'pairs': missing (no joint pairs to estimate)", file));
+  }
+  return out;
+}
+
+std::vector<std::size_t> InPhase(const std::vector<double>& t, const std::vector<dataset::Phase>& phases,
+                                 const std::string& label) {
+  std::vector<std::size_t> out;
+  for (const auto& p : phases) {
+    if (p.label != label) continue;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] >= p.t_start_s && t[i] <= p.t_end_s) out.push_back(i);
+    }
+  }
+  return out;
+}
+
+json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, const fs::path& dir,
+                   const EstimateOptions& o, const std::vector<Pair>& pairs) {
+  const dataset::TrialData trial = dataset::ReadTrial(m, info);
+  fs::create_directories(dir);
+  std::map<std::string, std::vector<Quat>> q_ES;
+  for (const auto& imu : m.imus) {
+    q_ES[imu] = EstimateOrientation(trial, imu, o.filter);
+    dataset::CsvWriter w(dir / ("orientation_" + imu + ".csv"), {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
+    const auto& t = trial.imu.at(imu).imu.t_s;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const auto c = rfu::QuatToWxyz(rfu::Canonical(q_ES[imu][i]));
+      w.Row({t[i], c[0], c[1], c[2], c[3]});
+    }
+    w.Close();
+  }
+  // Subject's true mountings (simulation) to report alignment errors.
+  std::map<std::string, Quat> true_q_SB;
+  if (m.json.contains("subjects")) {
+    for (const auto& t : m.json.at("trials")) {
+      if (t.at("id") != info.id || !t.contains("subject")) continue;
+      for (const auto& s : m.json.at("subjects")) {
+        if (s.at("id") != t.at("subject")) continue;
+        for (const auto& [imu, mount] : s.at("mountings").items()) {
+          const auto& q = mount.at("q_SB");
+          true_q_SB[imu] = rfu::QuatFromWxyz(q[0], q[1], q[2], q[3]);
+        }
+      }
+    }
+  }
+  json summary = {{"trial", info.id}, {"filter", o.filter.name}, {"pairs", json::object()}, {"alignments", json::object()}};
+  // Alignments (walking): static_pre for Y, functional_pre for Z.
+  std::map<std::string, Quat> q_SB;
+  const bool walking = std::any_of(trial.phases.begin(), trial.phases.end(), [](const auto& p) { return p.label == "walking"; });
+  if (walking) {
+    std::map<std::string, Vec3> lateral;
+    for (const auto& p : pairs) {
+      lateral.emplace(p.proximal, p.hint1);
+      lateral.emplace(p.distal, p.hint2);
+    }
+    for (const auto& imu : m.imus) {
+      const auto& s = trial.imu.at(imu).imu;
+      std::vector<Vec3> acc, gyr;
+      for (const std::size_t i : InPhase(s.t_s, trial.phases, "static_pre")) acc.push_back(s.acc[i]);
+      for (const std::size_t i : InPhase(s.t_s, trial.phases, "functional_pre")) gyr.push_back(s.gyr[i]);
+      const Vec3 hint = lateral.count(imu) ? lateral[imu] : Vec3::UnitZ();
+      rfu::AlignmentResult a = rfu::AlignSegment(acc, gyr, hint);
+      std::string how = "functional calibration";
+      if (a.status == rfu::AlignmentStatus::kNoMotion || a.axis_share < 0.5) {
+        // A segment the functional movement does not rotate (the pelvis): Z from the placement hint.
+        a = rfu::AlignSegment(acc, {hint}, hint, 0.0);
+        how = "static posture + placement hint";
+      }
+      q_SB[imu] = a.q_SB;
+      json aj = {{"q_SB", QuatJson(a.q_SB)}, {"method", how}, {"ok", a.status == rfu::AlignmentStatus::kOk},
+                 {"axis_share", a.axis_share}};
+      if (true_q_SB.count(imu)) aj["error_deg"] = rfu::RadToDeg(rfu::AngleBetween(a.q_SB, true_q_SB[imu]));
+      summary["alignments"][imu] = aj;
+    }
+  }
+  for (const auto& p : pairs) {
+    const auto& s1 = trial.imu.at(p.proximal).imu;
+    const auto& s2 = trial.imu.at(p.distal).imu;
+    if (s1.t_s != s2.t_s) {
+      throw dataset::FormatError(fmt::format("{}: {} and {} are not sampled at the same times", info.dir.string(),
+                                             p.proximal, p.distal));
+    }
+    std::vector<std::size_t> moving = walking ? InPhase(s1.t_s, trial.phases, "walking") : std::vector<std::size_t>{};
+    if (moving.empty()) {
+      for (std::size_t i = 0; i < s1.size(); ++i) moving.push_back(i);
+    }
+    std::vector<Vec3> g1, g2;
+    for (const std::size_t i : moving) {
+      g1.push_back(s1.gyr[i]);
+      g2.push_back(s2.gyr[i]);
+    }
+    const rfu::JointAxisResult axis = rfu::IdentifyJointAxis(g1, g2, {}, p.hint1, p.hint2);
+    rfu::PairData d;
+    d.t_s = s1.t_s;
+    d.q_E1S1 = q_ES.at(p.proximal);
+    d.q_E2S2 = q_ES.at(p.distal);
+    d.gyr1 = s1.gyr, d.gyr2 = s2.gyr, d.acc1 = s1.acc, d.acc2 = s2.acc, d.mag1_uT = s1.mag_uT, d.mag2_uT = s2.mag_uT;
+    d.j1_S1 = axis.j1_S1;
+    d.j2_S2 = axis.j2_S2;
+    for (const auto& ph : trial.phases) {
+      if (ph.label.rfind("hip_abduction", 0) == 0) d.together.push_back({ph.t_start_s, ph.t_end_s});
+    }
+    json pj = {{"proximal", p.proximal}, {"distal", p.distal},
+               {"joint_axis", {{"j1_S1", VecJson(axis.j1_S1)}, {"j2_S2", VecJson(axis.j2_S2)},
+                               {"ok", axis.status == rfu::JointAxisStatus::kOk},
+                               {"relative_residual", axis.relative_residual}, {"samples", axis.samples_used}}},
+               {"methods", json::object()}};
+    const char* kStatus[] = {"ok", "no_calibration", "one_calibration", "degenerate"};
+    for (const auto& method : o.methods) {
+      const rfu::RfuResult r = rfu::EstimateCorrection(method, d, o.rfu);
+      std::vector<std::string> cols = {"t_s", "q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz"};
+      const bool angles = p.joint_angles && q_SB.count(p.proximal) && q_SB.count(p.distal);
+      if (angles) {
+        for (const char* a : {"flexion", "adduction", "rotation"}) cols.push_back(fmt::format("{}_{}_deg", p.name, a));
+      }
+      if (!r.weight.empty()) cols.push_back("fusion_weight");
+      dataset::CsvWriter w(dir / (p.name + "_" + method + ".csv"), cols);
+      std::vector<double> row(cols.size());
+      for (std::size_t i = 0; i < d.t_s.size(); ++i) {
+        const auto c = rfu::QuatToWxyz(rfu::Canonical(r.q_E1E2[i]));
+        std::size_t k = 0;
+        row[k++] = d.t_s[i];
+        for (const double v : c) row[k++] = v;
+        if (angles) {
+          const rfu::JointAngles ja = rfu::JointAnglesFromEstimates(p.joint, d.q_E1S1[i], q_SB[p.proximal], r.q_E1E2[i],
+                                                                    d.q_E2S2[i], q_SB[p.distal]);
+          row[k++] = rfu::RadToDeg(ja.flexion_rad);
+          row[k++] = rfu::RadToDeg(ja.adduction_rad);
+          row[k++] = rfu::RadToDeg(ja.rotation_rad);
+        }
+        if (!r.weight.empty()) row[k++] = r.weight[i];
+        w.Row(row);
+      }
+      w.Close();
+      pj["methods"][method] = {{"status", kStatus[static_cast<int>(r.status)]}};
+    }
+    summary["pairs"][p.name] = pj;
+  }
+  dataset::WriteJsonFile(dir / "summary.json", summary);
+  return {{"id", info.id}, {"dir", info.id}};
+}
+
+}  // namespace
+
+void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir, const EstimateOptions& o) {
+  for (const auto& m : o.methods) {
+    const auto names = rfu::RfuMethodNames();
+    if (std::find(names.begin(), names.end(), m) == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument(fmt::format("--methods: unknown method '{}' (known: {})", m, known));
+    }
+  }
+  const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
+  const std::vector<Pair> pairs = PairsOf(m);
+  dataset::StagedDir staged(out_dir, o.overwrite);
+  std::vector<json> trials(m.trials.size());
+  rfu::ParallelFor(static_cast<int>(m.trials.size()), o.jobs, [&](int k) {
+    const auto& info = m.trials[static_cast<std::size_t>(k)];
+    trials[static_cast<std::size_t>(k)] = EstimateTrial(m, info, staged.path() / info.id, o, pairs);
+  });
+  json pj = json::array();
+  for (const auto& p : pairs) pj.push_back({{"joint", p.name}, {"proximal", p.proximal}, {"distal", p.distal}});
+  const json manifest = {{"format", "rfulab-estimates"},
+                         {"format_version", 1},
+                         {"complete", true},
+                         {"software", {{"name", "rfulab"}, {"version", rfulab::kVersion}}},
+                         {"dataset", fs::absolute(dataset_dir).lexically_normal().string()},
+                         {"filter", o.filter.name},
+                         {"methods", o.methods},
+                         {"pairs", pj},
+                         {"trials", trials}};
+  dataset::WriteJsonFile(staged.path() / "manifest.json", manifest);
+  staged.Commit();
+}
+
+}  // namespace eval
