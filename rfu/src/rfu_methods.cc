@@ -138,6 +138,132 @@ void RfuParams::Validate() const {
   if (yi_interval < 1) throw std::invalid_argument("RfuParams.yi_interval = " + std::to_string(yi_interval) + ": must be >= 1");
 }
 
+RfuStream::RfuStream(std::string method, const Vec3& j1_S1, const Vec3& j2_S2, RfuParams params,
+                     std::vector<Interval> together)
+    : method_(std::move(method)), j1_(j1_S1.normalized()), j2_(j2_S2.normalized()), p_(params),
+      together_(std::move(together)), lambda_(params.yi_initial_weight) {
+  p_.Validate();
+  const auto names = RfuMethodNames();
+  if (std::find(names.begin(), names.end(), method_) == names.end()) {
+    throw std::invalid_argument("unknown RFU method '" + method_ + "'");
+  }
+  if ((method_ == "static" || method_ == "linear") && together_.empty()) status_ = RfuStatus::kNoCalibration;
+}
+
+Quat RfuStream::Update(const PairSample& s) {
+  const double dt = first_ ? 0.0 : s.t_s - t_prev_;
+  const bool was_first = first_;
+  first_ = false;
+  t_prev_ = s.t_s;
+  if (method_ == "none") return q_;
+  const Vec3 a1 = s.q_E1S1 * j1_, a2 = s.q_E2S2 * j2_;
+  ArcStatus st_acc, st_mag;
+  const Quat q_acc = ShortestArc(s.q_E2S2 * s.acc2, s.q_E1S1 * s.acc1, &st_acc);
+  const Quat q_mag = ShortestArc(s.q_E2S2 * s.mag2_uT, s.q_E1S1 * s.mag1_uT, &st_mag);
+  const bool vec_degenerate = st_acc != ArcStatus::kOk || st_mag != ArcStatus::kOk;
+  if (method_ == "gravity") {
+    if (st_acc != ArcStatus::kOk) status_ = RfuStatus::kDegenerate;
+    q_ = was_first ? q_acc : q_.slerp(1.0 - std::exp(-dt / p_.smoothing_time_s), SameHemisphere(q_acc, q_)).normalized();
+    return q_;
+  }
+  if (method_ == "fixed_fusion") {
+    if (vec_degenerate) status_ = RfuStatus::kDegenerate;
+    q_ = FuseCorrections(q_acc, q_mag, p_.fixed_weight);
+    return q_;
+  }
+  if (method_ == "heading") {
+    window_.push_back({s.t_s, q_acc, q_mag, a1, a2});
+    while (!window_.empty() && window_.front().t < s.t_s - p_.heading_window_s) window_.erase(window_.begin());
+    std::vector<Vec3> a, b;
+    for (const auto& w : window_) {
+      a.push_back(w.a1);
+      b.push_back(w.a2);
+    }
+    double delta = 0.0, rating = 0.0;
+    HeadingLsq(a, b, &delta, &rating);
+    if (rating > 0.1) {
+      if (!have_delta_) {
+        delta_f_ = delta;
+        have_delta_ = true;
+      } else {
+        delta_f_ += rating * (1.0 - std::exp(-dt / p_.heading_time_constant_s)) * WrapPi(delta - delta_f_);
+      }
+    } else {
+      status_ = RfuStatus::kDegenerate;  // a (nearly) vertical joint axis: the heading offset is held
+    }
+    q_ = QuatFromAxisAngle(Vec3::UnitZ(), delta_f_);
+    return q_;
+  }
+  if (method_ == "yi2021") {
+    if (vec_degenerate) status_ = RfuStatus::kDegenerate;
+    // Coefficients fitted on the last N samples are used for the following interval I_n (Fig. 9).
+    const auto N = static_cast<std::size_t>(p_.yi_window), I = static_cast<std::size_t>(p_.yi_interval);
+    if (count_ >= N && (count_ - N) % I == 0) {
+      double x = lambda_;
+      ceres::Problem problem;
+      for (const auto& w : window_) {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<YiCost, 3, 1>(
+                                     new YiCost(w.q_acc, SameHemisphere(w.q_mag, w.q_acc), w.a1, w.a2)),
+                                 nullptr, &x);
+      }
+      problem.SetParameterLowerBound(&x, 0, 0.0);
+      problem.SetParameterUpperBound(&x, 0, 1.0);
+      ceres::Solver::Options opts;
+      opts.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+      opts.linear_solver_type = ceres::DENSE_QR;
+      opts.max_num_iterations = 50;
+      opts.logging_type = ceres::SILENT;
+      ceres::Solver::Summary summary;
+      ceres::Solve(opts, &problem, &summary);
+      if (std::isfinite(x)) lambda_ = std::clamp(x, 0.0, 1.0);
+    }
+    window_.push_back({s.t_s, q_acc, q_mag, a1, a2});
+    if (window_.size() > N) window_.erase(window_.begin());
+    ++count_;
+    q_ = FuseCorrections(q_acc, q_mag, lambda_);
+    return q_;
+  }
+  if (method_ == "joint_axis") {
+    const Vec3 rel = s.q_E2S2 * s.gyr2 - s.q_E1S1 * s.gyr1;
+    ArcStatus st;
+    const Quat arc = ShortestArc(a2, a1, &st);
+    if (rel.norm() >= p_.joint_axis_min_rate_rad_s && st == ArcStatus::kOk) {
+      q_ = was_first || !have_delta_ ? arc : q_.slerp(1.0 - std::exp(-dt / p_.smoothing_time_s), SameHemisphere(arc, q_)).normalized();
+      have_delta_ = true;
+    }
+    return q_;
+  }
+  // static, linear: buffer the calibration movement; when it ends, solve and hold.
+  if (next_interval_ < together_.size()) {
+    const Interval& iv = together_[next_interval_];
+    if (s.t_s >= iv.t_start_s && s.t_s <= iv.t_end_s) calib_.push_back(s);
+    const bool last = next_interval_ + 1 == together_.size();
+    if (s.t_s > iv.t_end_s && (next_interval_ == 0 || (method_ == "linear" && last))) {
+      PairData d;
+      for (const auto& c : calib_) {
+        d.t_s.push_back(c.t_s);
+        d.q_E1S1.push_back(c.q_E1S1);
+        d.q_E2S2.push_back(c.q_E2S2);
+        d.gyr1.push_back(c.gyr1);
+        d.gyr2.push_back(c.gyr2);
+        d.acc1.push_back(c.acc1);
+        d.acc2.push_back(c.acc2);
+        d.mag1_uT.push_back(c.mag1_uT);
+        d.mag2_uT.push_back(c.mag2_uT);
+      }
+      bool ok = true;
+      q_ = RateWahba(d, iv, &ok);
+      if (!ok) status_ = RfuStatus::kDegenerate;
+      calib_.clear();
+      next_interval_ = method_ == "linear" && !last ? together_.size() - 1 : together_.size();
+    } else if (s.t_s > iv.t_end_s) {
+      calib_.clear();
+      ++next_interval_;
+    }
+  }
+  return q_;
+}
+
 std::vector<std::string> RfuMethodNames() {
   return {"none", "static", "linear", "joint_axis", "gravity", "fixed_fusion", "heading", "yi2021"};
 }
@@ -176,13 +302,6 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
   RfuResult r;
   r.q_E1E2.assign(n, Quat::Identity());
   if (n == 0) return r;
-  auto shortest = [&](const Vec3& from, const Vec3& to, bool* degenerate) {
-    ArcStatus st;
-    const Quat q = ShortestArc(from, to, &st);
-    if (st != ArcStatus::kOk) *degenerate = true;
-    return q;
-  };
-
   if (method == "none") return r;
 
   if (method == "static" || method == "linear") {
@@ -250,75 +369,15 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
     return r;
   }
 
-  bool degenerate = false;
-  std::vector<Quat> q_acc(n), q_mag(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    q_acc[i] = shortest(d.q_E2S2[i] * d.acc2[i], d.q_E1S1[i] * d.acc1[i], &degenerate);
-    q_mag[i] = shortest(d.q_E2S2[i] * d.mag2_uT[i], d.q_E1S1[i] * d.mag1_uT[i], &degenerate);
-  }
-  if (degenerate) r.status = RfuStatus::kDegenerate;
-
-  if (method == "gravity") {
-    r.q_E1E2 = Smooth(q_acc, d.t_s, p.smoothing_time_s);
-    return r;
-  }
-  if (method == "fixed_fusion") {
-    for (std::size_t i = 0; i < n; ++i) r.q_E1E2[i] = FuseCorrections(q_acc[i], q_mag[i], p.fixed_weight);
-    return r;
-  }
-  if (method == "heading") {
-    // Causal windows of joint-axis pairs; each window's heading offset is rated by its consistency and filtered.
-    double delta_f = 0.0;
-    bool have = false;
-    std::size_t lo = 0;
+  if (method == "gravity" || method == "fixed_fusion" || method == "heading" || method == "yi2021") {
+    RfuStream stream(std::string(method), d.j1_S1, d.j2_S2, p, d.together);
+    if (method == "yi2021") r.weight.assign(n, p.yi_initial_weight);
     for (std::size_t i = 0; i < n; ++i) {
-      while (lo < i && d.t_s[lo] < d.t_s[i] - p.heading_window_s) ++lo;
-      std::vector<Vec3> a(ax1.begin() + static_cast<long>(lo), ax1.begin() + static_cast<long>(i + 1));
-      std::vector<Vec3> b(ax2.begin() + static_cast<long>(lo), ax2.begin() + static_cast<long>(i + 1));
-      double delta = 0.0, rating = 0.0;
-      HeadingLsq(a, b, &delta, &rating);
-      if (rating > 0.1) {
-        if (!have) {
-          delta_f = delta;
-          have = true;
-        } else {
-          const double dt = i ? d.t_s[i] - d.t_s[i - 1] : 0.0;
-          delta_f += rating * (1.0 - std::exp(-dt / p.heading_time_constant_s)) * WrapPi(delta - delta_f);
-        }
-      } else {
-        r.status = RfuStatus::kDegenerate;  // a (nearly) vertical joint axis: the heading offset is held
-      }
-      r.q_E1E2[i] = QuatFromAxisAngle(Vec3::UnitZ(), delta_f);
+      r.q_E1E2[i] = stream.Update({d.t_s[i], d.q_E1S1[i], d.q_E2S2[i], d.gyr1[i], d.gyr2[i], d.acc1[i], d.acc2[i],
+                                   d.mag1_uT[i], d.mag2_uT[i]});
+      if (method == "yi2021") r.weight[i] = stream.weight();
     }
-    return r;
-  }
-  if (method == "yi2021") {
-    // Coefficients fitted on the last N samples are used for the following interval I_n (Fig. 9).
-    r.weight.assign(n, p.yi_initial_weight);
-    double lambda = p.yi_initial_weight;
-    const auto N = static_cast<std::size_t>(p.yi_window), I = static_cast<std::size_t>(p.yi_interval);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i >= N && (i - N) % I == 0) {
-        double x = lambda;
-        ceres::Problem problem;
-        for (std::size_t k = i - N; k < i; ++k) {
-          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<YiCost, 3, 1>(new YiCost(q_acc[k], SameHemisphere(q_mag[k], q_acc[k]), ax1[k], ax2[k])),
-                                   nullptr, &x);
-        }
-        problem.SetParameterLowerBound(&x, 0, 0.0);
-        problem.SetParameterUpperBound(&x, 0, 1.0);
-        ceres::Solver::Options opts;
-        opts.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-        opts.linear_solver_type = ceres::DENSE_QR;
-        opts.max_num_iterations = 50;
-        opts.logging_type = ceres::SILENT;
-        ceres::Solver::Summary summary;
-        ceres::Solve(opts, &problem, &summary);
-        if (std::isfinite(x)) lambda = std::clamp(x, 0.0, 1.0);
-      }
-      r.weight[i] = lambda;
-      r.q_E1E2[i] = FuseCorrections(q_acc[i], q_mag[i], lambda);
-    }
+    if (stream.status() != RfuStatus::kOk) r.status = stream.status();
     return r;
   }
   std::string known;

@@ -258,3 +258,41 @@ TEST(Wahba, RecoversARotationAndFlagsRankDeficiency) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RfuStream, CausalMethodsGiveExactlyTheBatchResult) {
+  // Measurements with movement-like disturbances so that every method has something to do.
+  auto s = Make([](double t) { return rfu::QuatFromAxisAngle(Vec3(0.2, 0.1, 1), 0.2 + 0.01 * t); });
+  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
+    s.d.acc2[i] += Vec3(0.3 * std::sin(0.7 * static_cast<double>(i)), 0.1, 0);
+    s.d.mag2_uT[i] += Vec3(2 * std::sin(0.01 * static_cast<double>(i)), 0, 1);
+  }
+  for (const char* method : {"none", "gravity", "fixed_fusion", "heading", "yi2021"}) {
+    const auto batch = rfu::EstimateCorrection(method, s.d);
+    rfu::RfuStream stream(method, s.d.j1_S1, s.d.j2_S2, {}, s.d.together);
+    for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
+      const Quat q = stream.Update({s.d.t_s[i], s.d.q_E1S1[i], s.d.q_E2S2[i], s.d.gyr1[i], s.d.gyr2[i], s.d.acc1[i],
+                                    s.d.acc2[i], s.d.mag1_uT[i], s.d.mag2_uT[i]});
+      ASSERT_EQ(q.coeffs(), batch.q_E1E2[i].coeffs()) << method << " " << i;
+    }
+  }
+}
+
+TEST(RfuStream, StaticHoldsTheCalibrationResultOnceTheMovementHasEnded) {
+  const auto s = Make([](double) { return kPlanted; });
+  const auto batch = rfu::EstimateCorrection("static", s.d);
+  rfu::RfuStream stream("static", s.d.j1_S1, s.d.j2_S2, {}, s.d.together);
+  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
+    const Quat q = stream.Update({s.d.t_s[i], s.d.q_E1S1[i], s.d.q_E2S2[i], s.d.gyr1[i], s.d.gyr2[i], s.d.acc1[i],
+                                  s.d.acc2[i], s.d.mag1_uT[i], s.d.mag2_uT[i]});
+    if (s.d.t_s[i] <= kPre.t_end_s) {
+      EXPECT_TRUE(rfutest::SameRotation(q, Quat::Identity(), 0.0));  // nothing known yet
+    } else {
+      ASSERT_TRUE(rfutest::SameRotation(q, batch.q_E1E2[i], 1e-12)) << i;
+    }
+  }
+  EXPECT_THROW(rfu::RfuStream("bogus", Vec3::UnitZ(), Vec3::UnitZ()), std::invalid_argument);
+}
+
+}  // namespace

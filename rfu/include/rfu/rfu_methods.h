@@ -62,6 +62,50 @@ struct RfuResult {
   std::vector<double> weight;  // yi2021: the fusion weight lambda in effect at each sample (else empty)
 };
 
+// One sample of a pair, for the streaming form.
+struct PairSample {
+  double t_s = 0.0;
+  Quat q_E1S1 = Quat::Identity(), q_E2S2 = Quat::Identity();
+  Vec3 gyr1 = Vec3::Zero(), gyr2 = Vec3::Zero(), acc1 = Vec3::Zero(), acc2 = Vec3::Zero();
+  Vec3 mag1_uT = Vec3::Zero(), mag2_uT = Vec3::Zero();
+};
+
+// Streaming (sample-by-sample, real-time) form. none, gravity, fixed_fusion, heading and yi2021 are causal and
+// give exactly the batch result (the batch runs this class). The others are their causal versions: static is
+// identity until the first calibration movement has ended, then that constant; linear is static until the last
+// calibration movement has ended, then that one's constant (the interpolation needs the future); joint_axis holds
+// the last valid arc instead of interpolating across gaps.
+class RfuStream {
+ public:
+  RfuStream(std::string method, const Vec3& j1_S1, const Vec3& j2_S2, RfuParams params = {},
+            std::vector<Interval> together = {});
+  Quat Update(const PairSample& s);           // q_E1E2 for this sample
+  RfuStatus status() const { return status_; }
+  double weight() const { return lambda_; }   // yi2021: the fusion weight in effect (else the initial weight)
+
+ private:
+  struct Buffered {
+    double t;
+    Quat q_acc, q_mag;
+    Vec3 a1, a2;
+  };
+  std::string method_;
+  Vec3 j1_, j2_;
+  RfuParams p_;
+  std::vector<Interval> together_;
+  RfuStatus status_ = RfuStatus::kOk;
+  bool first_ = true;
+  double t_prev_ = 0.0;
+  Quat q_ = Quat::Identity();
+  std::vector<Buffered> window_;                // heading, yi2021
+  std::size_t count_ = 0;                       // yi2021: samples seen
+  double lambda_ = 0.5;
+  double delta_f_ = 0.0;
+  bool have_delta_ = false;
+  std::vector<PairSample> calib_;               // static, linear: samples of the current calibration movement
+  std::size_t next_interval_ = 0;
+};
+
 std::vector<std::string> RfuMethodNames();
 // Throws std::invalid_argument for an unknown method (naming it and the known ones) or invalid data.
 RfuResult EstimateCorrection(std::string_view method, const PairData& data, const RfuParams& params = {});
