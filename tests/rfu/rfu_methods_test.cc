@@ -5,7 +5,9 @@
 #include <cmath>
 #include <functional>
 
+#include "rfu/alignment.h"
 #include "rfu/euler.h"
+#include "rfu/joint_axis.h"
 #include "rfu/rfu_methods.h"
 #include "test_util.h"
 
@@ -293,6 +295,52 @@ TEST(RfuStream, StaticHoldsTheCalibrationResultOnceTheMovementHasEnded) {
     }
   }
   EXPECT_THROW(rfu::RfuStream("bogus", Vec3::UnitZ(), Vec3::UnitZ()), std::invalid_argument);
+}
+
+}  // namespace
+
+namespace {
+
+// A sensor mounted the other way round (turned by pi about its x axis) flips its readings and its joint axis
+// with it; its orientation estimate turns with it too, so the axis seen in its frame E2 -- and therefore every
+// correction built on the joint axis -- is unchanged.
+TEST(RfuMethods, ASignFlippedSensorGivesTheSameCorrections) {
+  const auto s = Make([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitZ(), 0.3); });
+  const Quat flip = rfu::QuatFromAxisAngle(Vec3::UnitX(), M_PI);
+  rfu::PairData f = s.d;
+  for (std::size_t i = 0; i < f.t_s.size(); ++i) {
+    f.gyr2[i] = flip.conjugate() * f.gyr2[i];
+    f.acc2[i] = flip.conjugate() * f.acc2[i];
+    f.mag2_uT[i] = flip.conjugate() * f.mag2_uT[i];
+    f.q_E2S2[i] = f.q_E2S2[i] * flip;  // the same estimate of the flipped sensor
+  }
+  // Joint axes from the rates, signs from each sensor's placement hint (which turns with the sensor).
+  rfu::PairData a = s.d, b = f;
+  const auto ra = rfu::IdentifyJointAxis(a.gyr1, a.gyr2, {}, s.d.j1_S1, s.d.j2_S2);
+  const auto rb = rfu::IdentifyJointAxis(b.gyr1, b.gyr2, {}, s.d.j1_S1, flip.conjugate() * s.d.j2_S2);
+  a.j1_S1 = ra.j1_S1, a.j2_S2 = ra.j2_S2, b.j1_S1 = rb.j1_S1, b.j2_S2 = rb.j2_S2;
+  for (const char* method : {"joint_axis", "heading", "yi2021", "static", "gravity"}) {
+    const auto qa = rfu::EstimateCorrection(method, a).q_E1E2, qb = rfu::EstimateCorrection(method, b).q_E1E2;
+    EXPECT_LT(MaxErrorDeg(qa, qb), 1e-3) << method;
+  }
+}
+
+TEST(Accumulators, StreamingJointAxisAndAlignmentEqualTheirBatchForms) {
+  const auto s = Make([](double) { return kPlanted; });
+  rfu::JointAxisAccumulator acc;
+  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) acc.Add(s.d.gyr1[i], s.d.gyr2[i]);
+  const auto a = acc.Result(s.d.j1_S1), b = rfu::IdentifyJointAxis(s.d.gyr1, s.d.gyr2, {}, s.d.j1_S1);
+  EXPECT_EQ(a.j1_S1, b.j1_S1);
+  EXPECT_EQ(a.j2_S2, b.j2_S2);
+  rfu::AlignmentAccumulator al;
+  std::vector<Vec3> st, fn;
+  for (int i = 0; i < 50; ++i) {
+    st.push_back(Vec3(0.1, 9.8, 0.2));
+    fn.push_back(Vec3(0.05, 0.1, std::sin(0.1 * i)));
+    al.AddStatic(st.back());
+    al.AddFunctional(fn.back());
+  }
+  EXPECT_EQ(al.Result(Vec3::UnitZ()).q_SB.coeffs(), rfu::AlignSegment(st, fn, Vec3::UnitZ()).q_SB.coeffs());
 }
 
 }  // namespace

@@ -33,6 +33,20 @@ struct AlignmentResult {
 AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static_S, const std::vector<Vec3>& gyr_functional_S,
                              const Vec3& z_hint_S, double min_rms_rate_rad_s = 0.2);
 
+// Streaming form: feed the static posture's accelerations and the functional movement's rates as they arrive;
+// Result() equals AlignSegment on everything fed so far.
+class AlignmentAccumulator {
+ public:
+  void AddStatic(const Vec3& acc_S) { acc_.push_back(acc_S); }
+  void AddFunctional(const Vec3& gyr_S) { gyr_.push_back(gyr_S); }
+  AlignmentResult Result(const Vec3& z_hint_S, double min_rms_rate_rad_s = 0.2) const {
+    return AlignSegment(acc_, gyr_, z_hint_S, min_rms_rate_rad_s);
+  }
+
+ private:
+  std::vector<Vec3> acc_, gyr_;
+};
+
 // q_BpBd = (q_EpSp q_SpBp)* q_EpEd (q_EdSd q_SdBd), decomposed with the ISB conventions of `joint`.
 // q_EpEd is the reference frame correction q_E1E2 of the pair (identity: no unification).
 JointAngles JointAnglesFromEstimates(Joint joint, const Quat& q_EpSp, const Quat& q_SpBp, const Quat& q_EpEd,

@@ -48,4 +48,25 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& gyr1_S1, const std::v
                                   std::optional<Vec3> j1_hint_S1 = std::nullopt,
                                   std::optional<Vec3> j2_hint_S2 = std::nullopt);
 
+// Streaming form: add samples as they arrive (rates below the threshold are not kept), identify at any time.
+// Result() equals IdentifyJointAxis on the samples added so far.
+class JointAxisAccumulator {
+ public:
+  explicit JointAxisAccumulator(JointAxisParams params = {}) : params_(params) { params_.Validate(); }
+  void Add(const Vec3& gyr1_S1, const Vec3& gyr2_S2) {
+    if (gyr1_S1.norm() >= params_.min_rate_rad_s && gyr2_S2.norm() >= params_.min_rate_rad_s) {
+      g1_.push_back(gyr1_S1);
+      g2_.push_back(gyr2_S2);
+    }
+  }
+  std::size_t size() const { return g1_.size(); }
+  JointAxisResult Result(std::optional<Vec3> j1_hint_S1 = std::nullopt, std::optional<Vec3> j2_hint_S2 = std::nullopt) const {
+    return IdentifyJointAxis(g1_, g2_, params_, j1_hint_S1, j2_hint_S2);
+  }
+
+ private:
+  JointAxisParams params_;
+  std::vector<Vec3> g1_, g2_;
+};
+
 }  // namespace rfu
