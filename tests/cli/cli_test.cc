@@ -112,3 +112,26 @@ TEST(Cli, StudyWritesTheDocumentedFiles) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, EstimateRunsAllMethodsOnAWalkingDatasetAndRefusesUnknownMethods) {
+  rfutest::TempDir dir;
+  std::ofstream(dir / "w.yaml") << "kind: walking\nseed: 1\nsubjects: 1\ntrials: 1\nduration_s: 8\n"
+                                   "walking: {static_s: 2, functional_s: 5, hip_abduction_s: 4}\n";
+  ASSERT_EQ(Rfulab("generate " + (dir / "w.yaml").string() + " --out " + (dir / "d").string()).status, 0);
+  auto r = Rfulab("estimate " + (dir / "d").string() + " --out " + (dir / "e").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "e/manifest.json"));
+  EXPECT_TRUE(fs::exists(dir / "e/s01_t1/knee_yi2021.csv"));
+  r = Rfulab("estimate " + (dir / "d").string() + " --out " + (dir / "x").string() + " --methods static,nope");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("nope"));
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x"));
+  r = Rfulab("estimate " + (dir / "missing").string() + " --out " + (dir / "y").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("missing"));
+}
+
+}  // namespace
