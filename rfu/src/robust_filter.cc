@@ -46,6 +46,7 @@ void RobustFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
     cand_norm_ = ref_norm_;
     cand_dip_ = ref_dip_;
     acc_lp_ = acc;
+    acc_E_lp_ = q_ES_ * acc;
     initialized_ = true;
     return;
   }
@@ -59,12 +60,19 @@ void RobustFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
 
   q_ES_ = IntegrateBodyRate(q_ES_, gyr - bias_, dt_s);
 
-  // Inclination.
+  // Inclination: toward the (optionally low-passed, in E) specific force. Low-passing in the reference frame
+  // averages movement accelerations out while gravity stays (VQF's idea, first order here).
   const double na = acc.norm();
-  if (na > 1e-6) {
+  const Vec3 a_E = q_ES_ * acc;
+  acc_E_lp_ = params_.acc_lowpass_s > 0.0 ? acc_E_lp_ + Fraction(dt_s, params_.acc_lowpass_s) * (a_E - acc_E_lp_) : a_E;
+  if (na > 1e-6 && acc_E_lp_.norm() > 1e-6) {
     const double w = std::clamp(1.0 - std::abs(na - params_.gravity) / (params_.acc_norm_tolerance * params_.gravity), 0.0, 1.0);
     const double f = w * Fraction(dt_s, params_.acc_time_constant_s);
-    if (f > 0.0) q_ES_ = (Quat::Identity().slerp(f, ShortestArc(q_ES_ * acc, Vec3::UnitZ())) * q_ES_).normalized();
+    if (f > 0.0) {
+      const Quat q_c = Quat::Identity().slerp(f, ShortestArc(acc_E_lp_, Vec3::UnitZ()));
+      q_ES_ = (q_c * q_ES_).normalized();
+      acc_E_lp_ = q_c * acc_E_lp_;  // the stored average is in E, which the correction just turned
+    }
   }
 
   // Magnetic disturbance rejection and heading.

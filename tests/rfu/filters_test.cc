@@ -177,3 +177,30 @@ TEST(Filters, ParamsValidateAndTheFactoryKnowsThemAll) {
 }
 
 }  // namespace
+
+namespace {
+
+// Movement accelerations: a still sensor shaken horizontally (+-3 m/s^2 at 1 Hz). Low-passing the specific
+// force in E averages the shaking out; correcting toward the raw specific force tilts the estimate.
+TEST(RobustFilter, TheLowPassInEAveragesMovementAccelerationsOut) {
+  const Quat q = rfu::QuatFromCardanZXY(0.4, 0.0, 0.0);
+  auto run = [&](double lowpass_s) {
+    rfu::RobustParams p;
+    p.acc_lowpass_s = lowpass_s;
+    rfu::RobustFilter f(p);
+    double worst = 0;
+    for (int i = 0; i < 6000; ++i) {
+      const double t = 0.01 * i;
+      const Vec3 shake_E(3.0 * std::sin(2 * M_PI * t), 0, 0);
+      const Vec3 acc = q.conjugate() * (kG_E + shake_E), mag = q.conjugate() * kM_E;
+      f.Update(Vec3::Zero(), acc, mag, i ? 0.01 : 0.0);
+      if (t > 20) worst = std::max(worst, rfu::AngleBetween(f.q_ES(), q));
+    }
+    return rfu::RadToDeg(worst);
+  };
+  const double with = run(1.0), without = run(1e-9);
+  EXPECT_LT(with, 0.5);
+  EXPECT_GT(without, 2.0 * with);
+}
+
+}  // namespace

@@ -1,7 +1,9 @@
 #pragma once
 // Complementary filter with magnetic-disturbance rejection and rest bias estimation, in the spirit of VQF
 // (Laidig & Seel 2023, Information Fusion 91:187), implemented from the paper's description:
-//  - inclination: as rfu::ComplementaryFilter (fraction 1 - exp(-dt/tau) of the error, gated by |acc|);
+//  - inclination: the specific force is rotated into E and low-passed there (movement accelerations average out,
+//    gravity stays; VQF filters in an almost-inertial frame), then a fraction 1 - exp(-dt/tau) of the angle to
+//    the vertical is corrected;
 //  - rest detection: |gyr| below rest_gyr_dps and |acc| within rest_acc of its low-pass for rest_time_s; while at
 //    rest the gyro bias estimate follows the gyro (time constant bias_time_constant_s);
 //  - magnetic disturbance: the field is "undisturbed" while its norm and dip stay within mag_norm_tolerance and
@@ -18,7 +20,11 @@ namespace rfu {
 struct RobustParams {
   double acc_time_constant_s = 3.0;     // inclination correction [s]
   double mag_time_constant_s = 9.0;     // heading correction [s]
-  double acc_norm_tolerance = 0.2;      // relative | |acc| - g | / g at which the acc weight reaches 0
+  // Relative | |acc| - g | / g at which the acc weight reaches 0. The default (10) means no gating: with the
+  // low-pass below, movement accelerations average out, while gating stops the correction for whole fast
+  // movements (BROAD trial 21: 12 deg with gating at 0.2 against 3.9 deg without).
+  double acc_norm_tolerance = 10.0;
+  double acc_lowpass_s = 1.0;           // first-order low-pass of the specific force in E before correcting [s]
   double gravity = 9.81;                // [m/s^2]
   double rest_gyr_dps = 2.0;            // rest: |gyr| below this [deg/s]
   double rest_acc = 0.5;                // rest: |acc - low-pass acc| below this [m/s^2]
@@ -51,6 +57,7 @@ class RobustFilter final : public OrientationFilter {
   bool initialized_ = false;
   Vec3 bias_ = Vec3::Zero();
   Vec3 acc_lp_ = Vec3::Zero();
+  Vec3 acc_E_lp_ = Vec3::Zero();
   double rest_time_ = 0.0;
   double ref_norm_ = 0.0, ref_dip_ = 0.0;
   bool disturbed_ = false;
