@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "test_util.h"
+#include "dataset/test_format_error.h"
 
 namespace {
 
@@ -25,20 +26,7 @@ namespace fs = std::filesystem;
 using rfutest::Listing;
 using rfutest::ReadFile;
 using rfutest::WriteFile;
-
-// The message of the FormatError `f` throws; a test failure if it throws nothing or something else.
-std::string FormatErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const dataset::FormatError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected dataset::FormatError, got another exception: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected dataset::FormatError, nothing was thrown";
-  return {};
-}
+using rfutest::FormatErrorOf;
 
 // Writes `content` to <tmp>/<name> and returns the ReadTable error message.
 std::string ReadError(const rfutest::TempDir& tmp, const std::string& name, const std::string& content,

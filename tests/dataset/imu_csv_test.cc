@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "test_util.h"
+#include "dataset/test_format_error.h"
 
 namespace {
 
@@ -24,23 +25,11 @@ namespace fs = std::filesystem;
 using rfutest::Listing;
 using rfutest::ReadFile;
 using rfutest::WriteFile;
+using rfutest::FormatErrorOf;
 
 constexpr const char* kBroadHeader =
     "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT,"
     "ref_qw,ref_qx,ref_qy,ref_qz,movement";
-
-std::string FormatErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const dataset::FormatError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected dataset::FormatError, got another exception: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected dataset::FormatError, nothing was thrown";
-  return {};
-}
 
 std::string ImuReadError(const fs::path& p, const std::string& content) {
   WriteFile(p, content);
