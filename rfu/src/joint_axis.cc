@@ -53,7 +53,7 @@ void JointAxisParams::Validate() const {
 }
 
 JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2, const JointAxisParams& p,
-                                  std::optional<Vec3> hint1, std::optional<Vec3> hint2) {
+                                  const std::optional<Vec3>& hint1, const std::optional<Vec3>& hint2) {
   p.Validate();
   if (g1.size() != g2.size()) {
     throw std::invalid_argument("IdentifyJointAxis: " + std::to_string(g1.size()) + " and " + std::to_string(g2.size()) +

@@ -45,8 +45,8 @@ struct JointAxisResult {
 // gyr1, gyr2: rates of the two sensors at the same instants [rad/s]. Hints (optional) fix the global sign.
 JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& gyr1_S1, const std::vector<Vec3>& gyr2_S2,
                                   const JointAxisParams& params = {},
-                                  std::optional<Vec3> j1_hint_S1 = std::nullopt,
-                                  std::optional<Vec3> j2_hint_S2 = std::nullopt);
+                                  const std::optional<Vec3>& j1_hint_S1 = std::nullopt,
+                                  const std::optional<Vec3>& j2_hint_S2 = std::nullopt);
 
 // Streaming form: add samples as they arrive (rates below the threshold are not kept), identify at any time.
 // Result() equals IdentifyJointAxis on the samples added so far.
@@ -60,7 +60,8 @@ class JointAxisAccumulator {
     }
   }
   std::size_t size() const { return g1_.size(); }
-  JointAxisResult Result(std::optional<Vec3> j1_hint_S1 = std::nullopt, std::optional<Vec3> j2_hint_S2 = std::nullopt) const {
+  JointAxisResult Result(const std::optional<Vec3>& j1_hint_S1 = std::nullopt,
+                         const std::optional<Vec3>& j2_hint_S2 = std::nullopt) const {
     return IdentifyJointAxis(g1_, g2_, params_, j1_hint_S1, j2_hint_S2);
   }
 
