@@ -1,6 +1,6 @@
 #pragma once
 // Real-data check of the orientation filters with the BROAD error metric (Laidig et al. 2021, Data 6:72;
-// docs/methods.md): error quaternion in the earth frame q_err = q_ES_est (x) q_ES_ref*; total error
+// docs/filters.md): error quaternion in the earth frame q_err = q_ES_est (x) q_ES_ref*; total error
 // 2 acos|w|, heading error 2 atan(|z/w|), inclination error 2 acos(sqrt(w^2 + z^2)); RMSE over the samples
 // with movement = 1 and a valid (finite) reference. Filters start from the first samples and never see the
 // reference.

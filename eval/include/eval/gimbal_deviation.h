@@ -1,5 +1,5 @@
 #pragma once
-// The gimbal deviation analysis of Yi et al. 2021, Section 3.3 (docs/methods.md §5, last item).
+// The gimbal deviation analysis of Yi et al. 2021, Section 3.3 (docs/cli.md, "study").
 //
 // IMU2's estimate is brought into IMU3's sensor frame through the known mounting and the j2 encoder
 // angle, composed on the sensor side (the paper's Eq. 5 prints the factors on the wrong side):

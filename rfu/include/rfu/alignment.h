@@ -1,5 +1,5 @@
 #pragma once
-// Sensor-to-segment alignment by functional calibration (Palermo et al. 2014; docs/methods.md §3), and joint
+// Sensor-to-segment alignment by functional calibration (Palermo et al. 2014; docs/rfu.md), and joint
 // angles from two orientation estimates, two alignments and a reference-frame correction.
 //
 // Segment frames are ISB (X anterior, Y superior, Z to the right). From a static upright posture the segment's

@@ -1,5 +1,5 @@
 #pragma once
-// Orientation filters: one interface for all (docs/methods.md §1).
+// Orientation filters: one interface for all (docs/filters.md).
 //
 // A filter estimates q_ES, the orientation of the sensor frame S in its own ENU-like reference frame E
 // (x East, y magnetic North, z Up). Every IMU gets its own filter, so every IMU gets its own E (the paper's

@@ -1,6 +1,6 @@
 #pragma once
-// Joint axis identification for a hinge joint after Seel, Raisch, Schauer 2014 (Sensors 14:6891; docs/methods.md
-// §2): the rate of a hinge's two segments differs only along the axis, so |gyr1 x j1| = |gyr2 x j2| for every
+// Joint axis identification for a hinge joint after Seel, Raisch, Schauer 2014 (Sensors 14:6891; docs/rfu.md):
+// the rate of a hinge's two segments differs only along the axis, so |gyr1 x j1| = |gyr2 x j2| for every
 // sample. The axes are j = (cos(phi) cos(theta), cos(phi) sin(theta), sin(phi)) in each sensor frame; the four
 // angles are fitted by Levenberg-Marquardt (Ceres, automatic derivatives) from several starts (the cost has
 // local minima), skipping samples with little rotation.

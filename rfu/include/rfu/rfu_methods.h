@@ -1,9 +1,9 @@
 #pragma once
 // Reference frame unification (RFU): estimate the correction q_E1E2(t) between the reference frames of two
 // IMUs' own orientation estimates (docs/conventions.md: q_S1S2 = q_E1S1* q_E1E2 q_E2S2; identity = no
-// correction). Methods (docs/methods.md §4): none, static (Favre et al. 2008), linear (Brennan et al. 2011),
+// correction). Methods (docs/rfu.md): none, static (Favre et al. 2008), linear (Brennan et al. 2011),
 // joint_axis (after Vitali et al. 2017), gravity (after Fasel et al. 2017), fixed_fusion (after Seel & Ruppin
-// 2017), heading (Laidig, Schauer, Seel 2017), yi2021 (Yi et al. 2021, as restated in docs/methods.md).
+// 2017), heading (Laidig, Schauer, Seel 2017), yi2021 (Yi et al. 2021, as restated in docs/rfu.md).
 //
 // Batch API: a whole series in, q_E1E2 at every sample out. Every method is causal except static and linear
 // (which use the calibration phases) and joint_axis (which interpolates between the samples where the hinge

@@ -1,5 +1,5 @@
 #pragma once
-// Virtual IMU error model (docs/scenarios.md, "IMU error model"; docs/simulation.md §3).
+// Virtual IMU error model (docs/scenarios.md, "IMU error model").
 //
 // Per IMU, per channel triad (gyroscope, accelerometer, magnetometer) and axis, with continuous-time
 // parameters discretised here and only here (Gazebo/Kalibr/OpenVINS convention):

@@ -1,5 +1,5 @@
 #pragma once
-// Magnetic field model (docs/scenarios.md "Magnetic field"; docs/simulation.md §4).
+// Magnetic field model (docs/scenarios.md, "Magnetic field").
 //
 //   m_W(p) = R_z(delta(p)) m_earth + sum_i B_dipole_i(p) + G (p - p_G)          [uT]
 // evaluated at every IMU's world position at every sample, then rotated into the sensor frame. The
