@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 
 #include "dataset/dataset.h"
 #include "rfu/alignment.h"
@@ -23,7 +24,7 @@ namespace {
 struct Pair {
   std::string name;  // hip, knee, ankle (walking) or the gimbal's joint
   std::string proximal, distal;
-  Vec3 hint1 = Vec3::UnitZ(), hint2 = Vec3::UnitZ();  // joint-axis sign hints in each sensor
+  std::optional<Vec3> hint1, hint2;  // joint-axis sign hints in each sensor (from the manifest, if it has them)
   bool joint_angles = false;
   rfu::Joint joint = rfu::Joint::kKnee;
 };
@@ -63,7 +64,7 @@ std::vector<Pair> PairsOf(const dataset::Manifest& m) {
     const auto& qs = g.at("q_S3S2_null");
     const Quat q_S3S2 = rfu::QuatFromWxyz(qs[0], qs[1], qs[2], qs[3]);
     q.hint2 = JsonVec(g.at("j2_S3"));
-    q.hint1 = q_S3S2.conjugate() * q.hint2;
+    q.hint1 = q_S3S2.conjugate() * *q.hint2;
     out.push_back(q);
   } else {
     throw dataset::FormatError(fmt::format("{}: field 'pairs': missing (no joint pairs to estimate)", file));
@@ -119,8 +120,8 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
   if (walking) {
     std::map<std::string, Vec3> lateral;
     for (const auto& p : pairs) {
-      lateral.emplace(p.proximal, p.hint1);
-      lateral.emplace(p.distal, p.hint2);
+      if (p.hint1) lateral.emplace(p.proximal, *p.hint1);
+      if (p.hint2) lateral.emplace(p.distal, *p.hint2);
     }
     for (const auto& imu : m.imus) {
       const auto& s = trial.imu.at(imu).imu;

@@ -24,7 +24,7 @@ OrientationError BroadError(const std::vector<rfu::Quat>& est, const std::vector
     const rfu::Quat q = rfu::Canonical((est[i] * ref[i].conjugate()).normalized());
     const double w = std::min(1.0, std::abs(q.w()));
     const double total = 2.0 * std::acos(w);
-    const double heading = 2.0 * std::atan(std::abs(q.z() / q.w()));
+    const double heading = 2.0 * std::atan2(std::abs(q.z()), std::abs(q.w()));
     const double incl = 2.0 * std::acos(std::min(1.0, std::sqrt(q.w() * q.w() + q.z() * q.z())));
     s_total += total * total;
     s_heading += heading * heading;

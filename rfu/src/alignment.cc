@@ -20,11 +20,14 @@ AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static, const std::vec
   if (n == 0 || !(mean.norm() > 1e-6 * static_cast<double>(n))) return out;
   const Vec3 y = mean.normalized();
   Mat3 scatter = Mat3::Zero();
+  std::size_t finite = 0;
   for (const auto& w : gyr_functional) {
-    if (w.allFinite()) scatter += w * w.transpose();
+    if (!w.allFinite()) continue;
+    scatter += w * w.transpose();
+    ++finite;
   }
   const double energy = scatter.trace();
-  const double samples = static_cast<double>(std::max<std::size_t>(1, gyr_functional.size()));
+  const double samples = static_cast<double>(std::max<std::size_t>(1, finite));
   if (!(energy > 1e-12) || !(std::sqrt(energy / samples) >= min_rms_rate)) {
     out.status = AlignmentStatus::kNoMotion;
     return out;

@@ -132,7 +132,8 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector
     out.j2_S2 = flip * j2;
   }
   out.rms_residual_rad_s = std::sqrt(2.0 * best_cost / static_cast<double>(used.size()));
-  out.relative_residual = out.rms_residual_rad_s / std::sqrt(sum_g1sq / static_cast<double>(used.size()));
+  const double rms_g1 = std::sqrt(sum_g1sq / static_cast<double>(used.size()));
+  out.relative_residual = rms_g1 > 1e-12 ? out.rms_residual_rad_s / rms_g1 : 0.0;
   out.status = any_converged ? JointAxisStatus::kOk : JointAxisStatus::kNoConvergence;
   return out;
 }

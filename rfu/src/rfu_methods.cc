@@ -148,6 +148,7 @@ RfuStream::RfuStream(std::string method, const Vec3& j1_S1, const Vec3& j2_S2, R
     throw std::invalid_argument("unknown RFU method '" + method_ + "'");
   }
   if ((method_ == "static" || method_ == "linear") && together_.empty()) status_ = RfuStatus::kNoCalibration;
+  if (method_ == "linear" && together_.size() == 1) status_ = RfuStatus::kOneCalibration;
 }
 
 Quat RfuStream::Update(const PairSample& s) {
@@ -157,9 +158,14 @@ Quat RfuStream::Update(const PairSample& s) {
   t_prev_ = s.t_s;
   if (method_ == "none") return q_;
   const Vec3 a1 = s.q_E1S1 * j1_, a2 = s.q_E2S2 * j2_;
+  // Pointwise arcs; a zero, non-finite or antiparallel pair is unobservable: the last good arc is held (identity
+  // before the first good one).
   ArcStatus st_acc, st_mag;
-  const Quat q_acc = ShortestArc(s.q_E2S2 * s.acc2, s.q_E1S1 * s.acc1, &st_acc);
-  const Quat q_mag = ShortestArc(s.q_E2S2 * s.mag2_uT, s.q_E1S1 * s.mag1_uT, &st_mag);
+  const Quat arc_acc = ShortestArc(s.q_E2S2 * s.acc2, s.q_E1S1 * s.acc1, &st_acc);
+  const Quat arc_mag = ShortestArc(s.q_E2S2 * s.mag2_uT, s.q_E1S1 * s.mag1_uT, &st_mag);
+  if (st_acc == ArcStatus::kOk) last_acc_ = arc_acc;
+  if (st_mag == ArcStatus::kOk) last_mag_ = arc_mag;
+  const Quat q_acc = last_acc_, q_mag = last_mag_;
   const bool vec_degenerate = st_acc != ArcStatus::kOk || st_mag != ArcStatus::kOk;
   if (method_ == "gravity") {
     if (st_acc != ArcStatus::kOk) status_ = RfuStatus::kDegenerate;
@@ -198,7 +204,7 @@ Quat RfuStream::Update(const PairSample& s) {
     if (vec_degenerate) status_ = RfuStatus::kDegenerate;
     // Coefficients fitted on the last N samples are used for the following interval I_n (Fig. 9).
     const auto N = static_cast<std::size_t>(p_.yi_window), I = static_cast<std::size_t>(p_.yi_interval);
-    if (count_ >= N && (count_ - N) % I == 0) {
+    if (count_ >= N && (count_ - N) % I == 0 && !window_.empty()) {
       double x = lambda_;
       ceres::Problem problem;
       for (const auto& w : window_) {
@@ -217,17 +223,19 @@ Quat RfuStream::Update(const PairSample& s) {
       ceres::Solve(opts, &problem, &summary);
       if (std::isfinite(x)) lambda_ = std::clamp(x, 0.0, 1.0);
     }
-    window_.push_back({s.t_s, q_acc, q_mag, a1, a2});
-    if (window_.size() > N) window_.erase(window_.begin());
+    if (!vec_degenerate) {  // unobservable samples stay out of the fit window
+      window_.push_back({s.t_s, q_acc, q_mag, a1, a2});
+      if (window_.size() > N) window_.erase(window_.begin());
+    }
     ++count_;
     q_ = FuseCorrections(q_acc, q_mag, lambda_);
     return q_;
   }
   if (method_ == "joint_axis") {
-    const Vec3 rel = s.q_E2S2 * s.gyr2 - s.q_E1S1 * s.gyr1;
+    const double hinge_rate = s.gyr2.dot(j2_) - s.gyr1.dot(j1_);
     ArcStatus st;
     const Quat arc = ShortestArc(a2, a1, &st);
-    if (rel.norm() >= p_.joint_axis_min_rate_rad_s && st == ArcStatus::kOk) {
+    if (std::isfinite(hinge_rate) && std::abs(hinge_rate) >= p_.joint_axis_min_rate_rad_s && st == ArcStatus::kOk) {
       q_ = was_first || !have_delta_ ? arc : q_.slerp(1.0 - std::exp(-dt / p_.smoothing_time_s), SameHemisphere(arc, q_)).normalized();
       have_delta_ = true;
     }
@@ -288,7 +296,7 @@ Quat FuseCorrections(const Quat& q_acc, const Quat& q_mag, double lambda) {
   Quat q;
   q.coeffs() = lambda * m.coeffs() + (1.0 - lambda) * q_acc.coeffs();
   const double n = q.norm();
-  return n > 1e-12 ? Quat(q.coeffs() / n) : q_acc;  // opposite rotations with lambda = 1/2: fall back to q_acc
+  return n > 1e-12 ? Quat(q.coeffs() / n) : q_acc;  // |q| >= 1/sqrt(2) after the hemisphere alignment; a guard only
 }
 
 Quat IdealCorrection(const Quat& q_E1S1, const Quat& q_WS1, const Quat& q_WS2, const Quat& q_E2S2) {
@@ -316,13 +324,17 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
       r.status = !ok1 ? RfuStatus::kDegenerate : (method == "linear" ? RfuStatus::kOneCalibration : RfuStatus::kOk);
       return r;
     }
-    const Quat q2 = SameHemisphere(RateWahba(d, d.together.back(), &ok2), q1);
+    Quat q2 = SameHemisphere(RateWahba(d, d.together.back(), &ok2), q1);
+    // A failed calibration (no samples, no rotation) must not pull the interpolation: use the other one.
+    if (!ok2 && ok1) q2 = q1;
+    Quat q1_used = q1;
+    if (!ok1 && ok2) q1_used = q2;
     // Each calibration's correction holds at its movement; between the end of the first and the start of the
     // last the correction is interpolated (slerp, linear in time), outside it is held.
     const double m1 = d.together.front().t_end_s, m2 = d.together.back().t_start_s;
     for (std::size_t i = 0; i < n; ++i) {
       const double u = m2 > m1 ? std::clamp((d.t_s[i] - m1) / (m2 - m1), 0.0, 1.0) : 0.0;
-      r.q_E1E2[i] = q1.slerp(u, q2).normalized();
+      r.q_E1E2[i] = q1_used.slerp(u, q2).normalized();
     }
     if (!ok1 || !ok2) r.status = RfuStatus::kDegenerate;
     return r;
@@ -337,13 +349,14 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
 
   if (method == "joint_axis") {
     // After Vitali et al. 2017: the joint axis seen from both estimates must coincide, j1_E1 = q_E1E2 j2_E2.
-    // Pointwise shortest arc where the hinge assumption holds (the joint rotates: relative rate above
+    // Pointwise shortest arc where the hinge assumption holds (the joint rotates: the hinge rate above
     // min_relative_rate), slerp-interpolated (held at the ends) elsewhere, then low-passed like gravity.
     std::vector<std::size_t> good;
     std::vector<Quat> arc;
     for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 rel = d.q_E2S2[i] * d.gyr2[i] - d.q_E1S1[i] * d.gyr1[i];  // approximate: frames differ slightly
-      if (rel.norm() < p.joint_axis_min_rate_rad_s) continue;
+      // The hinge rate, frame-free: the difference of the two rates' components along each sensor's axis.
+      const double hinge_rate = d.gyr2[i].dot(d.j2_S2.normalized()) - d.gyr1[i].dot(d.j1_S1.normalized());
+      if (!std::isfinite(hinge_rate) || !(std::abs(hinge_rate) >= p.joint_axis_min_rate_rad_s)) continue;
       ArcStatus st;
       const Quat q = ShortestArc(ax2[i], ax1[i], &st);
       if (st != ArcStatus::kOk) continue;

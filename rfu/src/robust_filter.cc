@@ -102,7 +102,9 @@ void RobustFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
   }
   if (heading_fraction > 0.0) {
     const double heading_error = std::atan2(m_E.x(), m_E.y());
-    q_ES_ = (QuatFromAxisAngle(Vec3::UnitZ(), heading_fraction * heading_error) * q_ES_).normalized();
+    const Quat q_h = QuatFromAxisAngle(Vec3::UnitZ(), heading_fraction * heading_error);
+    q_ES_ = (q_h * q_ES_).normalized();
+    acc_E_lp_ = q_h * acc_E_lp_;  // the stored average is in E, which the correction just turned
   }
 }
 

@@ -344,3 +344,44 @@ TEST(Accumulators, StreamingJointAxisAndAlignmentEqualTheirBatchForms) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RfuMethods, UnobservableSamplesHoldTheLastGoodCorrection) {
+  // A planted rotation about East (seen alike by gravity and field); after 20 s IMU 2's accelerometer and
+  // magnetometer read zero. The corrections must stay where they were, not fall back to identity.
+  const Quat q = rfu::QuatFromAxisAngle(Vec3::UnitX(), rfu::DegToRad(7));
+  auto s = Make([&](double) { return q; });
+  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
+    if (s.d.t_s[i] < 20.0) continue;
+    s.d.acc2[i] = Vec3::Zero();
+    s.d.mag2_uT[i] = Vec3::Zero();
+  }
+  for (const char* method : {"gravity", "fixed_fusion", "yi2021"}) {
+    const auto r = rfu::EstimateCorrection(method, s.d);
+    EXPECT_EQ(r.status, rfu::RfuStatus::kDegenerate) << method;
+    EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal, 3.0, kT), 1e-6) << method;
+  }
+}
+
+TEST(RfuMethods, LinearIgnoresACalibrationThatCouldNotBeSolved) {
+  auto s = Make([](double) { return kPlanted; });
+  s.d.together = {kPre, {100.0, 102.0}};  // the second calibration lies beyond the data: no samples
+  const auto r = rfu::EstimateCorrection("linear", s.d);
+  EXPECT_EQ(r.status, rfu::RfuStatus::kDegenerate);
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal), 1e-7);  // the first calibration's correction throughout
+  rfu::RfuStream one("linear", s.d.j1_S1, s.d.j2_S2, {}, {kPre});
+  EXPECT_EQ(one.status(), rfu::RfuStatus::kOneCalibration);  // the same status as the batch
+}
+
+TEST(JointAxisEdge, AStillProximalSegmentGivesAFiniteQuality) {
+  rfu::JointAxisParams p;
+  p.min_rate_rad_s = 0.0;
+  std::vector<Vec3> g1(100, Vec3::Zero()), g2(100, Vec3(0.1, 0, 0));
+  const auto r = rfu::IdentifyJointAxis(g1, g2, p);
+  EXPECT_TRUE(std::isfinite(r.relative_residual));
+  EXPECT_TRUE(r.j1_S1.allFinite());
+  EXPECT_TRUE(r.j2_S2.allFinite());
+}
+
+}  // namespace

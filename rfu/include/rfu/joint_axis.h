@@ -39,7 +39,7 @@ struct JointAxisResult {
   JointAxisStatus status = JointAxisStatus::kTooFewSamples;
   int samples_used = 0;
   double rms_residual_rad_s = 0.0;  // RMS of |gyr1 x j1| - |gyr2 x j2| at the solution
-  double relative_residual = 0.0;   // quality figure: RMS residual / RMS |gyr| over the samples used (0 = perfect hinge)
+  double relative_residual = 0.0;   // quality figure: RMS residual / RMS |gyr1| over the samples used (0 = perfect hinge)
 };
 
 // gyr1, gyr2: rates of the two sensors at the same instants [rad/s]. Hints (optional) fix the global sign.

@@ -40,7 +40,7 @@ struct PairData {
 struct RfuParams {
   double smoothing_time_s = 1.0;      // gravity, joint_axis: low-pass of the pointwise correction [s]
   double fixed_weight = 0.5;          // fixed_fusion: weight of q_mag (1 - weight on q_acc) [-]
-  double joint_axis_min_rate_rad_s = 0.5;  // joint_axis: the hinge "holds" where the relative rate exceeds this [rad/s]
+  double joint_axis_min_rate_rad_s = 0.5;  // joint_axis: the hinge "holds" where |gyr2.j2 - gyr1.j1| exceeds this [rad/s]
   double heading_window_s = 4.0;      // heading: window of the least-squares heading offset [s]
   double heading_time_constant_s = 4.0;  // heading: filter of the windowed estimates, scaled by their rating [s]
   int yi_window = 200;                // yi2021: N, samples of the cost window
@@ -104,6 +104,7 @@ class RfuStream {
   bool have_delta_ = false;
   std::vector<PairSample> calib_;               // static, linear: samples of the current calibration movement
   std::size_t next_interval_ = 0;
+  Quat last_acc_ = Quat::Identity(), last_mag_ = Quat::Identity();  // the last observable arcs
 };
 
 std::vector<std::string> RfuMethodNames();
