@@ -350,7 +350,7 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
   if (method == "joint_axis") {
     // After Vitali et al. 2017: the joint axis seen from both estimates must coincide, j1_E1 = q_E1E2 j2_E2.
     // Pointwise shortest arc where the hinge assumption holds (the joint rotates: the hinge rate above
-    // min_relative_rate), slerp-interpolated (held at the ends) elsewhere, then low-passed like gravity.
+    // joint_axis_min_rate_rad_s), slerp-interpolated (held at the ends) elsewhere, then low-passed like gravity.
     std::vector<std::size_t> good;
     std::vector<Quat> arc;
     for (std::size_t i = 0; i < n; ++i) {
