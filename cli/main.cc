@@ -14,6 +14,7 @@
 #include "eval/estimate.h"
 #include "eval/filter_eval.h"
 #include "eval/gimbal_study.h"
+#include "eval/score.h"
 #include "rfu/filter.h"
 #include "rfulab/version.h"
 #include "simgen/generate.h"
@@ -95,6 +96,16 @@ int main(int argc, char** argv) {
   est->add_option("--jobs", jobs, "trials in parallel (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
 
+  std::string estimates_dir;
+  auto* score = app.add_subcommand("score", "score estimates against a simulated walking dataset's exact joint angles "
+                                            "(rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv)");
+  score->add_option("dataset", dataset_dir, "simulated walking dataset (format v1)")->required();
+  score->add_option("estimates", estimates_dir, "output of 'rfulab estimate' on that dataset")->required();
+  score->add_option("--out", out_dir, "results directory to create")->required();
+  score->add_flag("--overwrite", overwrite, "replace an existing output directory");
+  score->add_option("--jobs", jobs, "trials in parallel (default: all cores; the output is the same for any value)")
+      ->check(CLI::Range(0, 1024));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -130,6 +141,17 @@ int main(int argc, char** argv) {
       eo.jobs = jobs;
       eval::RunEstimate(dataset_dir, out_dir, eo);
       std::cout << fmt::format("wrote estimates {} (filter {}, {} methods)\n", out_dir, est_filter, eo.methods.size());
+      return 0;
+    }
+    if (score->parsed()) {
+      eval::ScoreOptions so;
+      so.jobs = jobs;
+      so.progress = [](int d, int t) { Progress("score", d, t); };
+      const eval::ScoreResult r = eval::RunScore(dataset_dir, estimates_dir, out_dir, overwrite, so);
+      std::cout << "Joint angle RMSE over the walking phases [deg]\n\n" << eval::Table1Markdown(r, false)
+                << "\nDispersion of the correction quaternions [deg]\n\n" << eval::Table2Markdown(r, false);
+      std::cout << fmt::format("wrote {} (rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv)\n",
+                               out_dir);
       return 0;
     }
     if (feval->parsed()) {

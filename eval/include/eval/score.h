@@ -1,0 +1,99 @@
+#pragma once
+// Scoring of `rfulab estimate` output against a simulated walking dataset's exact truth (METHODS.md §5,
+// docs/cli.md "score"):
+//   rmse.csv              subject,trial,joint,axis,method,rmse_deg     over the walking phases
+//   table1.csv            joint,axis,method,mean_deg,sd_deg,subjects   per-subject means over trials, then mean/SD
+//   table1.md             the paper's Table 1 form (mean +- SD over subjects)
+//   anova.csv             joint,axis,f,df_between,df_within,p,posthoc   one-way ANOVA across methods
+//   posthoc.csv           joint,axis,method_a,method_b,mean_diff_deg,t,p_raw,p_bonferroni
+//   dispersion.csv        method,dispersion_deg                        Eq. 10-11 as restated, pooled over joints
+//   dispersion_pair.csv   pair,method,dispersion_deg                   the same per joint pair
+//   correction_error.csv  subject,trial,pair,method,mean_deg,rmse_deg  angle to the ideal correction (simulation)
+// Dispersion also lists the ideal correction itself (method "ideal"): how much the true q_E1E2 varies between a
+// subject's trials, the floor below which a method's dispersion says nothing about its accuracy.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "eval/stats.h"
+#include "rfu/quat.h"
+
+namespace eval {
+
+inline constexpr const char* kAxes[3] = {"flexion", "adduction", "rotation"};
+
+struct RmseRow {
+  std::string subject, trial, joint, axis, method;
+  double rmse_deg = 0.0;
+};
+
+struct CorrectionErrorRow {
+  std::string subject, trial, pair, method;
+  double mean_deg = 0.0, rmse_deg = 0.0;
+};
+
+struct Table1Cell {
+  std::string joint, axis, method;
+  double mean_deg = 0.0, sd_deg = 0.0;
+  int subjects = 0;
+};
+
+struct AnovaRow {
+  std::string joint, axis;
+  std::vector<std::string> methods;  // the groups, in order
+  AnovaResult anova;
+  std::vector<PairwiseResult> posthoc;
+};
+
+struct DispersionRow {
+  std::string pair;  // "all" for the pooled figure
+  std::string method;
+  double dispersion_deg = 0.0;  // NaN when fewer than two corrections
+  int corrections = 0;          // S*T terms
+};
+
+struct ScoreResult {
+  std::vector<std::string> methods;  // as in the estimates, in order
+  std::vector<std::string> joints;   // pairs with joint angles, in dataset order
+  std::vector<RmseRow> rmse;
+  std::vector<CorrectionErrorRow> correction_error;
+  std::vector<Table1Cell> table1;
+  std::vector<AnovaRow> anova;
+  std::vector<DispersionRow> dispersion;
+  int subjects = 0, trials = 0;
+};
+
+struct ScoreOptions {
+  int jobs = 0;                                  // trials in parallel; the result is the same for any value
+  std::function<void(int, int)> progress;        // (trials done, total), may be empty
+};
+
+// Markley et al. 2007: the unit quaternion maximising sum q_i^T M q_i (the eigenvector of the largest eigenvalue
+// of sum q_i q_i^T); insensitive to the sign of each q_i. Returns identity for an empty input.
+rfu::Quat MarkleyMean(const std::vector<rfu::Quat>& q);
+
+// Dispersion (METHODS.md §5): corrections[s][t] is subject s's trial t; q_S = Markley mean over the subject's
+// trials, Delta_ST = 2 acos(|w(q_S* q_ST)|), chi = sqrt(sum Delta^2 / (n - 1)) with n the number of corrections.
+// NaN for n < 2. In degrees.
+double DispersionDeg(const std::vector<std::vector<rfu::Quat>>& corrections, int* n = nullptr);
+
+// Computes everything from a dataset and an estimates directory. Throws dataset::FormatError for a dataset
+// without walking joint angles, estimates of another dataset, or missing/ill-formed files.
+ScoreResult ScoreEstimates(const std::filesystem::path& dataset_dir, const std::filesystem::path& estimates_dir,
+                           const ScoreOptions& options = {});
+
+// Writes the files listed above into `out_dir` (which must exist).
+void WriteScore(const ScoreResult& result, const std::filesystem::path& out_dir);
+
+// `rfulab score`: ScoreEstimates + WriteScore into a staged `out_dir` (refused if it exists, unless overwrite).
+ScoreResult RunScore(const std::filesystem::path& dataset_dir, const std::filesystem::path& estimates_dir,
+                     const std::filesystem::path& out_dir, bool overwrite, const ScoreOptions& options = {});
+
+// Markdown tables. With `paper`, each cell is followed by the paper's figure where the paper has the method.
+std::string Table1Markdown(const ScoreResult& r, bool paper);
+std::string Table2Markdown(const ScoreResult& r, bool paper);
+std::string AnovaMarkdown(const ScoreResult& r);
+
+}  // namespace eval

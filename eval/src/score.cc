@@ -1,0 +1,466 @@
+#include "eval/score.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "dataset/csv.h"
+#include "dataset/dataset.h"
+#include "eval/paper_figures.h"
+#include "eval/tidy_csv.h"
+#include "rfu/parallel.h"
+#include "rfu/rfu_methods.h"
+#include "rfu/units.h"
+
+namespace eval {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using rfu::Quat;
+
+rfu::Quat MarkleyMean(const std::vector<Quat>& q) {
+  if (q.empty()) return Quat::Identity();
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+  for (const Quat& qi : q) {
+    const Eigen::Vector4d v(qi.w(), qi.x(), qi.y(), qi.z());
+    M += v * v.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(M);
+  const Eigen::Vector4d v = es.eigenvectors().col(3);  // eigenvalues ascending
+  return rfu::Canonical(Quat(v(0), v(1), v(2), v(3)).normalized());
+}
+
+double DispersionDeg(const std::vector<std::vector<Quat>>& corrections, int* n_out) {
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& subject : corrections) {
+    if (subject.empty()) continue;
+    const Quat q_S = MarkleyMean(subject);
+    for (const Quat& q_ST : subject) {
+      const double d = rfu::RadToDeg(rfu::AngleBetween(q_S, q_ST));
+      sum += d * d;
+      ++n;
+    }
+  }
+  if (n_out) *n_out = n;
+  return n < 2 ? std::nan("") : std::sqrt(sum / (n - 1));
+}
+
+namespace {
+
+struct PairInfo {
+  std::string joint, proximal, distal;
+};
+
+struct TrialScore {
+  std::string subject, trial;
+  std::vector<RmseRow> rmse;
+  std::vector<CorrectionErrorRow> correction_error;
+  // per pair index, per method index (methods + "ideal" last): the trial's mean correction
+  std::vector<std::vector<Quat>> mean_correction;
+};
+
+const dataset::Table& Checked(const dataset::Table& t, const std::vector<double>& t_ref, const std::string& ref_file) {
+  const auto& ts = t.Col("t_s");
+  if (ts.size() != t_ref.size()) {
+    throw dataset::FormatError(fmt::format("{}: {} rows, but {} has {} (estimates of another dataset?)", t.path.string(),
+                                           ts.size(), ref_file, t_ref.size()));
+  }
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    if (std::abs(ts[i] - t_ref[i]) > 1e-9) {
+      throw dataset::FormatError(fmt::format("{}: line {}: column 't_s': value {} differs from {}'s {}",
+                                             t.path.string(), i + 2, dataset::FormatNumber(ts[i]), ref_file,
+                                             dataset::FormatNumber(t_ref[i])));
+    }
+  }
+  return t;
+}
+
+std::vector<Quat> QuatCols(const dataset::Table& t, const std::string& stem) {
+  const auto& w = t.Col(stem + "_qw");
+  const auto& x = t.Col(stem + "_qx");
+  const auto& y = t.Col(stem + "_qy");
+  const auto& z = t.Col(stem + "_qz");
+  std::vector<Quat> q(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) q[i] = rfu::QuatFromWxyz(w[i], x[i], y[i], z[i]);
+  return q;
+}
+
+double WrapDeg(double d) { return std::remainder(d, 360.0); }
+
+TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, const std::string& subject,
+                      const fs::path& est_dir, const std::vector<PairInfo>& pairs,
+                      const std::vector<std::string>& methods) {
+  const dataset::TrialData td = dataset::ReadTrial(m, info);
+  const std::string angles_file = (info.dir / "angles.csv").string();
+  const auto& t = td.angles.Col("t_s");
+  std::vector<std::size_t> walk;
+  for (const auto& ph : td.phases) {
+    if (ph.label != "walking") continue;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] >= ph.t_start_s && t[i] <= ph.t_end_s) walk.push_back(i);
+    }
+  }
+  if (walk.empty()) {
+    throw dataset::FormatError(fmt::format("{}: no samples in a 'walking' phase", (info.dir / "phases.csv").string()));
+  }
+  TrialScore out;
+  out.subject = subject;
+  out.trial = info.id;
+  const fs::path dir = est_dir / info.id;
+  std::map<std::string, std::vector<Quat>> q_ES, q_WS;
+  auto orientation = [&](const std::string& imu) -> const std::vector<Quat>& {
+    if (!q_ES.count(imu)) {
+      dataset::TableRules rules;
+      rules.required = {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"};
+      const dataset::Table e = dataset::ReadTable(dir / ("orientation_" + imu + ".csv"), rules);
+      q_ES[imu] = QuatCols(Checked(e, t, angles_file), "q_ES");
+      if (!td.truth.count(imu)) {
+        throw dataset::FormatError(
+            fmt::format("{}: missing (scoring needs the simulated truth)", (info.dir / ("truth_" + imu + ".csv")).string()));
+      }
+      q_WS[imu] = QuatCols(Checked(td.truth.at(imu), t, angles_file), "q_WS");
+    }
+    return q_ES[imu];
+  };
+  for (const auto& p : pairs) {
+    const auto& q_E1S1 = orientation(p.proximal);
+    const auto& q_E2S2 = orientation(p.distal);
+    const auto& q_WS1 = q_WS.at(p.proximal);
+    const auto& q_WS2 = q_WS.at(p.distal);
+    std::vector<Quat> ideal(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) ideal[i] = rfu::IdealCorrection(q_E1S1[i], q_WS1[i], q_WS2[i], q_E2S2[i]);
+    std::vector<Quat> means;
+    for (const auto& method : methods) {
+      dataset::TableRules rules;
+      rules.required = {"t_s", "q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz"};
+      for (const char* a : kAxes) rules.required.push_back(fmt::format("{}_{}_deg", p.joint, a));
+      const dataset::Table e = dataset::ReadTable(dir / (p.joint + "_" + method + ".csv"), rules);
+      Checked(e, t, angles_file);
+      for (const char* a : kAxes) {
+        const std::string col = fmt::format("{}_{}_deg", p.joint, a);
+        const auto& est = e.Col(col);
+        const auto& truth = td.angles.Col(col);
+        double ss = 0.0;
+        for (const std::size_t i : walk) ss += std::pow(WrapDeg(est[i] - truth[i]), 2);
+        out.rmse.push_back({subject, info.id, p.joint, a, method, std::sqrt(ss / static_cast<double>(walk.size()))});
+      }
+      const std::vector<Quat> q = QuatCols(e, "q_E1E2");
+      double sum = 0.0, ss = 0.0;
+      std::vector<Quat> walking_q;
+      walking_q.reserve(walk.size());
+      for (const std::size_t i : walk) {
+        const double d = rfu::RadToDeg(rfu::AngleBetween(q[i], ideal[i]));
+        sum += d;
+        ss += d * d;
+        walking_q.push_back(q[i]);
+      }
+      const double n = static_cast<double>(walk.size());
+      out.correction_error.push_back({subject, info.id, p.joint, method, sum / n, std::sqrt(ss / n)});
+      means.push_back(MarkleyMean(walking_q));
+    }
+    std::vector<Quat> walking_ideal;
+    for (const std::size_t i : walk) walking_ideal.push_back(ideal[i]);
+    means.push_back(MarkleyMean(walking_ideal));
+    out.mean_correction.push_back(std::move(means));
+  }
+  return out;
+}
+
+json ReadEstimatesManifest(const fs::path& dir) {
+  const fs::path file = dir / "manifest.json";
+  std::ifstream in(file);
+  if (!in) throw dataset::FormatError(fmt::format("{}: cannot open (not an estimates directory?)", file.string()));
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw dataset::FormatError(fmt::format("{}: not valid JSON ({})", file.string(), e.what()));
+  }
+  auto field = [&](const char* name) -> const json& {
+    if (!j.is_object() || !j.contains(name)) throw dataset::FormatError(fmt::format("{}: field '{}': missing", file.string(), name));
+    return j.at(name);
+  };
+  if (field("format") != "rfulab-estimates") {
+    throw dataset::FormatError(fmt::format("{}: field 'format': value {}: expected \"rfulab-estimates\"", file.string(),
+                                           field("format").dump()));
+  }
+  if (field("format_version") != 1) {
+    throw dataset::FormatError(fmt::format("{}: field 'format_version': value {}: this version reads 1", file.string(),
+                                           field("format_version").dump()));
+  }
+  if (field("complete") != true) {
+    throw dataset::FormatError(fmt::format("{}: field 'complete': value {}: the estimates are incomplete", file.string(),
+                                           field("complete").dump()));
+  }
+  if (!field("methods").is_array() || field("methods").empty()) {
+    throw dataset::FormatError(fmt::format("{}: field 'methods': value {}: expected a list of method names",
+                                           file.string(), field("methods").dump()));
+  }
+  for (const auto& mth : field("methods")) {
+    if (!mth.is_string()) {
+      throw dataset::FormatError(fmt::format("{}: field 'methods': value {}: not a name", file.string(), mth.dump()));
+    }
+  }
+  field("trials");
+  return j;
+}
+
+}  // namespace
+
+ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimates_dir, const ScoreOptions& o) {
+  const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
+  const std::string dfile = (m.dir / "manifest.json").string();
+  if (!m.json.contains("pairs")) {
+    throw dataset::FormatError(fmt::format("{}: field 'pairs': missing: score needs a walking dataset with joint "
+                                           "angles (model '{}'; for the gimbal use 'rfulab study')",
+                                           dfile, m.model));
+  }
+  const json em = ReadEstimatesManifest(estimates_dir);
+  const std::string efile = (estimates_dir / "manifest.json").string();
+  ScoreResult r;
+  for (const auto& mth : em.at("methods")) r.methods.push_back(mth.get<std::string>());
+  std::vector<PairInfo> pairs;
+  for (const auto& p : m.json.at("pairs")) {
+    pairs.push_back({p.at("joint").get<std::string>(), p.at("proximal").get<std::string>(),
+                     p.at("distal").get<std::string>()});
+    r.joints.push_back(pairs.back().joint);
+  }
+  std::map<std::string, std::string> subject_of;
+  for (const auto& tj : m.json.at("trials")) {
+    subject_of[tj.at("id").get<std::string>()] = tj.contains("subject") ? tj.at("subject").get<std::string>() : "s";
+  }
+  std::vector<std::string> est_trials;
+  for (const auto& tj : em.at("trials")) est_trials.push_back(tj.value("id", ""));
+  for (const auto& info : m.trials) {
+    if (std::find(est_trials.begin(), est_trials.end(), info.id) == est_trials.end()) {
+      throw dataset::FormatError(fmt::format("{}: field 'trials': trial '{}' of {} is missing (estimates of another "
+                                             "dataset?)", efile, info.id, dfile));
+    }
+  }
+  std::vector<TrialScore> scores(m.trials.size());
+  std::atomic<int> done{0};
+  rfu::ParallelFor(static_cast<int>(m.trials.size()), o.jobs, [&](int k) {
+    const auto& info = m.trials[static_cast<std::size_t>(k)];
+    scores[static_cast<std::size_t>(k)] = ScoreTrial(m, info, subject_of[info.id], estimates_dir, pairs, r.methods);
+    const int d = ++done;
+    if (o.progress) o.progress(d, static_cast<int>(m.trials.size()));
+  });
+  // Subjects in first-appearance order.
+  std::vector<std::string> subjects;
+  for (const auto& s : scores) {
+    if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end()) subjects.push_back(s.subject);
+    r.rmse.insert(r.rmse.end(), s.rmse.begin(), s.rmse.end());
+    r.correction_error.insert(r.correction_error.end(), s.correction_error.begin(), s.correction_error.end());
+  }
+  r.subjects = static_cast<int>(subjects.size());
+  r.trials = static_cast<int>(scores.size());
+  // Table 1 and ANOVA: per-subject means over trials, per joint/axis/method.
+  for (const auto& joint : r.joints) {
+    for (const char* axis : kAxes) {
+      AnovaRow ar{joint, axis, r.methods, {}, {}};
+      std::vector<std::vector<double>> groups;
+      for (const auto& method : r.methods) {
+        std::vector<double> per_subject;
+        for (const auto& s : subjects) {
+          std::vector<double> v;
+          for (const auto& row : r.rmse) {
+            if (row.subject == s && row.joint == joint && row.axis == axis && row.method == method) {
+              v.push_back(row.rmse_deg);
+            }
+          }
+          if (!v.empty()) per_subject.push_back(Mean(v));
+        }
+        r.table1.push_back({joint, axis, method, Mean(per_subject), SampleSd(per_subject),
+                            static_cast<int>(per_subject.size())});
+        groups.push_back(per_subject);
+      }
+      ar.anova = OneWayAnova(groups);
+      if (ar.anova.defined) ar.posthoc = BonferroniPairwise(groups, ar.anova);
+      r.anova.push_back(std::move(ar));
+    }
+  }
+  // Dispersion, per pair and pooled; methods then "ideal".
+  std::vector<std::string> disp_methods = r.methods;
+  disp_methods.push_back("ideal");
+  for (std::size_t mi = 0; mi < disp_methods.size(); ++mi) {
+    std::vector<std::vector<Quat>> pooled;
+    for (std::size_t pi = 0; pi < pairs.size(); ++pi) {
+      std::vector<std::vector<Quat>> by_subject;
+      for (const auto& s : subjects) {
+        std::vector<Quat> q;
+        for (const auto& ts : scores) {
+          if (ts.subject == s) q.push_back(ts.mean_correction[pi][mi]);
+        }
+        by_subject.push_back(q);
+        pooled.push_back(q);
+      }
+      int n = 0;
+      const double d = DispersionDeg(by_subject, &n);
+      r.dispersion.push_back({pairs[pi].joint, disp_methods[mi], d, n});
+    }
+    int n = 0;
+    const double d = DispersionDeg(pooled, &n);
+    r.dispersion.push_back({"all", disp_methods[mi], d, n});
+  }
+  return r;
+}
+
+void WriteScore(const ScoreResult& r, const fs::path& out) {
+  TidyCsv rmse({"subject", "trial", "joint", "axis", "method", "rmse_deg"});
+  for (const auto& x : r.rmse) rmse.Row({x.subject, x.trial, x.joint, x.axis, x.method, Num(x.rmse_deg)});
+  rmse.Write(out / "rmse.csv");
+  TidyCsv t1({"joint", "axis", "method", "mean_deg", "sd_deg", "subjects"});
+  for (const auto& x : r.table1) t1.Row({x.joint, x.axis, x.method, Num(x.mean_deg), Num(x.sd_deg), std::to_string(x.subjects)});
+  t1.Write(out / "table1.csv");
+  TidyCsv an({"joint", "axis", "f", "df_between", "df_within", "p", "posthoc"});
+  TidyCsv ph({"joint", "axis", "method_a", "method_b", "mean_diff_deg", "t", "p_raw", "p_bonferroni"});
+  for (const auto& a : r.anova) {
+    an.Row({a.joint, a.axis, a.anova.defined ? Num(a.anova.f) : "nan", std::to_string(a.anova.df_between),
+            std::to_string(a.anova.df_within), a.anova.defined ? Num(a.anova.p) : "nan",
+            "pairwise t-tests on the pooled ANOVA variance; Bonferroni-corrected"});
+    for (const auto& p : a.posthoc) {
+      ph.Row({a.joint, a.axis, a.methods[static_cast<std::size_t>(p.a)], a.methods[static_cast<std::size_t>(p.b)],
+              Num(p.mean_diff), Num(p.t), Num(p.p_raw), Num(p.p_adjusted)});
+    }
+  }
+  an.Write(out / "anova.csv");
+  ph.Write(out / "posthoc.csv");
+  TidyCsv disp({"method", "dispersion_deg"});
+  TidyCsv disp_pair({"pair", "method", "dispersion_deg", "corrections"});
+  for (const auto& d : r.dispersion) {
+    if (d.pair == "all") disp.Row({d.method, Num(d.dispersion_deg)});
+    else disp_pair.Row({d.pair, d.method, Num(d.dispersion_deg), std::to_string(d.corrections)});
+  }
+  disp.Write(out / "dispersion.csv");
+  disp_pair.Write(out / "dispersion_pair.csv");
+  TidyCsv ce({"subject", "trial", "pair", "method", "mean_deg", "rmse_deg"});
+  for (const auto& x : r.correction_error) ce.Row({x.subject, x.trial, x.pair, x.method, Num(x.mean_deg), Num(x.rmse_deg)});
+  ce.Write(out / "correction_error.csv");
+  dataset::WriteTextFile(out / "table1.md", "# Joint angle RMSE over the walking phases [deg]\n\n" + Table1Markdown(r, false) +
+                                                "\n# Dispersion of the correction quaternions [deg]\n\n" +
+                                                Table2Markdown(r, false));
+}
+
+ScoreResult RunScore(const fs::path& dataset_dir, const fs::path& estimates_dir, const fs::path& out_dir,
+                     bool overwrite, const ScoreOptions& options) {
+  ScoreResult r = ScoreEstimates(dataset_dir, estimates_dir, options);
+  dataset::StagedDir staged(out_dir, overwrite);
+  WriteScore(r, staged.path());
+  staged.Commit();
+  return r;
+}
+
+namespace {
+int PaperIndex(const std::string& method) {
+  for (std::size_t i = 0; i < paper::kMethods.size(); ++i) {
+    if (paper::kMethods[i] == method) return static_cast<int>(i);
+  }
+  return -1;
+}
+const paper::Table1Row* PaperRow(const std::string& joint, const std::string& axis) {
+  for (const auto& row : paper::kTable1) {
+    if (row.joint == joint && row.axis == axis) return &row;
+  }
+  return nullptr;
+}
+const char* AxisLabel(const std::string& axis) {
+  return axis == "flexion" ? "flex/ext" : axis == "adduction" ? "ab/add" : "int/ext";
+}
+}  // namespace
+
+std::string Table1Markdown(const ScoreResult& r, bool with_paper) {
+  std::string s = fmt::format("Mean ± SD over {} subjects of the per-subject mean over trials ({} trials in all).", r.subjects, r.trials);
+  if (with_paper) s += " Each cell: simulated (paper).";
+  s += "\n\n| joint / axis |";
+  for (const auto& m : r.methods) s += " " + m + " |";
+  s += "\n|---|";
+  for (std::size_t i = 0; i < r.methods.size(); ++i) s += "---|";
+  s += "\n";
+  // The paper's row order: ankle, knee, hip.
+  std::vector<std::string> order;
+  for (const char* j : {"ankle", "knee", "hip"}) {
+    if (std::find(r.joints.begin(), r.joints.end(), j) != r.joints.end()) order.push_back(j);
+  }
+  for (const auto& j : r.joints) {
+    if (std::find(order.begin(), order.end(), j) == order.end()) order.push_back(j);
+  }
+  for (const auto& joint : order) {
+    for (const char* axis : kAxes) {
+      s += fmt::format("| {} {} |", joint, AxisLabel(axis));
+      const paper::Table1Row* pr = PaperRow(joint, axis);
+      for (const auto& method : r.methods) {
+        for (const auto& c : r.table1) {
+          if (c.joint != joint || c.axis != axis || c.method != method) continue;
+          s += fmt::format(" {:.1f} ± {:.1f}", c.mean_deg, c.sd_deg);
+          const int k = PaperIndex(method);
+          if (with_paper && pr && k >= 0) {
+            s += fmt::format(" ({:.1f} ± {:.1f})", pr->mean_deg[static_cast<std::size_t>(k)],
+                             pr->sd_deg[static_cast<std::size_t>(k)]);
+          }
+          s += " |";
+        }
+      }
+      s += "\n";
+    }
+  }
+  return s;
+}
+
+std::string Table2Markdown(const ScoreResult& r, bool with_paper) {
+  std::string s = "| method | dispersion [deg] |";
+  if (with_paper) s += " paper [deg] |";
+  for (const auto& j : r.joints) s += " " + j + " [deg] |";
+  s += "\n|---|---|";
+  if (with_paper) s += "---|";
+  for (std::size_t i = 0; i < r.joints.size(); ++i) s += "---|";
+  s += "\n";
+  auto cell = [](double v) { return std::isnan(v) ? std::string(" n/a |") : fmt::format(" {:.2f} |", v); };
+  std::vector<std::string> methods = r.methods;
+  methods.push_back("ideal");
+  for (const auto& m : methods) {
+    s += "| " + m + " |";
+    for (const auto& d : r.dispersion) {
+      if (d.method == m && d.pair == "all") s += cell(d.dispersion_deg);
+    }
+    if (with_paper) {
+      const int k = PaperIndex(m);
+      s += k >= 0 ? fmt::format(" {:.2f} |", paper::kTable2Deg[static_cast<std::size_t>(k)]) : std::string(" — |");
+    }
+    for (const auto& j : r.joints) {
+      for (const auto& d : r.dispersion) {
+        if (d.method == m && d.pair == j) s += cell(d.dispersion_deg);
+      }
+    }
+    s += "\n";
+  }
+  s += "\n`ideal` is the true correction q_E1E2 (simulation only): its dispersion is how much the frames' real "
+       "misalignment differs between a subject's trials, so a method can only reach it by being right.\n";
+  return s;
+}
+
+std::string AnovaMarkdown(const ScoreResult& r) {
+  std::string s = "One-way ANOVA across methods of the per-subject mean RMSE; post-hoc: " + std::string(kPostHocName) +
+                  " (posthoc.csv).\n\n| joint / axis | F | df | p | significantly different pairs (p < 0.05) |\n"
+                  "|---|---|---|---|---|\n";
+  for (const auto& a : r.anova) {
+    if (!a.anova.defined) {
+      s += fmt::format("| {} {} | n/a | | | |\n", a.joint, AxisLabel(a.axis));
+      continue;
+    }
+    int sig = 0;
+    for (const auto& p : a.posthoc) sig += p.p_adjusted < 0.05;
+    s += fmt::format("| {} {} | {:.2f} | {}, {} | {} | {} of {} |\n", a.joint, AxisLabel(a.axis), a.anova.f,
+                     a.anova.df_between, a.anova.df_within,
+                     a.anova.p < 1e-4 ? fmt::format("{:.1e}", a.anova.p) : fmt::format("{:.4f}", a.anova.p), sig,
+                     a.posthoc.size());
+  }
+  return s;
+}
+
+}  // namespace eval
