@@ -19,6 +19,10 @@ target_compile_options(rfulab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 if(RFULAB_WERROR)
   target_compile_options(rfulab_warnings INTERFACE -Werror)
 endif()
+# GCC 12 reports -Wrestrict false positives inside std::string's operator+ at -O2 (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(rfulab_warnings INTERFACE -Wno-restrict)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
@@ -42,6 +46,8 @@ add_subdirectory(rfu)
 add_subdirectory(dataset)
 add_subdirectory(simgen)
 add_subdirectory(eval)
+add_subdirectory(bench)
+add_subdirectory(study)
 add_subdirectory(cli)
 
 if(RFULAB_BUILD_TESTS)

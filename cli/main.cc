@@ -18,9 +18,9 @@
 #include "rfu/filter.h"
 #include "rfulab/version.h"
 #include "simgen/generate.h"
-#include "simgen/gimbal.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/scenario.h"
+#include "study/study.h"
 
 namespace fs = std::filesystem;
 
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   std::string scenario_file, out_dir, filter;
   std::optional<long long> seed;
   int jobs = 0;
-  bool overwrite = false, no_figures = false;
+  bool overwrite = false, no_figures = false, keep_data = false;
 
   auto* gen = app.add_subcommand("generate", "simulate a scenario into a dataset (format v1)");
   gen->add_option("scenario", scenario_file, "scenario YAML")->required();
@@ -68,9 +68,11 @@ int main(int argc, char** argv) {
   study->add_option("--out", out_dir, "results directory to create")->required();
   study->add_option("--seed", seed, "replace the scenario's seed");
   study->add_option("--filter", filter, "orientation filter (default: the scenario's analysis.filter)")
-      ->check(CLI::IsMember({"complementary", "truth"}));
+      ->check(CLI::IsMember({"complementary", "madgwick", "mahony", "robust", "truth"}));
   study->add_flag("--overwrite", overwrite, "replace an existing output directory");
   study->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
+  study->add_flag("--keep-data", keep_data, "walking: keep the dataset and estimates (dataset/, estimates/) in the "
+                                            "results (GBs for the paper protocol; they can be regenerated from the seed)");
   study->add_option("--jobs", jobs, "worker threads (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
 
@@ -167,24 +169,14 @@ int main(int argc, char** argv) {
     }
     if (study->parsed()) {
       const simgen::Scenario sc = LoadWithSeed(scenario_file, seed);
-      if (sc.kind != "gimbal") {
-        throw simgen::ScenarioError(fmt::format("{}: field 'kind': value '{}': 'study' runs gimbal scenarios in this "
-                                                "version (use 'generate' for walking datasets)",
-                                                scenario_file, sc.kind));
-      }
-      dataset::StagedDir staged(out_dir, overwrite);
-      simgen::GenerateOptions opts;
-      opts.progress = [](int d, int t) { Progress("generate", d, t); };
-      opts.jobs = jobs;
-      simgen::GenerateGimbalDataset(sc, staged.path() / "dataset", opts);
-      eval::GimbalStudyOptions so;
-      so.filter.name = filter.empty() ? sc.analysis.filter : filter;
-      so.filter.complementary = sc.analysis.complementary;
-      so.subset_s = sc.analysis.subset_s;
-      so.make_figures = !no_figures;
-      const eval::DeviationStudy result = eval::RunGimbalStudy(staged.path() / "dataset", staged.path(), so);
-      staged.Commit();
-      std::cout << eval::GimbalSummaryText(result, so.filter.name);
+      study::StudyOptions so;
+      so.filter = filter;
+      so.figures = !no_figures;
+      so.keep_data = keep_data;
+      so.overwrite = overwrite;
+      so.jobs = jobs;
+      so.progress = [](const std::string& stage, int d, int t) { Progress(stage.c_str(), d, t); };
+      std::cout << study::RunStudy(sc, out_dir, so);
       std::cout << fmt::format("results in {} (report.md)\n", out_dir);
       return 0;
     }

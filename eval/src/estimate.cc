@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
+#include <mutex>
 #include <map>
 #include <optional>
 
@@ -225,9 +227,16 @@ void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir, const Est
   const std::vector<Pair> pairs = PairsOf(m);
   dataset::StagedDir staged(out_dir, o.overwrite);
   std::vector<json> trials(m.trials.size());
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
   rfu::ParallelFor(static_cast<int>(m.trials.size()), o.jobs, [&](int k) {
     const auto& info = m.trials[static_cast<std::size_t>(k)];
     trials[static_cast<std::size_t>(k)] = EstimateTrial(m, info, staged.path() / info.id, o, pairs);
+    const int d = ++done;
+    if (o.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      o.progress(d, static_cast<int>(m.trials.size()));
+    }
   });
   json pj = json::array();
   for (const auto& p : pairs) pj.push_back({{"joint", p.name}, {"proximal", p.proximal}, {"distal", p.distal}});

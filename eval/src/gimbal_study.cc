@@ -7,6 +7,7 @@
 
 #include "dataset/dataset.h"
 #include "eval/orientation.h"
+#include "eval/plotting.h"
 #include "rfu/units.h"
 #include "rfulab/version.h"
 
@@ -39,20 +40,6 @@ std::string FilterText(const FilterConfig& f) {
                      "|mag| tolerance {}, dip tolerance {} deg)",
                      p.acc_time_constant_s, p.mag_time_constant_s, p.acc_norm_tolerance, p.mag_norm_tolerance,
                      p.mag_dip_tolerance_deg);
-}
-
-std::string PythonInterpreter() {
-  if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";  // Debian's, where python3-matplotlib lives
-  return "python3";
-}
-
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
-  }
-  return out + "'";
 }
 
 }  // namespace
@@ -143,16 +130,7 @@ DeviationStudy RunGimbalStudy(const fs::path& dataset_dir, const fs::path& resul
   // Figures (matplotlib, from the CSVs just written).
   std::string figure_note;
   if (options.make_figures) {
-    const std::string cmd = fmt::format("{} {} {} > {} 2>&1", PythonInterpreter(),
-                                        ShellQuote((fs::path(rfulab::kPlotsDir) / "gimbal_deviation.py").string()),
-                                        ShellQuote(results_dir.string()),
-                                        ShellQuote((results_dir / "plot.log").string()));
-    const int rc = std::system(cmd.c_str());
-    if (rc != 0) {
-      figure_note = fmt::format("Figures were not produced (plotting exited with status {}; see plot.log).", rc);
-    } else {
-      fs::remove(results_dir / "plot.log");
-    }
+    figure_note = RunPlotScript("gimbal_deviation.py", {results_dir.string()}, results_dir / "plot.log");
   }
 
   // report.md

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -81,7 +82,9 @@ const dataset::Table& Checked(const dataset::Table& t, const std::vector<double>
   return t;
 }
 
-std::vector<Quat> QuatCols(const dataset::Table& t, const std::string& stem) {
+}  // namespace
+
+std::vector<Quat> QuatSeries(const dataset::Table& t, const std::string& stem) {
   const auto& w = t.Col(stem + "_qw");
   const auto& x = t.Col(stem + "_qx");
   const auto& y = t.Col(stem + "_qy");
@@ -90,6 +93,8 @@ std::vector<Quat> QuatCols(const dataset::Table& t, const std::string& stem) {
   for (std::size_t i = 0; i < w.size(); ++i) q[i] = rfu::QuatFromWxyz(w[i], x[i], y[i], z[i]);
   return q;
 }
+
+namespace {
 
 double WrapDeg(double d) { return std::remainder(d, 360.0); }
 
@@ -119,12 +124,12 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
       dataset::TableRules rules;
       rules.required = {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"};
       const dataset::Table e = dataset::ReadTable(dir / ("orientation_" + imu + ".csv"), rules);
-      q_ES[imu] = QuatCols(Checked(e, t, angles_file), "q_ES");
+      q_ES[imu] = QuatSeries(Checked(e, t, angles_file), "q_ES");
       if (!td.truth.count(imu)) {
         throw dataset::FormatError(
             fmt::format("{}: missing (scoring needs the simulated truth)", (info.dir / ("truth_" + imu + ".csv")).string()));
       }
-      q_WS[imu] = QuatCols(Checked(td.truth.at(imu), t, angles_file), "q_WS");
+      q_WS[imu] = QuatSeries(Checked(td.truth.at(imu), t, angles_file), "q_WS");
     }
     return q_ES[imu];
   };
@@ -150,7 +155,7 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
         for (const std::size_t i : walk) ss += std::pow(WrapDeg(est[i] - truth[i]), 2);
         out.rmse.push_back({subject, info.id, p.joint, a, method, std::sqrt(ss / static_cast<double>(walk.size()))});
       }
-      const std::vector<Quat> q = QuatCols(e, "q_E1E2");
+      const std::vector<Quat> q = QuatSeries(e, "q_E1E2");
       double sum = 0.0, ss = 0.0;
       std::vector<Quat> walking_q;
       walking_q.reserve(walk.size());
@@ -171,6 +176,8 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
   }
   return out;
 }
+
+}  // namespace
 
 json ReadEstimatesManifest(const fs::path& dir) {
   const fs::path file = dir / "manifest.json";
@@ -211,8 +218,6 @@ json ReadEstimatesManifest(const fs::path& dir) {
   return j;
 }
 
-}  // namespace
-
 ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimates_dir, const ScoreOptions& o) {
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
   const std::string dfile = (m.dir / "manifest.json").string();
@@ -245,11 +250,15 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   }
   std::vector<TrialScore> scores(m.trials.size());
   std::atomic<int> done{0};
+  std::mutex progress_mutex;
   rfu::ParallelFor(static_cast<int>(m.trials.size()), o.jobs, [&](int k) {
     const auto& info = m.trials[static_cast<std::size_t>(k)];
     scores[static_cast<std::size_t>(k)] = ScoreTrial(m, info, subject_of[info.id], estimates_dir, pairs, r.methods);
     const int d = ++done;
-    if (o.progress) o.progress(d, static_cast<int>(m.trials.size()));
+    if (o.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      o.progress(d, static_cast<int>(m.trials.size()));
+    }
   });
   // Subjects in first-appearance order.
   std::vector<std::string> subjects;

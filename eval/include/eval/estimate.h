@@ -11,6 +11,7 @@
 //                                           dataset has it), each method's status
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct EstimateOptions {
   rfu::RfuParams rfu;
   bool overwrite = false;
   int jobs = 0;  // trials in parallel; the output is byte-identical for any value
+  std::function<void(int, int)> progress;  // (trials done, total) after each trial; may be empty
 };
 
 void RunEstimate(const std::filesystem::path& dataset_dir, const std::filesystem::path& out_dir,

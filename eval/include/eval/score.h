@@ -17,6 +17,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "dataset/csv.h"
 #include "eval/stats.h"
 #include "rfu/quat.h"
 
@@ -78,6 +81,13 @@ rfu::Quat MarkleyMean(const std::vector<rfu::Quat>& q);
 // trials, Delta_ST = 2 acos(|w(q_S* q_ST)|), chi = sqrt(sum Delta^2 / (n - 1)) with n the number of corrections.
 // NaN for n < 2. In degrees.
 double DispersionDeg(const std::vector<std::vector<rfu::Quat>>& corrections, int* n = nullptr);
+
+// Quaternion series from the four columns <stem>_qw.._qz of a table (e.g. "q_E1E2", "q_WS").
+std::vector<rfu::Quat> QuatSeries(const dataset::Table& t, const std::string& stem);
+
+// Reads and validates <dir>/manifest.json of `rfulab estimate` output (format "rfulab-estimates" v1, complete,
+// methods, trials). Throws dataset::FormatError naming the file, field and value.
+nlohmann::json ReadEstimatesManifest(const std::filesystem::path& dir);
 
 // Computes everything from a dataset and an estimates directory. Throws dataset::FormatError for a dataset
 // without walking joint angles, estimates of another dataset, or missing/ill-formed files.
