@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -21,15 +22,31 @@
 #include "simgen/mujoco_model.h"
 #include "simgen/scenario.h"
 #include "study/study.h"
+#include "study/sweep.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-// Progress on a terminal only; silent when stderr is a file or pipe.
-void Progress(const char* what, int done, int total) {
+// Progress on a terminal only (stderr), silent when stderr is a file or pipe: "what: 12/50 trials, ETA 0:34".
+// The ETA extrapolates the elapsed time of the current stage.
+void Progress(const std::string& what, int done, int total, const char* unit = "trials") {
   if (!::isatty(2)) return;
-  std::fprintf(stderr, "\r%s: trial %d/%d%s", what, done, total, done == total ? "\n" : "");
+  static std::string stage;
+  static std::chrono::steady_clock::time_point start;
+  const auto now = std::chrono::steady_clock::now();
+  if (what != stage || done == 0) {
+    stage = what;
+    start = now;
+  }
+  std::string eta;
+  if (done > 0 && done < total) {
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    const auto left = static_cast<long long>(elapsed / done * (total - done) + 0.5);
+    eta = fmt::format(", ETA {}:{:02d}", left / 60, left % 60);
+  }
+  std::fprintf(stderr, "\r\033[K%s: %d/%d %s%s%s", what.c_str(), done, total, unit, eta.c_str(),
+               done == total ? "\n" : "");
   std::fflush(stderr);
 }
 
@@ -108,6 +125,21 @@ int main(int argc, char** argv) {
   score->add_option("--jobs", jobs, "trials in parallel (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
 
+  std::string sweep_file, shard;
+  std::vector<std::string> merge_from;
+  bool merge_only = false;
+  auto* sweep = app.add_subcommand("sweep", "ablations and stress tests: expand a sweep file into independent jobs, "
+                                            "run them (resumable, shardable) and merge (docs/sweeps.md)");
+  sweep->add_option("sweep", sweep_file, "sweep YAML (base scenario, axes to vary, seeds)")->required();
+  sweep->add_option("--out", out_dir, "sweep directory (created; rerun to resume)")->required();
+  sweep->add_option("--shard", shard, "run only share I of N (1 <= I <= N), e.g. 3/8; merge afterwards with --merge");
+  sweep->add_flag("--merge", merge_only, "run nothing: merge the finished jobs into results.csv (all must be done)");
+  sweep->add_option("--merge-from", merge_from, "another sweep directory (a shard's --out) whose results to bring in; "
+                                                "repeatable")->check(CLI::ExistingDirectory);
+  sweep->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
+  sweep->add_option("--jobs", jobs, "sweep jobs in parallel (default: all cores; the results are the same for any "
+                                    "value)")->check(CLI::Range(0, 1024));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -141,6 +173,7 @@ int main(int argc, char** argv) {
       if (!methods.empty()) eo.methods = methods;
       eo.overwrite = overwrite;
       eo.jobs = jobs;
+      eo.progress = [](int d, int t) { Progress("estimate", d, t); };
       eval::RunEstimate(dataset_dir, out_dir, eo);
       std::cout << fmt::format("wrote estimates {} (filter {}, {} methods)\n", out_dir, est_filter, eo.methods.size());
       return 0;
@@ -154,6 +187,32 @@ int main(int argc, char** argv) {
                 << "\nDispersion of the correction quaternions [deg]\n\n" << eval::Table2Markdown(r, false);
       std::cout << fmt::format("wrote {} (rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv)\n",
                                out_dir);
+      return 0;
+    }
+    if (sweep->parsed()) {
+      study::SweepOptions so;
+      if (!shard.empty()) {
+        int i = 0, n = 0;
+        char extra = 0;
+        if (std::sscanf(shard.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 1 || i > n) {
+          throw std::invalid_argument(fmt::format("--shard: value '{}': expected I/N with 1 <= I <= N", shard));
+        }
+        so.shard = i, so.shards = n;
+      }
+      so.merge_only = merge_only || !merge_from.empty();
+      for (const auto& d : merge_from) so.merge_from.emplace_back(d);
+      so.figures = !no_figures;
+      so.jobs = jobs;
+      so.progress = [](int d, int t) { Progress("sweep", d, t, "jobs"); };
+      const study::SweepSpec spec = study::LoadSweep(sweep_file);
+      const study::SweepOutcome r = study::RunSweep(spec, out_dir, so);
+      std::cout << fmt::format("sweep {}: {} jobs; ran {}, already done {}, not done {}\n", spec.name, r.total, r.ran,
+                               r.skipped, r.missing);
+      if (r.merged) {
+        std::cout << fmt::format("merged: {}/results.csv, summary.csv, report.md\n", out_dir);
+      } else if (r.missing == 0) {
+        std::cout << fmt::format("all jobs done; merge with: rfulab sweep {} --out {} --merge\n", sweep_file, out_dir);
+      }
       return 0;
     }
     if (feval->parsed()) {
@@ -175,7 +234,7 @@ int main(int argc, char** argv) {
       so.keep_data = keep_data;
       so.overwrite = overwrite;
       so.jobs = jobs;
-      so.progress = [](const std::string& stage, int d, int t) { Progress(stage.c_str(), d, t); };
+      so.progress = [](const std::string& stage, int d, int t) { Progress(stage, d, t); };
       std::cout << study::RunStudy(sc, out_dir, so);
       std::cout << fmt::format("results in {} (report.md)\n", out_dir);
       return 0;

@@ -42,27 +42,54 @@ std::vector<std::size_t> IndicesIn(const std::vector<double>& t, const Interval&
 // static (Favre et al. 2008): while both segments rotate together their angular rates agree, and (a slow
 // movement) both accelerometers measure gravity. A single-axis movement fixes only two of the three degrees of
 // freedom through the rates; gravity fixes the rotation about the movement's axis. Directions are compared as
-// unit vectors, rates weighted by their magnitude relative to the largest (slow samples are noisy).
+// unit vectors. Rate pairs are used only where the premise holds: both segments rotate (above kTogetherMinRate)
+// at rates of similar size (within kTogetherRateRatio), weighted by the smaller rate relative to the largest such
+// (slow samples are noisy). A segment that stays still during the movement (the pelvis while the hip abducts)
+// gives no rate pairs: the heading about gravity is then unobservable, the result is the gravity-only
+// shortest arc (no rotation about the vertical) and *ok is false.
+constexpr double kTogetherMinRate = 0.3;    // [rad/s]
+constexpr double kTogetherRateRatio = 0.7;  // min(|w1|, |w2|) / max(|w1|, |w2|) at least this
+constexpr std::size_t kTogetherMinSamples = 10;
+
 Quat RateWahba(const PairData& d, const Interval& iv, bool* ok) {
-  std::vector<Vec3> a, b;
+  std::vector<Vec3> a, b, ga, gb;
   std::vector<double> w;
   const auto idx = IndicesIn(d.t_s, iv);
+  std::vector<std::size_t> together;
   double max_rate = 0.0;
-  for (const std::size_t i : idx) max_rate = std::max(max_rate, d.gyr1[i].norm());
   for (const std::size_t i : idx) {
-    const Vec3 r1 = d.q_E1S1[i] * d.gyr1[i], r2 = d.q_E2S2[i] * d.gyr2[i];
-    if (max_rate > 0.0 && r1.norm() > 1e-9 && r2.norm() > 1e-9) {
-      a.push_back(r1.normalized());
-      b.push_back(r2.normalized());
-      w.push_back(r1.norm() / max_rate);
-    }
-    const Vec3 g1 = d.q_E1S1[i] * d.acc1[i], g2 = d.q_E2S2[i] * d.acc2[i];
-    if (g1.norm() > 1e-9 && g2.norm() > 1e-9) {
-      a.push_back(g1.normalized());
-      b.push_back(g2.normalized());
-      w.push_back(1.0);
+    const double n1 = d.gyr1[i].norm(), n2 = d.gyr2[i].norm();
+    if (!std::isfinite(n1) || !std::isfinite(n2)) continue;
+    const double lo = std::min(n1, n2), hi = std::max(n1, n2);
+    if (lo >= kTogetherMinRate && lo >= kTogetherRateRatio * hi) {
+      together.push_back(i);
+      max_rate = std::max(max_rate, lo);
     }
   }
+  for (const std::size_t i : idx) {
+    const Vec3 g1 = d.q_E1S1[i] * d.acc1[i], g2 = d.q_E2S2[i] * d.acc2[i];
+    if (g1.allFinite() && g2.allFinite() && g1.norm() > 1e-9 && g2.norm() > 1e-9) {
+      ga.push_back(g1.normalized());
+      gb.push_back(g2.normalized());
+    }
+  }
+  if (together.size() < kTogetherMinSamples) {
+    *ok = false;
+    Vec3 m1 = Vec3::Zero(), m2 = Vec3::Zero();
+    for (std::size_t k = 0; k < ga.size(); ++k) m1 += ga[k], m2 += gb[k];
+    ArcStatus st;
+    const Quat q = ShortestArc(m2, m1, &st);
+    return st == ArcStatus::kOk ? q : Quat::Identity();
+  }
+  for (const std::size_t i : together) {
+    const Vec3 r1 = d.q_E1S1[i] * d.gyr1[i], r2 = d.q_E2S2[i] * d.gyr2[i];
+    a.push_back(r1.normalized());
+    b.push_back(r2.normalized());
+    w.push_back(std::min(r1.norm(), r2.norm()) / max_rate);
+  }
+  a.insert(a.end(), ga.begin(), ga.end());
+  b.insert(b.end(), gb.begin(), gb.end());
+  w.insert(w.end(), ga.size(), 1.0);
   return WahbaSolve(a, b, w, ok);
 }
 
@@ -134,6 +161,7 @@ void RfuParams::Validate() const {
   positive("heading_time_constant_s", heading_time_constant_s);
   if (!(fixed_weight >= 0.0 && fixed_weight <= 1.0)) throw std::invalid_argument("RfuParams.fixed_weight = " + std::to_string(fixed_weight) + ": must be in [0, 1]");
   if (!(yi_initial_weight >= 0.0 && yi_initial_weight <= 1.0)) throw std::invalid_argument("RfuParams.yi_initial_weight = " + std::to_string(yi_initial_weight) + ": must be in [0, 1]");
+  if (!(yi_smoothing_time_s >= 0.0) || !std::isfinite(yi_smoothing_time_s)) throw std::invalid_argument("RfuParams.yi_smoothing_time_s = " + std::to_string(yi_smoothing_time_s) + ": must be >= 0");
   if (yi_window < 2) throw std::invalid_argument("RfuParams.yi_window = " + std::to_string(yi_window) + ": must be >= 2");
   if (yi_interval < 1) throw std::invalid_argument("RfuParams.yi_interval = " + std::to_string(yi_interval) + ": must be >= 1");
 }
@@ -228,7 +256,10 @@ Quat RfuStream::Update(const PairSample& s) {
       if (window_.size() > N) window_.erase(window_.begin());
     }
     ++count_;
-    q_ = FuseCorrections(q_acc, q_mag, lambda_);
+    const Quat q_corr = FuseCorrections(q_acc, q_mag, lambda_);
+    q_ = was_first || p_.yi_smoothing_time_s == 0.0
+             ? q_corr
+             : q_.slerp(1.0 - std::exp(-dt / p_.yi_smoothing_time_s), SameHemisphere(q_corr, q_)).normalized();
     return q_;
   }
   if (method_ == "joint_axis") {

@@ -46,6 +46,7 @@ struct RfuParams {
   int yi_window = 200;                // yi2021: N, samples of the cost window
   int yi_interval = 100;              // yi2021: I_n, samples between refits
   double yi_initial_weight = 0.5;     // yi2021: the fusion weight before the first fit
+  double yi_smoothing_time_s = 0.0;   // yi2021 (beyond the paper): low-pass of q_corr [s]; 0 = pointwise, as published
   void Validate() const;              // throws std::invalid_argument naming the field and value
 };
 
