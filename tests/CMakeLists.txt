@@ -14,7 +14,7 @@ function(rfulab_test name source)
 endfunction()
 
 # Which test folders to build (all by default; a subset speeds up work on one library).
-set(RFULAB_TEST_DIRS rfu dataset simgen eval cli CACHE STRING "test folders to build")
+set(RFULAB_TEST_DIRS rfu dataset simgen eval cli study robustness CACHE STRING "test folders to build")
 foreach(dir IN LISTS RFULAB_TEST_DIRS)
   add_subdirectory(${dir})
 endforeach()

@@ -1,0 +1,244 @@
+// Scoring against exact truth: planted estimates whose errors are known by construction (constant joint-angle
+// offsets, a correction a fixed angle from the ideal), Markley's mean and the dispersion in closed form.
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "dataset/dataset.h"
+#include "eval/estimate.h"
+#include "eval/score.h"
+#include "eval/tidy_csv.h"
+#include "rfu/rfu_methods.h"
+#include "simgen/generate.h"
+#include "simgen/scenario.h"
+#include "test_util.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using rfu::Quat;
+using rfu::Vec3;
+
+TEST(MarkleyMean, SymmetricPerturbationsAverageToTheCentreWhateverTheSigns) {
+  std::mt19937_64 rng(4);
+  for (int k = 0; k < 20; ++k) {
+    const Quat c = rfutest::RandomQuat(rng);
+    const Vec3 axis = rfutest::RandomQuat(rng).vec().normalized();
+    const Quat d = rfu::QuatFromAxisAngle(axis, 0.3);
+    Quat a = c * d, b = c * d.conjugate();
+    b.coeffs() *= -1.0;  // the sign of a quaternion must not matter
+    EXPECT_TRUE(rfutest::SameRotation(eval::MarkleyMean({a, b}), c, 1e-12));
+  }
+  EXPECT_TRUE(rfutest::SameRotation(eval::MarkleyMean({}), Quat::Identity(), 0.0));
+}
+
+TEST(Dispersion, ClosedFormForPairsOfTrialsAtPlusMinusDelta) {
+  // Two subjects, two trials each at +-delta about different centres: every Delta = delta, n = 4,
+  // chi = sqrt(4 delta^2 / 3).
+  const double delta = rfu::DegToRad(2.0);
+  std::vector<std::vector<Quat>> c;
+  for (const Vec3& centre_axis : {Vec3(0, 0, 1), Vec3(1, 0, 0)}) {
+    const Quat centre = rfu::QuatFromAxisAngle(centre_axis, 0.7);
+    const Quat d = rfu::QuatFromAxisAngle(Vec3(0, 1, 0), delta);
+    c.push_back({centre * d, centre * d.conjugate()});
+  }
+  int n = 0;
+  EXPECT_NEAR(eval::DispersionDeg(c, &n), std::sqrt(4.0 * 4.0 / 3.0), 1e-9);
+  EXPECT_EQ(n, 4);
+  EXPECT_TRUE(std::isnan(eval::DispersionDeg({{Quat::Identity()}})));
+}
+
+// Writes estimates for `methods` with the truth joint angles plus per-subject offsets and a correction that is
+// the ideal one turned by `corr_deg` about E1's z.
+struct Planted {
+  std::map<std::string, double> offset_deg;  // by subject: added to flexion; adduction gets -offset/2
+  double corr_deg = 3.0;
+};
+
+void PlantEstimates(const fs::path& data, const fs::path& est, const std::vector<std::string>& methods,
+                    const std::map<std::string, Planted>& plant) {
+  const dataset::Manifest m = dataset::ReadManifest(data);
+  nlohmann::json trials = nlohmann::json::array();
+  for (const auto& info : m.trials) {
+    std::string subject;
+    for (const auto& t : m.json.at("trials")) {
+      if (t.at("id") == info.id) subject = t.at("subject");
+    }
+    const dataset::TrialData td = dataset::ReadTrial(m, info);
+    const fs::path dir = est / info.id;
+    fs::create_directories(dir);
+    const auto& t = td.angles.Col("t_s");
+    // Orientation estimates: the truth turned by a per-IMU heading (so the ideal correction is not identity).
+    std::map<std::string, std::vector<Quat>> q_ES, q_WS;
+    double h = 0.1;
+    for (const auto& imu : m.imus) {
+      q_WS[imu] = eval::QuatSeries(td.truth.at(imu), "q_WS");
+      dataset::CsvWriter w(dir / ("orientation_" + imu + ".csv"), {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
+      const Quat q_EW = rfu::QuatFromAxisAngle(Vec3::UnitZ(), h);
+      h += 0.2;
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        q_ES[imu].push_back(q_EW * q_WS[imu][i]);
+        const auto c = rfu::QuatToWxyz(q_ES[imu].back());
+        w.Row({t[i], c[0], c[1], c[2], c[3]});
+      }
+      w.Close();
+    }
+    for (const auto& p : m.json.at("pairs")) {
+      const std::string joint = p.at("joint"), prox = p.at("proximal"), dist = p.at("distal");
+      for (const auto& method : methods) {
+        const Planted& pl = plant.at(method);
+        const double off = pl.offset_deg.at(subject);
+        dataset::CsvWriter w(dir / (joint + "_" + method + ".csv"),
+                             {"t_s", "q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz", joint + "_flexion_deg",
+                              joint + "_adduction_deg", joint + "_rotation_deg"});
+        const Quat turn = rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(pl.corr_deg));
+        for (std::size_t i = 0; i < t.size(); ++i) {
+          const Quat ideal = rfu::IdealCorrection(q_ES[prox][i], q_WS[prox][i], q_WS[dist][i], q_ES[dist][i]);
+          const auto c = rfu::QuatToWxyz(turn * ideal);
+          w.Row({t[i], c[0], c[1], c[2], c[3], td.angles.Col(joint + "_flexion_deg")[i] + off,
+                 td.angles.Col(joint + "_adduction_deg")[i] - off / 2, td.angles.Col(joint + "_rotation_deg")[i]});
+        }
+        w.Close();
+      }
+    }
+    trials.push_back({{"id", info.id}, {"dir", info.id}});
+  }
+  dataset::WriteJsonFile(est / "manifest.json", {{"format", "rfulab-estimates"},
+                                                 {"format_version", 1},
+                                                 {"complete", true},
+                                                 {"methods", methods},
+                                                 {"trials", trials}});
+}
+
+class ScoreTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new rfutest::TempDir;
+    std::ofstream(*dir_ / "w.yaml") << "kind: walking\nseed: 9\nsubjects: 2\ntrials: 2\nduration_s: 4\n"
+                                       "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
+    simgen::GenerateDataset(simgen::LoadScenario(*dir_ / "w.yaml"), *dir_ / "d");
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static rfutest::TempDir* dir_;
+};
+rfutest::TempDir* ScoreTest::dir_ = nullptr;
+
+TEST_F(ScoreTest, PlantedOffsetsGiveExactRmseTableAnovaAndCorrectionError) {
+  const fs::path est = *dir_ / "e1";
+  std::map<std::string, Planted> plant;
+  plant["static"] = {{{"s01", 2.0}, {"s02", 4.0}}, 3.0};
+  plant["yi2021"] = {{{"s01", 1.0}, {"s02", 1.5}}, 0.5};
+  PlantEstimates(*dir_ / "d", est, {"static", "yi2021"}, plant);
+  const eval::ScoreResult r = eval::RunScore(*dir_ / "d", est, *dir_ / "s1", false);
+  ASSERT_EQ(r.subjects, 2);
+  ASSERT_EQ(r.trials, 4);
+  ASSERT_EQ(r.rmse.size(), 4u * 3u * 3u * 2u);
+  for (const auto& row : r.rmse) {
+    const double off = plant.at(row.method).offset_deg.at(row.subject);
+    const double want = row.axis == "flexion" ? off : row.axis == "adduction" ? off / 2 : 0.0;
+    EXPECT_NEAR(row.rmse_deg, want, 1e-9) << row.trial << " " << row.joint << " " << row.axis << " " << row.method;
+  }
+  for (const auto& c : r.correction_error) {
+    const double want = plant.at(c.method).corr_deg;
+    EXPECT_NEAR(c.mean_deg, want, 1e-6) << c.trial << " " << c.pair << " " << c.method;
+    EXPECT_NEAR(c.rmse_deg, want, 1e-6);
+  }
+  // Table 1: mean and SD over the two subjects' means.
+  for (const auto& cell : r.table1) {
+    if (cell.axis != "flexion") continue;
+    const double a = plant.at(cell.method).offset_deg.at("s01"), b = plant.at(cell.method).offset_deg.at("s02");
+    EXPECT_NEAR(cell.mean_deg, (a + b) / 2, 1e-9);
+    EXPECT_NEAR(cell.sd_deg, std::abs(a - b) / std::sqrt(2.0), 1e-9);
+    EXPECT_EQ(cell.subjects, 2);
+  }
+  // ANOVA of two groups {2, 4} and {1, 1.5}: F = t^2 of the pooled two-sample t test.
+  for (const auto& a : r.anova) {
+    if (a.axis != "flexion") continue;
+    ASSERT_TRUE(a.anova.defined);
+    const double ss_between = 2 * (std::pow(3.0 - 2.125, 2) + std::pow(1.25 - 2.125, 2));
+    const double ss_within = 2 * 1.0 + 2 * 0.0625;
+    EXPECT_NEAR(a.anova.f, ss_between / (ss_within / 2), 1e-9);
+    EXPECT_EQ(a.anova.df_between, 1);
+    EXPECT_EQ(a.anova.df_within, 2);
+    ASSERT_EQ(a.posthoc.size(), 1u);
+  }
+  // Dispersion: each trial's correction is the ideal one turned by a constant: the dispersion is the ideal's.
+  std::map<std::string, double> disp;
+  for (const auto& d : r.dispersion) {
+    if (d.pair == "all") disp[d.method] = d.dispersion_deg;
+  }
+  EXPECT_NEAR(disp.at("static"), disp.at("ideal"), 1e-6);
+  // The files.
+  for (const char* f : {"rmse.csv", "table1.csv", "table1.md", "anova.csv", "posthoc.csv", "dispersion.csv",
+                        "dispersion_pair.csv", "correction_error.csv"}) {
+    EXPECT_TRUE(fs::exists(*dir_ / "s1" / f)) << f;
+  }
+  const eval::TidyCsv rmse = eval::ReadTidyCsv(*dir_ / "s1" / "rmse.csv");
+  EXPECT_EQ(rmse.columns(), (std::vector<std::string>{"subject", "trial", "joint", "axis", "method", "rmse_deg"}));
+  EXPECT_EQ(rmse.rows(), r.rmse.size());
+  EXPECT_EQ(eval::ReadTidyCsv(*dir_ / "s1" / "dispersion.csv").columns(),
+            (std::vector<std::string>{"method", "dispersion_deg"}));
+  const std::string md = rfutest::ReadFile(*dir_ / "s1" / "table1.md");
+  EXPECT_THAT(md, ::testing::HasSubstr("| knee flex/ext | 3.0 ± 1.4 |"));
+  EXPECT_THAT(eval::Table1Markdown(r, true), ::testing::HasSubstr("3.0 ± 1.4 (4.0 ± 0.5)"));
+  // The same for any number of threads.
+  eval::ScoreOptions one;
+  one.jobs = 1;
+  eval::RunScore(*dir_ / "d", est, *dir_ / "s1j1", false, one);
+  for (const char* f : {"rmse.csv", "table1.csv", "anova.csv", "dispersion.csv", "correction_error.csv"}) {
+    EXPECT_EQ(rfutest::ReadFile(*dir_ / "s1" / f), rfutest::ReadFile(*dir_ / "s1j1" / f)) << f;
+  }
+}
+
+TEST_F(ScoreTest, RefusesEstimatesOfAnotherDatasetOrAnIncompleteOne) {
+  const fs::path est = *dir_ / "e2";
+  std::map<std::string, Planted> plant;
+  plant["none"] = {{{"s01", 0.0}, {"s02", 0.0}}, 0.0};
+  PlantEstimates(*dir_ / "d", est, {"none"}, plant);
+  // A missing trial.
+  auto j = nlohmann::json::parse(rfutest::ReadFile(est / "manifest.json"));
+  j["trials"].erase(j["trials"].begin());
+  dataset::WriteJsonFile(est / "manifest.json", j);
+  try {
+    eval::ScoreEstimates(*dir_ / "d", est);
+    FAIL() << "accepted estimates without a trial";
+  } catch (const dataset::FormatError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("field 'trials': trial 's01_t1'"));
+  }
+  j["complete"] = false;
+  dataset::WriteJsonFile(est / "manifest.json", j);
+  EXPECT_THROW(eval::ScoreEstimates(*dir_ / "d", est), dataset::FormatError);
+  // Fewer rows than the dataset.
+  PlantEstimates(*dir_ / "d", est, {"none"}, plant);
+  const fs::path f = est / "s02_t2" / "knee_none.csv";
+  std::string text = rfutest::ReadFile(f);
+  text.resize(text.rfind('\n', text.size() - 2) + 1);
+  rfutest::WriteFile(f, text);
+  try {
+    eval::ScoreEstimates(*dir_ / "d", est);
+    FAIL() << "accepted a short estimate file";
+  } catch (const dataset::FormatError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("knee_none.csv"));
+  }
+}
+
+TEST_F(ScoreTest, RealEstimatesOfTheTruthFilterHaveNoCorrectionErrorWithoutCorrection) {
+  // Estimated by the pipeline with the truth pseudo-filter: E = W for every IMU, the ideal correction is the
+  // identity, so `none` is exactly right and every other method's error is its own.
+  eval::EstimateOptions o;
+  o.filter.name = "truth";
+  o.methods = {"none", "gravity"};
+  const fs::path est = *dir_ / "e3";
+  eval::RunEstimate(*dir_ / "d", est, o);
+  const eval::ScoreResult r = eval::ScoreEstimates(*dir_ / "d", est);
+  for (const auto& c : r.correction_error) {
+    if (c.method == "none") EXPECT_LT(c.rmse_deg, 1e-5) << c.trial << " " << c.pair;
+    else EXPECT_GT(c.rmse_deg, 0.0);
+  }
+}
+
+}  // namespace

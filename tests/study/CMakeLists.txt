@@ -1,0 +1,2 @@
+rfulab_test(study_test study_test.cc study)
+rfulab_test(sweep_test sweep_test.cc study)

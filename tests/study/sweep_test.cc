@@ -1,0 +1,170 @@
+// Sweeps: expansion and seeds, sharding and merging to the same bytes as one run, resume without redoing work,
+// nothing complete-looking from a crashed job, and one-line errors for bad sweep files.
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "dataset/dataset.h"
+#include "simgen/scenario.h"
+#include "study/sweep.h"
+#include "test_util.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const char* kBase =
+    "name: tiny\nkind: walking\nseed: 21\nsubjects: 1\ntrials: 1\nduration_s: 3\n"
+    "field: {preset: earth, dipoles: [{p_m: [0, -0.35, 0.5], moment_Am2: [0.2, 0.8, 0.5]}]}\n"
+    "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
+
+const char* kSweep =
+    "name: t\nbase: base.yaml\nseeds: 2\nmethods: [none, gravity]\naxes:\n"
+    "  - {key: 'field.dipoles[0].moment_Am2', name: moment, values: [[0, 0, 0], [0.2, 0.8, 0.5], [0.4, 1.6, 1.0]], "
+    "labels: [0, 1, 2]}\n"
+    "  - {key: rfu.smoothing_time_s, values: [0.5, 2]}\n";
+
+class SweepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    rfutest::WriteFile(dir_ / "base.yaml", kBase);
+    rfutest::WriteFile(dir_ / "s.yaml", kSweep);
+  }
+  study::SweepOptions Quiet() const {
+    study::SweepOptions o;
+    o.figures = false;
+    return o;
+  }
+  rfutest::TempDir dir_;
+};
+
+TEST_F(SweepTest, ExpandsTheGridTimesReplicatesWithDeterministicSeeds) {
+  const study::SweepSpec s = study::LoadSweep(dir_ / "s.yaml");
+  ASSERT_EQ(s.jobs.size(), 3u * 2u * 2u);
+  EXPECT_EQ(s.axes[1].name, "rfu_smoothing_time_s");
+  EXPECT_EQ(s.jobs[0].id, "job00000");
+  // Last axis fastest, replicates innermost; common seeds: a replicate has the same seed at every grid point.
+  EXPECT_EQ(s.jobs[2].value, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(s.jobs[4].value, (std::vector<std::size_t>{1, 0}));
+  EXPECT_EQ(s.jobs[0].seed, s.jobs[4].seed);
+  EXPECT_NE(s.jobs[0].seed, s.jobs[1].seed);
+  EXPECT_LT(s.jobs[0].seed, 1ULL << 53);
+  EXPECT_EQ(study::LoadSweep(dir_ / "s.yaml").fingerprint, s.fingerprint);
+  // per_job seeds differ between grid points; a changed base scenario changes the fingerprint.
+  rfutest::WriteFile(dir_ / "p.yaml", std::string(kSweep) + "seed_mode: per_job\n");
+  const study::SweepSpec p = study::LoadSweep(dir_ / "p.yaml");
+  EXPECT_NE(p.jobs[0].seed, p.jobs[4].seed);
+  EXPECT_NE(p.fingerprint, s.fingerprint);
+}
+
+TEST_F(SweepTest, FourShardsMergedEqualOneRunByteForByte) {
+  const study::SweepSpec s = study::LoadSweep(dir_ / "s.yaml");
+  study::SweepOptions one = Quiet();
+  one.jobs = 2;
+  const auto r = study::RunSweep(s, dir_ / "whole", one);
+  EXPECT_TRUE(r.merged);
+  EXPECT_EQ(r.ran, 12);
+  std::vector<fs::path> shards;
+  for (int i = 1; i <= 4; ++i) {
+    study::SweepOptions o = Quiet();
+    o.shard = i, o.shards = 4, o.jobs = 1;
+    shards.push_back(dir_ / ("shard" + std::to_string(i)));
+    const auto sr = study::RunSweep(s, shards.back(), o);
+    EXPECT_EQ(sr.ran, 3);
+    EXPECT_FALSE(sr.merged);
+    EXPECT_FALSE(fs::exists(shards.back() / "results.csv"));
+  }
+  study::SweepOptions m = Quiet();
+  m.merge_only = true;
+  m.merge_from = shards;
+  const auto mr = study::RunSweep(s, dir_ / "merged", m);
+  EXPECT_TRUE(mr.merged);
+  EXPECT_EQ(mr.ran, 0);
+  for (const char* f : {"results.csv", "summary.csv", "report.md", "sweep.json"}) {
+    EXPECT_EQ(rfutest::ReadFile(dir_ / "whole" / f), rfutest::ReadFile(dir_ / "merged" / f)) << f;
+  }
+  // The tidy results: one row per subject, trial, joint, axis, method and metric, for every job.
+  const std::string results = rfutest::ReadFile(dir_ / "whole" / "results.csv");
+  EXPECT_EQ(results.substr(0, results.find('\n')),
+            "job,moment,rfu_smoothing_time_s,replicate,seed,subject,trial,joint,axis,method,metric,value");
+  const std::size_t rows = static_cast<std::size_t>(std::count(results.begin(), results.end(), '\n')) - 1;
+  EXPECT_EQ(rows, 12u * 2u * (3u * 3u + 3u));  // (9 angle RMSEs + 3 correction errors) per method
+  const auto j = nlohmann::json::parse(rfutest::ReadFile(dir_ / "whole" / "sweep.json"));
+  EXPECT_EQ(j.at("complete"), true);
+}
+
+TEST_F(SweepTest, ResumesWithoutRedoingAndRedoesOnlyWhatIsMissing) {
+  const study::SweepSpec s = study::LoadSweep(dir_ / "s.yaml");
+  study::SweepOptions half = Quiet();
+  half.shard = 1, half.shards = 2;
+  EXPECT_EQ(study::RunSweep(s, dir_ / "o", half).ran, 6);
+  // The whole sweep in the same directory: only the other half runs, then it merges.
+  auto r = study::RunSweep(s, dir_ / "o", Quiet());
+  EXPECT_EQ(r.ran, 6);
+  EXPECT_EQ(r.skipped, 6);
+  EXPECT_TRUE(r.merged);
+  const std::string before = rfutest::ReadFile(dir_ / "o" / "results.csv");
+  // A crashed job leaves its scratch directory and no result; the rerun redoes that job alone.
+  fs::remove(dir_ / "o" / "jobs" / "job00005.csv");
+  fs::create_directories(dir_ / "o" / "tmp" / "job00005" / "dataset.partial");
+  r = study::RunSweep(s, dir_ / "o", Quiet());
+  EXPECT_EQ(r.ran, 1);
+  EXPECT_EQ(rfutest::ReadFile(dir_ / "o" / "results.csv"), before);
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "tmp"));
+  // Merging with a job missing is an error naming the count and the first missing job.
+  fs::remove(dir_ / "o" / "jobs" / "job00007.csv");
+  study::SweepOptions m = Quiet();
+  m.merge_only = true;
+  try {
+    study::RunSweep(s, dir_ / "o", m);
+    FAIL() << "merged with a job missing";
+  } catch (const dataset::FormatError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("1 of 12 jobs have no result (first: job00007)"));
+  }
+}
+
+TEST_F(SweepTest, RefusesADirectoryOfAnotherSweep) {
+  study::SweepOptions half = Quiet();
+  half.shard = 2, half.shards = 12;
+  study::RunSweep(study::LoadSweep(dir_ / "s.yaml"), dir_ / "o", half);
+  rfutest::WriteFile(dir_ / "base.yaml", std::string(kBase) + "imu: {preset: mpu9250}\n");
+  try {
+    study::RunSweep(study::LoadSweep(dir_ / "s.yaml"), dir_ / "o", half);
+    FAIL() << "reused a directory of another sweep";
+  } catch (const simgen::ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("field 'fingerprint'"));
+  }
+}
+
+TEST_F(SweepTest, BadSweepFilesGiveOneLineErrorsNamingFieldAndValue) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"base: base.yaml\naxis: []\n", "field 'axis': unknown key (did you mean 'axes'?)"},
+      {"base: nope.yaml\naxes: [{key: imu.preset, values: [ideal]}]\n", "field 'base': value 'nope.yaml'"},
+      {"base: base.yaml\naxes: [{key: rfu.yi_windw, values: [1]}]\n", "did you mean 'rfu.yi_window'"},
+      {"base: base.yaml\naxes: [{key: rfu.yi_window, values: [1]}]\n", "RfuParams.yi_window = 1"},
+      {"base: base.yaml\naxes: [{key: imu.preset, values: [ideal, nonsense]}]\n", "nonsense"},
+      {"base: base.yaml\naxes: [{key: 'field.dipoles[3].p_m', values: [[0, 0, 0]], labels: [a]}]\n", "no list element [3]"},
+      {"base: base.yaml\naxes: [{key: imu.gyr.bias_sigma_dps, values: [[1, 2, 3]]}]\n", "needs 'labels'"},
+      {"base: base.yaml\naxes: [{key: imu.preset, values: [ideal], labels: [a, b]}]\n", "expected a list of 1 labels"},
+      {"base: base.yaml\naxes: [{key: imu.preset, name: method, values: [ideal]}]\n", "field 'axes[0].name'"},
+      {"base: base.yaml\nseeds: 0\naxes: [{key: imu.preset, values: [ideal]}]\n", "field 'seeds': value '0'"},
+      {"base: base.yaml\naxes: [{key: imu.presett, values: [ideal]}]\n", "imu.presett"},
+      {"base: [\n", "not valid YAML"},
+  };
+  for (const auto& [text, want] : cases) {
+    rfutest::WriteFile(dir_ / "bad.yaml", text);
+    try {
+      study::LoadSweep(dir_ / "bad.yaml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const simgen::ScenarioError& e) {
+      const std::string msg = e.what();
+      EXPECT_THAT(msg, HasSubstr(want)) << text;
+      EXPECT_THAT(msg, HasSubstr("bad.yaml")) << text;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    }
+  }
+}
+
+}  // namespace
