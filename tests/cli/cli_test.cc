@@ -135,3 +135,53 @@ TEST(Cli, EstimateRunsAllMethodsOnAWalkingDatasetAndRefusesUnknownMethods) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, ScoreStudyAndSweepOnAWalkingScenarioAndQuietWhenNotOnATerminal) {
+  rfutest::TempDir dir;
+  const std::string tiny = "kind: walking\nseed: 4\nsubjects: 1\ntrials: 1\nduration_s: 3\n"
+                           "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
+  rfutest::WriteFile(dir / "w.yaml", tiny);
+  const std::string d = (dir / "d").string(), e = (dir / "e").string();
+  ASSERT_EQ(Rfulab("generate " + (dir / "w.yaml").string() + " --out " + d).status, 0);
+  ASSERT_EQ(Rfulab("estimate " + d + " --out " + e + " --methods none,gravity --filter truth").status, 0);
+  auto r = Rfulab("score " + d + " " + e + " --out " + (dir / "s").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("| knee flex/ext |"));
+  EXPECT_EQ(r.output.find('\r'), std::string::npos) << "progress printed to a pipe";
+  EXPECT_TRUE(fs::exists(dir / "s" / "correction_error.csv"));
+  // Scoring a gimbal dataset is refused with the reason.
+  rfutest::WriteFile(dir / "g.yaml", kTiny);
+  ASSERT_EQ(Rfulab("generate " + (dir / "g.yaml").string() + " --out " + (dir / "gd").string()).status, 0);
+  r = Rfulab("score " + (dir / "gd").string() + " " + e + " --out " + (dir / "gs").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("field 'pairs'"));
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "gs"));
+  // The walking study.
+  r = Rfulab("study " + (dir / "w.yaml").string() + " --out " + (dir / "r").string() + " --no-figures --jobs 1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("Table 2"));
+  EXPECT_EQ(r.output.find('\r'), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "r" / "report.md"));
+  // A sweep, then a bad shard and a directory of another sweep.
+  rfutest::WriteFile(dir / "s.yaml", "base: w.yaml\nmethods: [none]\naxes:\n  - key: imu.preset\n    values: [ideal, mpu9250]\n");
+  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string() + " --no-figures");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("2 jobs; ran 2"));
+  EXPECT_TRUE(fs::exists(dir / "sw" / "results.csv"));
+  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string() + " --no-figures");
+  EXPECT_THAT(r.output, HasSubstr("ran 0, already done 2"));
+  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw2").string() + " --shard 3/2");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("--shard: value '3/2'"));
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  rfutest::WriteFile(dir / "s.yaml", "base: w.yaml\nmethods: [none]\naxes:\n  - key: imu.preset\n    values: [ideal]\n");
+  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("made by a different sweep"));
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+}
+
+}  // namespace
