@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string_view>
 #include <system_error>
+#include <unordered_set>
 
 namespace dataset {
 namespace {
@@ -36,31 +37,42 @@ std::string_view Trim(std::string_view s) {
 
 }  // namespace
 
-bool ParseNumber(std::string_view s, double* out) {
-  if (s.empty()) return false;
+namespace {
+
+enum class Parsed { kOk, kNotANumber, kOutOfRange };
+
+Parsed ParseCell(std::string_view s, double* out) {
+  if (s.empty()) return Parsed::kNotANumber;
   std::string lower(s);
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
   if (lower == "nan" || lower == "+nan" || lower == "-nan") {
     *out = std::nan("");
-    return true;
+    return Parsed::kOk;
   }
   if (lower == "inf" || lower == "+inf" || lower == "infinity") {
     *out = HUGE_VAL;
-    return true;
+    return Parsed::kOk;
   }
   if (lower == "-inf" || lower == "-infinity") {
     *out = -HUGE_VAL;
-    return true;
+    return Parsed::kOk;
   }
   const char* begin = s.data();
   if (*begin == '+') {
     ++begin;
-    if (begin == s.data() + s.size() || *begin == '-' || *begin == '+') return false;  // "+", "+-1", "++1"
+    // "+", "+-1", "++1"
+    if (begin == s.data() + s.size() || *begin == '-' || *begin == '+') return Parsed::kNotANumber;
   }
   const char* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(begin, end, *out);
-  return ec == std::errc() && ptr == end;
+  if (ptr != end) return Parsed::kNotANumber;
+  if (ec == std::errc::result_out_of_range) return Parsed::kOutOfRange;  // 1e400, 1e-400
+  return ec == std::errc() ? Parsed::kOk : Parsed::kNotANumber;
 }
+
+}  // namespace
+
+bool ParseNumber(std::string_view s, double* out) { return ParseCell(s, out) == Parsed::kOk; }
 
 namespace {
 
@@ -79,12 +91,6 @@ std::string Stem(const std::string& column) {
   return best;
 }
 
-std::string Printable(std::string_view cell) {
-  std::string s(cell.substr(0, 40));
-  if (cell.size() > 40) s += "...";
-  return s;
-}
-
 }  // namespace
 
 bool Table::Has(const std::string& column) const {
@@ -94,12 +100,16 @@ bool Table::Has(const std::string& column) const {
 const std::vector<double>& Table::Col(const std::string& column) const {
   const auto it = std::find(columns.begin(), columns.end(), column);
   if (it == columns.end()) {
-    throw FormatError(fmt::format("{}: missing column '{}'", path.string(), column));
+    throw FormatError(fmt::format("{}: missing column '{}'", path.string(), Shown(column, 60)));
   }
   return values[static_cast<std::size_t>(it - columns.begin())];
 }
 
 Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw FormatError(fmt::format("{}: is a directory, not a CSV file", path.string()));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(fmt::format("{}: cannot open file", path.string()));
   Table table;
@@ -107,11 +117,19 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
   std::string line;
   if (!std::getline(in, line)) throw FormatError(fmt::format("{}:1: empty file (no header row)", path.string()));
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark
-  for (const auto cell : SplitCommas(line)) {
-    const std::string name(Trim(cell));
-    if (name.empty()) throw FormatError(fmt::format("{}:1: empty column name in header", path.string()));
-    if (table.Has(name)) throw FormatError(fmt::format("{}:1: duplicate column '{}'", path.string(), name));
-    table.columns.push_back(name);
+  {
+    std::unordered_set<std::string_view> names;  // views into `line`, unchanged in this block (no O(n^2) search)
+    for (const auto cell : SplitCommas(line)) {
+      const std::string_view name = Trim(cell);
+      if (name.empty()) {
+        throw FormatError(fmt::format("{}:1: column {}: empty column name in header", path.string(),
+                                      table.columns.size() + 1));
+      }
+      if (!names.insert(name).second) {
+        throw FormatError(fmt::format("{}:1: duplicate column '{}'", path.string(), Shown(name, 60)));
+      }
+      table.columns.emplace_back(name);
+    }
   }
   for (const auto& req : rules.required) {
     if (table.Has(req)) continue;
@@ -120,7 +138,7 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
       for (const auto& have : table.columns) {
         if (!stem.empty() && Stem(have) == stem) {
           throw FormatError(fmt::format("{}:1: column '{}' has the wrong unit: expected '{}'",
-                                        path.string(), have, req));
+                                        path.string(), Shown(have, 60), req));
         }
       }
     }
@@ -162,13 +180,16 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
     for (std::size_t c = 0; c < ncols; ++c) {
       double v = 0.0;
       const std::string_view cell = Trim(cells[c]);
-      if (!ParseNumber(cell, &v)) {
-        throw FormatError(fmt::format("{}:{}: column '{}': value '{}' is not a number", path.string(),
-                                      lineno, table.columns[c], Printable(cell)));
+      const Parsed parsed = ParseCell(cell, &v);
+      if (parsed != Parsed::kOk) {
+        throw FormatError(fmt::format("{}:{}: column '{}': value '{}' {}", path.string(), lineno,
+                                      Shown(table.columns[c], 60), Shown(cell),
+                                      parsed == Parsed::kOutOfRange ? "is out of the range of a double"
+                                                                    : "is not a number"));
       }
       if (!std::isfinite(v) && !nan_ok[c]) {
         throw FormatError(fmt::format("{}:{}: column '{}': value '{}' is not finite", path.string(),
-                                      lineno, table.columns[c], Printable(cell)));
+                                      lineno, Shown(table.columns[c], 60), Shown(cell)));
       }
       table.values[c].push_back(v);
     }

@@ -3,11 +3,16 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
 
 #include "rfulab/version.h"
+#include "staging.h"
 
 namespace dataset {
 namespace fs = std::filesystem;
@@ -55,38 +60,101 @@ const json& Field(const json& j, const fs::path& file, const std::string& name) 
   return j.at(name);
 }
 
+// A JSON value for a message: scalars as JSON text (long strings shortened), arrays and objects by kind only
+// (their text can be huge, and dump() recurses).
+std::string Value(const json& v) {
+  if (v.is_array()) return fmt::format("[...] (an array of {})", v.size());
+  if (v.is_object()) return fmt::format("{{...}} (an object of {} fields)", v.size());
+  return Shown(v.dump(-1, ' ', false, json::error_handler_t::replace), 60);
+}
+
+// A name that becomes one path component: not empty, not "." or "..", no separators or control characters.
+bool PlainName(const std::string& name) {
+  if (name.empty() || name == "." || name == "..") return false;
+  return std::none_of(name.begin(), name.end(), [](char ch) {
+    const auto c = static_cast<unsigned char>(ch);
+    return ch == '/' || ch == '\\' || c < 0x20 || c == 0x7f;
+  });
+}
+
+// `dir` names a staging directory (<name>.partial) of StagedDir.
+bool IsStagingName(const fs::path& dir) {
+  const fs::path d = dir.has_filename() ? dir : dir.parent_path();
+  const std::string name = d.filename().string();
+  const std::string suffix = ".partial";
+  return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+json ParseManifestJson(std::istream& in, const fs::path& file) {
+  try {
+    // The callback sees every value with its depth: deep nesting is refused before it is built (copying or
+    // printing it would recurse once per level).
+    return json::parse(in, [&file](int depth, json::parse_event_t, json&) {
+      if (depth > kMaxJsonDepth) {
+        throw FormatError(fmt::format("{}: nested deeper than {} levels", file.string(), kMaxJsonDepth));
+      }
+      return true;
+    });
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers such as 1e400
+    throw FormatError(fmt::format("{}: malformed JSON: {}", file.string(), e.what()));
+  }
+}
+
+// Checks one IMU file's times against what the manifest says about the trial.
+void CheckImuTimes(const fs::path& manifest_file, const TrialInfo& trial, const fs::path& csv,
+                   const std::vector<double>& t) {
+  if (trial.imu_sample_period_s > 0.0) {
+    const double max_step = kMaxStepInPeriods * trial.imu_sample_period_s;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      if (t[i] - t[i - 1] > max_step) {
+        throw FormatError(fmt::format("{}:{}: column 't_s': value '{}': a gap of {} s after {} (more than {} "
+                                      "sample periods of {} s, {} field 'trials[{}].imu_sample_period_s')",
+                                      csv.string(), i + 2, FormatNumber(t[i]), FormatNumber(t[i] - t[i - 1]),
+                                      FormatNumber(t[i - 1]), kMaxStepInPeriods, FormatNumber(trial.imu_sample_period_s),
+                                      manifest_file.filename().string(), trial.index));
+      }
+    }
+  }
+  if (trial.imu_samples && t.size() != *trial.imu_samples) {
+    throw FormatError(fmt::format("{}: {} data rows, but {} field 'trials[{}].imu_samples' has value {} "
+                                  "(a truncated or extended file)",
+                                  csv.string(), t.size(), manifest_file.string(), trial.index, *trial.imu_samples));
+  }
+}
+
 }  // namespace
 
 Manifest ReadManifest(const fs::path& dir) {
   const fs::path file = dir / "manifest.json";
   if (!fs::is_directory(dir)) throw FormatError(fmt::format("{}: not a directory", dir.string()));
+  if (IsStagingName(dir)) {
+    throw FormatError(fmt::format("{}: a staging directory of an unfinished or interrupted run (.partial), "
+                                  "not a dataset", dir.string()));
+  }
   std::ifstream in(file);
   if (!in) {
     throw FormatError(fmt::format("{}: no manifest (not a dataset, or an incomplete one)", file.string()));
   }
   Manifest m;
   m.dir = fs::absolute(dir);
-  try {
-    m.json = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw FormatError(fmt::format("{}: malformed JSON: {}", file.string(), e.what()));
-  }
+  m.json = ParseManifestJson(in, file);
   const json& j = m.json;
   const json& format = Field(j, file, "format");
-  if (format != kFormatName) Bad(file, "format", fmt::format("value {} is not \"{}\"", format.dump(), kFormatName));
+  if (format != kFormatName) Bad(file, "format", fmt::format("value {} is not \"{}\"", Value(format), kFormatName));
   const json& version = Field(j, file, "format_version");
   if (!version.is_number_integer() || version != kFormatVersion) {
     Bad(file, "format_version",
-        fmt::format("value {} is not supported (this reader reads version {})", version.dump(), kFormatVersion));
+        fmt::format("value {} is not supported (this reader reads version {})", Value(version), kFormatVersion));
   }
   const json& complete = Field(j, file, "complete");
-  if (complete != true) Bad(file, "complete", fmt::format("value {}: the dataset was not finished", complete.dump()));
+  if (complete != true) Bad(file, "complete", fmt::format("value {}: the dataset was not finished", Value(complete)));
   const json& units = Field(j, file, "units");
   const json expected = UnitsJson();
+  if (!units.is_object()) Bad(file, "units", fmt::format("value {} is not an object", Value(units)));
   for (const auto& [key, value] : expected.items()) {
     if (!units.contains(key)) Bad(file, "units." + key, "missing");
     if (units.at(key) != value) {
-      Bad(file, "units." + key, fmt::format("value {} (expected {})", units.at(key).dump(), value.dump()));
+      Bad(file, "units." + key, fmt::format("value {} (expected {})", Value(units.at(key)), value.dump()));
     }
   }
   const json& model = Field(j, file, "model");
@@ -96,31 +164,52 @@ Manifest ReadManifest(const fs::path& dir) {
   m.model = model.at("name").get<std::string>();
   const json& imus = Field(j, file, "imus");
   if (!imus.is_array() || imus.empty()) Bad(file, "imus", "must be a non-empty array");
+  std::set<std::string> imu_names;
   for (std::size_t i = 0; i < imus.size(); ++i) {
-    if (!imus[i].contains("name") || !imus[i].at("name").is_string()) {
-      Bad(file, fmt::format("imus[{}].name", i), "missing or not a string");
+    const std::string where = fmt::format("imus[{}].name", i);
+    if (!imus[i].is_object() || !imus[i].contains("name") || !imus[i].at("name").is_string()) {
+      Bad(file, where, "missing or not a string");
     }
-    m.imus.push_back(imus[i].at("name").get<std::string>());
+    const std::string name = imus[i].at("name").get<std::string>();
+    if (!PlainName(name)) Bad(file, where, fmt::format("value \"{}\" is not a plain file name", Shown(name)));
+    if (!imu_names.insert(name).second) Bad(file, where, fmt::format("value \"{}\" appears twice", Shown(name)));
+    m.imus.push_back(name);
   }
   const json& trials = Field(j, file, "trials");
   if (!trials.is_array() || trials.empty()) Bad(file, "trials", "must be a non-empty array");
+  std::set<std::string> trial_ids;
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const std::string where = fmt::format("trials[{}]", i);
     const json& t = trials[i];
-    if (!t.contains("id") || !t.at("id").is_string()) Bad(file, where + ".id", "missing or not a string");
+    if (!t.is_object() || !t.contains("id") || !t.at("id").is_string()) Bad(file, where + ".id", "missing or not a string");
     TrialInfo info;
+    info.index = i;
     info.id = t.at("id").get<std::string>();
-    if (info.id.empty() || info.id == "." || info.id == ".." || info.id.find_first_of("/\\") != std::string::npos) {
-      Bad(file, where + ".id", fmt::format("value \"{}\" is not a plain folder name", info.id));
+    if (!PlainName(info.id)) {
+      Bad(file, where + ".id", fmt::format("value \"{}\" is not a plain folder name", Shown(info.id)));
     }
-    for (const auto& seen : m.trials) {
-      if (seen.id == info.id) Bad(file, where + ".id", fmt::format("value \"{}\" appears twice", info.id));
+    if (!trial_ids.insert(info.id).second) {
+      Bad(file, where + ".id", fmt::format("value \"{}\" appears twice", Shown(info.id)));
     }
     info.dir = m.dir / "trials" / info.id;
     if (!t.contains("duration_s") || !t.at("duration_s").is_number() || !(t.at("duration_s").get<double>() > 0)) {
       Bad(file, where + ".duration_s", "missing or not a positive number");
     }
     info.duration_s = t.at("duration_s").get<double>();
+    if (t.contains("imu_samples")) {
+      const json& n = t.at("imu_samples");
+      if (!n.is_number_unsigned() || n.get<std::uint64_t>() < 1) {
+        Bad(file, where + ".imu_samples", fmt::format("value {} is not a positive integer", Value(n)));
+      }
+      info.imu_samples = static_cast<std::size_t>(n.get<std::uint64_t>());
+    }
+    if (t.contains("imu_sample_period_s")) {
+      const json& p = t.at("imu_sample_period_s");
+      if (!p.is_number() || !(p.get<double>() > 0.0)) {
+        Bad(file, where + ".imu_sample_period_s", fmt::format("value {} is not a positive number", Value(p)));
+      }
+      info.imu_sample_period_s = p.get<double>();
+    }
     if (!fs::is_directory(info.dir)) Bad(file, where + ".id", fmt::format("trial folder {} is missing", info.dir.string()));
     for (const auto& imu : m.imus) {
       if (!fs::exists(info.dir / (imu + ".csv"))) {
@@ -182,8 +271,11 @@ std::vector<Phase> ReadPhases(const fs::path& path) {
 TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial) {
   TrialData d;
   d.info = trial;
+  const fs::path manifest_file = manifest.dir / "manifest.json";
   for (const auto& name : manifest.imus) {
-    d.imu[name] = ReadImuCsv(trial.dir / (name + ".csv"));
+    const fs::path csv = trial.dir / (name + ".csv");
+    d.imu[name] = ReadImuCsv(csv);
+    CheckImuTimes(manifest_file, trial, csv, d.imu[name].imu.t_s);
     const fs::path truth = trial.dir / ("truth_" + name + ".csv");
     if (fs::exists(truth)) {
       TableRules rules;
@@ -206,20 +298,30 @@ StagedDir::StagedDir(fs::path final_dir, bool overwrite) : final_(std::move(fina
   staging_ += ".partial";
   std::error_code ec;
   fs::remove_all(staging_, ec);  // left over from an interrupted run
+  if (ec) throw IoError(fmt::format("{}: cannot remove the leftover of an earlier run: {}", staging_.string(), ec.message()));
   if (final_.has_parent_path()) fs::create_directories(final_.parent_path(), ec);
-  if (!fs::create_directories(staging_, ec) || ec) {
-    throw IoError(fmt::format("{}: cannot create directory: {}", staging_.string(), ec.message()));
+  {
+    std::lock_guard<std::mutex> lock(detail::StagingMutex());
+    if (!fs::create_directories(staging_, ec) || ec) {
+      throw IoError(fmt::format("{}: cannot create directory: {}", staging_.string(),
+                                ec ? ec.message() : "it appeared meanwhile (another run?)"));
+    }
+    detail::StagingDirs().insert(staging_);
   }
 }
 
 StagedDir::~StagedDir() {
   if (!committed_) {
+    std::lock_guard<std::mutex> lock(detail::StagingMutex());
     std::error_code ec;
     fs::remove_all(staging_, ec);
+    detail::StagingDirs().erase(staging_);
   }
 }
 
 void StagedDir::Commit() {
+  // With the lock held, an interrupt cleanup (dataset/interrupt.h) runs before or after the whole commit.
+  std::lock_guard<std::mutex> lock(detail::StagingMutex());
   std::error_code ec;
   if (fs::exists(final_)) {
     fs::remove_all(final_, ec);
@@ -227,6 +329,7 @@ void StagedDir::Commit() {
   }
   fs::rename(staging_, final_, ec);
   if (ec) throw IoError(fmt::format("{}: cannot move into place: {}", final_.string(), ec.message()));
+  detail::StagingDirs().erase(staging_);
   committed_ = true;
 }
 

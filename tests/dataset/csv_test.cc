@@ -505,4 +505,68 @@ TEST(ReadTableError, LongValueIsShortenedInTheMessage) {
   EXPECT_LT(msg.size(), 300u) << msg;
 }
 
+// ---------------------------------------------------------------------------------------------------
+// Robustness (docs/robustness.md): what the bad-input catalogue and the fuzzers found
+
+TEST(ReadTableError, OutOfRangeLiteralIsNamedAsSuch) {
+  rfutest::TempDir tmp;
+  std::string msg = ReadError(tmp, "big.csv", "t_s,a\n0,1e400\n");
+  EXPECT_THAT(msg, HasSubstr("column 'a': value '1e400' is out of the range of a double"));
+  msg = ReadError(tmp, "tiny.csv", "t_s,a\n0,-1e-400\n");
+  EXPECT_THAT(msg, HasSubstr("value '-1e-400' is out of the range of a double"));
+  // The smallest denormal still reads (FormatNumber writes it).
+  WriteFile(tmp / "denorm.csv", "t_s,a\n0,5e-324\n");
+  EXPECT_EQ(dataset::ReadTable(tmp / "denorm.csv").Col("a")[0], std::numeric_limits<double>::denorm_min());
+}
+
+TEST(ReadTableError, ControlCharactersAreEscapedSoTheMessageStaysOneLine) {
+  rfutest::TempDir tmp;
+  std::string msg = ReadError(tmp, "nul.csv", std::string("t_s,a\n0,1\0002\n", 14));
+  EXPECT_THAT(msg, HasSubstr("value '1\\x002'"));
+  msg = ReadError(tmp, "cr.csv", "t_s,a\n0,1\r2\n");
+  EXPECT_THAT(msg, HasSubstr("value '1\\r2'"));
+  msg = ReadError(tmp, "col.csv", "t_s,a\x01" "b\n0,x\n");
+  EXPECT_THAT(msg, HasSubstr("column 'a\\x01b'"));
+}
+
+TEST(ReadTableError, LongColumnNamesAreShortenedInTheMessage) {
+  rfutest::TempDir tmp;
+  const std::string name(5000, 'c');
+  const std::string msg = ReadError(tmp, "longname.csv", "t_s," + name + "," + name + "\n0,1,2\n");
+  EXPECT_THAT(msg, HasSubstr("duplicate column 'cccc"));
+  EXPECT_LT(msg.size(), 300u) << msg;
+}
+
+TEST(ReadTableError, ManyColumnsAreReadWithoutQuadraticCost) {
+  // 100000 distinct names used to be checked pairwise for duplicates (5e9 comparisons).
+  rfutest::TempDir tmp;
+  std::string header = "t_s", row = "0";
+  for (int i = 0; i < 100000; ++i) {
+    header += ",c" + std::to_string(i);
+    row += ",1";
+  }
+  WriteFile(tmp / "wide.csv", header + "\n" + row + "\n");
+  const auto t = dataset::ReadTable(tmp / "wide.csv");
+  EXPECT_EQ(t.columns.size(), 100001u);
+  const std::string msg = ReadError(tmp, "wide_dup.csv", header + ",c99999\n" + row + ",1\n");
+  EXPECT_THAT(msg, HasSubstr("duplicate column 'c99999'"));
+}
+
+TEST(ReadTableError, ADirectoryIsNotAFile) {
+  rfutest::TempDir tmp;
+  fs::create_directories(tmp / "imu.csv");
+  const std::string msg = FormatErrorOf([&] { dataset::ReadTable(tmp / "imu.csv"); });
+  EXPECT_THAT(msg, HasSubstr((tmp / "imu.csv").string() + ": is a directory"));
+}
+
+TEST(OneLine, EscapesControlCharactersOnly) {
+  EXPECT_EQ(dataset::OneLine("a\nb\rc\td"), "a\\nb\\rc\\td");
+  EXPECT_EQ(dataset::OneLine(std::string("\0\x1f\x7f", 3)), "\\x00\\x1f\\x7f");
+  EXPECT_EQ(dataset::OneLine("µT, ° and ünïcode"), "µT, ° and ünïcode");
+  EXPECT_EQ(dataset::Shown("abcdef", 3), "abc...");
+  EXPECT_EQ(dataset::Shown("abc", 3), "abc");
+  EXPECT_EQ(std::string(dataset::FormatError("x\ny").what()), "x\\ny");
+  EXPECT_EQ(std::string(dataset::IoError("x\ny").what()), "x\\ny");
+}
+
 }  // namespace

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -543,6 +544,164 @@ TEST(WriteJsonFile, TwoSpaceIndentAndNewline) {
   EXPECT_EQ(text, j.dump(2) + "\n");
   EXPECT_EQ(json::parse(text), j);
   EXPECT_EQ(Listing(tmp.path()), std::vector<std::string>{"manifest.json"});
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Robustness (docs/robustness.md): what the bad-input catalogue and the fuzzers found
+
+TEST(ReadManifestError, NumberBeyondTheRangeOfADouble) {
+  // nlohmann::json reports it as out_of_range, not parse_error: it used to escape as an internal error.
+  DatasetDir d;
+  WriteFile(d.manifest(), MinimalManifest().dump().replace(MinimalManifest().dump().find("2.5"), 3, "1e400"));
+  const std::string msg = d.Error();
+  EXPECT_THAT(msg, HasSubstr("malformed JSON"));
+  EXPECT_THAT(msg, HasSubstr("1e400"));
+}
+
+TEST(ReadManifestError, DeepNestingIsRefusedBeforeItIsBuilt) {
+  // Printing or copying 100000 levels recursed until the stack overflowed.
+  DatasetDir d;
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  WriteFile(d.manifest(), R"({"format": )" + deep + "}");
+  EXPECT_THAT(d.Error(), HasSubstr("nested deeper than 64 levels"));
+  json j = MinimalManifest();
+  json nest = 1;
+  for (int i = 0; i < 64; ++i) nest = json::array({nest});
+  j["scenario"] = nest;  // 65 levels below the top: refused
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("nested deeper than 64 levels"));
+  j["scenario"] = nest[0];  // 64: accepted
+  d.WriteManifest(j);
+  EXPECT_NO_THROW(dataset::ReadManifest(d.dir()));
+}
+
+TEST(ReadManifestError, ArraysAndObjectsAreNotPrintedInMessages) {
+  DatasetDir d;
+  json j = MinimalManifest();
+  j["format"] = json::array({1, 2, 3});
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'format': value [...] (an array of 3)"));
+  j = MinimalManifest();
+  j["format_version"] = {{"major", 1}};
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'format_version': value {...} (an object of 1 fields)"));
+  j = MinimalManifest();
+  j["format"] = std::string(1000, 'f');
+  EXPECT_LT(d.ManifestError(j).size(), 400u);
+  j = MinimalManifest();
+  j["units"] = "SI";
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'units': value \"SI\" is not an object"));
+}
+
+TEST(ReadManifestError, ImuNamesArePlainUniqueFileNames) {
+  DatasetDir d;
+  json j = MinimalManifest();
+  for (const char* bad : {"", ".", "..", "../x", "a/b", "a\\b", "a\nb"}) {
+    j["imus"][0]["name"] = bad;
+    const std::string msg = d.ManifestError(j);
+    EXPECT_THAT(msg, HasSubstr("field 'imus[0].name'")) << bad;
+    EXPECT_THAT(msg, HasSubstr("is not a plain file name")) << bad;
+  }
+  j = MinimalManifest();
+  j["imus"].push_back({{"name", "imu_outer"}});
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'imus[1].name': value \"imu_outer\" appears twice"));
+  j = MinimalManifest();
+  j["imus"][0] = "imu_outer";
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'imus[0].name': missing"));
+}
+
+TEST(ReadManifestError, TrialIdsWithControlCharacters) {
+  DatasetDir d;
+  json j = MinimalManifest();
+  j["trials"][0]["id"] = std::string("trial\0_001", 10);
+  const std::string msg = d.ManifestError(j);
+  EXPECT_THAT(msg, HasSubstr("field 'trials[0].id': value \"trial\\x00_001\" is not a plain folder name"));
+  j["trials"][0] = "trial_001";
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'trials[0].id'"));
+}
+
+TEST(ReadManifestError, SampleCountAndPeriodMustBePositive) {
+  DatasetDir d;
+  json j = MinimalManifest();
+  for (const json& bad : {json(0), json(-3), json(2.5), json("2")}) {
+    j["trials"][0]["imu_samples"] = bad;
+    EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'trials[0].imu_samples': value " + bad.dump())) << bad;
+  }
+  j = MinimalManifest();
+  for (const json& bad : {json(0), json(-0.01), json("0.005"), json(nullptr)}) {
+    j["trials"][0]["imu_sample_period_s"] = bad;
+    EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'trials[0].imu_sample_period_s': value " + bad.dump())) << bad;
+  }
+  j = MinimalManifest();
+  j["trials"][0]["imu_samples"] = 2;
+  j["trials"][0]["imu_sample_period_s"] = 0.005;
+  d.WriteManifest(j);
+  const auto m = dataset::ReadManifest(d.dir());
+  EXPECT_EQ(m.trials[0].imu_samples, std::optional<std::size_t>(2));
+  EXPECT_EQ(m.trials[0].imu_sample_period_s, 0.005);
+  EXPECT_EQ(m.trials[0].index, 0u);
+}
+
+TEST(ReadManifestError, AStagingDirectoryIsNeverADataset) {
+  rfutest::TempDir tmp;
+  const fs::path staging = tmp / "ds.partial";
+  fs::create_directories(staging / "trials" / "trial_001");
+  WriteFile(staging / "trials" / "trial_001" / "imu_outer.csv", kImuCsv);
+  WriteFile(staging / "manifest.json", MinimalManifest().dump());  // complete, but never moved into place
+  for (const fs::path& p : {staging, staging / ""}) {
+    const std::string msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadManifest(p); });
+    EXPECT_THAT(msg, HasSubstr("staging directory")) << p;
+  }
+  fs::rename(staging, tmp / "ds");
+  EXPECT_NO_THROW(dataset::ReadManifest(tmp / "ds"));
+}
+
+// A trial whose manifest says 4 samples every 0.005 s, with `imu_csv` as its IMU file.
+std::string TrialError(const std::string& imu_csv) {
+  DatasetDir d;
+  json j = MinimalManifest();
+  j["trials"][0]["imu_samples"] = 4;
+  j["trials"][0]["imu_sample_period_s"] = 0.005;
+  d.WriteManifest(j);
+  WriteFile(d.dir() / "trials" / "trial_001" / "imu_outer.csv", imu_csv);
+  const auto m = dataset::ReadManifest(d.dir());
+  const std::string msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadTrial(m, m.trials[0]); });
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  EXPECT_THAT(msg, HasSubstr("imu_outer.csv"));
+  return msg;
+}
+
+constexpr const char* kImuHeader =
+    "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT\n";
+constexpr const char* kImuCells = ",0.1,0.2,0.3,0,0,9.81,20,0,-40\n";
+
+std::string ImuRows(const std::vector<double>& t) {
+  std::string out = kImuHeader;
+  for (const double v : t) out += dataset::FormatNumber(v) + kImuCells;
+  return out;
+}
+
+TEST(ReadTrialError, ImuFileShorterOrLongerThanTheManifestSays) {
+  // Cut at a row boundary, every row still valid: only the manifest's count shows it.
+  std::string msg = TrialError(ImuRows({0, 0.005, 0.01}));
+  EXPECT_THAT(msg, HasSubstr("imu_outer.csv: 3 data rows"));
+  EXPECT_THAT(msg, HasSubstr("field 'trials[0].imu_samples' has value 4"));
+  msg = TrialError(ImuRows({0, 0.005, 0.01, 0.015, 0.02}));
+  EXPECT_THAT(msg, HasSubstr("imu_outer.csv: 5 data rows"));
+}
+
+TEST(ReadTrialError, GapInTime) {
+  const std::string msg = TrialError(ImuRows({0, 0.005, 0.02, 0.025}));
+  EXPECT_THAT(msg, HasSubstr("imu_outer.csv:4: column 't_s': value '0.02': a gap of 0.01"));
+  EXPECT_THAT(msg, HasSubstr("trials[0].imu_sample_period_s"));
+}
+
+TEST(ReadTrial, StepsUpToOneAndAHalfPeriodsAreNoGap) {
+  DatasetDir d;
+  json j = MinimalManifest();
+  j["trials"][0]["imu_samples"] = 4;
+  j["trials"][0]["imu_sample_period_s"] = 0.005;
+  d.WriteManifest(j);
+  WriteFile(d.dir() / "trials" / "trial_001" / "imu_outer.csv", ImuRows({0, 0.005, 0.012, 0.017}));
+  const auto m = dataset::ReadManifest(d.dir());
+  EXPECT_EQ(dataset::ReadTrial(m, m.trials[0]).imu.at("imu_outer").imu.size(), 4u);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,13 @@ struct TrialInfo {
   std::string id;
   std::filesystem::path dir;  // absolute
   double duration_s = 0.0;
+  std::size_t index = 0;                   // position in the manifest's list: trials[index]
+  std::optional<std::size_t> imu_samples;  // rows of every IMU file, where the manifest says (imu_samples)
+  double imu_sample_period_s = 0.0;        // nominal IMU sample period where the manifest says, else 0
 };
+
+// A step of t_s longer than this many nominal sample periods is a gap (missing samples) in an IMU file.
+inline constexpr double kMaxStepInPeriods = 1.5;
 
 struct Manifest {
   std::filesystem::path dir;       // dataset directory
@@ -45,9 +52,14 @@ struct Manifest {
   std::vector<TrialInfo> trials;
 };
 
-// Reads and validates <dir>/manifest.json: format name, version, completeness, units, the trial list and
-// that every listed file exists. Throws FormatError naming the file, field and value.
+// Reads and validates <dir>/manifest.json: format name, version, completeness, units, the IMU and trial lists
+// (plain, unique names; imu_samples and imu_sample_period_s where given) and that every listed file exists.
+// A staging directory (<name>.partial) is refused whatever it holds: it belongs to an unfinished run.
+// Throws FormatError naming the file, field and value.
 Manifest ReadManifest(const std::filesystem::path& dir);
+
+// JSON nested deeper than this is refused (manifest.json is about 5 levels deep).
+inline constexpr int kMaxJsonDepth = 64;
 
 struct Phase {
   std::string label;
@@ -66,6 +78,8 @@ struct TrialData {
   Table encoders;                           // encoders.csv (empty if absent)
   std::vector<Phase> phases;
 };
+// Reads and validates a trial's files. Where the manifest gives them, every IMU file must have imu_samples
+// rows and no step of t_s longer than kMaxStepInPeriods sample periods (a gap); FormatError otherwise.
 TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial);
 
 // Column names of a truth file.
@@ -73,7 +87,8 @@ std::vector<std::string> TruthColumns();
 
 // A directory written under a staging name and moved into place by Commit(); if Commit() is never
 // reached (exception, early return) the staging directory is removed. An interrupted process leaves only
-// `<final>.partial`, which never looks complete and is cleared by the next run.
+// `<final>.partial`, which never looks complete (ReadManifest refuses it) and is cleared by the next run;
+// with InstallInterruptCleanup() (dataset/interrupt.h) SIGINT and SIGTERM remove it before the process ends.
 class StagedDir {
  public:
   // Throws IoError if `final_dir` exists and `overwrite` is false.

@@ -1,19 +1,29 @@
 #pragma once
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace dataset {
 
-// Input that does not follow the format: the message names file, line/field and value.
+// `text` on one line: control characters (line breaks, tabs, NUL...) as C escapes (\n, \r, \t, \xNN), so that
+// an error message quoting a file's bytes stays one line on a terminal.
+std::string OneLine(std::string_view text);
+
+// `value` for a message: at most `max_chars` bytes (then "..."), on one line.
+std::string Shown(std::string_view value, std::size_t max_chars = 40);
+
+// Input that does not follow the format: the message names file, line/field and value, on one line.
 class FormatError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit FormatError(const std::string& what) : std::runtime_error(OneLine(what)) {}
+  explicit FormatError(const char* what) : FormatError(std::string(what)) {}
 };
 
 // The file system failed us (cannot create, write, rename).
 class IoError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit IoError(const std::string& what) : std::runtime_error(OneLine(what)) {}
+  explicit IoError(const char* what) : IoError(std::string(what)) {}
 };
 
 }  // namespace dataset
