@@ -1,10 +1,12 @@
 #include "simgen/scenario.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>  // YAML::DeepRecursion
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <set>
 #include <vector>
@@ -38,7 +40,7 @@ class Fields {
   }
 
   [[noreturn]] void Fail(const std::string& field, const std::string& value, const std::string& what) const {
-    const std::string v = value.empty() ? "" : fmt::format(": value '{}'", value);
+    const std::string v = value.empty() ? "" : fmt::format(": value '{}'", dataset::Shown(value, 200));
     throw ScenarioError(fmt::format("{}: field '{}'{}: {}", file_.string(), field, v, what));
   }
 
@@ -76,9 +78,19 @@ class Fields {
   std::vector<std::string> Keys() const {
     std::vector<std::string> out;
     if (node_ && node_.IsMap()) {
-      for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+      for (const auto& kv : node_) out.push_back(KeyText(kv.first));
     }
     return out;
+  }
+
+  // A key as text; a list or mapping used as a key (YAML's "? [a, b]") is refused.
+  std::string KeyText(const YAML::Node& key) const {
+    if (!key.IsScalar()) {
+      throw ScenarioError(fmt::format("{}:{}: field '{}': a key must be a plain name, not a {}", file_.string(),
+                                      key.Mark().line + 1, prefix_.empty() ? "(top level)" : prefix_,
+                                      key.IsSequence() ? "list" : key.IsMap() ? "mapping" : "null"));
+    }
+    return key.Scalar();
   }
 
   bool Has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }
@@ -152,7 +164,7 @@ class Fields {
     if (!node_ || !node_.IsMap()) return;
     std::set<std::string> seen;
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = KeyText(kv.first);
       if (!seen.insert(key).second) {
         throw ScenarioError(fmt::format("{}:{}: key '{}' appears twice", file_.string(), kv.first.Mark().line + 1,
                                         Path(key)));
@@ -280,15 +292,37 @@ nlohmann::json MotionJson(const ManualMotionParams& p) {
 
 nlohmann::json VecJson(const rfu::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
+// The names of the shipped models (models/*.xml), comma separated.
+std::string ShippedModels() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(rfulab::kModelsDir, ec)) {
+    if (e.path().extension() == ".xml") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 }  // namespace
 
 Scenario LoadScenario(const fs::path& file) {
-  if (!fs::exists(file)) throw ScenarioError(fmt::format("{}: scenario file does not exist", file.string()));
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw ScenarioError(fmt::format("{}: scenario file does not exist", file.string()));
+  if (fs::is_directory(file, ec)) throw ScenarioError(fmt::format("{}: is a directory, not a scenario file", file.string()));
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file.string());
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw ScenarioError(fmt::format("{}: cannot open the scenario file", file.string()));
+    root = YAML::Load(in);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ScenarioError(fmt::format("{}:{}: malformed YAML: nested deeper than {} levels", file.string(),
+                                    e.mark.line + 1, e.depth()));
   } catch (const YAML::Exception& e) {
     throw ScenarioError(fmt::format("{}:{}: malformed YAML: {}", file.string(), e.mark.line + 1, e.msg));
+  } catch (const std::ios_base::failure& e) {
+    throw ScenarioError(fmt::format("{}: cannot read the scenario file: {}", file.string(), e.what()));
   }
   if (!root || root.IsNull()) throw ScenarioError(fmt::format("{}: empty scenario", file.string()));
   Scenario s;
@@ -298,9 +332,14 @@ Scenario LoadScenario(const fs::path& file) {
   s.kind = top.String("kind", "gimbal", {"gimbal", "walking"});
   const bool walking = s.kind == "walking";
   const std::string model = top.String("model", walking ? "lower_limb" : "gimbal");
-  // A bare name is a shipped model (models/<name>.xml); anything else is a path relative to the scenario.
+  // A bare name is a shipped model (models/<name>.xml); anything else is a path relative to the scenario
+  // (checked when the model is loaded, where MuJoCo's message names the file).
   if (model.find('/') == std::string::npos && model.find(".xml") == std::string::npos) {
     s.model = fs::path(rfulab::kModelsDir) / (model + ".xml");
+    if (!fs::is_regular_file(s.model, ec)) {
+      top.Fail("model", model, fmt::format("no such shipped model ({} does not exist; shipped: {})",
+                                           s.model.string(), ShippedModels()));
+    }
   } else {
     const fs::path p(model);
     s.model = p.is_absolute() ? p : fs::absolute(file).parent_path() / p;

@@ -140,4 +140,43 @@ TEST(Scenario, ModelPathsResolveRelativeToTheScenario) {
   EXPECT_EQ(s.model, dir.path() / "../models/mine.xml");
 }
 
+// Robustness (docs/robustness.md): what the bad-input catalogue and the fuzzer found.
+
+TEST(Scenario, AListOrMappingAsAKeyIsAScenarioError) {
+  // yaml-cpp's bad conversion used to escape as an internal error (exit status 1).
+  rfutest::TempDir dir;
+  std::string msg = ErrorOf(Write(dir, "? [a, b]\n: 1\n"));
+  EXPECT_THAT(msg, HasSubstr("s.yaml:1: field '(top level)': a key must be a plain name, not a list"));
+  msg = ErrorOf(Write(dir, "imu:\n  ? {x: 1}\n  : 2\n"));
+  EXPECT_THAT(msg, HasSubstr("s.yaml:2: field 'imu': a key must be a plain name, not a mapping"));
+  msg = ErrorOf(Write(dir, "imu:\n  attached:\n    ? [imu1]\n    : {moment_Am2: 1}\n"));
+  EXPECT_THAT(msg, HasSubstr("s.yaml:3: field 'imu.attached'"));
+}
+
+TEST(Scenario, ADirectoryIsNotAScenario) {
+  rfutest::TempDir dir;
+  std::filesystem::create_directories(dir / "d.yaml");
+  EXPECT_THAT(ErrorOf(dir / "d.yaml"), HasSubstr("d.yaml: is a directory"));
+}
+
+TEST(Scenario, DeepNestingIsMalformedYamlWithAMessageThatSaysSo) {
+  // yaml-cpp's depth guard reports "bad file".
+  rfutest::TempDir dir;
+  const std::string msg = ErrorOf(Write(dir, "a: " + std::string(5000, '{') + "\n"));
+  EXPECT_THAT(msg, HasSubstr("malformed YAML: nested deeper than"));
+}
+
+TEST(Scenario, AMissingShippedModelIsNamedByItsField) {
+  rfutest::TempDir dir;
+  const std::string msg = ErrorOf(Write(dir, "model: gimbl\n"));
+  EXPECT_THAT(msg, HasSubstr("field 'model': value 'gimbl': no such shipped model"));
+  EXPECT_THAT(msg, HasSubstr("shipped: gimbal, lower_limb"));
+}
+
+TEST(Scenario, ControlCharactersInValuesAreEscaped) {
+  rfutest::TempDir dir;
+  const std::string msg = ErrorOf(Write(dir, "kind: \"a\\u0000b\\nc\"\n"));
+  EXPECT_THAT(msg, HasSubstr("value 'a\\x00b\\nc'"));
+}
+
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dataset/error.h"
 #include "rfu/complementary_filter.h"
 #include "simgen/imu_error_model.h"
 #include "simgen/magnetic_field.h"
@@ -18,10 +19,12 @@
 
 namespace simgen {
 
-// Bad scenario input; the message is one line naming the file, field and value.
+// Bad scenario input; the message is one line naming the file, field and value (control characters that
+// the input put into it are escaped, dataset::OneLine).
 class ScenarioError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ScenarioError(const std::string& what) : std::runtime_error(dataset::OneLine(what)) {}
+  explicit ScenarioError(const char* what) : ScenarioError(std::string(what)) {}
 };
 
 struct EncoderParams {
