@@ -1,58 +1,55 @@
 #include "rfu/euler.h"
 
-#include <algorithm>
 #include <cmath>
+
+#include "rfu/units.h"
 
 namespace rfu {
 namespace {
 
-// |sin(middle angle)| above this counts as gimbal lock (middle angle within ~0.0026 deg of +-90 deg).
-constexpr double kLockSine = 1.0 - 1e-9;
+// Middle angles within this of +-90 deg are gimbal lock: the split between the first and third angle is then
+// carried by quaternion components below ~1e-10, mostly rounding. Forcing the third angle to 0 there changes
+// the rebuilt rotation by at most twice this.
+constexpr double kLockAngle = 1e-10;
 
-double ClampedAsin(double s) { return std::asin(std::clamp(s, -1.0, 1.0)); }
-
-}  // namespace
-
-Cardan CardanZXY(const Quat& q) {
-  // R = Rz(a) Rx(b) Ry(c):
-  //   R(2,1) = sin b, R(0,1) = -sin a cos b, R(1,1) = cos a cos b,
-  //   R(2,0) = -cos b sin c, R(2,2) = cos b cos c.
-  const Mat3 R = q.normalized().toRotationMatrix();
+// Both sequences here are cyclic (ZXY, XYZ), so one closed form serves: for q = q1(a) q2(b) q3(c) about the
+// sequence's first, second and third axes, with (w, v1, v2, v3) q's components along those axes and
+// cb, sb = cos(b/2), sin(b/2):
+//   w + v2 = (cb + sb) cos((a + c)/2),  v1 + v3 = (cb + sb) sin((a + c)/2),
+//   w - v2 = (cb - sb) cos((a - c)/2),  v1 - v3 = (cb - sb) sin((a - c)/2).
+// Every angle is an atan2 of these (no asin of a near-1 value): b to an ulp everywhere, and the angles rebuild
+// the rotation to ~1e-15 rad even next to the lock, where a and c are ill-conditioned one by one.
+Cardan FromComponents(double w, double v1, double v2, double v3) {
+  const double sum_c = w + v2, sum_s = v1 + v3, dif_c = w - v2, dif_s = v1 - v3;
+  const double p = std::sqrt(sum_c * sum_c + sum_s * sum_s);  // |cb + sb| |q|
+  const double m = std::sqrt(dif_c * dif_c + dif_s * dif_s);  // |cb - sb| |q|
+  const double half_sum = std::atan2(sum_s, sum_c), half_dif = std::atan2(dif_s, dif_c);
   Cardan out;
-  out.a2_rad = ClampedAsin(R(2, 1));
-  if (std::abs(R(2, 1)) > kLockSine) {
+  out.a2_rad = 2.0 * std::atan2(p - m, p + m);
+  if (kPi / 2.0 - std::abs(out.a2_rad) < kLockAngle) {
+    // b = +90 deg: R = R1(a + c) R2(90 deg); b = -90 deg: R1(a - c) R2(-90 deg). All of it goes to a1.
     out.gimbal_lock = true;
+    out.a1_rad = WrapPi(2.0 * (out.a2_rad > 0.0 ? half_sum : half_dif));
     out.a3_rad = 0.0;
-    out.a1_rad = std::atan2(R(1, 0), R(0, 0));  // with c = 0: R(0,0) = cos a, R(1,0) = sin a
   } else {
-    out.a1_rad = std::atan2(-R(0, 1), R(1, 1));
-    out.a3_rad = std::atan2(-R(2, 0), R(2, 2));
+    out.a1_rad = WrapPi(half_sum + half_dif);
+    out.a3_rad = WrapPi(half_sum - half_dif);
   }
   return out;
 }
+
+}  // namespace
+
+// R = Rz(a) Rx(b) Ry(c): first axis z, second x, third y.
+Cardan CardanZXY(const Quat& q) { return FromComponents(q.w(), q.z(), q.x(), q.y()); }
 
 Quat QuatFromCardanZXY(double a1_rad, double a2_rad, double a3_rad) {
   return Quat(Eigen::AngleAxisd(a1_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(a2_rad, Vec3::UnitX()) *
               Eigen::AngleAxisd(a3_rad, Vec3::UnitY()));
 }
 
-Cardan CardanXYZ(const Quat& q) {
-  // R = Rx(a) Ry(b) Rz(c):
-  //   R(0,2) = sin b, R(1,2) = -sin a cos b, R(2,2) = cos a cos b,
-  //   R(0,1) = -cos b sin c, R(0,0) = cos b cos c.
-  const Mat3 R = q.normalized().toRotationMatrix();
-  Cardan out;
-  out.a2_rad = ClampedAsin(R(0, 2));
-  if (std::abs(R(0, 2)) > kLockSine) {
-    out.gimbal_lock = true;
-    out.a3_rad = 0.0;
-    out.a1_rad = std::atan2(R(2, 1), R(1, 1));  // with c = 0: R(1,1) = cos a, R(2,1) = sin a
-  } else {
-    out.a1_rad = std::atan2(-R(1, 2), R(2, 2));
-    out.a3_rad = std::atan2(-R(0, 1), R(0, 0));
-  }
-  return out;
-}
+// R = Rx(a) Ry(b) Rz(c): first axis x, second y, third z.
+Cardan CardanXYZ(const Quat& q) { return FromComponents(q.w(), q.x(), q.y(), q.z()); }
 
 Quat QuatFromCardanXYZ(double a1_rad, double a2_rad, double a3_rad) {
   return Quat(Eigen::AngleAxisd(a1_rad, Vec3::UnitX()) * Eigen::AngleAxisd(a2_rad, Vec3::UnitY()) *

@@ -8,8 +8,11 @@
 // - ZXY: ISB joint angles (Wu et al. 2002; Grood & Suntay 1983), see JointAnglesFromQuat.
 // - XYZ: the gimbal deviation analysis of Yi et al. 2021, Section 3.3.2 (alpha, beta, gamma about X, Y', Z'').
 //
-// At gimbal lock (middle angle at +-90 deg) the split between the first and third angle is not unique;
-// the decomposition then puts everything into the first angle, sets the third to 0 and sets `gimbal_lock`.
+// At gimbal lock (middle angle within 1e-10 rad of +-90 deg) the split between the first and third angle is not
+// unique (lost to rounding); the decomposition then puts everything into the first angle (a1 + a3 at +90 deg,
+// a1 - a3 at -90 deg), sets the third to 0 and sets `gimbal_lock`. Everywhere, next to the lock included, the
+// angles rebuild the rotation to ~1e-15 rad and the middle angle is exact to an ulp (atan2 of the quaternion's
+// components, no asin); 1e-7 rad from the lock the first and third angles are still recovered to ~1e-9 rad.
 
 #include "rfu/quat.h"
 
