@@ -17,6 +17,12 @@ void RequirePositive(const char* field, double value) {
   }
 }
 
+// The field references (norm, dip) from a field in E: the parameters where given, else this field's.
+void FieldReferences(const ComplementaryParams& p, const Vec3& m_E, double* norm_uT, double* dip_rad) {
+  *norm_uT = std::isnan(p.mag_ref_norm_uT) ? m_E.norm() : p.mag_ref_norm_uT;
+  *dip_rad = std::isnan(p.mag_ref_dip_deg) ? DipAngle(m_E) : DegToRad(p.mag_ref_dip_deg);
+}
+
 // 1 at deviation 0, falling linearly to 0 at `tolerance`.
 double Ramp(double deviation, double tolerance) {
   return std::clamp(1.0 - std::abs(deviation) / tolerance, 0.0, 1.0);
@@ -53,12 +59,10 @@ void ComplementaryFilter::Reset() {
 
 void ComplementaryFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, double dt_s) {
   if (!initialized_) {
-    q_ES_ = TriadInit(acc, mag_uT);
-    const Vec3 m_E = q_ES_ * mag_uT;
-    mag_ref_norm_uT_ =
-        std::isnan(params_.mag_ref_norm_uT) ? m_E.norm() : params_.mag_ref_norm_uT;
-    mag_ref_dip_rad_ =
-        std::isnan(params_.mag_ref_dip_deg) ? DipAngle(m_E) : DegToRad(params_.mag_ref_dip_deg);
+    TriadStatus triad = TriadStatus::kOk;
+    q_ES_ = TriadInit(acc, mag_uT, &triad);
+    if (triad == TriadStatus::kNoGravity) return;  // no usable gravity: wait for one (docs/filters.md, "Edge cases")
+    FieldReferences(params_, q_ES_ * mag_uT, &mag_ref_norm_uT_, &mag_ref_dip_rad_);
     initialized_ = true;
     return;
   }
@@ -84,7 +88,12 @@ void ComplementaryFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& m
   const Vec3 m_E = q_ES_ * mag_uT;
   const double nm = m_E.norm();
   last_mag_weight_ = 0.0;
-  if (nm > 1e-9 && m_E.head<2>().norm() > 1e-9 && mag_ref_norm_uT_ > 0.0) {
+  const bool field_usable = nm > 1e-9 && std::isfinite(nm);
+  if (field_usable && !(mag_ref_norm_uT_ > 0.0 && std::isfinite(mag_ref_dip_rad_))) {
+    // The initialising sample had no usable field (zero or non-finite): the first usable one sets the references.
+    FieldReferences(params_, m_E, &mag_ref_norm_uT_, &mag_ref_dip_rad_);
+  }
+  if (field_usable && m_E.head<2>().norm() > 1e-9 && mag_ref_norm_uT_ > 0.0) {
     const double w =
         Ramp((nm - mag_ref_norm_uT_) / mag_ref_norm_uT_, params_.mag_norm_tolerance) *
         Ramp(DipAngle(m_E) - mag_ref_dip_rad_, DegToRad(params_.mag_dip_tolerance_deg));

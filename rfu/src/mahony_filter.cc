@@ -32,8 +32,9 @@ void MahonyFilter::Reset() {
 
 void MahonyFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, double dt_s) {
   if (!initialized_) {
-    q_ES_ = TriadInit(acc, mag_uT);
-    initialized_ = true;
+    TriadStatus triad = TriadStatus::kOk;
+    q_ES_ = TriadInit(acc, mag_uT, &triad);
+    initialized_ = triad != TriadStatus::kNoGravity;  // no usable gravity: wait for one
     return;
   }
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
@@ -42,12 +43,12 @@ void MahonyFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
   q_ES_ = IntegrateBodyRate(q_ES_, gyr - bias_, dt_s);
   Vec3 e = Vec3::Zero();
   const double na = acc.norm();
-  if (na > 1e-6) {
+  if (na > 1e-6 && std::isfinite(na)) {
     const Vec3 up_S = q_ES_.conjugate() * Vec3::UnitZ();  // predicted
     e += params_.kp_acc * (acc / na).cross(up_S);
   }
   const double nm = mag_uT.norm();
-  if (nm > 1e-9) {
+  if (nm > 1e-9 && std::isfinite(nm)) {
     const Vec3 m = mag_uT / nm;
     const Vec3 h_E = q_ES_ * m;
     const double hxy = h_E.head<2>().norm();
@@ -57,12 +58,16 @@ void MahonyFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
       e += params_.kp_mag * m.cross(north_S);
     }
   }
+  // A step longer than the correction's time constant 1/kp corrects at most the whole error (kp dt capped at 1):
+  // explicit Euler would overshoot by kp dt (after an 11-day gap, by 1e6 times the error).
+  const double kp = std::max(params_.kp_acc, params_.kp_mag);
+  const double dt_c = kp * dt_s > 1.0 ? 1.0 / kp : dt_s;
   // Integral term (sign: the bias estimate moves against the correction).
   if (params_.ki > 0.0) {
-    bias_ -= params_.ki * e * dt_s;
+    bias_ -= params_.ki * e * dt_c;
     bias_ = bias_.cwiseMax(-params_.max_bias).cwiseMin(params_.max_bias);
   }
-  q_ES_ = IntegrateBodyRate(q_ES_, e, dt_s);
+  q_ES_ = IntegrateBodyRate(q_ES_, e, dt_c);
 }
 
 }  // namespace rfu

@@ -39,7 +39,9 @@ void RobustFilter::Reset() { *this = RobustFilter(params_); }
 
 void RobustFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, double dt_s) {
   if (!initialized_) {
-    q_ES_ = TriadInit(acc, mag_uT);
+    TriadStatus triad = TriadStatus::kOk;
+    q_ES_ = TriadInit(acc, mag_uT, &triad);
+    if (triad == TriadStatus::kNoGravity) return;  // no usable gravity: wait for one (docs/filters.md, "Edge cases")
     const Vec3 m_E = q_ES_ * mag_uT;
     ref_norm_ = m_E.norm();
     ref_dip_ = DipAngle(m_E);
@@ -52,9 +54,12 @@ void RobustFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
   }
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
 
-  // Rest detection and bias estimation.
-  acc_lp_ += Fraction(dt_s, 0.5) * (acc - acc_lp_);
-  const bool still = RadToDeg((gyr - bias_).norm()) < params_.rest_gyr_dps && (acc - acc_lp_).norm() < params_.rest_acc;
+  // Rest detection and bias estimation. A non-finite acc skips everything it feeds (low-passes included: one
+  // NaN in a low-pass would stay there for ever).
+  const bool acc_ok = acc.allFinite();
+  if (acc_ok) acc_lp_ += Fraction(dt_s, 0.5) * (acc - acc_lp_);
+  const bool still = acc_ok && RadToDeg((gyr - bias_).norm()) < params_.rest_gyr_dps &&
+                     (acc - acc_lp_).norm() < params_.rest_acc;
   rest_time_ = still ? rest_time_ + dt_s : 0.0;
   if (at_rest()) bias_ += Fraction(dt_s, params_.bias_time_constant_s) * (gyr - bias_);
 
@@ -64,8 +69,10 @@ void RobustFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
   // averages movement accelerations out while gravity stays (VQF's idea, first order here).
   const double na = acc.norm();
   const Vec3 a_E = q_ES_ * acc;
-  acc_E_lp_ = params_.acc_lowpass_s > 0.0 ? acc_E_lp_ + Fraction(dt_s, params_.acc_lowpass_s) * (a_E - acc_E_lp_) : a_E;
-  if (na > 1e-6 && acc_E_lp_.norm() > 1e-6) {
+  if (acc_ok) {
+    acc_E_lp_ = params_.acc_lowpass_s > 0.0 ? acc_E_lp_ + Fraction(dt_s, params_.acc_lowpass_s) * (a_E - acc_E_lp_) : a_E;
+  }
+  if (acc_ok && na > 1e-6 && acc_E_lp_.norm() > 1e-6) {
     const double w = std::clamp(1.0 - std::abs(na - params_.gravity) / (params_.acc_norm_tolerance * params_.gravity), 0.0, 1.0);
     const double f = w * Fraction(dt_s, params_.acc_time_constant_s);
     if (f > 0.0) {
@@ -78,8 +85,12 @@ void RobustFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
   // Magnetic disturbance rejection and heading.
   const Vec3 m_E = q_ES_ * mag_uT;
   const double nm = m_E.norm();
-  if (!(nm > 1e-9) || !(m_E.head<2>().norm() > 1e-9)) return;
+  if (!(nm > 1e-9) || !std::isfinite(nm) || !(m_E.head<2>().norm() > 1e-9)) return;
   const double dip = DipAngle(m_E);
+  if (!(ref_norm_ > 0.0) || !std::isfinite(ref_dip_)) {
+    // The initialising sample had no usable field (zero or non-finite): the first usable one is the reference.
+    ref_norm_ = cand_norm_ = nm, ref_dip_ = cand_dip_ = dip, cand_time_ = 0.0;
+  }
   const double dip_tol = DegToRad(params_.mag_dip_tolerance_deg);
   auto within = [&](double n_ref, double d_ref) {
     return std::abs(nm - n_ref) <= params_.mag_norm_tolerance * n_ref && std::abs(dip - d_ref) <= dip_tol;

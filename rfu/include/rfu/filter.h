@@ -5,8 +5,10 @@
 // (x East, y magnetic North, z Up). Every IMU gets its own filter, so every IMU gets its own E (the paper's
 // [g_i]); the frames drift apart differently, which is what reference frame unification repairs.
 //
-// Streaming: Update() once per sample. The first Update() initialises the estimate from that sample's
-// accelerometer and magnetometer (TRIAD) and does not integrate the gyroscope.
+// Streaming: Update() once per sample. The first Update() with a usable accelerometer (TRIAD not kNoGravity)
+// initialises the estimate from that sample's accelerometer and magnetometer and does not integrate the
+// gyroscope; before it q_ES is identity. Non-finite readings and dt <= 0 are skipped (docs/filters.md,
+// "Edge cases").
 // Batch: EstimateBatch() runs the streaming form over a series; both give identical results.
 
 #include <memory>
@@ -20,8 +22,8 @@ namespace rfu {
 
 enum class TriadStatus {
   kOk,
-  kNoGravity,   // |acc| ~ 0: orientation is identity
-  kNoHeading,   // field zero or parallel to gravity: heading is arbitrary (0)
+  kNoGravity,   // |acc| ~ 0 or acc non-finite: orientation is identity
+  kNoHeading,   // field zero, non-finite or parallel to gravity: heading is arbitrary (0)
 };
 
 // Initial orientation q_ES from one accelerometer and magnetometer sample (TRIAD with gravity as the
