@@ -36,8 +36,8 @@ AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static, const std::vec
   Vec3 z = eig.eigenvectors().col(2);
   out.axis_share = eig.eigenvalues()(2) / energy;
   if (z.dot(z_hint) < 0) z = -z;
-  out.y_z_angle_rad = std::acos(std::clamp(std::abs(y.dot(z)), 0.0, 1.0));
   const Vec3 x_raw = y.cross(z);
+  out.y_z_angle_rad = std::atan2(x_raw.norm(), std::abs(y.dot(z)));  // acos(|y.z|) loses all below 2e-8 rad
   if (!(x_raw.norm() > 1e-3)) {  // within ~0.06 deg of parallel
     out.status = AlignmentStatus::kDegenerate;
     return out;
