@@ -337,6 +337,12 @@ Quat IdealCorrection(const Quat& q_E1S1, const Quat& q_WS1, const Quat& q_WS2, c
 RfuResult EstimateCorrection(std::string_view method, const PairData& d, const RfuParams& p) {
   d.Validate();
   p.Validate();
+  const auto names = RfuMethodNames();
+  if (std::find(names.begin(), names.end(), method) == names.end()) {
+    std::string known;
+    for (const auto& m : names) known += (known.empty() ? "" : ", ") + m;
+    throw std::invalid_argument("unknown RFU method '" + std::string(method) + "' (known: " + known + ")");
+  }
   const std::size_t n = d.t_s.size();
   RfuResult r;
   r.q_E1E2.assign(n, Quat::Identity());
