@@ -6,6 +6,7 @@ add_library(simgen
   src/motion.cc
   src/mujoco_model.cc
   src/scenario.cc
+  src/table_sink.cc
   src/trial_writer.cc
   src/gimbal.cc
   src/gait_cycle.cc

@@ -47,7 +47,7 @@ struct TrialResult {
 };
 
 TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& trial_dir, int index,
-                          std::uint64_t trial_seed) {
+                          std::uint64_t trial_seed, TableOutput& tables) {
   std::array<int, 3> qadr{};
   for (int j = 0; j < 3; ++j) {
     const int jid = RequireId(m, sc.model, mjOBJ_JOINT, kGimbalJoints[j]);
@@ -87,14 +87,14 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
   spec.angles = [&](const double* q, double* out) {
     for (std::size_t j = 0; j < 3; ++j) out[j] = rfu::RadToDeg(q[static_cast<std::size_t>(qadr[j])]);
   };
-  const TrialOutput written = WriteTrial(spec, trial_dir);
+  const TrialOutput written = WriteTrial(spec, trial_dir, tables);
   const std::size_t n_samples = written.imu_samples;
   const double period_s = spec.period_s;
   const nlohmann::json& devices = written.devices;
 
   // Virtual Hall encoders: the hinge angles sampled at their own rate, with noise and quantisation.
   {
-    dataset::CsvWriter enc(trial_dir / "encoders.csv", {"t_s", "j1_deg", "j2_deg", "j3_deg"});
+    const std::unique_ptr<TableSink> enc = tables.Open(trial_dir / "encoders.csv", {"t_s", "j1_deg", "j2_deg", "j3_deg"});
     Rng noise(DeriveSeed(trial_seed, "encoder_noise"));
     const double lsb_deg = 360.0 / std::ldexp(1.0, sc.encoders.resolution_bits);
     const double enc_period = 1.0 / sc.encoders.rate_hz;
@@ -103,12 +103,12 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
       const double t = static_cast<double>(n) * enc_period;
       std::array<double, 3> reading{};
       for (std::size_t j = 0; j < 3; ++j) {
-        const double noisy_deg = rfu::RadToDeg(motion[j].Eval(t).q) + sc.encoders.noise_deg * noise.Normal();
+        const double noisy_deg = rfu::RadToDeg(motion[j].Position(t)) + sc.encoders.noise_deg * noise.Normal();
         reading[j] = std::round(noisy_deg / lsb_deg) * lsb_deg;
       }
-      enc.Row({t, reading[0], reading[1], reading[2]});
+      enc->Row({t, reading[0], reading[1], reading[2]});
     }
-    enc.Close();
+    enc->Close();
   }
 
   // Protocol phases: the initial rest, then the manual motion.
@@ -142,6 +142,7 @@ void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir, const Ge
   const MjModelPtr model = LoadModel(sc.model);
   const mjModel* m = model.get();
   dataset::StagedDir staged(out_dir, options.overwrite);
+  TableOutput& tables = options.tables ? *options.tables : CsvFiles();
 
   KinematicSensors geometry_probe(m, sc.model, {std::begin(kGimbalImus), std::end(kGimbalImus)});
   nlohmann::json imus = nlohmann::json::array();
@@ -157,7 +158,7 @@ void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir, const Ge
   ParallelFor(sc.trials, options.jobs, [&](int k) {
     const std::string id = fmt::format("trial{:02d}", k + 1);
     const std::uint64_t trial_seed = DeriveSeed(sc.seed, id);
-    per_trial[static_cast<std::size_t>(k)] = SimulateTrial(sc, m, staged.path() / "trials" / id, k, trial_seed).json;
+    per_trial[static_cast<std::size_t>(k)] = SimulateTrial(sc, m, staged.path() / "trials" / id, k, trial_seed, tables).json;
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;
     if (options.progress) options.progress(done, sc.trials);

@@ -237,7 +237,9 @@ ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_
 }
 
 double ImuErrorModel::SampleInstant(std::uint64_t k) {
-  const double jitter = params_.jitter_sigma_s * jitter_.Normal();
+  // Without jitter the draw is skipped (its stream feeds nothing else): 0 * N is a zero, and adding a zero of
+  // either sign to the instant changes no bit of it (k = 0 gives +0 either way).
+  const double jitter = params_.jitter_sigma_s > 0.0 ? params_.jitter_sigma_s * jitter_.Normal() : 0.0;
   return static_cast<double>(k) * period_s_ * (1.0 + device_.clock_ppm * 1e-6) + jitter;
 }
 
@@ -252,12 +254,20 @@ rfu::Vec3 ImuErrorModel::Finish(const rfu::Vec3& v, const TriadErrorParams& p) c
 }
 
 void ImuErrorModel::StepBias(BiasProcess& b, const TriadErrorParams& p, Rng& gm, Rng& rw) const {
+  // A process whose sigma is zero stays exactly zero, so its draws are skipped (each process has its own
+  // stream). The random walk stays +0 either way; a zero Gauss-Markov state may differ from the full update
+  // only in the sign of its zeros, which no output can see: the bias in effect is (b0 + gm) + rw, and a zero
+  // gm leaves a nonzero b0 unchanged, while (+-0) + rw is rw (+0 when the walk is off too).
   const double dt = period_s_;
-  const double phi = std::exp(-dt / p.bias_correlation_time_s);
-  const rfu::Vec3 wg = Normal3(gm);
-  const rfu::Vec3 wr = Normal3(rw);
-  b.gm = phi * b.gm + p.bias_instability * std::sqrt(1.0 - phi * phi) * wg;
-  b.rw += p.bias_random_walk * std::sqrt(dt) * wr;
+  if (p.bias_instability != 0.0) {
+    const double phi = std::exp(-dt / p.bias_correlation_time_s);
+    const rfu::Vec3 wg = Normal3(gm);
+    b.gm = phi * b.gm + p.bias_instability * std::sqrt(1.0 - phi * phi) * wg;
+  }
+  if (p.bias_random_walk != 0.0) {
+    const rfu::Vec3 wr = Normal3(rw);
+    b.rw += p.bias_random_walk * std::sqrt(dt) * wr;
+  }
 }
 
 ImuReading ImuErrorModel::Apply(const ImuTruth& t) {

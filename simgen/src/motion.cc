@@ -89,4 +89,10 @@ Kin1 ManualMotion::Eval(double t) const {
   return {e.q * s, e.qd * s + e.q * ds, e.qdd * s + 2.0 * e.qd * ds + e.q * dds};
 }
 
+double ManualMotion::Position(double t) const {
+  double s = 0.0;
+  for (const auto& c : components_) s += c.amplitude_rad * std::sin(c.omega_rad_s * t + c.phase_rad);
+  return envelope_.Eval(t).q * s;
+}
+
 }  // namespace simgen

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 
 namespace simgen {
@@ -30,9 +31,24 @@ int RequireId(const mjModel* m, const std::filesystem::path& file, mjtObj type, 
   return id;
 }
 
+namespace {
+
+// A copy of `m` whose mjData holds what the kinematics and sensor stages need: these models use a few mjtNums
+// of scratch stack (tests/simgen check the margin), contacts and constraint rows none.
+MjModelPtr KinematicsOnlyCopy(const mjModel* m) {
+  MjModelPtr copy(mj_copyModel(nullptr, m));
+  const int stack = KinematicSensors::kStackBase + KinematicSensors::kStackPerElement * (m->nv + m->nbody + m->nsensordata);
+  copy->nstack = std::min(m->nstack, stack);
+  copy->njmax = 1;
+  copy->nconmax = 1;
+  return copy;
+}
+
+}  // namespace
+
 KinematicSensors::KinematicSensors(const mjModel* model, const std::filesystem::path& model_file,
                                    const std::vector<std::string>& sites)
-    : model_(model), data_(mj_makeData(model)) {
+    : model_(KinematicsOnlyCopy(model)), data_(mj_makeData(model_.get())) {
   if (model->nq != model->nv) {
     throw ModelError(fmt::format("{}: nq = {} != nv = {}: only hinge/slide joints are supported here",
                                  model_file.string(), model->nq, model->nv));
@@ -57,17 +73,18 @@ KinematicSensors::KinematicSensors(const mjModel* model, const std::filesystem::
 
 void KinematicSensors::Evaluate(const double* qpos, const double* qvel, const double* qacc) {
   mjData* d = data_.get();
-  const int n = model_->nv;
+  const mjModel* m = model_.get();
+  const int n = m->nv;
   for (int i = 0; i < n; ++i) {
     d->qpos[i] = qpos[i];
     d->qvel[i] = qvel[i];
     d->qacc[i] = qacc[i];
   }
-  mj_kinematics(model_, d);
-  mj_comPos(model_, d);
-  mj_comVel(model_, d);
-  mj_sensorVel(model_, d);
-  mj_sensorAcc(model_, d);
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  mj_comVel(m, d);
+  mj_sensorVel(m, d);
+  mj_sensorAcc(m, d);
 }
 
 SiteState KinematicSensors::Site(std::size_t i) const {

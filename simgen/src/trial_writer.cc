@@ -1,5 +1,6 @@
 #include "simgen/trial_writer.h"
 
+#include <bit>
 #include <cmath>
 #include <memory>
 
@@ -34,7 +35,7 @@ nlohmann::json ManifestHeader(const nlohmann::json& scenario, std::uint64_t seed
           {"seeds", {{"scenario", seed}, {"derivation", seed_derivation}}}};
 }
 
-TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir) {
+TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir, TableOutput& tables) {
   fs::create_directories(trial_dir);
   const mjModel* m = spec.model;
   std::vector<std::string> sites;
@@ -44,7 +45,7 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir) {
   const auto n_samples = static_cast<std::size_t>(std::floor(spec.duration_s / spec.period_s + 1e-9)) + 1;
 
   std::vector<std::unique_ptr<ImuErrorModel>> errors;
-  std::vector<std::unique_ptr<dataset::CsvWriter>> imu_out, truth_out;
+  std::vector<std::unique_ptr<TableSink>> imu_out, truth_out;
   const std::vector<std::string> imu_cols(dataset::kImuColumns.begin(), dataset::kImuColumns.end());
   const std::vector<std::string> truth_cols = dataset::TruthColumns();
   TrialOutput out;
@@ -53,8 +54,8 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir) {
   for (const auto& imu : spec.imus) {
     errors.push_back(std::make_unique<ImuErrorModel>(spec.errors, spec.period_s, imu.device_seed, imu.trial_seed));
     errors.back()->SetBodyFixedField(imu.attached_uT);
-    imu_out.push_back(std::make_unique<dataset::CsvWriter>(trial_dir / (imu.name + ".csv"), imu_cols));
-    truth_out.push_back(std::make_unique<dataset::CsvWriter>(trial_dir / ("truth_" + imu.name + ".csv"), truth_cols));
+    imu_out.push_back(tables.Open(trial_dir / (imu.name + ".csv"), imu_cols));
+    truth_out.push_back(tables.Open(trial_dir / ("truth_" + imu.name + ".csv"), truth_cols));
     const ImuDevice& dev = errors.back()->device();
     out.devices[imu.name] = {{"gyr_matrix", MatJson(dev.gyr_matrix)},
                              {"acc_matrix", MatJson(dev.acc_matrix)},
@@ -68,18 +69,36 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir) {
   }
   std::vector<std::string> angle_cols = {"t_s"};
   angle_cols.insert(angle_cols.end(), spec.angle_columns.begin(), spec.angle_columns.end());
-  dataset::CsvWriter angles(trial_dir / "angles.csv", angle_cols);
+  const std::unique_ptr<TableSink> angles = tables.Open(trial_dir / "angles.csv", angle_cols);
 
   const auto nv = static_cast<std::size_t>(m->nv);
   std::vector<double> q(nv, 0.0), qd(nv, 0.0), qdd(nv, 0.0);
   std::vector<double> angle_row(angle_cols.size(), 0.0);
+  // The state and MuJoCo's stages are pure functions of the instant: IMUs that sample at the same instant (no
+  // clock error or jitter) share one evaluation, and so does the angles row at the nominal time. The instant is
+  // compared bit for bit, so the values are exactly those of a fresh evaluation.
+  bool have_state = false;
+  std::uint64_t state_bits = 0;  // the instant q, qd, qdd (and, if evaluated, ks) hold
+  bool have_kinematics = false;
+  auto state_at = [&](double t) {
+    const auto bits = std::bit_cast<std::uint64_t>(t);
+    if (have_state && bits == state_bits) return false;
+    spec.state(t, q.data(), qd.data(), qdd.data());
+    have_state = true;
+    have_kinematics = false;
+    state_bits = bits;
+    return true;
+  };
   for (std::size_t n = 0; n < n_samples; ++n) {
     for (std::size_t i = 0; i < n_imu; ++i) {
       // Each IMU samples at its own physical instant (clock error, jitter) and stamps it k T.
       const double t_true = errors[i]->SampleInstant(n);
       const double t_stamp = errors[i]->Timestamp(n);
-      spec.state(t_true, q.data(), qd.data(), qdd.data());
-      ks.Evaluate(q.data(), qd.data(), qdd.data());
+      state_at(t_true);
+      if (!have_kinematics) {
+        ks.Evaluate(q.data(), qd.data(), qdd.data());
+        have_kinematics = true;
+      }
       const SiteState s = ks.Site(i);
       const ImuTruth truth{s.gyr, s.acc, s.q_WS.conjugate() * spec.field->Eval(s.p_WS_W)};
       const ImuReading r = errors[i]->Apply(truth);
@@ -93,14 +112,14 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir) {
                          r.mag_bias_uT.y(), r.mag_bias_uT.z()});
     }
     const double t = static_cast<double>(n) * spec.period_s;
-    spec.state(t, q.data(), qd.data(), qdd.data());
+    state_at(t);
     angle_row[0] = t;
     spec.angles(q.data(), angle_row.data() + 1);
-    angles.Row(angle_row);
+    angles->Row(angle_row);
   }
   for (auto& w : imu_out) w->Close();
   for (auto& w : truth_out) w->Close();
-  angles.Close();
+  angles->Close();
   return out;
 }
 

@@ -33,12 +33,17 @@ constexpr double kNominalThigh = 0.424, kNominalShank = 0.436, kNominalFoot = 0.
 constexpr const char* kImuSites[] = {"pelvis_imu", "thigh_imu", "shank_imu", "foot_imu"};
 constexpr const char* kImuBodies[] = {"pelvis", "thigh", "shank", "foot"};
 
-std::size_t Dof(std::string_view name) {
+constexpr std::size_t Dof(std::string_view name) {
   for (std::size_t i = 0; i < kNumDofs; ++i) {
     if (name == kLimbDofs[i]) return i;
   }
   throw std::logic_error("no DoF " + std::string(name));
 }
+
+// The DoFs the motion addresses by name, resolved at compile time.
+constexpr std::size_t kPelvisTx = Dof("pelvis_tx"), kPelvisTy = Dof("pelvis_ty"), kPelvisTz = Dof("pelvis_tz");
+constexpr std::size_t kHipFlexion = Dof("hip_flexion"), kHipAdduction = Dof("hip_adduction");
+constexpr std::size_t kKneeFlexion = Dof("knee_flexion"), kAnkleFlexion = Dof("ankle_flexion");
 
 // Ankle inversion and rotation during gait: no source data in the fitted set, so small assumed first-harmonic
 // curves (a few degrees, inversion peaking in swing), documented in docs/walking.md.
@@ -84,13 +89,15 @@ struct Envelope {
 };
 
 struct Sines {  // sum of w_i sin(omega_i t + psi_i)
-  std::vector<std::array<double, 3>> terms;
+  std::vector<std::array<double, 4>> terms;  // w, omega, psi, cos(psi)
   static Sines Draw(Rng& rng, int n, double f_lo_hz, double f_hi_hz) {
     Sines s;
     double sum2 = 0;
     for (int i = 0; i < n; ++i) {
       const double w = rng.Uniform(0.5, 1.0);
-      s.terms.push_back({w, 2 * rfu::kPi * rng.Uniform(f_lo_hz, f_hi_hz), rng.Uniform(0, 2 * rfu::kPi)});
+      const double om = 2 * rfu::kPi * rng.Uniform(f_lo_hz, f_hi_hz);  // sequenced: frequency, then phase
+      const double ps = rng.Uniform(0, 2 * rfu::kPi);
+      s.terms.push_back({w, om, ps, std::cos(ps)});
       sum2 += w * w;
     }
     for (auto& t : s.terms) t[0] *= std::sqrt(2.0 / sum2);  // RMS 1
@@ -98,11 +105,13 @@ struct Sines {  // sum of w_i sin(omega_i t + psi_i)
   }
   void Eval(double t, double* v, double* dv, double* ddv, double* integral_from0) const {
     *v = *dv = *ddv = *integral_from0 = 0;
-    for (const auto& [w, om, ps] : terms) {
-      *v += w * std::sin(om * t + ps);
-      *dv += w * om * std::cos(om * t + ps);
-      *ddv -= w * om * om * std::sin(om * t + ps);
-      *integral_from0 += w * (std::cos(ps) - std::cos(om * t + ps)) / om;
+    for (const auto& [w, om, ps, cos_ps] : terms) {
+      const double arg = om * t + ps;
+      const double sn = std::sin(arg), cs = std::cos(arg);
+      *v += w * sn;
+      *dv += w * om * cs;
+      *ddv -= w * om * om * sn;
+      *integral_from0 += w * (cos_ps - cs) / om;
     }
   }
 };
@@ -283,6 +292,9 @@ struct WalkingMotion::Impl {
   std::vector<Envelope> calib_env;       // functional_pre, hip_abduction_pre, functional_post, hip_abduction_post
   std::vector<bool> calib_is_functional;
   Sines stride;                          // stride-frequency variation (RMS 1)
+  double stride_integral0 = 0.0;         // its integral from 0 to the start of walking
+  bool overground = false;
+  std::array<double, kNumDofs> sign{};   // -1 for the knee (qpos = -flexion), else 1
   std::array<Sines, kNumDofs> amp_mod;   // amplitude variation per DoF (RMS 1)
   std::array<const GaitCurve*, kNumDofs> curve{};
   std::shared_ptr<MotFile> mot;
@@ -307,11 +319,11 @@ struct WalkingMotion::Impl {
         qdd[d] += dde * p + 2 * de * dp + e * ddp;
       };
       if (calib_is_functional[c]) {
-        add(Dof("hip_flexion"), DegToRad(15), true);     // 0..30 deg
-        add(Dof("knee_flexion"), -DegToRad(30), true);   // knee flexion 0..60 deg (qpos = -flexion)
-        add(Dof("ankle_flexion"), DegToRad(10), false);  // +-10 deg
+        add(kHipFlexion, DegToRad(15), true);     // 0..30 deg
+        add(kKneeFlexion, -DegToRad(30), true);   // knee flexion 0..60 deg (qpos = -flexion)
+        add(kAnkleFlexion, DegToRad(10), false);  // +-10 deg
       } else {
-        add(Dof("hip_adduction"), -DegToRad(10), true);  // abduction 0..20 deg, knee locked
+        add(kHipAdduction, -DegToRad(10), true);  // abduction 0..20 deg, knee locked
       }
     }
     // Walking.
@@ -325,28 +337,28 @@ struct WalkingMotion::Impl {
     }
     // Stride phase with slowly varying frequency: phi' = 2 pi f (1 + eps v(t)).
     const double eps = 0.01 * params.stride_variability_pct;
-    double v, dv, ddv, iv, v0, dv0, ddv0, iv0;
+    double v, dv, ddv, iv;
     stride.Eval(t, &v, &dv, &ddv, &iv);
-    stride.Eval(walk_env.a, &v0, &dv0, &ddv0, &iv0);
+    const double iv0 = stride_integral0;
     const double w = 2 * rfu::kPi * subject.stride_hz;
     const double phi = w * (tau + eps * (iv - iv0));  // integral of the frequency since walking started
     const double dphi = w * (1 + eps * v);
     const double ddphi = w * eps * dv;
     constexpr double kAmpVar = 0.03;  // stride-to-stride amplitude variation, 1 sigma
+    const GaitHarmonics harmonics(phi);  // shared by every curve
     for (std::size_t d = 3; d < kNumDofs; ++d) {
       const GaitCurve* c = curve[d];
-      const CurveValue f = EvalCurve(*c, phi);
+      const CurveValue f = EvalCurve(*c, harmonics);
       double a, da, dda, ia;
       amp_mod[d].Eval(t, &a, &da, &dda, &ia);
       const double A = subject.amplitude[d] * (1 + kAmpVar * a);
       const double dA = subject.amplitude[d] * kAmpVar * da;
       const double ddA = subject.amplitude[d] * kAmpVar * dda;
-      const double sign = kLimbDofs[d] == std::string_view("knee_flexion") ? -1.0 : 1.0;
       const double a0 = c->coef_deg[0];
       // g = a0 + offset + A (F - a0) [deg], then radians (and the knee's sign).
-      const double g = sign * DegToRad(a0 + subject.offset_deg[d] + A * (f.f - a0));
-      const double dg = sign * DegToRad(dA * (f.f - a0) + A * f.df * dphi);
-      const double ddg = sign * DegToRad(ddA * (f.f - a0) + 2 * dA * f.df * dphi + A * (f.ddf * dphi * dphi + f.df * ddphi));
+      const double g = sign[d] * DegToRad(a0 + subject.offset_deg[d] + A * (f.f - a0));
+      const double dg = sign[d] * DegToRad(dA * (f.f - a0) + A * f.df * dphi);
+      const double ddg = sign[d] * DegToRad(ddA * (f.f - a0) + 2 * dA * f.df * dphi + A * (f.ddf * dphi * dphi + f.df * ddphi));
       q[d] += e * g;
       qd[d] += de * g + e * dg;
       qdd[d] += dde * g + 2 * de * dg + e * ddg;
@@ -359,9 +371,9 @@ struct WalkingMotion::Impl {
     };
     // Phase 0 is right heel strike: the pelvis is lowest in double support (cos(2 phi + pi)) and furthest to
     // the right (-y) at right mid-stance (cos(phi + pi/2) = -sin(phi)).
-    const Osc osc[] = {{Dof("pelvis_tz"), 0.012, 2, rfu::kPi, -0.02},
-                       {Dof("pelvis_ty"), 0.02, 1, 0.5 * rfu::kPi, 0.0},
-                       {Dof("pelvis_tx"), 0.01, 2, 1.0, 0.0}};
+    const Osc osc[] = {{kPelvisTz, 0.012, 2, rfu::kPi, -0.02},
+                       {kPelvisTy, 0.02, 1, 0.5 * rfu::kPi, 0.0},
+                       {kPelvisTx, 0.01, 2, 1.0, 0.0}};
     const double scale = subject.height_m / kNominalHeight;
     for (const auto& o : osc) {
       const double arg = o.harmonic * phi + o.phase;
@@ -373,8 +385,8 @@ struct WalkingMotion::Impl {
       qd[o.dof] += de * g + e * dg;
       qdd[o.dof] += dde * g + 2 * de * dg + e * ddg;
     }
-    if (params.mode == "overground") {
-      const std::size_t x = Dof("pelvis_tx");
+    if (overground) {
+      const std::size_t x = kPelvisTx;
       q[x] += subject.speed_m_s * ie;
       qd[x] += subject.speed_m_s * e;
       qdd[x] += subject.speed_m_s * de;
@@ -451,6 +463,12 @@ WalkingMotion::WalkingMotion(const Subject& subject, const WalkingParams& params
   }
   Rng rng(seed);
   impl->stride = Sines::Draw(rng, 4, 0.01, 0.1);
+  {
+    double v0, dv0, ddv0;
+    impl->stride.Eval(impl->walk_env.a, &v0, &dv0, &ddv0, &impl->stride_integral0);
+  }
+  impl->overground = params.mode == "overground";
+  for (std::size_t d = 0; d < kNumDofs; ++d) impl->sign[d] = d == kKneeFlexion ? -1.0 : 1.0;
   for (auto& m : impl->amp_mod) m = Sines::Draw(rng, 3, 0.05, 0.3);
   for (std::size_t d = 3; d < kNumDofs; ++d) {
     const std::string_view name = kLimbDofs[d];
@@ -519,6 +537,7 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir, const G
   }
   if (!sc.walking.motion_file.empty()) MotFile check(sc.walking.motion_file);  // fail early, before any output
   dataset::StagedDir staged(out_dir, options.overwrite);
+  TableOutput& tables = options.tables ? *options.tables : CsvFiles();
   const std::vector<Subject> subjects = MakePopulation(sc.subjects, sc.walking, DeriveSeed(sc.seed, "population"));
   const MagneticField field(sc.field);
   const int n_trials = sc.subjects * sc.trials;
@@ -567,14 +586,13 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir, const G
     };
     spec.angle_columns = angle_cols;
     spec.angles = [&](const double* q, double* out) {
-      const std::size_t first = Dof("hip_flexion");
       for (std::size_t j = 0; j < 9; ++j) {
-        const double v = rfu::RadToDeg(q[static_cast<std::size_t>(qadr[first + j])]);
-        out[j] = kLimbDofs[first + j] == std::string_view("knee_flexion") ? -v : v;  // clinical knee flexion
+        const double v = rfu::RadToDeg(q[static_cast<std::size_t>(qadr[kHipFlexion + j])]);
+        out[j] = kHipFlexion + j == kKneeFlexion ? -v : v;  // clinical knee flexion
       }
     };
     const fs::path dir = staged.path() / "trials" / id;
-    const TrialOutput written = WriteTrial(spec, dir);
+    const TrialOutput written = WriteTrial(spec, dir, tables);
     std::vector<dataset::Phase> phases;
     for (const auto& p : motion.phases()) phases.push_back({p.label, p.t_start_s, p.t_end_s});
     dataset::WritePhases(dir / "phases.csv", phases);

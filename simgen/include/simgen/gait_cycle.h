@@ -30,4 +30,13 @@ struct CurveValue {
 };
 CurveValue EvalCurve(const GaitCurve& curve, double phase_rad);
 
+// cos(k phase) and sin(k phase), k = 1..kGaitHarmonics: the same for every curve at one phase, so a caller that
+// evaluates many curves at one phase computes them once. EvalCurve(curve, GaitHarmonics(phase)) is exactly
+// EvalCurve(curve, phase).
+struct GaitHarmonics {
+  std::array<double, kGaitHarmonics> cos_k{}, sin_k{};
+  explicit GaitHarmonics(double phase_rad);
+};
+CurveValue EvalCurve(const GaitCurve& curve, const GaitHarmonics& harmonics);
+
 }  // namespace simgen

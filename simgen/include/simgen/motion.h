@@ -25,6 +25,8 @@ class ActivityEnvelope {
   };
   ActivityEnvelope(std::vector<Knot> knots, double ramp_s);
   Kin1 Eval(double t_s) const;
+  // Eval(t_s).q alone (the same value), for the encoders.
+  double Position(double t_s) const;
   const std::vector<Knot>& knots() const { return knots_; }
   double ramp_s() const { return ramp_s_; }
 
@@ -55,6 +57,8 @@ class ManualMotion {
   // Draws the profile for a trial of `duration_s` from `seed`.
   ManualMotion(const ManualMotionParams& params, double duration_s, std::uint64_t seed);
   Kin1 Eval(double t_s) const;
+  // Eval(t_s).q alone (the same value), for the encoders.
+  double Position(double t_s) const;
   const ActivityEnvelope& envelope() const { return envelope_; }
 
  private:

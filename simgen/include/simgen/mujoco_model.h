@@ -43,20 +43,25 @@ struct SiteState {
 // Evaluates MuJoCo's kinematics and sensor stages for given qpos, qvel, qacc: mj_kinematics, mj_comPos,
 // mj_comVel, mj_sensorVel (gyro), then mj_sensorAcc (accelerometer, through mj_rnePostConstraint). This is
 // what mj_inverse would compute for these sensors, without the inverse dynamics.
+// It works on its own copy of the model whose mjData is sized for these stages only: a small scratch stack and
+// no room for contacts or constraint rows (never used here), so that creating one costs a fraction of a
+// millisecond instead of zeroing the ~13 MB a simulation's mjData takes. The values are the same.
 class KinematicSensors {
  public:
   // `sites`: names of IMU sites, each with a gyro and an accelerometer sensor in the model.
   KinematicSensors(const mjModel* model, const std::filesystem::path& model_file,
                    const std::vector<std::string>& sites);
+  // Scratch stack of the copy [mjtNums]: base + per element x (nv + nbody + nsensordata), at most the model's.
+  static constexpr int kStackBase = 10000, kStackPerElement = 100;
   // Sets the state and evaluates. Sizes must be model->nv (hinges only: nq == nv).
   void Evaluate(const double* qpos, const double* qvel, const double* qacc);
   SiteState Site(std::size_t i) const;
   std::size_t num_sites() const { return site_ids_.size(); }
-  const mjModel* model() const { return model_; }
+  const mjModel* model() const { return model_.get(); }
   mjData* data() { return data_.get(); }
 
  private:
-  const mjModel* model_;
+  MjModelPtr model_;  // the copy
   MjDataPtr data_;
   std::vector<int> site_ids_;
   std::vector<int> gyro_adr_;

@@ -2,7 +2,8 @@
 // Simulates and writes one trial's IMU and truth files for any model with prescribed joint motion: each IMU
 // samples at its own physical instants (clock error, jitter), MuJoCo's kinematics and sensor stages give the
 // exact signals there, the magnetic field is evaluated at the sensor's position, the IMU's error model turns
-// them into readings. Files (docs/dataset_format.md): <imu>.csv, truth_<imu>.csv, angles.csv.
+// them into readings. Files (docs/dataset_format.md): <imu>.csv, truth_<imu>.csv, angles.csv, each row streamed
+// to its table as it is computed (nothing of the trial is buffered).
 
 #include <cstdint>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "simgen/imu_error_model.h"
 #include "simgen/magnetic_field.h"
 #include "simgen/mujoco_model.h"
+#include "simgen/table_sink.h"
 
 namespace simgen {
 
@@ -46,7 +48,8 @@ struct TrialOutput {
   nlohmann::json devices;  // per IMU: the drawn device parameters
 };
 
-TrialOutput WriteTrial(const TrialSpec& spec, const std::filesystem::path& trial_dir);
+// Simulates the trial and writes its tables to `tables` (CSV files by default) under `trial_dir`.
+TrialOutput WriteTrial(const TrialSpec& spec, const std::filesystem::path& trial_dir, TableOutput& tables = CsvFiles());
 
 // The fields every dataset manifest starts with: format, version, completeness, software, conventions, units,
 // the resolved scenario and the scenario seed with `seed_derivation` (how trial and device seeds follow).
