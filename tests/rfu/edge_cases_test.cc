@@ -735,9 +735,7 @@ TEST(EdgeAlignment, AxisAngleToGravityKeepsItsPrecisionAndTheFrameIsOrthonormal)
     for (int i = 0; i < 200; ++i) gyr.push_back(2.0 * std::sin(0.05 * i + 0.1) * axis);
     const auto r =
         rfu::AlignSegment(std::vector<Vec3>(20, Vec3(0.0, 9.81, 0.0)), gyr, Vec3::UnitX());
-    // Absolute 1e-13 rad: the axis is an eigenvector of the rate scatter (Eigen's 3x3 symmetric solver), accurate to
-    // some ulps absolute; 1e-15 passed in one build and failed by 1.8e-14 in another (same compiler and flags).
-    EXPECT_NEAR(r.y_z_angle_rad, a, 1e-13 + 1e-12 * a) << a;
+    EXPECT_NEAR(r.y_z_angle_rad, a, 1e-15 + 1e-12 * a) << a;
     if (a < 1e-3) {
       EXPECT_EQ(r.status, rfu::AlignmentStatus::kDegenerate) << a;
       continue;
