@@ -31,11 +31,9 @@ int RequireId(const mjModel* m, const std::filesystem::path& file, mjtObj type, 
   return id;
 }
 
-namespace {
-
-// A copy of `m` whose mjData holds what the kinematics and sensor stages need: these models use a few mjtNums
-// of scratch stack (tests/simgen check the margin), contacts and constraint rows none.
-MjModelPtr KinematicsOnlyCopy(const mjModel* m) {
+// The shipped models use a few mjtNums of scratch stack in these stages (tests/simgen/streaming_test.cc checks
+// the margin), contacts and constraint rows none.
+MjModelPtr KinematicsOnlyModel(const mjModel* m) {
   MjModelPtr copy(mj_copyModel(nullptr, m));
   const int stack = KinematicSensors::kStackBase + KinematicSensors::kStackPerElement * (m->nv + m->nbody + m->nsensordata);
   copy->nstack = std::min(m->nstack, stack);
@@ -44,11 +42,9 @@ MjModelPtr KinematicsOnlyCopy(const mjModel* m) {
   return copy;
 }
 
-}  // namespace
-
 KinematicSensors::KinematicSensors(const mjModel* model, const std::filesystem::path& model_file,
                                    const std::vector<std::string>& sites)
-    : model_(KinematicsOnlyCopy(model)), data_(mj_makeData(model_.get())) {
+    : model_(KinematicsOnlyModel(model)), data_(mj_makeData(model_.get())) {
   if (model->nq != model->nv) {
     throw ModelError(fmt::format("{}: nq = {} != nv = {}: only hinge/slide joints are supported here",
                                  model_file.string(), model->nq, model->nv));

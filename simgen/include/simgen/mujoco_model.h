@@ -32,6 +32,11 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 // Loads an MJCF file; throws ModelError with MuJoCo's own error text (never throws through MuJoCo).
 MjModelPtr LoadModel(const std::filesystem::path& mjcf);
 
+// A copy of `m` whose mjData is sized for the kinematics and sensor stages only: a small scratch stack (see
+// KinematicSensors::kStackBase) and no room for contacts or constraint rows. Those stages give the same values
+// with it; mj_makeData of the copy takes a fraction of a millisecond instead of zeroing ~13 MB.
+MjModelPtr KinematicsOnlyModel(const mjModel* m);
+
 // Exact signals of one IMU site at one instant.
 struct SiteState {
   rfu::Vec3 p_WS_W;  // site origin in W [m]
@@ -43,9 +48,7 @@ struct SiteState {
 // Evaluates MuJoCo's kinematics and sensor stages for given qpos, qvel, qacc: mj_kinematics, mj_comPos,
 // mj_comVel, mj_sensorVel (gyro), then mj_sensorAcc (accelerometer, through mj_rnePostConstraint). This is
 // what mj_inverse would compute for these sensors, without the inverse dynamics.
-// It works on its own copy of the model whose mjData is sized for these stages only: a small scratch stack and
-// no room for contacts or constraint rows (never used here), so that creating one costs a fraction of a
-// millisecond instead of zeroing the ~13 MB a simulation's mjData takes. The values are the same.
+// It works on its own KinematicsOnlyModel copy of the model (the values are the same).
 class KinematicSensors {
  public:
   // `sites`: names of IMU sites, each with a gyro and an accelerometer sensor in the model.
