@@ -90,6 +90,10 @@ class Fields {
                                       key.Mark().line + 1, prefix_.empty() ? "(top level)" : prefix_,
                                       key.IsSequence() ? "list" : key.IsMap() ? "mapping" : "null"));
     }
+    if (!dataset::ValidUtf8(key.Scalar())) {
+      throw ScenarioError(fmt::format("{}:{}: key '{}' is not valid UTF-8 text", file_.string(), key.Mark().line + 1,
+                                      dataset::Shown(key.Scalar(), 60)));
+    }
     return key.Scalar();
   }
 
@@ -110,6 +114,8 @@ class Fields {
     if (!n || n.IsNull()) return def;
     if (!n.IsScalar()) Fail(Path(key), "", "must be a string");
     const std::string v = n.Scalar();
+    // Strings go into manifest.json, which is UTF-8 (raw bytes or escapes such as "\ud800" can be invalid).
+    if (!dataset::ValidUtf8(v)) Fail(Path(key), v, "is not valid UTF-8 text");
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

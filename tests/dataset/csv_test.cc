@@ -566,6 +566,12 @@ TEST(OneLine, EscapesControlCharactersOnly) {
   EXPECT_EQ(dataset::Shown("abcdef", 3), "abc...");
   EXPECT_EQ(dataset::Shown("abc", 3), "abc");
   EXPECT_EQ(std::string(dataset::FormatError("x\ny").what()), "x\\ny");
+  // Bytes that are not UTF-8 are escaped too: a message is always valid text.
+  EXPECT_EQ(dataset::OneLine("a\xd6" "b\xff\xe2\x82"), "a\\xd6b\\xff\\xe2\\x82");
+  EXPECT_EQ(dataset::OneLine("\xed\xa0\x80"), "\\xed\\xa0\\x80");  // a surrogate
+  EXPECT_TRUE(dataset::ValidUtf8("µT \xf0\x9f\x98\x80"));
+  EXPECT_FALSE(dataset::ValidUtf8("\xc0\xaf"));  // overlong '/'
+  EXPECT_FALSE(dataset::ValidUtf8("\xf4\x90\x80\x80"));  // above U+10FFFF
   EXPECT_EQ(std::string(dataset::IoError("x\ny").what()), "x\\ny");
 }
 

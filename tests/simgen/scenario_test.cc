@@ -179,4 +179,20 @@ TEST(Scenario, ControlCharactersInValuesAreEscaped) {
   EXPECT_THAT(msg, HasSubstr("value 'a\\x00b\\nc'"));
 }
 
+TEST(Scenario, StringsMustBeValidUtf8) {
+  // Found by fuzz_scenario: a name with a byte that is not UTF-8 loaded, and writing manifest.json then threw
+  // nlohmann's type_error 316 (exit status 1).
+  rfutest::TempDir dir;
+  std::string msg = ErrorOf(Write(dir, "name: quick_wal\xd6ing\n"));
+  EXPECT_THAT(msg, HasSubstr("field 'name': value 'quick_wal\\xd6ing': is not valid UTF-8 text"));
+  msg = ErrorOf(Write(dir, "name: \"\\ud800\"\n"));  // an escaped lone surrogate: yaml-cpp refuses it
+  EXPECT_THAT(msg, HasSubstr("s.yaml:1: malformed YAML"));
+  msg = ErrorOf(Write(dir, "imu:\n  attached:\n    imu\xff" "1: {moment_Am2: 1}\n"));
+  EXPECT_THAT(msg, HasSubstr("s.yaml:3: key"));
+  EXPECT_THAT(msg, HasSubstr("is not valid UTF-8 text"));
+  const auto s = simgen::LoadScenario(Write(dir, "name: \"Gang über µT-Feld\"\n"));
+  EXPECT_EQ(s.name, "Gang über µT-Feld");
+  EXPECT_NO_THROW(s.ToJson().dump());
+}
+
 }  // namespace

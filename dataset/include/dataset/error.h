@@ -5,9 +5,12 @@
 
 namespace dataset {
 
-// `text` on one line: control characters (line breaks, tabs, NUL...) as C escapes (\n, \r, \t, \xNN), so that
-// an error message quoting a file's bytes stays one line on a terminal.
+// `text` on one line: control characters (line breaks, tabs, NUL...) as C escapes (\n, \r, \t, \xNN), and so
+// are bytes that are not UTF-8, so that an error message quoting a file's bytes stays one line of valid text.
 std::string OneLine(std::string_view text);
+
+// True if `text` is valid UTF-8 (no overlong forms, surrogates or code points above U+10FFFF).
+bool ValidUtf8(std::string_view text);
 
 // `value` for a message: at most `max_chars` bytes (then "..."), on one line.
 std::string Shown(std::string_view value, std::size_t max_chars = 40);
