@@ -49,6 +49,9 @@ add_subdirectory(eval)
 add_subdirectory(bench)
 add_subdirectory(study)
 add_subdirectory(cli)
+if(RFULAB_FUZZ)  # libFuzzer targets: cmake --preset fuzz (clang), docs/robustness.md
+  add_subdirectory(fuzz)
+endif()
 
 if(RFULAB_BUILD_TESTS)
   enable_testing()
