@@ -11,7 +11,9 @@
 #include <iostream>
 #include <optional>
 
+#include "bench/bench.h"
 #include "dataset/dataset.h"
+#include "dataset/interrupt.h"
 #include "eval/estimate.h"
 #include "eval/filter_eval.h"
 #include "eval/gimbal_study.h"
@@ -140,6 +142,16 @@ int main(int argc, char** argv) {
   sweep->add_option("--jobs", jobs, "sweep jobs in parallel (default: all cores; the results are the same for any "
                                     "value)")->check(CLI::Range(0, 1024));
 
+  bool quick = false, no_memory = false;
+  int repeats = 0;
+  auto* bench_cmd = app.add_subcommand("bench", "performance: the MuJoCo floor, simgen, every filter and RFU method, "
+                                                "growth with trial length, peak memory (docs/performance.md)");
+  bench_cmd->add_option("--out", out_dir, "folder for bench.csv (created if missing)");
+  bench_cmd->add_option("--repeats", repeats, "timed runs per measurement (medians are reported)")
+      ->check(CLI::Range(1, 1000));
+  bench_cmd->add_flag("--quick", quick, "3 repeats, half-length trials, lengths 1x and 4x only");
+  bench_cmd->add_flag("--no-memory", no_memory, "skip the peak-memory measurements (child processes)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -152,6 +164,8 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // SIGINT/SIGTERM/SIGHUP: remove the staging directories of unfinished outputs, then end by that signal.
+    dataset::InstallInterruptCleanup();
     if (gen->parsed()) {
       const simgen::Scenario sc = LoadWithSeed(scenario_file, seed);
       simgen::GenerateOptions opts;
@@ -187,6 +201,16 @@ int main(int argc, char** argv) {
                 << "\nDispersion of the correction quaternions [deg]\n\n" << eval::Table2Markdown(r, false);
       std::cout << fmt::format("wrote {} (rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv)\n",
                                out_dir);
+      return 0;
+    }
+    if (bench_cmd->parsed()) {
+      bench::BenchOptions o = quick ? bench::QuickBenchOptions() : bench::BenchOptions{};
+      if (repeats > 0) o.repeats = repeats;
+      o.out_dir = out_dir;
+      o.memory = !no_memory;
+      const bench::BenchReport report = bench::RunBench(o, std::cerr);
+      std::cout << bench::FormatBenchTable(report);
+      if (!out_dir.empty()) std::cout << fmt::format("wrote {}/bench.csv\n", out_dir);
       return 0;
     }
     if (sweep->parsed()) {
