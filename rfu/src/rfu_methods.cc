@@ -93,19 +93,15 @@ Quat RateWahba(const PairData& d, const Interval& iv, bool* ok) {
   return WahbaSolve(a, b, w, ok);
 }
 
-// Heading (about E1's vertical) that turns b onto a in the horizontal plane, weighted least squares; rating in
-// [0, 1]: the resultant length of the weighted unit angle vectors.
-void HeadingLsq(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double* delta, double* rating) {
-  double s = 0.0, c = 0.0, wsum = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const Eigen::Vector2d ah = a[i].head<2>(), bh = b[i].head<2>();
-    const double w = ah.norm() * bh.norm();
-    s += bh.x() * ah.y() - bh.y() * ah.x();  // (b x a)_z
-    c += bh.dot(ah);
-    wsum += w;
-  }
-  *delta = std::atan2(s, c);
-  *rating = wsum > 1e-12 ? std::hypot(s, c) / wsum : 0.0;
+// Heading (about E1's vertical) that turns b onto a in the horizontal plane, weighted least squares: the sums
+// over the window of each pair's terms s = (b x a)_z, c = b . a, w = |a| |b| (horizontal parts), computed once
+// per sample when it enters the window; delta = atan2(S, C), rating in [0, 1] = hypot(S, C) / W, the resultant
+// length of the weighted unit angle vectors.
+void HeadingTerms(const Vec3& a, const Vec3& b, double* s, double* c, double* w) {
+  const Eigen::Vector2d ah = a.head<2>(), bh = b.head<2>();
+  *w = ah.norm() * bh.norm();
+  *s = bh.x() * ah.y() - bh.y() * ah.x();  // (b x a)_z
+  *c = bh.dot(ah);
 }
 
 struct YiCost {
@@ -129,6 +125,16 @@ struct YiCost {
   }
   Quat qa, qm;
   Vec3 a1, a2;
+};
+
+// Every sample of the yi2021 window as one cost: residuals 3k..3k+2 are sample k's YiCost.
+struct YiWindowCost {
+  std::vector<YiCost> terms;
+  template <typename T>
+  bool operator()(T const* const* params, T* r) const {
+    for (std::size_t k = 0; k < terms.size(); ++k) terms[k](params[0], r + 3 * k);
+    return true;
+  }
 };
 
 }  // namespace
@@ -206,15 +212,18 @@ Quat RfuStream::Update(const PairSample& s) {
     return q_;
   }
   if (method_ == "heading") {
-    window_.push_back({s.t_s, q_acc, q_mag, a1, a2});
-    while (!window_.empty() && window_.front().t < s.t_s - p_.heading_window_s) window_.erase(window_.begin());
-    std::vector<Vec3> a, b;
+    Buffered entry{s.t_s, q_acc, q_mag, a1, a2};
+    HeadingTerms(a1, a2, &entry.heading_s, &entry.heading_c, &entry.heading_w);
+    window_.push_back(entry);
+    while (!window_.empty() && window_.front().t < s.t_s - p_.heading_window_s) window_.pop_front();
+    double hs = 0.0, hc = 0.0, wsum = 0.0;
     for (const auto& w : window_) {
-      a.push_back(w.a1);
-      b.push_back(w.a2);
+      hs += w.heading_s;
+      hc += w.heading_c;
+      wsum += w.heading_w;
     }
-    double delta = 0.0, rating = 0.0;
-    HeadingLsq(a, b, &delta, &rating);
+    const double delta = std::atan2(hs, hc);
+    const double rating = wsum > 1e-12 ? std::hypot(hs, hc) / wsum : 0.0;
     if (rating > 0.1) {
       if (!have_delta_) {
         delta_f_ = delta;
@@ -235,11 +244,13 @@ Quat RfuStream::Update(const PairSample& s) {
     if (count_ >= N && (count_ - N) % I == 0 && !window_.empty()) {
       double x = lambda_;
       ceres::Problem problem;
-      for (const auto& w : window_) {
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<YiCost, 3, 1>(
-                                     new YiCost(w.q_acc, SameHemisphere(w.q_mag, w.q_acc), w.a1, w.a2)),
-                                 nullptr, &x);
-      }
+      auto* window_cost = new YiWindowCost;  // one residual block for the window: Ceres's per-block overhead once
+      window_cost->terms.reserve(window_.size());
+      for (const auto& w : window_) window_cost->terms.emplace_back(w.q_acc, SameHemisphere(w.q_mag, w.q_acc), w.a1, w.a2);
+      auto* cost = new ceres::DynamicAutoDiffCostFunction<YiWindowCost, 4>(window_cost);
+      cost->AddParameterBlock(1);
+      cost->SetNumResiduals(static_cast<int>(3 * window_.size()));
+      problem.AddResidualBlock(cost, nullptr, &x);
       problem.SetParameterLowerBound(&x, 0, 0.0);
       problem.SetParameterUpperBound(&x, 0, 1.0);
       ceres::Solver::Options opts;
@@ -253,7 +264,7 @@ Quat RfuStream::Update(const PairSample& s) {
     }
     if (!vec_degenerate) {  // unobservable samples stay out of the fit window
       window_.push_back({s.t_s, q_acc, q_mag, a1, a2});
-      if (window_.size() > N) window_.erase(window_.begin());
+      if (window_.size() > N) window_.pop_front();
     }
     ++count_;
     const Quat q_corr = FuseCorrections(q_acc, q_mag, lambda_);

@@ -10,6 +10,7 @@
 // holds). Degenerate inputs give a defined result and a
 // status, never NaN.
 
+#include <deque>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -89,6 +90,7 @@ class RfuStream {
     double t;
     Quat q_acc, q_mag;
     Vec3 a1, a2;
+    double heading_s = 0.0, heading_c = 0.0, heading_w = 0.0;  // heading: this sample's HeadingTerms
   };
   std::string method_;
   Vec3 j1_, j2_;
@@ -98,7 +100,7 @@ class RfuStream {
   bool first_ = true;
   double t_prev_ = 0.0;
   Quat q_ = Quat::Identity();
-  std::vector<Buffered> window_;                // heading, yi2021
+  std::deque<Buffered> window_;                 // heading, yi2021 (a deque: the oldest leaves in O(1))
   std::size_t count_ = 0;                       // yi2021: samples seen
   double lambda_ = 0.5;
   double delta_f_ = 0.0;
