@@ -1,5 +1,6 @@
 #include "simgen/motion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,11 +11,27 @@
 namespace simgen {
 
 ActivityEnvelope::ActivityEnvelope(std::vector<Knot> knots, double ramp_s)
-    : knots_(std::move(knots)), ramp_s_(ramp_s) {}
+    : knots_(std::move(knots)), ramp_s_(ramp_s) {
+  ordered_ = ramp_s_ >= 0.0;
+  for (std::size_t i = 1; i < knots_.size(); ++i) {
+    if (!(knots_[i].t_s >= knots_[i - 1].t_s + ramp_s_)) ordered_ = false;
+  }
+}
 
 Kin1 ActivityEnvelope::Eval(double t) const {
-  double level = knots_.empty() ? 0.0 : knots_.front().from;
-  for (const auto& k : knots_) {
+  const double level = knots_.empty() ? 0.0 : knots_.front().from;
+  if (!ordered_ || knots_.size() < 2) return EvalFrom(0, level, t);
+  // The knots before the last one that has started have finished their transitions (ordered_), so the walk
+  // below would only have set the level to each one's `to` in turn: start it at that last knot.
+  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t, [](double v, const Knot& k) { return v < k.t_s; });
+  if (it == knots_.begin()) return {level, 0.0, 0.0};
+  const auto last = static_cast<std::size_t>(it - knots_.begin()) - 1;
+  return EvalFrom(last, last == 0 ? level : knots_[last - 1].to, t);
+}
+
+Kin1 ActivityEnvelope::EvalFrom(std::size_t first, double level, double t) const {
+  for (std::size_t i = first; i < knots_.size(); ++i) {
+    const Knot& k = knots_[i];
     if (t < k.t_s) break;
     if (t >= k.t_s + ramp_s_) {
       level = k.to;

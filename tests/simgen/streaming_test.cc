@@ -1,6 +1,6 @@
 // Generation streams every row to its table as it is computed, and the faster paths of simgen (shared
 // kinematics per instant, the buffered CSV writer, the number cache, skipped zero-sigma draws, shared gait
-// harmonics, the small mjData) give exactly the bytes the straightforward code gave.
+// harmonics, the small mjData, the envelope's binary search) give exactly the bytes the straightforward code gave.
 
 #include <fmt/format.h>
 
@@ -273,6 +273,47 @@ TEST(KinematicSensors, SmallDataGivesTheValuesOfAFullMjDataWithAWideStackMargin)
 TEST(ManualMotion, PositionIsExactlyEvalsPosition) {
   const simgen::ManualMotion motion({}, 60.0, 17);
   for (double t = 0.0; t < 60.0; t += 0.0123) ASSERT_EQ(motion.Position(t), motion.Eval(t).q) << t;
+}
+
+// The envelope as it was evaluated before the binary search: every knot in turn.
+simgen::Kin1 WalkEnvelope(const simgen::ActivityEnvelope& env, double t) {
+  double level = env.knots().empty() ? 0.0 : env.knots().front().from;
+  for (const auto& k : env.knots()) {
+    if (t < k.t_s) break;
+    if (t >= k.t_s + env.ramp_s()) {
+      level = k.to;
+      continue;
+    }
+    const double u = (t - k.t_s) / env.ramp_s();
+    const double s = u * u * u * (u * (6.0 * u - 15.0) + 10.0);
+    const double ds = 30.0 * u * u * (u - 1.0) * (u - 1.0);
+    const double dds = 60.0 * u * (2.0 * u * u - 3.0 * u + 1.0);
+    const double d = k.to - k.from;
+    return {k.from + d * s, d * ds / env.ramp_s(), d * dds / (env.ramp_s() * env.ramp_s())};
+  }
+  return {level, 0.0, 0.0};
+}
+
+TEST(ActivityEnvelope, FindsTheKnotByBinarySearchWithExactlyTheValuesOfTheWalk) {
+  const simgen::ManualMotion motion({}, 300.0, 23);
+  const simgen::ActivityEnvelope& env = motion.envelope();
+  ASSERT_GT(env.knots().size(), 10u);
+  // Knots that touch (a pause of exactly zero) and knots whose transitions overlap (the walk is kept for them).
+  const simgen::ActivityEnvelope touching({{1.0, 0.0, 1.0}, {2.5, 1.0, 0.0}, {4.0, 0.0, 1.0}}, 1.5);
+  const simgen::ActivityEnvelope overlapping({{1.0, 0.0, 1.0}, {1.5, 1.0, 0.0}, {1.6, 0.0, 0.5}}, 1.5);
+  for (const simgen::ActivityEnvelope* e : {&env, &touching, &overlapping}) {
+    for (double t = -1.0; t < 310.0; t += 0.0137) {
+      const simgen::Kin1 a = e->Eval(t), b = WalkEnvelope(*e, t);
+      ASSERT_EQ(a.q, b.q) << t;
+      ASSERT_EQ(a.qd, b.qd) << t;
+      ASSERT_EQ(a.qdd, b.qdd) << t;
+    }
+    for (const auto& k : e->knots()) {  // at the knots and the ends of their transitions
+      for (const double t : {k.t_s, k.t_s + e->ramp_s(), std::nextafter(k.t_s, -1.0), std::nextafter(k.t_s + e->ramp_s(), -1.0)}) {
+        ASSERT_EQ(e->Eval(t).q, WalkEnvelope(*e, t).q) << t;
+      }
+    }
+  }
 }
 
 TEST(GaitCycle, SharedHarmonicsGiveExactlyTheCurveValues) {

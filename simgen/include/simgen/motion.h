@@ -25,14 +25,16 @@ class ActivityEnvelope {
   };
   ActivityEnvelope(std::vector<Knot> knots, double ramp_s);
   Kin1 Eval(double t_s) const;
-  // Eval(t_s).q alone (the same value), for the encoders.
-  double Position(double t_s) const;
   const std::vector<Knot>& knots() const { return knots_; }
   double ramp_s() const { return ramp_s_; }
 
  private:
+  Kin1 EvalFrom(std::size_t first, double level, double t_s) const;
   std::vector<Knot> knots_;
   double ramp_s_;
+  // Knots in time order, each transition over before the next begins (ManualMotion's): Eval finds the knot by
+  // binary search instead of walking every earlier one, with the same result.
+  bool ordered_ = false;
 };
 
 // "Manually activated" motion of one hinge (Yi et al. 2021, Section 3.2): a band-limited random signal
