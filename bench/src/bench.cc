@@ -326,18 +326,22 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
       AddTimed(rfu_t[m], [&] { rfu::EstimateCorrection(m, pair.pair); }, rfu_inner[m]);
     }
   }
+  // Wall and CPU time: the goals are about compute (one core), so they are judged on CPU time; on a shared
+  // machine the wall time also holds the time other processes had the core.
   for (const auto& f : filters) {
-    const double t = filter_t[f].wall_median();
     add("filter", f, "samples", pair_n, "count", 0);
-    add("filter", f, "ns_per_sample", 1e9 * t / pair_n, "ns", R);
+    add("filter", f, "ns_per_sample", 1e9 * filter_t[f].wall_median() / pair_n, "ns", R);
+    add("filter", f, "cpu_ns_per_sample", 1e9 * filter_t[f].cpu_median() / pair_n, "ns", R);
   }
   for (const auto& m : methods) {
-    const double t = rfu_t[m].wall_median();
+    const double t = rfu_t[m].wall_median(), c = rfu_t[m].cpu_median();
     add("rfu", m, "samples", pair_n, "count", 0);
     add("rfu", m, "data_s", pair.data_s, "s", 0);
     add("rfu", m, "time_s", t, "s", R);
+    add("rfu", m, "cpu_s", c, "s", R);
     add("rfu", m, "ns_per_sample", 1e9 * t / pair_n, "ns", R);
     add("rfu", m, "realtime_factor", pair.data_s / t, "x", R);
+    add("rfu", m, "cpu_realtime_factor", pair.data_s / c, "x", R);
   }
   if (options.memory) {
     for (std::size_t k = 0; k < filters.size(); ++k) {
@@ -369,10 +373,11 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
     }
   }
   for (const auto& f : filters) {
-    goal(fmt::format("filter {} per sample", f), report.Find("filter", f, "ns_per_sample")->value, kGoalFilterNs, "ns", true);
+    goal(fmt::format("filter {} per sample, cpu", f), report.Find("filter", f, "cpu_ns_per_sample")->value, kGoalFilterNs,
+         "ns", true);
   }
   for (const auto& m : methods) {
-    goal(fmt::format("rfu {} real-time factor per pair", m), report.Find("rfu", m, "realtime_factor")->value,
+    goal(fmt::format("rfu {} real-time factor per pair, cpu", m), report.Find("rfu", m, "cpu_realtime_factor")->value,
          kGoalRealtimeFactor, "x", false);
   }
   for (const Model m : kModels) {
@@ -447,21 +452,23 @@ std::string FormatBenchTable(const BenchReport& report) {
     }
   }
   out += "\n";
-  out += fmt::format("{:<9} {:<18} {:>8} {:>11} {:>12} {:>16}\n", "stage", "variant", "samples", "median", "per sample",
-                     "real-time factor");
+  out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "stage", "variant", "samples", "wall",
+                     "wall/smp", "cpu/smp", "real-time", "cpu r-time");
   for (const auto& r : report.rows) {
     if (r.stage == "filter" && r.metric == "ns_per_sample") {
       const double n = val("filter", r.variant, "samples");
-      out += fmt::format("{:<9} {:<18} {:>8} {:>11} {:>12} {:>16}\n", "filter", r.variant, n, Si(r.value * 1e-9 * n),
-                         Si(r.value * 1e-9), "");
+      out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "filter", r.variant, n,
+                         Si(r.value * 1e-9 * n), Si(r.value * 1e-9), Si(val("filter", r.variant, "cpu_ns_per_sample") * 1e-9),
+                         "", "");
     }
   }
   for (const auto& r : report.rows) {
     if (r.stage == "rfu" && r.metric == "realtime_factor") {
       const double n = val("rfu", r.variant, "samples");
       const double t = val("rfu", r.variant, "time_s");
-      out += fmt::format("{:<9} {:<18} {:>8} {:>11} {:>12} {:>16}\n", "rfu", r.variant, n, Si(t), Si(t / n),
-                         Num(r.value) + "x");
+      out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "rfu", r.variant, n, Si(t), Si(t / n),
+                         Si(val("rfu", r.variant, "cpu_s") / n), Num(r.value) + "x",
+                         Num(val("rfu", r.variant, "cpu_realtime_factor")) + "x");
     }
   }
   out += "\ngrowth with trial length (time: median wall; exp: fitted exponent of time vs samples, wall and cpu;\n"
