@@ -100,6 +100,77 @@ json ParseManifestJson(std::istream& in, const fs::path& file) {
   }
 }
 
+// `j` is an array of `n` finite numbers (a vector or quaternion of the manifest).
+void NumberArray(const json& j, const fs::path& file, const std::string& field, std::size_t n) {
+  if (!j.is_array() || j.size() != n) Bad(file, field, fmt::format("value {} is not a list of {} numbers", Value(j), n));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) {
+      Bad(file, fmt::format("{}[{}]", field, i), fmt::format("value {} is not a finite number", Value(j[i])));
+    }
+  }
+}
+
+// `j` is a string naming one of the manifest's IMUs.
+void ImuRef(const json& j, const fs::path& file, const std::string& field, const std::set<std::string>& imus) {
+  if (!j.is_string()) Bad(file, field, fmt::format("value {} is not a string", Value(j)));
+  if (!imus.count(j.get<std::string>())) Bad(file, field, fmt::format("value {} is not one of the manifest's imus", Value(j)));
+}
+
+// The optional blocks readers of a dataset rely on (docs/dataset_format.md): the gimbal geometry, the joint
+// pairs, the IMUs' lateral hints and the subjects' true mountings.
+void CheckOptionalBlocks(const json& j, const fs::path& file, const std::set<std::string>& imus) {
+  const json& imu_list = j.at("imus");
+  for (std::size_t i = 0; i < imu_list.size(); ++i) {
+    if (imu_list[i].contains("lateral_hint_S")) {
+      NumberArray(imu_list[i].at("lateral_hint_S"), file, fmt::format("imus[{}].lateral_hint_S", i), 3);
+    }
+  }
+  if (j.contains("gimbal")) {
+    const json& g = j.at("gimbal");
+    if (!g.is_object()) Bad(file, "gimbal", fmt::format("value {} is not an object", Value(g)));
+    if (!g.contains("joint") || !g.at("joint").is_string()) Bad(file, "gimbal.joint", "missing or not a string");
+    for (const char* f : {"proximal_imu", "distal_imu"}) {
+      if (!g.contains(f)) Bad(file, std::string("gimbal.") + f, "missing");
+      ImuRef(g.at(f), file, std::string("gimbal.") + f, imus);
+    }
+    if (!g.contains("q_S3S2_null")) Bad(file, "gimbal.q_S3S2_null", "missing");
+    NumberArray(g.at("q_S3S2_null"), file, "gimbal.q_S3S2_null", 4);
+    if (!g.contains("j2_S3")) Bad(file, "gimbal.j2_S3", "missing");
+    NumberArray(g.at("j2_S3"), file, "gimbal.j2_S3", 3);
+  }
+  if (j.contains("pairs")) {
+    const json& pairs = j.at("pairs");
+    if (!pairs.is_array() || pairs.empty()) Bad(file, "pairs", "must be a non-empty array");
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const std::string where = fmt::format("pairs[{}]", i);
+      const json& p = pairs[i];
+      if (!p.is_object()) Bad(file, where, fmt::format("value {} is not an object", Value(p)));
+      if (!p.contains("joint") || !p.at("joint").is_string()) Bad(file, where + ".joint", "missing or not a string");
+      for (const char* f : {"proximal", "distal"}) {
+        if (!p.contains(f)) Bad(file, where + "." + f, "missing");
+        ImuRef(p.at(f), file, where + "." + f, imus);
+      }
+    }
+  }
+  if (j.contains("subjects")) {
+    const json& subjects = j.at("subjects");
+    if (!subjects.is_array()) Bad(file, "subjects", fmt::format("value {} is not an array", Value(subjects)));
+    for (std::size_t i = 0; i < subjects.size(); ++i) {
+      const std::string where = fmt::format("subjects[{}]", i);
+      const json& sj = subjects[i];
+      if (!sj.is_object() || !sj.contains("id") || !sj.at("id").is_string()) Bad(file, where + ".id", "missing or not a string");
+      if (!sj.contains("mountings")) continue;
+      const json& mountings = sj.at("mountings");
+      if (!mountings.is_object()) Bad(file, where + ".mountings", fmt::format("value {} is not an object", Value(mountings)));
+      for (const auto& [imu, mount] : mountings.items()) {
+        const std::string at = where + ".mountings." + Shown(imu);
+        if (!mount.is_object() || !mount.contains("q_SB")) Bad(file, at + ".q_SB", "missing");
+        NumberArray(mount.at("q_SB"), file, at + ".q_SB", 4);
+      }
+    }
+  }
+}
+
 // Checks one IMU file's times against what the manifest says about the trial.
 void CheckImuTimes(const fs::path& manifest_file, const TrialInfo& trial, const fs::path& csv,
                    const std::vector<double>& t) {
@@ -196,6 +267,9 @@ Manifest ReadManifest(const fs::path& dir) {
       Bad(file, where + ".duration_s", "missing or not a positive number");
     }
     info.duration_s = t.at("duration_s").get<double>();
+    if (t.contains("subject") && !t.at("subject").is_string()) {
+      Bad(file, where + ".subject", fmt::format("value {} is not a string", Value(t.at("subject"))));
+    }
     if (t.contains("imu_samples")) {
       const json& n = t.at("imu_samples");
       if (!n.is_number_unsigned() || n.get<std::uint64_t>() < 1) {
@@ -218,6 +292,7 @@ Manifest ReadManifest(const fs::path& dir) {
     }
     m.trials.push_back(info);
   }
+  CheckOptionalBlocks(j, file, imu_names);
   return m;
 }
 

@@ -704,4 +704,41 @@ TEST(ReadTrial, StepsUpToOneAndAHalfPeriodsAreNoGap) {
   EXPECT_EQ(dataset::ReadTrial(m, m.trials[0]).imu.at("imu_outer").imu.size(), 4u);
 }
 
+TEST(ReadManifestError, OptionalBlocksThatReadersRelyOn) {
+  // rfulab estimate read these unchecked: a quaternion given as a string or a pair naming an IMU that is not
+  // listed ended as a json type_error or std::map::at (exit status 1).
+  DatasetDir d;
+  const json gimbal = {{"joint", "j2"}, {"proximal_imu", "imu_outer"}, {"distal_imu", "imu_outer"},
+                       {"q_S3S2_null", {0.5, -0.5, -0.5, -0.5}}, {"j2_S3", {0, 1, 0}}};
+  json j = MinimalManifest();
+  j["gimbal"] = gimbal;
+  d.WriteManifest(j);
+  EXPECT_NO_THROW(dataset::ReadManifest(d.dir()));
+  j["gimbal"]["q_S3S2_null"] = "x";
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'gimbal.q_S3S2_null': value \"x\" is not a list of 4 numbers"));
+  j["gimbal"] = gimbal;
+  j["gimbal"]["j2_S3"] = {0, nullptr, 0};
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'gimbal.j2_S3[1]': value null is not a finite number"));
+  j["gimbal"] = gimbal;
+  j["gimbal"]["distal_imu"] = "imu3";
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'gimbal.distal_imu': value \"imu3\" is not one of the manifest's imus"));
+  j["gimbal"] = gimbal;
+  j["gimbal"].erase("joint");
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'gimbal.joint': missing"));
+  j = MinimalManifest();
+  j["pairs"] = json::array({{{"joint", "knee"}, {"proximal", "imu_outer"}, {"distal", "shank"}}});
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'pairs[0].distal': value \"shank\" is not one of the manifest's imus"));
+  j["pairs"] = json::array();
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'pairs': must be a non-empty array"));
+  j = MinimalManifest();
+  j["imus"][0]["lateral_hint_S"] = {1, 2};
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'imus[0].lateral_hint_S'"));
+  j = MinimalManifest();
+  j["subjects"] = json::array({{{"id", "s01"}, {"mountings", {{"imu_outer", {{"q_SB", {1, 0, 0}}}}}}}});
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'subjects[0].mountings.imu_outer.q_SB'"));
+  j = MinimalManifest();
+  j["trials"][0]["subject"] = 1;
+  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'trials[0].subject': value 1 is not a string"));
+}
+
 }  // namespace

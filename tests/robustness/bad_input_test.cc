@@ -381,6 +381,17 @@ TEST_F(BadDataset, ManifestWithBadTrialOrImuEntries) {
   Estimate({"field 'units.angular_rate'", "value \"deg/s\"", "rad/s"});
 }
 
+TEST_F(BadDataset, ManifestWithBadGimbalGeometry) {
+  json m = Manifest();
+  m["gimbal"]["q_S3S2_null"] = "x";
+  SetManifest(m);
+  Estimate({(data_ / "manifest.json").string(), "field 'gimbal.q_S3S2_null'", "value \"x\""});
+  m = Manifest();
+  m["imus"] = json::array({m["imus"][0]});  // imu1 only: the gimbal block names imu2 and imu3
+  SetManifest(m);
+  Estimate({"field 'gimbal.proximal_imu'", "value \"imu2\"", "not one of the manifest's imus"});
+}
+
 TEST_F(BadDataset, StagingDirectoryIsNotADataset) {
   // Even a staging directory whose manifest is written: the run never moved it into place.
   const fs::path staging = tmp_ / "d2.partial";
