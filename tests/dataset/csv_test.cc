@@ -521,7 +521,10 @@ TEST(ReadTableError, OutOfRangeLiteralIsNamedAsSuch) {
 
 TEST(ReadTableError, ControlCharactersAreEscapedSoTheMessageStaysOneLine) {
   rfutest::TempDir tmp;
-  std::string msg = ReadError(tmp, "nul.csv", std::string("t_s,a\n0,1\0002\n", 14));
+  std::string nul = "t_s,a\n0,1";
+  nul += '\0';
+  nul += "2\n";
+  std::string msg = ReadError(tmp, "nul.csv", nul);
   EXPECT_THAT(msg, HasSubstr("value '1\\x002'"));
   msg = ReadError(tmp, "cr.csv", "t_s,a\n0,1\r2\n");
   EXPECT_THAT(msg, HasSubstr("value '1\\r2'"));
