@@ -16,7 +16,6 @@
 
 namespace simgen {
 namespace fs = std::filesystem;
-namespace {
 
 std::size_t EditDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -30,6 +29,8 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
   }
   return prev[b.size()];
 }
+
+namespace {
 
 // A YAML mapping whose keys are checked: every key read is remembered, Finish() rejects the rest.
 class Fields {

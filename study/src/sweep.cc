@@ -45,24 +45,11 @@ const std::vector<std::string> kRfuKeys = {"smoothing_time_s",    "fixed_weight"
 const std::vector<std::string> kResultColumns = {"job",   "replicate", "seed",   "subject", "trial",
                                                  "joint", "axis",      "method", "metric",  "value"};
 
-std::size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 std::string Closest(const std::string& key, const std::vector<std::string>& valid) {
   std::string best;
   std::size_t d = std::string::npos;
   for (const auto& v : valid) {
-    const std::size_t e = EditDistance(key, v);
+    const std::size_t e = simgen::EditDistance(key, v);
     if (e < d) d = e, best = v;
   }
   return best;

@@ -80,6 +80,9 @@ struct Scenario {
   nlohmann::json ToJson() const;
 };
 
+// Levenshtein distance, for "did you mean" hints on unknown keys (the scenario and sweep readers).
+std::size_t EditDistance(const std::string& a, const std::string& b);
+
 // Reads a scenario; throws ScenarioError naming the file, field and value.
 Scenario LoadScenario(const std::filesystem::path& file);
 
