@@ -25,8 +25,8 @@ inline const std::filesystem::path& Dir() {
     std::string templ = (base / "rfulab_fuzz_XXXXXX").string();
     if (::mkdtemp(templ.data()) == nullptr) std::abort();
     std::atexit([] {
-      std::error_code ec;
-      std::filesystem::remove_all(Dir(), ec);
+      std::error_code ignored;
+      std::filesystem::remove_all(Dir(), ignored);
     });
     return std::filesystem::path(templ);
   }();

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <set>
+#include <string_view>
 #include <vector>
 
 #include "rfu/units.h"
@@ -312,25 +314,79 @@ std::string ShippedModels() {
   return out;
 }
 
+
+// yaml-cpp 0.7 reads a quoted scalar whose closing quote never comes to the end of the file when the file ends
+// in a newline (`name: "abc` then EOF loads name "abc "). Every quoted scalar is found again in the text from
+// its mark and scanned for its closing quote by YAML's rules: in double quotes a backslash escapes the next
+// character; in single quotes '' is a quote. Recursion is bounded by yaml-cpp's own depth guard.
+bool QuoteCloses(std::string_view text, std::size_t open) {
+  const char q = text[open];
+  for (std::size_t i = open + 1; i < text.size(); ++i) {
+    if (q == '"' && text[i] == '\\') {
+      ++i;
+    } else if (text[i] == q) {
+      if (q == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;
+      } else {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+void CheckQuotedScalarsClosed(const YAML::Node& node, std::string_view text, const fs::path& file) {
+  if (node.IsScalar()) {
+    const YAML::Mark m = node.Mark();
+    if (node.Tag() == "!" && m.pos >= 0 && static_cast<std::size_t>(m.pos) < text.size()) {
+      const auto pos = static_cast<std::size_t>(m.pos);
+      if ((text[pos] == '"' || text[pos] == '\'') && !QuoteCloses(text, pos)) {
+        throw ScenarioError(fmt::format("{}:{}: malformed YAML: the {}-quoted string opened at column {} is never "
+                                        "closed",
+                                        file.string(), m.line + 1, text[pos] == '"' ? "double" : "single",
+                                        m.column + 1));
+      }
+    }
+  } else if (node.IsMap()) {
+    for (const auto& kv : node) {
+      CheckQuotedScalarsClosed(kv.first, text, file);
+      CheckQuotedScalarsClosed(kv.second, text, file);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& v : node) CheckQuotedScalarsClosed(v, text, file);
+  }
+}
+
 }  // namespace
 
-Scenario LoadScenario(const fs::path& file) {
+YAML::Node LoadYamlFile(const fs::path& file) {
   std::error_code ec;
-  if (!fs::exists(file, ec)) throw ScenarioError(fmt::format("{}: scenario file does not exist", file.string()));
-  if (fs::is_directory(file, ec)) throw ScenarioError(fmt::format("{}: is a directory, not a scenario file", file.string()));
-  YAML::Node root;
+  if (!fs::exists(file, ec)) throw ScenarioError(fmt::format("{}: file does not exist", file.string()));
+  if (fs::is_directory(file, ec)) throw ScenarioError(fmt::format("{}: is a directory, not a YAML file", file.string()));
+  std::string text;
   try {
     std::ifstream in(file, std::ios::binary);
-    if (!in) throw ScenarioError(fmt::format("{}: cannot open the scenario file", file.string()));
-    root = YAML::Load(in);
+    if (!in) throw ScenarioError(fmt::format("{}: cannot open the file", file.string()));
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) throw ScenarioError(fmt::format("{}: cannot read the file", file.string()));
+  } catch (const std::ios_base::failure& e) {
+    throw ScenarioError(fmt::format("{}: cannot read the file: {}", file.string(), e.what()));
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
     throw ScenarioError(fmt::format("{}:{}: malformed YAML: nested deeper than {} levels", file.string(),
                                     e.mark.line + 1, e.depth()));
   } catch (const YAML::Exception& e) {
     throw ScenarioError(fmt::format("{}:{}: malformed YAML: {}", file.string(), e.mark.line + 1, e.msg));
-  } catch (const std::ios_base::failure& e) {
-    throw ScenarioError(fmt::format("{}: cannot read the scenario file: {}", file.string(), e.what()));
   }
+  CheckQuotedScalarsClosed(root, text, file);
+  return root;
+}
+
+Scenario LoadScenario(const fs::path& file) {
+  const YAML::Node root = LoadYamlFile(file);
   if (!root || root.IsNull()) throw ScenarioError(fmt::format("{}: empty scenario", file.string()));
   Scenario s;
   s.file = file;
@@ -343,6 +399,7 @@ Scenario LoadScenario(const fs::path& file) {
   // (checked when the model is loaded, where MuJoCo's message names the file).
   if (model.find('/') == std::string::npos && model.find(".xml") == std::string::npos) {
     s.model = fs::path(rfulab::kModelsDir) / (model + ".xml");
+    std::error_code ec;
     if (!fs::is_regular_file(s.model, ec)) {
       top.Fail("model", model, fmt::format("no such shipped model ({} does not exist; shipped: {})",
                                            s.model.string(), ShippedModels()));

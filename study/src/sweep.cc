@@ -171,7 +171,7 @@ std::string JobParams(const SweepSpec& spec, const SweepJob& job) {
 
 JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) {
   const Fail fail{spec.file};
-  YAML::Node root = YAML::LoadFile(spec.base.string());
+  YAML::Node root = simgen::LoadYamlFile(spec.base);  // checked by LoadSweep already
   const fs::path base_dir = fs::absolute(spec.base).parent_path();
   {
     const YAML::Node& c = root;
@@ -428,14 +428,7 @@ void Merge(const SweepSpec& spec, const fs::path& out, bool figures) {
 
 SweepSpec LoadSweep(const fs::path& file) {
   const Fail fail{file};
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::BadFile&) {
-    throw ScenarioError(fmt::format("{}: cannot open", file.string()));
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(fmt::format("{}:{}: not valid YAML ({})", file.string(), e.mark.line + 1, e.msg));
-  }
+  const YAML::Node root = simgen::LoadYamlFile(file);
   if (!root.IsMap()) fail("", "", "a sweep file is a mapping (name, base, seeds, axes, ...)");
   CheckKeys(root, kTopKeys, "", fail);
   SweepSpec s;

@@ -55,6 +55,7 @@ TEST_F(BadScenario, MalformedYaml) {
   Generate("imu:\n\tpreset: mpu9250\n", {":2:", "malformed YAML"});
   Generate("imu: {preset: mpu9250\n", {"malformed YAML"});
   Generate("trials: *nowhere\n", {":1:", "malformed YAML", "anchor"});
+  Generate("trials: 2\nname: \"unclosed\nseed: 3\n", {":2:", "malformed YAML", "never closed"});
 }
 
 TEST_F(BadScenario, NestingDeeperThanTheParserAllows) {

@@ -166,6 +166,24 @@ TEST(Scenario, DeepNestingIsMalformedYamlWithAMessageThatSaysSo) {
   EXPECT_THAT(msg, HasSubstr("malformed YAML: nested deeper than"));
 }
 
+TEST(Scenario, AQuotedStringThatIsNeverClosedIsMalformedYaml) {
+  // yaml-cpp 0.7 loads `name: "abc` + newline + EOF as name "abc " and swallows every later line into it.
+  rfutest::TempDir dir;
+  std::string msg = ErrorOf(Write(dir, "name: \"abc\n"));
+  EXPECT_THAT(msg, HasSubstr("s.yaml:1: malformed YAML: the double-quoted string opened at column 7 is never closed"));
+  msg = ErrorOf(Write(dir, "trials: 2\nkind: 'walking\nseed: 3\n"));
+  EXPECT_THAT(msg, HasSubstr("s.yaml:2: malformed YAML: the single-quoted string opened at column 7 is never closed"));
+  msg = ErrorOf(Write(dir, "imu:\n  \"preset: ideal\n"));  // a quoted key
+  EXPECT_THAT(msg, HasSubstr("s.yaml:2: malformed YAML: the double-quoted string opened at column 3"));
+  // Closed strings, with escaped quotes, quotes of the other kind and several lines, still load.
+  const auto s = simgen::LoadScenario(
+      Write(dir, "name: \"a\\\"b'c\"\nkind: 'gimbal'\n"));
+  EXPECT_EQ(s.name, "a\"b'c");
+  EXPECT_EQ(s.kind, "gimbal");
+  const auto t = simgen::LoadScenario(Write(dir, "name: 'it''s\n  \"fine\"'\nkind: \"gimbal\"\n"));
+  EXPECT_EQ(t.name, "it's \"fine\"");
+}
+
 TEST(Scenario, AMissingShippedModelIsNamedByItsField) {
   rfutest::TempDir dir;
   const std::string msg = ErrorOf(Write(dir, "model: gimbl\n"));

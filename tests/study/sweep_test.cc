@@ -151,7 +151,8 @@ TEST_F(SweepTest, BadSweepFilesGiveOneLineErrorsNamingFieldAndValue) {
       {"base: base.yaml\naxes: [{key: imu.preset, name: method, values: [ideal]}]\n", "field 'axes[0].name'"},
       {"base: base.yaml\nseeds: 0\naxes: [{key: imu.preset, values: [ideal]}]\n", "field 'seeds': value '0'"},
       {"base: base.yaml\naxes: [{key: imu.presett, values: [ideal]}]\n", "imu.presett"},
-      {"base: [\n", "not valid YAML"},
+      {"base: [\n", "malformed YAML"},
+      {"name: \"open\nbase: b.yaml\n", "double-quoted string opened at column 7 is never closed"},
   };
   for (const auto& [text, want] : cases) {
     rfutest::WriteFile(dir_ / "bad.yaml", text);

@@ -17,6 +17,10 @@
 #include "simgen/motion.h"
 #include "simgen/walking.h"
 
+namespace YAML {
+class Node;
+}
+
 namespace simgen {
 
 // Bad scenario input; the message is one line naming the file, field and value (control characters that
@@ -82,6 +86,11 @@ struct Scenario {
 
 // Levenshtein distance, for "did you mean" hints on unknown keys (the scenario and sweep readers).
 std::size_t EditDistance(const std::string& a, const std::string& b);
+
+// Reads a YAML file (a scenario, a sweep) into a node tree; throws ScenarioError "<file>:<line>: malformed
+// YAML: ..." for anything yaml-cpp refuses, for nesting past its depth guard, and for a quoted scalar that is
+// never closed (yaml-cpp 0.7 accepts one that runs to the end of a file ending in a newline).
+YAML::Node LoadYamlFile(const std::filesystem::path& file);
 
 // Reads a scenario; throws ScenarioError naming the file, field and value.
 Scenario LoadScenario(const std::filesystem::path& file);
