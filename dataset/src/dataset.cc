@@ -60,14 +60,6 @@ const json& Field(const json& j, const fs::path& file, const std::string& name) 
   return j.at(name);
 }
 
-// A JSON value for a message: scalars as JSON text (long strings shortened), arrays and objects by kind only
-// (their text can be huge, and dump() recurses).
-std::string Value(const json& v) {
-  if (v.is_array()) return fmt::format("[...] (an array of {})", v.size());
-  if (v.is_object()) return fmt::format("{{...}} (an object of {} fields)", v.size());
-  return Shown(v.dump(-1, ' ', false, json::error_handler_t::replace), 60);
-}
-
 // A name that becomes one path component: not empty, not "." or "..", no separators or control characters.
 bool PlainName(const std::string& name) {
   if (name.empty() || name == "." || name == "..") return false;
@@ -85,35 +77,20 @@ bool IsStagingName(const fs::path& dir) {
   return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-json ParseManifestJson(std::istream& in, const fs::path& file) {
-  try {
-    // The callback sees every value with its depth: deep nesting is refused before it is built (copying or
-    // printing it would recurse once per level).
-    return json::parse(in, [&file](int depth, json::parse_event_t, json&) {
-      if (depth > kMaxJsonDepth) {
-        throw FormatError(fmt::format("{}: nested deeper than {} levels", file.string(), kMaxJsonDepth));
-      }
-      return true;
-    });
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers such as 1e400
-    throw FormatError(fmt::format("{}: malformed JSON: {}", file.string(), e.what()));
-  }
-}
-
 // `j` is an array of `n` finite numbers (a vector or quaternion of the manifest).
 void NumberArray(const json& j, const fs::path& file, const std::string& field, std::size_t n) {
-  if (!j.is_array() || j.size() != n) Bad(file, field, fmt::format("value {} is not a list of {} numbers", Value(j), n));
+  if (!j.is_array() || j.size() != n) Bad(file, field, fmt::format("value {} is not a list of {} numbers", JsonValueText(j), n));
   for (std::size_t i = 0; i < n; ++i) {
     if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) {
-      Bad(file, fmt::format("{}[{}]", field, i), fmt::format("value {} is not a finite number", Value(j[i])));
+      Bad(file, fmt::format("{}[{}]", field, i), fmt::format("value {} is not a finite number", JsonValueText(j[i])));
     }
   }
 }
 
 // `j` is a string naming one of the manifest's IMUs.
 void ImuRef(const json& j, const fs::path& file, const std::string& field, const std::set<std::string>& imus) {
-  if (!j.is_string()) Bad(file, field, fmt::format("value {} is not a string", Value(j)));
-  if (!imus.count(j.get<std::string>())) Bad(file, field, fmt::format("value {} is not one of the manifest's imus", Value(j)));
+  if (!j.is_string()) Bad(file, field, fmt::format("value {} is not a string", JsonValueText(j)));
+  if (!imus.count(j.get<std::string>())) Bad(file, field, fmt::format("value {} is not one of the manifest's imus", JsonValueText(j)));
 }
 
 // The optional blocks readers of a dataset rely on (docs/dataset_format.md): the gimbal geometry, the joint
@@ -127,7 +104,7 @@ void CheckOptionalBlocks(const json& j, const fs::path& file, const std::set<std
   }
   if (j.contains("gimbal")) {
     const json& g = j.at("gimbal");
-    if (!g.is_object()) Bad(file, "gimbal", fmt::format("value {} is not an object", Value(g)));
+    if (!g.is_object()) Bad(file, "gimbal", fmt::format("value {} is not an object", JsonValueText(g)));
     if (!g.contains("joint") || !g.at("joint").is_string()) Bad(file, "gimbal.joint", "missing or not a string");
     for (const char* f : {"proximal_imu", "distal_imu"}) {
       if (!g.contains(f)) Bad(file, std::string("gimbal.") + f, "missing");
@@ -144,7 +121,7 @@ void CheckOptionalBlocks(const json& j, const fs::path& file, const std::set<std
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       const std::string where = fmt::format("pairs[{}]", i);
       const json& p = pairs[i];
-      if (!p.is_object()) Bad(file, where, fmt::format("value {} is not an object", Value(p)));
+      if (!p.is_object()) Bad(file, where, fmt::format("value {} is not an object", JsonValueText(p)));
       if (!p.contains("joint") || !p.at("joint").is_string()) Bad(file, where + ".joint", "missing or not a string");
       for (const char* f : {"proximal", "distal"}) {
         if (!p.contains(f)) Bad(file, where + "." + f, "missing");
@@ -154,14 +131,14 @@ void CheckOptionalBlocks(const json& j, const fs::path& file, const std::set<std
   }
   if (j.contains("subjects")) {
     const json& subjects = j.at("subjects");
-    if (!subjects.is_array()) Bad(file, "subjects", fmt::format("value {} is not an array", Value(subjects)));
+    if (!subjects.is_array()) Bad(file, "subjects", fmt::format("value {} is not an array", JsonValueText(subjects)));
     for (std::size_t i = 0; i < subjects.size(); ++i) {
       const std::string where = fmt::format("subjects[{}]", i);
       const json& sj = subjects[i];
       if (!sj.is_object() || !sj.contains("id") || !sj.at("id").is_string()) Bad(file, where + ".id", "missing or not a string");
       if (!sj.contains("mountings")) continue;
       const json& mountings = sj.at("mountings");
-      if (!mountings.is_object()) Bad(file, where + ".mountings", fmt::format("value {} is not an object", Value(mountings)));
+      if (!mountings.is_object()) Bad(file, where + ".mountings", fmt::format("value {} is not an object", JsonValueText(mountings)));
       for (const auto& [imu, mount] : mountings.items()) {
         const std::string at = where + ".mountings." + Shown(imu);
         if (!mount.is_object() || !mount.contains("q_SB")) Bad(file, at + ".q_SB", "missing");
@@ -195,6 +172,27 @@ void CheckImuTimes(const fs::path& manifest_file, const TrialInfo& trial, const 
 
 }  // namespace
 
+json ParseJson(std::istream& in, const fs::path& file) {
+  try {
+    // The callback sees every value with its depth: deep nesting is refused before it is built (copying or
+    // printing it would recurse once per level).
+    return json::parse(in, [&file](int depth, json::parse_event_t, json&) {
+      if (depth > kMaxJsonDepth) {
+        throw FormatError(fmt::format("{}: nested deeper than {} levels", file.string(), kMaxJsonDepth));
+      }
+      return true;
+    });
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers such as 1e400
+    throw FormatError(fmt::format("{}: malformed JSON: {}", file.string(), e.what()));
+  }
+}
+
+std::string JsonValueText(const json& v) {
+  if (v.is_array()) return fmt::format("[...] (an array of {})", v.size());
+  if (v.is_object()) return fmt::format("{{...}} (an object of {} fields)", v.size());
+  return Shown(v.dump(-1, ' ', false, json::error_handler_t::replace), 60);
+}
+
 Manifest ReadManifest(const fs::path& dir) {
   const fs::path file = dir / "manifest.json";
   if (!fs::is_directory(dir)) throw FormatError(fmt::format("{}: not a directory", dir.string()));
@@ -208,24 +206,24 @@ Manifest ReadManifest(const fs::path& dir) {
   }
   Manifest m;
   m.dir = fs::absolute(dir);
-  m.json = ParseManifestJson(in, file);
+  m.json = ParseJson(in, file);
   const json& j = m.json;
   const json& format = Field(j, file, "format");
-  if (format != kFormatName) Bad(file, "format", fmt::format("value {} is not \"{}\"", Value(format), kFormatName));
+  if (format != kFormatName) Bad(file, "format", fmt::format("value {} is not \"{}\"", JsonValueText(format), kFormatName));
   const json& version = Field(j, file, "format_version");
   if (!version.is_number_integer() || version != kFormatVersion) {
     Bad(file, "format_version",
-        fmt::format("value {} is not supported (this reader reads version {})", Value(version), kFormatVersion));
+        fmt::format("value {} is not supported (this reader reads version {})", JsonValueText(version), kFormatVersion));
   }
   const json& complete = Field(j, file, "complete");
-  if (complete != true) Bad(file, "complete", fmt::format("value {}: the dataset was not finished", Value(complete)));
+  if (complete != true) Bad(file, "complete", fmt::format("value {}: the dataset was not finished", JsonValueText(complete)));
   const json& units = Field(j, file, "units");
   const json expected = UnitsJson();
-  if (!units.is_object()) Bad(file, "units", fmt::format("value {} is not an object", Value(units)));
+  if (!units.is_object()) Bad(file, "units", fmt::format("value {} is not an object", JsonValueText(units)));
   for (const auto& [key, value] : expected.items()) {
     if (!units.contains(key)) Bad(file, "units." + key, "missing");
     if (units.at(key) != value) {
-      Bad(file, "units." + key, fmt::format("value {} (expected {})", Value(units.at(key)), value.dump()));
+      Bad(file, "units." + key, fmt::format("value {} (expected {})", JsonValueText(units.at(key)), value.dump()));
     }
   }
   const json& model = Field(j, file, "model");
@@ -268,19 +266,19 @@ Manifest ReadManifest(const fs::path& dir) {
     }
     info.duration_s = t.at("duration_s").get<double>();
     if (t.contains("subject") && !t.at("subject").is_string()) {
-      Bad(file, where + ".subject", fmt::format("value {} is not a string", Value(t.at("subject"))));
+      Bad(file, where + ".subject", fmt::format("value {} is not a string", JsonValueText(t.at("subject"))));
     }
     if (t.contains("imu_samples")) {
       const json& n = t.at("imu_samples");
       if (!n.is_number_unsigned() || n.get<std::uint64_t>() < 1) {
-        Bad(file, where + ".imu_samples", fmt::format("value {} is not a positive integer", Value(n)));
+        Bad(file, where + ".imu_samples", fmt::format("value {} is not a positive integer", JsonValueText(n)));
       }
       info.imu_samples = static_cast<std::size_t>(n.get<std::uint64_t>());
     }
     if (t.contains("imu_sample_period_s")) {
       const json& p = t.at("imu_sample_period_s");
       if (!p.is_number() || !(p.get<double>() > 0.0)) {
-        Bad(file, where + ".imu_sample_period_s", fmt::format("value {} is not a positive number", Value(p)));
+        Bad(file, where + ".imu_sample_period_s", fmt::format("value {} is not a positive number", JsonValueText(p)));
       }
       info.imu_sample_period_s = p.get<double>();
     }

@@ -183,12 +183,7 @@ json ReadEstimatesManifest(const fs::path& dir) {
   const fs::path file = dir / "manifest.json";
   std::ifstream in(file);
   if (!in) throw dataset::FormatError(fmt::format("{}: cannot open (not an estimates directory?)", file.string()));
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw dataset::FormatError(fmt::format("{}: not valid JSON ({})", file.string(), e.what()));
-  }
+  const json j = dataset::ParseJson(in, file);
   auto field = [&](const char* name) -> const json& {
     if (!j.is_object() || !j.contains(name)) throw dataset::FormatError(fmt::format("{}: field '{}': missing", file.string(), name));
     return j.at(name);
@@ -214,7 +209,17 @@ json ReadEstimatesManifest(const fs::path& dir) {
       throw dataset::FormatError(fmt::format("{}: field 'methods': value {}: not a name", file.string(), mth.dump()));
     }
   }
-  field("trials");
+  if (!field("trials").is_array()) {
+    throw dataset::FormatError(fmt::format("{}: field 'trials': value {}: expected a list of trials", file.string(),
+                                           dataset::JsonValueText(field("trials"))));
+  }
+  for (std::size_t i = 0; i < j.at("trials").size(); ++i) {
+    const json& t = j.at("trials")[i];
+    if (!t.is_object() || !t.contains("id") || !t.at("id").is_string()) {
+      throw dataset::FormatError(fmt::format("{}: field 'trials[{}]': value {}: expected an object with a string 'id'",
+                                             file.string(), i, dataset::JsonValueText(t)));
+    }
+  }
   return j;
 }
 
@@ -241,7 +246,7 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
     subject_of[tj.at("id").get<std::string>()] = tj.contains("subject") ? tj.at("subject").get<std::string>() : "s";
   }
   std::vector<std::string> est_trials;
-  for (const auto& tj : em.at("trials")) est_trials.push_back(tj.value("id", ""));
+  for (const auto& tj : em.at("trials")) est_trials.push_back(tj.at("id").get<std::string>());
   for (const auto& info : m.trials) {
     if (std::find(est_trials.begin(), est_trials.end(), info.id) == est_trials.end()) {
       throw dataset::FormatError(fmt::format("{}: field 'trials': trial '{}' of {} is missing (estimates of another "

@@ -117,16 +117,24 @@ void WriteAlignmentSummary(const fs::path& dataset_dir, const fs::path& estimate
     const fs::path file = estimates_dir / id / "summary.json";
     std::ifstream in(file);
     if (!in) throw dataset::FormatError(fmt::format("{}: cannot open", file.string()));
-    json s;
-    try {
-      s = json::parse(in);
-    } catch (const json::exception& e) {
-      throw dataset::FormatError(fmt::format("{}: not valid JSON ({})", file.string(), e.what()));
-    }
+    const json s = dataset::ParseJson(in, file);
+    const auto bad = [&](const std::string& field, const json& v, const char* expected) {
+      throw dataset::FormatError(fmt::format("{}: field '{}': value {}: expected {}", file.string(), field,
+                                             dataset::JsonValueText(v), expected));
+    };
+    if (!s.is_object()) bad("(top level)", s, "an object");
     if (!s.contains("alignments")) continue;
+    if (!s.at("alignments").is_object()) bad("alignments", s.at("alignments"), "an object of IMUs");
     for (const auto& [imu, a] : s.at("alignments").items()) {
+      const std::string where = "alignments." + imu;
+      if (!a.is_object()) bad(where, a, "an object");
       if (!a.contains("error_deg")) continue;
-      std::string how = a.value("method", "?");
+      if (!a.at("error_deg").is_number()) bad(where + ".error_deg", a.at("error_deg"), "a number");
+      std::string how = "?";
+      if (a.contains("method")) {
+        if (!a.at("method").is_string()) bad(where + ".method", a.at("method"), "a string");
+        how = a.at("method").get<std::string>();
+      }
       std::replace(how.begin(), how.end(), ',', ';');
       out.Row({tj.value("subject", "s"), id, imu, how, Num(a.at("error_deg").get<double>())});
     }

@@ -317,12 +317,16 @@ std::string FingerprintOf(const fs::path& dir) {
   const fs::path file = dir / "sweep.json";
   std::ifstream in(file);
   if (!in) return {};
-  try {
-    const json j = json::parse(in);
-    return j.value("fingerprint", "");
-  } catch (const json::exception& e) {
-    throw dataset::FormatError(fmt::format("{}: not valid JSON ({})", file.string(), e.what()));
+  const json j = dataset::ParseJson(in, file);
+  if (!j.is_object() || !j.contains("fingerprint") || !j.at("fingerprint").is_string()) {
+    throw dataset::FormatError(fmt::format("{}: field 'fingerprint': value {}: expected the sweep's fingerprint (a "
+                                           "string); not a sweep directory?",
+                                           file.string(),
+                                           j.is_object() && j.contains("fingerprint")
+                                               ? dataset::JsonValueText(j.at("fingerprint"))
+                                               : std::string("(missing)")));
   }
+  return j.at("fingerprint").get<std::string>();
 }
 
 void CheckSameSweep(const SweepSpec& spec, const fs::path& dir, bool must_exist) {

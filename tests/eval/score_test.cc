@@ -12,6 +12,7 @@
 #include "eval/estimate.h"
 #include "eval/score.h"
 #include "eval/tidy_csv.h"
+#include "eval/walking_report.h"
 #include "rfu/rfu_methods.h"
 #include "simgen/generate.h"
 #include "simgen/scenario.h"
@@ -223,6 +224,41 @@ TEST_F(ScoreTest, RefusesEstimatesOfAnotherDatasetOrAnIncompleteOne) {
     FAIL() << "accepted a short estimate file";
   } catch (const dataset::FormatError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("knee_none.csv"));
+  }
+}
+
+TEST_F(ScoreTest, AlignmentSummaryReadsSummaryJsonAndRefusesBadFieldsByName) {
+  const fs::path est = *dir_ / "e_align";
+  const auto m = dataset::ReadManifest(*dir_ / "d");
+  const auto write_all = [&](const nlohmann::json& summary) {
+    for (const auto& t : m.trials) {
+      fs::create_directories(est / t.id);
+      dataset::WriteJsonFile(est / t.id / "summary.json", summary);
+    }
+  };
+  write_all({{"alignments", {{"thigh", {{"method", "functional, gravity"}, {"error_deg", 1.25}}},
+                             {"shank", {{"method", "none"}}}}}});
+  const fs::path out = *dir_ / "align_out";
+  fs::create_directories(out);
+  eval::WriteAlignmentSummary(*dir_ / "d", est, out);
+  const std::string csv = rfutest::ReadFile(out / "alignment.csv");
+  EXPECT_THAT(csv, ::testing::HasSubstr("s01,s01_t1,thigh,functional; gravity,1.25\n"));
+  EXPECT_THAT(csv, ::testing::Not(::testing::HasSubstr("shank")));  // no error_deg: not listed
+  const std::vector<std::pair<nlohmann::json, std::string>> bad = {
+      {nlohmann::json::array({1}), "field '(top level)': value [...] (an array of 1): expected an object"},
+      {{{"alignments", 3}}, "field 'alignments': value 3"},
+      {{{"alignments", {{"thigh", "x"}}}}, "field 'alignments.thigh': value \"x\""},
+      {{{"alignments", {{"thigh", {{"error_deg", "1"}}}}}}, "field 'alignments.thigh.error_deg': value \"1\": expected a number"},
+      {{{"alignments", {{"thigh", {{"error_deg", 1.0}, {"method", 2}}}}}}, "field 'alignments.thigh.method': value 2"},
+  };
+  for (const auto& [summary, want] : bad) {
+    write_all(summary);
+    try {
+      eval::WriteAlignmentSummary(*dir_ / "d", est, out);
+      ADD_FAILURE() << "accepted " << summary.dump();
+    } catch (const dataset::FormatError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("summary.json: " + want)) << summary.dump();
+    }
   }
 }
 

@@ -405,4 +405,109 @@ TEST_F(BadDataset, NotADataset) {
   Estimate({(data_ / "manifest.json").string(), "no manifest"});
 }
 
+// ---------------------------------------------------------------------------------------------------------
+// Estimates: rfulab score <dataset> <estimates>
+
+class BadEstimates : public BadInput {
+ protected:
+  // One small walking dataset and its estimates per test process, the estimates copied for each test.
+  static void SetUpTestSuite() {
+    source_ = new rfutest::TempDir();
+    rfutest::WriteFile(source_->path() / "w.yaml",
+                       "kind: walking\nseed: 4\nsubjects: 2\ntrials: 1\nduration_s: 4\nimu: {preset: ideal}\n"
+                       "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n");
+    auto r = robust::Rfulab({"generate", (source_->path() / "w.yaml").string(), "--out", (source_->path() / "d").string()},
+                            source_->path());
+    ASSERT_EQ(r.status, 0) << r.err;
+    r = robust::Rfulab({"estimate", (source_->path() / "d").string(), "--out", (source_->path() / "e").string()},
+                       source_->path());
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  static void TearDownTestSuite() {
+    delete source_;
+    source_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(source_->path() / "e/manifest.json"));
+    fs::copy(source_->path() / "e", est_, fs::copy_options::recursive);
+  }
+
+  std::string Score(const std::vector<std::string>& mentions) {
+    return Refused({"score", (source_->path() / "d").string(), est_.string()}, mentions);
+  }
+  json Manifest() const { return json::parse(rfutest::ReadFile(est_ / "manifest.json")); }
+  void SetManifest(const json& j) const { rfutest::WriteFile(est_ / "manifest.json", j.dump(2)); }
+  std::string File() const { return (est_ / "manifest.json").string(); }
+
+  static rfutest::TempDir* source_;
+  fs::path est_ = tmp_ / "e";
+};
+
+rfutest::TempDir* BadEstimates::source_ = nullptr;
+
+TEST_F(BadEstimates, TheUncorruptedEstimatesScore) {
+  const robust::Result r = robust::Rfulab({"score", (source_->path() / "d").string(), est_.string(), "--out",
+                                           out_.string()}, logs_.path());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out_ / "rmse.csv"));
+}
+
+TEST_F(BadEstimates, TrialsThatAreNotAListOfTrialObjects) {
+  json m = Manifest();
+  m["trials"] = 5;
+  SetManifest(m);
+  Score({File(), "field 'trials'", "value 5", "expected a list of trials"});
+  m["trials"] = json::array({7});
+  SetManifest(m);
+  Score({File(), "field 'trials[0]'", "value 7", "with a string 'id'"});
+  m["trials"] = json::array({{{"dir", "s01_t1"}}});
+  SetManifest(m);
+  Score({File(), "field 'trials[0]'", "with a string 'id'"});
+  m["trials"] = json::array({{{"id", 3}}});
+  SetManifest(m);
+  Score({File(), "field 'trials[0]'", "with a string 'id'"});
+}
+
+TEST_F(BadEstimates, ATrialOfTheDatasetIsMissing) {
+  json m = Manifest();
+  m["trials"].erase(m["trials"].begin());
+  SetManifest(m);
+  Score({File(), "field 'trials'", "is missing (estimates of another dataset?)"});
+}
+
+TEST_F(BadEstimates, MethodsFormatVersionAndCompleteness) {
+  json m = Manifest();
+  m["methods"] = json::array({"static", 4});
+  SetManifest(m);
+  Score({File(), "field 'methods'", "value 4", "not a name"});
+  m = Manifest();
+  m["format_version"] = 2;
+  SetManifest(m);
+  Score({File(), "field 'format_version'", "value 2"});
+  m["format_version"] = 1;
+  m["complete"] = false;
+  SetManifest(m);
+  Score({File(), "field 'complete'", "value false"});
+}
+
+TEST_F(BadEstimates, MalformedOrDeeplyNestedManifest) {
+  rfutest::WriteFile(est_ / "manifest.json", "{\"format\": ");
+  Score({File(), "malformed JSON"});
+  rfutest::WriteFile(est_ / "manifest.json", std::string(100000, '[') + std::string(100000, ']'));
+  Score({File(), "nested deeper than"});
+}
+
+TEST_F(BadEstimates, AnEstimateFileWithANonNumericCell) {
+  const fs::path f = est_ / "s01_t1" / "knee_static.csv";
+  std::string text = rfutest::ReadFile(f);
+  const std::size_t row3 = [&] {
+    std::size_t p = 0;
+    for (int i = 0; i < 3; ++i) p = text.find('\n', p) + 1;
+    return p;
+  }();
+  text.replace(row3, text.find(',', row3) - row3, "oops");
+  rfutest::WriteFile(f, text);
+  Score({f.string(), ":4:", "oops"});
+}
+
 }  // namespace

@@ -61,6 +61,14 @@ Manifest ReadManifest(const std::filesystem::path& dir);
 // JSON nested deeper than this is refused (manifest.json is about 5 levels deep).
 inline constexpr int kMaxJsonDepth = 64;
 
+// Parses JSON read from `in` (the file `file`), refusing nesting deeper than kMaxJsonDepth before it is built;
+// throws FormatError "<file>: malformed JSON: ..." (numbers beyond a double included).
+nlohmann::json ParseJson(std::istream& in, const std::filesystem::path& file);
+
+// A JSON value for an error message: scalars as JSON text (long strings shortened), arrays and objects by
+// kind and size only.
+std::string JsonValueText(const nlohmann::json& v);
+
 struct Phase {
   std::string label;
   double t_start_s = 0.0;
