@@ -283,8 +283,10 @@ void RunJob(const SweepSpec& spec, const SweepJob& job, const fs::path& out) {
   for (const auto& x : r.correction_error) {
     row(x.subject, x.trial, x.pair, "all", x.method, "correction_error_deg", x.rmse_deg);
   }
-  rows.Write(out / "jobs" / (job.id + ".csv"));
+  // The scratch goes first, then the result is committed (written under a temporary name and renamed): a job
+  // that reads as done never leaves its scratch behind, whenever the run is stopped.
   fs::remove_all(tmp);
+  rows.Write(out / "jobs" / (job.id + ".csv"));
 }
 
 json SpecJson(const SweepSpec& spec, bool complete) {
@@ -607,7 +609,12 @@ SweepOutcome RunSweep(const SweepSpec& spec, const fs::path& out, const SweepOpt
   }
   std::vector<const SweepJob*> pending;
   for (const auto& j : spec.jobs) {
-    if (done(j)) ++r.skipped;
+    if (done(j)) {
+      // The scratch of a done job is no one's (a run stopped by an older version between commit and cleanup).
+      std::error_code ignored;
+      fs::remove_all(out / "tmp" / j.id, ignored);
+      ++r.skipped;
+    }
     else if (!o.merge_only && j.index % o.shards == o.shard - 1) pending.push_back(&j);
   }
   std::atomic<int> finished{0};

@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -139,7 +140,12 @@ inline std::vector<fs::path> Tree(const fs::path& dir) {
 inline ::testing::AssertionResult SameTree(const fs::path& a, const fs::path& b) {
   const auto fa = Tree(a), fb = Tree(b);
   if (fa != fb) {
-    return ::testing::AssertionFailure() << a << " has " << fa.size() << " files, " << b << " has " << fb.size();
+    auto failure = ::testing::AssertionFailure();
+    failure << a << " has " << fa.size() << " files, " << b << " has " << fb.size() << ";";
+    std::vector<fs::path> only;
+    std::set_symmetric_difference(fa.begin(), fa.end(), fb.begin(), fb.end(), std::back_inserter(only));
+    for (std::size_t i = 0; i < only.size() && i < 10; ++i) failure << " " << only[i] << " in one only";
+    return failure;
   }
   for (const auto& f : fa) {
     if (rfutest::ReadFile(a / f) != rfutest::ReadFile(b / f)) {
