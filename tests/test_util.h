@@ -1,5 +1,5 @@
 #pragma once
-// Shared helpers of the test suite: sign-aware quaternion matchers and temporary directories.
+// Shared helpers of the test suite: sign-aware quaternion matchers, temporary directories and file trees.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -70,6 +70,35 @@ inline std::vector<std::string> Listing(const std::filesystem::path& dir) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
+}
+
+// Every regular file below `dir`, as paths relative to it, sorted.
+inline std::vector<std::filesystem::path> Tree(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) files.push_back(std::filesystem::relative(e.path(), dir));
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Passes when both trees hold the same files with the same bytes.
+inline ::testing::AssertionResult SameTree(const std::filesystem::path& a, const std::filesystem::path& b) {
+  const auto fa = Tree(a), fb = Tree(b);
+  if (fa != fb) {
+    auto failure = ::testing::AssertionFailure();
+    failure << a << " has " << fa.size() << " files, " << b << " has " << fb.size() << ";";
+    std::vector<std::filesystem::path> only;
+    std::set_symmetric_difference(fa.begin(), fa.end(), fb.begin(), fb.end(), std::back_inserter(only));
+    for (std::size_t i = 0; i < only.size() && i < 10; ++i) failure << " " << only[i] << " in one only";
+    return failure;
+  }
+  for (const auto& f : fa) {
+    if (ReadFile(a / f) != ReadFile(b / f)) {
+      return ::testing::AssertionFailure() << f << " differs between " << a << " and " << b;
+    }
+  }
+  return ::testing::AssertionSuccess() << fa.size() << " files equal";
 }
 
 inline rfu::Quat RandomQuat(std::mt19937_64& rng) {

@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <map>
-#include <string>
 
 #include <fmt/format.h>
 
@@ -73,15 +71,6 @@ TEST(Estimate, WalkingDatasetEveryMethodEveryPairAndExactAnglesFromTheTruth) {
   EXPECT_FALSE(fs::exists(dir / "x"));
 }
 
-// Every file under `dir`, by its path relative to `dir`, with its bytes.
-std::map<std::string, std::string> FilesUnder(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).generic_string()] = rfutest::ReadFile(e.path());
-  }
-  return files;
-}
-
 TEST(Estimate, TheSameBytesForAnyNumberOfJobs) {
   rfutest::TempDir dir;
   std::ofstream(dir / "w.yaml") << "kind: walking\nseed: 5\nsubjects: 2\ntrials: 2\nduration_s: 6\n"
@@ -91,15 +80,11 @@ TEST(Estimate, TheSameBytesForAnyNumberOfJobs) {
   o.methods = {"none", "heading", "yi2021"};  // the two with windowed state, and the reference
   o.jobs = 1;
   eval::RunEstimate(dir / "d", dir / "e1", o);
-  o.jobs = 3;  // more threads than cores and than trials per thread
+  o.jobs = 3;  // 4 trials on 3 threads: some thread takes two, finishing out of order
   eval::RunEstimate(dir / "d", dir / "e3", o);
-  const auto one = FilesUnder(dir / "e1"), three = FilesUnder(dir / "e3");
-  ASSERT_EQ(one.size(), 1u + 4u * (4u + 3u * 3u + 1u));  // manifest; per trial 4 orientations, 3x3 pairs, summary
-  ASSERT_EQ(one.size(), three.size());
-  for (const auto& [name, bytes] : one) {
-    ASSERT_TRUE(three.count(name)) << name;
-    EXPECT_TRUE(three.at(name) == bytes) << name << " differs between --jobs 1 and 3";
-  }
+  // manifest; per trial 4 orientations, 3 pairs x 3 methods, summary
+  ASSERT_EQ(rfutest::Tree(dir / "e1").size(), 1u + 4u * (4u + 3u * 3u + 1u));
+  EXPECT_TRUE(rfutest::SameTree(dir / "e1", dir / "e3"));
 }
 
 TEST(Estimate, GimbalDatasetGivesCorrectionsForTheJ2PairWithStatuses) {

@@ -79,7 +79,7 @@ class Interrupt : public ::testing::Test {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_FALSE(fs::exists(staging_)) << "the rerun did not clear the staging directory";
     EXPECT_NO_THROW(dataset::ReadManifest(out_));
-    EXPECT_TRUE(robust::SameTree(reference_, out_));
+    EXPECT_TRUE(rfutest::SameTree(reference_, out_));
   }
 
   rfutest::TempDir tmp_;
@@ -105,14 +105,14 @@ TEST_F(Interrupt, SigtermLeavesNoCompleteDatasetAndTheRerunWritesTheSameBytes) {
 TEST_F(Interrupt, InterruptedOverwriteKeepsTheOldDataset) {
   fs::copy(reference_, out_, fs::copy_options::recursive);
   GenerateAndInterrupt(SIGTERM, {"--overwrite", "--seed", "6"});
-  EXPECT_TRUE(robust::SameTree(reference_, out_)) << "the old dataset was changed";
+  EXPECT_TRUE(rfutest::SameTree(reference_, out_)) << "the old dataset was changed";
   ExpectStagingIsNoDataset();
   // A leftover staging directory does not stop the next run either.
   const auto r = robust::Rfulab({"generate", scenario_.string(), "--out", out_.string(), "--overwrite"},
                                 logs_.path());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(fs::exists(staging_));
-  EXPECT_TRUE(robust::SameTree(reference_, out_));
+  EXPECT_TRUE(rfutest::SameTree(reference_, out_));
 }
 
 TEST_F(Interrupt, InterruptedEstimateLeavesNoCompleteEstimatesAndTheRerunWritesTheSameBytes) {
@@ -128,7 +128,7 @@ TEST_F(Interrupt, InterruptedEstimateLeavesNoCompleteEstimatesAndTheRerunWritesT
   r = robust::Rfulab({"estimate", reference_.string(), "--out", est.string()}, logs_.path());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(fs::exists(est_staging));
-  EXPECT_TRUE(robust::SameTree(est_ref, est));
+  EXPECT_TRUE(rfutest::SameTree(est_ref, est));
 }
 
 TEST_F(Interrupt, InterruptedSweepKeepsFinishedJobsAndTheRerunMergesTheSameBytes) {
@@ -157,7 +157,7 @@ TEST_F(Interrupt, InterruptedSweepKeepsFinishedJobsAndTheRerunMergesTheSameBytes
   r = robust::Rfulab({"sweep", (tmp_ / "sweep.yaml").string(), "--out", out.string(), "--no-figures"}, logs_.path());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::HasSubstr(fmt::format("6 jobs; ran {}, already done {}, not done 0", 6 - kept, kept)));
-  EXPECT_TRUE(robust::SameTree(ref, out));
+  EXPECT_TRUE(rfutest::SameTree(ref, out));
 }
 
 }  // namespace

@@ -126,33 +126,4 @@ inline void SetCell(const fs::path& file, std::size_t line, std::size_t column, 
   WriteLines(file, lines);
 }
 
-// Every regular file below `dir`, as paths relative to it, sorted.
-inline std::vector<fs::path> Tree(const fs::path& dir) {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) files.push_back(fs::relative(e.path(), dir));
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-// Passes when both trees hold the same files with the same bytes.
-inline ::testing::AssertionResult SameTree(const fs::path& a, const fs::path& b) {
-  const auto fa = Tree(a), fb = Tree(b);
-  if (fa != fb) {
-    auto failure = ::testing::AssertionFailure();
-    failure << a << " has " << fa.size() << " files, " << b << " has " << fb.size() << ";";
-    std::vector<fs::path> only;
-    std::set_symmetric_difference(fa.begin(), fa.end(), fb.begin(), fb.end(), std::back_inserter(only));
-    for (std::size_t i = 0; i < only.size() && i < 10; ++i) failure << " " << only[i] << " in one only";
-    return failure;
-  }
-  for (const auto& f : fa) {
-    if (rfutest::ReadFile(a / f) != rfutest::ReadFile(b / f)) {
-      return ::testing::AssertionFailure() << f << " differs between " << a << " and " << b;
-    }
-  }
-  return ::testing::AssertionSuccess() << fa.size() << " files equal";
-}
-
 }  // namespace robust

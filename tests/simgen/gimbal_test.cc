@@ -27,15 +27,6 @@ simgen::Scenario Tiny(const rfutest::TempDir& dir, const std::string& extra = ""
   return simgen::LoadScenario(p);
 }
 
-std::vector<fs::path> Files(const fs::path& root) {
-  std::vector<fs::path> out;
-  for (const auto& e : fs::recursive_directory_iterator(root)) {
-    if (e.is_regular_file()) out.push_back(fs::relative(e.path(), root));
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 TEST(GimbalGenerate, SameSeedGivesByteIdenticalDatasetsForAnyJobsOtherSeedDiffers) {
   rfutest::TempDir dir;
   auto sc = Tiny(dir);
@@ -44,10 +35,8 @@ TEST(GimbalGenerate, SameSeedGivesByteIdenticalDatasetsForAnyJobsOtherSeedDiffer
   two.jobs = 2;
   simgen::GenerateGimbalDataset(sc, dir / "a", one);
   simgen::GenerateGimbalDataset(sc, dir / "b", two);
-  const auto files = Files(dir / "a");
-  ASSERT_EQ(files, Files(dir / "b"));
-  ASSERT_GE(files.size(), 2u * 11u + 1u);  // per trial: 4 IMU + 4 truth + angles + encoders + phases
-  for (const auto& f : files) EXPECT_EQ(ReadFile(dir / "a" / f), ReadFile(dir / "b" / f)) << f;
+  ASSERT_GE(rfutest::Tree(dir / "a").size(), 2u * 11u + 1u);  // per trial: 4 IMU + 4 truth + angles + encoders + phases
+  EXPECT_TRUE(rfutest::SameTree(dir / "a", dir / "b"));
   sc.seed = 12;
   simgen::GenerateGimbalDataset(sc, dir / "c");
   EXPECT_NE(ReadFile(dir / "a/trials/trial01/imu2.csv"), ReadFile(dir / "c/trials/trial01/imu2.csv"));

@@ -237,13 +237,7 @@ TEST(Walking, OutputIsByteIdenticalForAnyNumberOfJobs) {
   two.jobs = 2;
   simgen::GenerateDataset(sc, dir / "a", one);
   simgen::GenerateDataset(sc, dir / "b", two);
-  for (const auto& e : fs::recursive_directory_iterator(dir / "a")) {
-    if (!e.is_regular_file()) continue;
-    const auto rel = fs::relative(e.path(), dir / "a");
-    std::ifstream fa(e.path(), std::ios::binary), fb(dir / "b" / rel, std::ios::binary);
-    const std::string sa(std::istreambuf_iterator<char>(fa), {}), sb(std::istreambuf_iterator<char>(fb), {});
-    EXPECT_EQ(sa, sb) << rel;
-  }
+  EXPECT_TRUE(rfutest::SameTree(dir / "a", dir / "b"));
 }
 
 TEST(Walking, AnOpenSimMotFileDrivesTheWalkingPhase) {
