@@ -122,12 +122,16 @@ int main(int argc, char** argv) {
   est->add_option("--methods", methods, "comma-separated RFU methods (default: all)")->delimiter(',');
   est->add_option("--filter", est_filter, "orientation filter: " + JoinNames(rfu::AnalysisFilterNames()))
       ->check(CLI::IsMember(rfu::AnalysisFilterNames()));
+  std::string alignment = "auto";
+  est->add_option("--alignment", alignment, "sensor-to-segment alignment: truth (the manifest's true mountings), "
+                                            "functional (walking protocol) or auto (rig: truth; else functional)")
+      ->check(CLI::IsMember({"auto", "truth", "functional"}));
   est->add_flag("--overwrite", overwrite, "replace an existing output directory");
   est->add_option("--jobs", jobs, "trials in parallel (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
 
   std::string estimates_dir;
-  auto* score = app.add_subcommand("score", "score estimates against a simulated walking dataset's exact joint angles "
+  auto* score = app.add_subcommand("score", "score estimates against a simulated walking or rig dataset's exact joint angles "
                                             "(rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv)");
   score->add_option("dataset", dataset_dir, "simulated walking dataset (format v1)")->required();
   score->add_option("estimates", estimates_dir, "output of 'rfulab estimate' on that dataset")->required();
@@ -195,6 +199,9 @@ int main(int argc, char** argv) {
       if (sc.kind == "walking") {
         std::cout << fmt::format("wrote dataset {} ({} subjects x {} trials, {} s of walking each)\n", out_dir,
                                  sc.subjects, sc.trials, sc.duration_s);
+      } else if (sc.kind == "rig") {
+        std::cout << fmt::format("wrote dataset {} ({} trials of {} s; {} IMUs, {} joint pairs)\n", out_dir, sc.trials,
+                                 sc.duration_s, sc.rig.imus.size(), sc.rig.pairs.size());
       } else {
         std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials, sc.duration_s);
       }
@@ -203,6 +210,7 @@ int main(int argc, char** argv) {
     if (est->parsed()) {
       eval::EstimateOptions eo;
       eo.filter.name = est_filter;
+      eo.alignment = eval::AlignmentFromName(alignment);
       if (!methods.empty()) eo.methods = methods;
       eo.overwrite = overwrite;
       eo.jobs = jobs;
@@ -216,7 +224,7 @@ int main(int argc, char** argv) {
       so.jobs = jobs;
       so.progress = [](int d, int t) { Progress("score", d, t); };
       const eval::ScoreResult r = eval::RunScore(dataset_dir, estimates_dir, out_dir, overwrite, so);
-      std::cout << "Joint angle RMSE over the walking phases [deg]\n\n" << eval::Table1Markdown(r, false)
+      std::cout << "Joint angle RMSE over " << r.scored << " [deg]\n\n" << eval::Table1Markdown(r, false)
                 << "\nDispersion of the correction quaternions [deg]\n\n" << eval::Table2Markdown(r, false);
       std::cout << fmt::format("wrote {} (rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv)\n",
                                out_dir);

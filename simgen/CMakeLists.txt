@@ -4,6 +4,9 @@ add_library(simgen
   src/magnetic_field.cc
   src/imu_error_model.cc
   src/motion.cc
+  src/sampled_motion.cc
+  src/rig_motion.cc
+  src/rig.cc
   src/mujoco_model.cc
   src/scenario.cc
   src/table_sink.cc

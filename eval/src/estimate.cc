@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <atomic>
 #include <mutex>
 #include <map>
@@ -10,6 +12,7 @@
 
 #include "dataset/dataset.h"
 #include "rfu/alignment.h"
+#include "rfu/euler.h"
 #include "rfu/joint_axis.h"
 #include "rfu/magnetometer_free_filter.h"
 #include "rfu/parallel.h"
@@ -25,12 +28,24 @@ using rfu::Vec3;
 namespace {
 
 struct Pair {
-  std::string name;  // hip, knee, ankle (walking) or the gimbal's joint
+  std::string name;  // hip, knee, ankle (walking), the gimbal's joint, or a rig's joint
   std::string proximal, distal;
   std::optional<Vec3> hint1, hint2;  // joint-axis sign hints in each sensor (from the manifest, if it has them)
   bool joint_angles = false;
   rfu::Joint joint = rfu::Joint::kKnee;
+  // A rig's joint (the manifest gives its sequence): angles decomposed in `sequence`, times `signs`.
+  std::optional<rfu::CardanSequence> sequence;
+  std::vector<std::string> axis_names = {"flexion", "adduction", "rotation"};
+  std::array<double, 3> signs = {1.0, 1.0, 1.0};
+  bool hinge = true;  // false: the methods that rest on a hinge constraint are not run (status not_hinge)
 };
+
+bool IsRig(const dataset::Manifest& m) {
+  return m.json.contains("model") && m.json.at("model").is_object() && m.json.at("model").value("kind", "") == "rig";
+}
+
+// Methods whose correction rests on the hinge-joint axis (rfu/rfu_methods.h): joint_axis, heading, yi2021.
+bool NeedsHinge(const std::string& method) { return method == "joint_axis" || method == "heading" || method == "yi2021"; }
 
 Vec3 JsonVec(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 json VecJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
@@ -55,7 +70,32 @@ std::vector<Pair> PairsOf(const dataset::Manifest& m) {
       if (hint.count(q.proximal)) q.hint1 = hint[q.proximal];
       if (hint.count(q.distal)) q.hint2 = hint[q.distal];
       q.joint_angles = true;
-      q.joint = q.name == "hip" ? rfu::Joint::kHip : q.name == "knee" ? rfu::Joint::kKnee : rfu::Joint::kAnkle;
+      if (p.contains("sequence")) {
+        const std::string where = fmt::format("pairs[{}]", out.size());
+        rfu::CardanSequence s;
+        if (!p.at("sequence").is_string() || !rfu::ParseCardanSequence(p.at("sequence").get<std::string>(), &s)) {
+          throw dataset::FormatError(fmt::format("{}: field '{}.sequence': value {}: must be one of {}", file, where,
+                                                 dataset::JsonValueText(p.at("sequence")), rfu::CardanSequenceNames()));
+        }
+        q.sequence = s;
+        const json& names = p.value("axis_names", json::array({"flexion", "adduction", "rotation"}));
+        const json& signs = p.value("signs", json::array({1, 1, 1}));
+        if (!names.is_array() || names.size() != 3 || !signs.is_array() || signs.size() != 3) {
+          throw dataset::FormatError(fmt::format("{}: field '{}.axis_names' / '{}.signs': expected 3 each", file, where, where));
+        }
+        for (std::size_t i = 0; i < 3; ++i) {
+          if (!names[i].is_string() || !signs[i].is_number() || std::abs(signs[i].get<double>()) != 1.0) {
+            throw dataset::FormatError(fmt::format("{}: field '{}.axis_names[{}]' or '.signs[{}]': value {} / {}", file,
+                                                   where, i, i, dataset::JsonValueText(names[i]),
+                                                   dataset::JsonValueText(signs[i])));
+          }
+          q.axis_names[i] = names[i].get<std::string>();
+          q.signs[i] = signs[i].get<double>();
+        }
+        if (p.contains("hinge") && p.at("hinge").is_boolean()) q.hinge = p.at("hinge").get<bool>();
+      } else {
+        q.joint = q.name == "hip" ? rfu::Joint::kHip : q.name == "knee" ? rfu::Joint::kKnee : rfu::Joint::kAnkle;
+      }
       out.push_back(q);
     }
   } else if (m.json.contains("gimbal")) {
@@ -117,10 +157,22 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
     }
   }
   json summary = {{"trial", info.id}, {"filter", o.filter.name}, {"pairs", json::object()}, {"alignments", json::object()}};
-  // Alignments (walking): static_pre for Y, functional_pre for Z.
   std::map<std::string, Quat> q_SB;
   const bool walking = std::any_of(trial.phases.begin(), trial.phases.end(), [](const auto& p) { return p.label == "walking"; });
-  if (walking) {
+  const bool any_angles = std::any_of(pairs.begin(), pairs.end(), [](const Pair& p) { return p.joint_angles; });
+  if (o.alignment == Alignment::kTruth && any_angles) {
+    // The manifest's true mountings: joint-angle errors are then the filter's and the correction's alone.
+    for (const auto& imu : m.imus) {
+      if (!true_q_SB.count(imu)) {
+        throw dataset::FormatError(fmt::format("{}: trial '{}': no true mounting of IMU '{}' (subjects[].mountings): "
+                                               "--alignment truth needs a simulated dataset",
+                                               (m.dir / "manifest.json").string(), info.id, imu));
+      }
+      q_SB[imu] = true_q_SB[imu];
+      summary["alignments"][imu] = {{"q_SB", QuatJson(q_SB[imu])}, {"method", "truth"}, {"ok", true}, {"error_deg", 0.0}};
+    }
+  } else if (walking) {
+    // Functional calibration (Palermo 2014): static_pre for Y, functional_pre for Z.
     std::map<std::string, Vec3> lateral;
     for (const auto& p : pairs) {
       if (p.hint1) lateral.emplace(p.proximal, *p.hint1);
@@ -180,11 +232,16 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
                {"methods", json::object()}};
     const char* kStatus[] = {"ok", "no_calibration", "one_calibration", "degenerate", "no_magnetometer"};
     for (const auto& method : o.methods) {
+      if (!p.hinge && NeedsHinge(method)) {
+        // No file: a hinge constraint on a joint that is not a hinge would be a silent wrong answer.
+        pj["methods"][method] = {{"status", "not_hinge"}};
+        continue;
+      }
       const rfu::RfuResult r = rfu::EstimateCorrection(method, d, o.rfu);
       std::vector<std::string> cols = {"t_s", "q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz"};
       const bool angles = p.joint_angles && q_SB.count(p.proximal) && q_SB.count(p.distal);
       if (angles) {
-        for (const char* a : {"flexion", "adduction", "rotation"}) cols.push_back(fmt::format("{}_{}_deg", p.name, a));
+        for (const auto& a : p.axis_names) cols.push_back(fmt::format("{}_{}_deg", p.name, a));
       }
       if (!r.weight.empty()) cols.push_back("fusion_weight");
       dataset::CsvWriter w(dir / (p.name + "_" + method + ".csv"), cols);
@@ -194,7 +251,13 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
         std::size_t k = 0;
         row[k++] = d.t_s[i];
         for (const double v : c) row[k++] = v;
-        if (angles) {
+        if (angles && p.sequence) {
+          const Quat q_BpBd = (d.q_E1S1[i] * q_SB[p.proximal]).conjugate() * r.q_E1E2[i] * (d.q_E2S2[i] * q_SB[p.distal]);
+          const rfu::Cardan a = rfu::CardanDecompose(*p.sequence, q_BpBd.normalized());
+          row[k++] = p.signs[0] * rfu::RadToDeg(a.a1_rad);
+          row[k++] = p.signs[1] * rfu::RadToDeg(a.a2_rad);
+          row[k++] = p.signs[2] * rfu::RadToDeg(a.a3_rad);
+        } else if (angles) {
           const rfu::JointAngles ja = rfu::JointAnglesFromEstimates(p.joint, d.q_E1S1[i], q_SB[p.proximal], r.q_E1E2[i],
                                                                     d.q_E2S2[i], q_SB[p.distal]);
           row[k++] = rfu::RadToDeg(ja.flexion_rad);
@@ -215,6 +278,22 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
 
 }  // namespace
 
+const char* ToString(Alignment a) {
+  switch (a) {
+    case Alignment::kAuto: return "auto";
+    case Alignment::kTruth: return "truth";
+    case Alignment::kFunctional: return "functional";
+  }
+  return "unknown";
+}
+
+Alignment AlignmentFromName(const std::string& name) {
+  for (const Alignment a : {Alignment::kAuto, Alignment::kTruth, Alignment::kFunctional}) {
+    if (name == ToString(a)) return a;
+  }
+  throw std::invalid_argument(fmt::format("--alignment: value '{}': must be auto, truth or functional", name));
+}
+
 void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir, const EstimateOptions& options) {
   // 6D orientations: the RFU methods must not read the field either.
   EstimateOptions o = options;
@@ -229,6 +308,16 @@ void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir, const Est
   }
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
   const std::vector<Pair> pairs = PairsOf(m);
+  if (o.alignment == Alignment::kAuto) {
+    // Rigs: their true mountings (a rig has no calibration protocol); everything else: as before (the walking
+    // protocol's functional calibration where it has one).
+    o.alignment = IsRig(m) ? Alignment::kTruth : Alignment::kFunctional;
+  }
+  if (o.alignment == Alignment::kFunctional && IsRig(m)) {
+    throw std::invalid_argument(fmt::format("--alignment functional: {} is a rig dataset without the walking "
+                                            "protocol's calibration phases (use --alignment truth)",
+                                            dataset_dir.string()));
+  }
   dataset::StagedDir staged(out_dir, o.overwrite);
   std::vector<json> trials(m.trials.size());
   std::atomic<int> done{0};
@@ -243,13 +332,25 @@ void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir, const Est
     }
   });
   json pj = json::array();
-  for (const auto& p : pairs) pj.push_back({{"joint", p.name}, {"proximal", p.proximal}, {"distal", p.distal}});
+  for (const auto& p : pairs) {
+    json e = {{"joint", p.name}, {"proximal", p.proximal}, {"distal", p.distal}};
+    if (p.sequence) {
+      e["axis_names"] = p.axis_names;
+      json skipped = json::object();
+      for (const auto& method : o.methods) {
+        if (!p.hinge && NeedsHinge(method)) skipped[method] = "not_hinge";
+      }
+      e["skipped"] = skipped;
+    }
+    pj.push_back(e);
+  }
   const json manifest = {{"format", "rfulab-estimates"},
                          {"format_version", 1},
                          {"complete", true},
                          {"software", {{"name", "rfulab"}, {"version", rfulab::kVersion}}},
                          {"dataset", fs::absolute(dataset_dir).lexically_normal().string()},
                          {"filter", o.filter.name},
+                         {"alignment", ToString(o.alignment)},
                          {"methods", o.methods},
                          {"pairs", pj},
                          {"trials", trials}};

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "dataset/csv.h"
@@ -68,14 +70,28 @@ namespace {
 
 struct PairInfo {
   std::string joint, proximal, distal;
+  std::vector<std::string> axes;   // angle column stems: <joint>_<axis>_deg
+  std::set<std::string> skipped;   // methods the estimates did not run on this joint (not_hinge)
+};
+
+struct ScoredSpan {
+  bool whole_trial = false;
+  std::vector<std::string> phases;
+  std::string Text() const {
+    if (whole_trial) return "the whole trial";
+    std::string s;
+    for (const auto& p : phases) s += (s.empty() ? "" : ", ") + p;
+    return phases.size() == 1 && phases[0] == "walking" ? "the walking phases" : "the scored phases (" + s + ")";
+  }
 };
 
 struct TrialScore {
   std::string subject, trial;
   std::vector<RmseRow> rmse;
   std::vector<CorrectionErrorRow> correction_error;
-  // per pair index, per method index (methods + "ideal" last): the trial's mean correction
-  std::vector<std::vector<Quat>> mean_correction;
+  // per pair index, per method index (methods + "ideal" last): the trial's mean correction (none where the
+  // method was not run on the pair)
+  std::vector<std::vector<std::optional<Quat>>> mean_correction;
 };
 
 const dataset::Table& Checked(const dataset::Table& t, const std::vector<double>& t_ref, const std::string& ref_file) {
@@ -112,19 +128,24 @@ double WrapDeg(double d) { return std::remainder(d, 360.0); }
 
 TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, const std::string& subject,
                       const fs::path& est_dir, const std::vector<PairInfo>& pairs,
-                      const std::vector<std::string>& methods) {
+                      const std::vector<std::string>& methods, const ScoredSpan& span) {
   const dataset::TrialData td = dataset::ReadTrial(m, info);
   const std::string angles_file = (info.dir / "angles.csv").string();
   const auto& t = td.angles.Col("t_s");
-  std::vector<std::size_t> walk;
-  for (const auto& ph : td.phases) {
-    if (ph.label != "walking") continue;
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      if (t[i] >= ph.t_start_s && t[i] <= ph.t_end_s) walk.push_back(i);
-    }
+  std::vector<std::size_t> walk;  // the scored samples
+  if (span.whole_trial) {
+    for (std::size_t i = 0; i < t.size(); ++i) walk.push_back(i);
+  }
+  for (std::size_t i = 0; i < t.size() && !span.whole_trial; ++i) {
+    const bool in = std::any_of(td.phases.begin(), td.phases.end(), [&](const dataset::Phase& ph) {
+      return std::find(span.phases.begin(), span.phases.end(), ph.label) != span.phases.end() && t[i] >= ph.t_start_s &&
+             t[i] <= ph.t_end_s;
+    });
+    if (in) walk.push_back(i);
   }
   if (walk.empty()) {
-    throw dataset::FormatError(fmt::format("{}: no samples in a 'walking' phase", (info.dir / "phases.csv").string()));
+    throw dataset::FormatError(fmt::format("{}: no samples in the scored phases ({})", (info.dir / "phases.csv").string(),
+                                           span.Text()));
   }
   TrialScore out;
   out.subject = subject;
@@ -152,14 +173,18 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
     const auto& q_WS2 = q_WS.at(p.distal);
     std::vector<Quat> ideal(t.size());
     for (std::size_t i = 0; i < t.size(); ++i) ideal[i] = rfu::IdealCorrection(q_E1S1[i], q_WS1[i], q_WS2[i], q_E2S2[i]);
-    std::vector<Quat> means;
+    std::vector<std::optional<Quat>> means;
     for (const auto& method : methods) {
+      if (p.skipped.count(method)) {
+        means.push_back(std::nullopt);
+        continue;
+      }
       dataset::TableRules rules;
       rules.required = {"t_s", "q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz"};
-      for (const char* a : kAxes) rules.required.push_back(fmt::format("{}_{}_deg", p.joint, a));
+      for (const auto& a : p.axes) rules.required.push_back(fmt::format("{}_{}_deg", p.joint, a));
       const dataset::Table e = dataset::ReadTable(dir / (p.joint + "_" + method + ".csv"), rules);
       Checked(e, t, angles_file);
-      for (const char* a : kAxes) {
+      for (const auto& a : p.axes) {
         const std::string col = fmt::format("{}_{}_deg", p.joint, a);
         const auto& est = e.Col(col);
         const auto& truth = td.angles.Col(col);
@@ -239,19 +264,57 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
   const std::string dfile = (m.dir / "manifest.json").string();
   if (!m.json.contains("pairs")) {
-    throw dataset::FormatError(fmt::format("{}: field 'pairs': missing: score needs a walking dataset with joint "
-                                           "angles (model '{}'; for the gimbal use 'rfulab study')",
+    throw dataset::FormatError(fmt::format("{}: field 'pairs': missing: score needs a walking or rig dataset with "
+                                           "joint angles (model '{}'; for the gimbal use 'rfulab study')",
                                            dfile, m.model));
+  }
+  // What is scored: a rig's score_phases (its whole trial if it lists none), else the walking phase.
+  ScoredSpan span;
+  const bool rig = m.json.contains("model") && m.json.at("model").is_object() && m.json.at("model").value("kind", "") == "rig";
+  if (rig) {
+    const json& sp = m.json.value("score_phases", json::array());
+    for (const auto& ph : sp) {
+      if (!ph.is_string()) {
+        throw dataset::FormatError(fmt::format("{}: field 'score_phases': value {}: not a phase label", dfile,
+                                               dataset::JsonValueText(ph)));
+      }
+      span.phases.push_back(ph.get<std::string>());
+    }
+    span.whole_trial = span.phases.empty();
+  } else {
+    span.phases = {"walking"};
   }
   const json em = ReadEstimatesManifest(estimates_dir);
   const std::string efile = (estimates_dir / "manifest.json").string();
   ScoreResult r;
+  r.scored = span.Text();
   for (const auto& mth : em.at("methods")) r.methods.push_back(mth.get<std::string>());
+  std::map<std::string, std::set<std::string>> skipped;  // by joint, from the estimates
+  if (em.contains("pairs") && em.at("pairs").is_array()) {
+    for (const auto& p : em.at("pairs")) {
+      if (!p.is_object() || !p.contains("joint") || !p.at("joint").is_string() || !p.contains("skipped")) continue;
+      for (const auto& [method, status] : p.at("skipped").items()) skipped[p.at("joint").get<std::string>()].insert(method);
+    }
+  }
   std::vector<PairInfo> pairs;
   for (const auto& p : m.json.at("pairs")) {
-    pairs.push_back({p.at("joint").get<std::string>(), p.at("proximal").get<std::string>(),
-                     p.at("distal").get<std::string>()});
-    r.joints.push_back(pairs.back().joint);
+    PairInfo info{p.at("joint").get<std::string>(), p.at("proximal").get<std::string>(),
+                  p.at("distal").get<std::string>(), {kAxes[0], kAxes[1], kAxes[2]}, {}};
+    if (p.contains("axis_names") && p.at("axis_names").is_array() && p.at("axis_names").size() == 3) {
+      info.axes.clear();
+      for (const auto& a : p.at("axis_names")) {
+        if (!a.is_string()) {
+          throw dataset::FormatError(fmt::format("{}: field 'pairs[].axis_names': value {}: not a name", dfile,
+                                                 dataset::JsonValueText(a)));
+        }
+        info.axes.push_back(a.get<std::string>());
+      }
+    }
+    if (skipped.count(info.joint)) info.skipped = skipped.at(info.joint);
+    for (const auto& s : info.skipped) r.skipped.push_back({info.joint, s, "not_hinge"});
+    pairs.push_back(info);
+    r.joints.push_back(info.joint);
+    r.joint_axes.push_back(info.axes);
   }
   std::map<std::string, std::string> subject_of;
   for (const auto& tj : m.json.at("trials")) {
@@ -270,7 +333,7 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   std::mutex progress_mutex;
   rfu::ParallelFor(static_cast<int>(m.trials.size()), o.jobs, [&](int k) {
     const auto& info = m.trials[static_cast<std::size_t>(k)];
-    scores[static_cast<std::size_t>(k)] = ScoreTrial(m, info, subject_of[info.id], estimates_dir, pairs, r.methods);
+    scores[static_cast<std::size_t>(k)] = ScoreTrial(m, info, subject_of[info.id], estimates_dir, pairs, r.methods, span);
     const int d = ++done;
     if (o.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -287,11 +350,16 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   r.subjects = static_cast<int>(subjects.size());
   r.trials = static_cast<int>(scores.size());
   // Table 1 and ANOVA: per-subject means over trials, per joint/axis/method.
-  for (const auto& joint : r.joints) {
-    for (const char* axis : kAxes) {
-      AnovaRow ar{joint, axis, r.methods, {}, {}};
+  for (std::size_t ji = 0; ji < r.joints.size(); ++ji) {
+    const std::string& joint = r.joints[ji];
+    std::vector<std::string> run;  // the methods scored on this joint
+    for (const auto& method : r.methods) {
+      if (!pairs[ji].skipped.count(method)) run.push_back(method);
+    }
+    for (const auto& axis : r.joint_axes[ji]) {
+      AnovaRow ar{joint, axis, run, {}, {}};
       std::vector<std::vector<double>> groups;
-      for (const auto& method : r.methods) {
+      for (const auto& method : run) {
         std::vector<double> per_subject;
         for (const auto& s : subjects) {
           std::vector<double> v;
@@ -321,7 +389,7 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
       for (const auto& s : subjects) {
         std::vector<Quat> q;
         for (const auto& ts : scores) {
-          if (ts.subject == s) q.push_back(ts.mean_correction[pi][mi]);
+          if (ts.subject == s && ts.mean_correction[pi][mi]) q.push_back(*ts.mean_correction[pi][mi]);
         }
         by_subject.push_back(q);
         pooled.push_back(q);
@@ -369,7 +437,7 @@ void WriteScore(const ScoreResult& r, const fs::path& out) {
   TidyCsv ce({"subject", "trial", "pair", "method", "mean_deg", "rmse_deg"});
   for (const auto& x : r.correction_error) ce.Row({x.subject, x.trial, x.pair, x.method, Num(x.mean_deg), Num(x.rmse_deg)});
   ce.Write(out / "correction_error.csv");
-  dataset::WriteTextFile(out / "table1.md", "# Joint angle RMSE over the walking phases [deg]\n\n" + Table1Markdown(r, false) +
+  dataset::WriteTextFile(out / "table1.md", "# Joint angle RMSE over " + r.scored + " [deg]\n\n" + Table1Markdown(r, false) +
                                                 "\n# Dispersion of the correction quaternions [deg]\n\n" +
                                                 Table2Markdown(r, false));
 }
@@ -396,8 +464,8 @@ const paper::Table1Row* PaperRow(const std::string& joint, const std::string& ax
   }
   return nullptr;
 }
-const char* AxisLabel(const std::string& axis) {
-  return axis == "flexion" ? "flex/ext" : axis == "adduction" ? "ab/add" : "int/ext";
+std::string AxisLabel(const std::string& axis) {
+  return axis == "flexion" ? "flex/ext" : axis == "adduction" ? "ab/add" : axis == "rotation" ? "int/ext" : axis;
 }
 }  // namespace
 
@@ -418,10 +486,15 @@ std::string Table1Markdown(const ScoreResult& r, bool with_paper) {
     if (std::find(order.begin(), order.end(), j) == order.end()) order.push_back(j);
   }
   for (const auto& joint : order) {
-    for (const char* axis : kAxes) {
+    const auto ji = static_cast<std::size_t>(std::find(r.joints.begin(), r.joints.end(), joint) - r.joints.begin());
+    for (const auto& axis : r.joint_axes[ji]) {
       s += fmt::format("| {} {} |", joint, AxisLabel(axis));
       const paper::Table1Row* pr = PaperRow(joint, axis);
       for (const auto& method : r.methods) {
+        const bool has = std::any_of(r.table1.begin(), r.table1.end(), [&](const Table1Cell& c) {
+          return c.joint == joint && c.axis == axis && c.method == method;
+        });
+        if (!has) s += " not run |";
         for (const auto& c : r.table1) {
           if (c.joint != joint || c.axis != axis || c.method != method) continue;
           s += fmt::format(" {:.1f} ± {:.1f}", c.mean_deg, c.sd_deg);
@@ -464,6 +537,12 @@ std::string Table2Markdown(const ScoreResult& r, bool with_paper) {
         if (d.method == m && d.pair == j) s += cell(d.dispersion);
       }
     }
+    s += "\n";
+  }
+  if (!r.skipped.empty()) {
+    s += "\nNot run (the method needs a hinge joint):";
+    for (const auto& k : r.skipped) s += fmt::format(" {} on {};", k.method, k.joint);
+    s.back() = '.';
     s += "\n";
   }
   s += "\n`ideal` is the true correction q_E1E2 (simulation only): its dispersion is how much the frames' real "

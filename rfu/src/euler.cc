@@ -56,6 +56,47 @@ Quat QuatFromCardanXYZ(double a1_rad, double a2_rad, double a3_rad) {
               Eigen::AngleAxisd(a3_rad, Vec3::UnitZ()));
 }
 
+std::string CardanSequence::Name() const {
+  std::string s(3, 'X');
+  for (int i = 0; i < 3; ++i) s[static_cast<std::size_t>(i)] = static_cast<char>('X' + axes[i]);
+  return s;
+}
+
+bool ParseCardanSequence(const std::string& name, CardanSequence* out) {
+  if (name.size() != 3) return false;
+  CardanSequence s;
+  for (int i = 0; i < 3; ++i) {
+    const char c = name[static_cast<std::size_t>(i)];
+    if (c < 'X' || c > 'Z') return false;
+    s.axes[i] = c - 'X';
+  }
+  if (s.axes[0] == s.axes[1] || s.axes[1] == s.axes[2] || s.axes[0] == s.axes[2]) return false;
+  *out = s;
+  return true;
+}
+
+const char* CardanSequenceNames() { return "XYZ, XZY, YXZ, YZX, ZXY, ZYX"; }
+
+namespace {
+// A sequence is cyclic when its second axis follows its first in X -> Y -> Z -> X.
+bool Cyclic(const CardanSequence& s) { return (s.axes[1] - s.axes[0] + 3) % 3 == 1; }
+Vec3 Axis(int i) { return Vec3::Unit(i); }
+}  // namespace
+
+Cardan CardanDecompose(const CardanSequence& s, const Quat& q) {
+  const double v[3] = {q.x(), q.y(), q.z()};
+  if (Cyclic(s)) return FromComponents(q.w(), v[s.axes[0]], v[s.axes[1]], v[s.axes[2]]);
+  // (e1, -e2, e3) is a right-handed cyclic basis, and a rotation by b about e2 is one by -b about -e2.
+  Cardan c = FromComponents(q.w(), v[s.axes[0]], -v[s.axes[1]], v[s.axes[2]]);
+  c.a2_rad = -c.a2_rad;
+  return c;
+}
+
+Quat QuatFromCardan(const CardanSequence& s, double a1_rad, double a2_rad, double a3_rad) {
+  return Quat(Eigen::AngleAxisd(a1_rad, Axis(s.axes[0])) * Eigen::AngleAxisd(a2_rad, Axis(s.axes[1])) *
+              Eigen::AngleAxisd(a3_rad, Axis(s.axes[2])));
+}
+
 JointAngles JointAnglesFromQuat(Joint joint, const Quat& q_BpBd) {
   const Cardan c = CardanZXY(q_BpBd);
   JointAngles out;

@@ -45,10 +45,6 @@ MjModelPtr KinematicsOnlyModel(const mjModel* m) {
 KinematicSensors::KinematicSensors(const mjModel* model, const std::filesystem::path& model_file,
                                    const std::vector<std::string>& sites)
     : model_(KinematicsOnlyModel(model)), data_(mj_makeData(model_.get())) {
-  if (model->nq != model->nv) {
-    throw ModelError(fmt::format("{}: nq = {} != nv = {}: only hinge/slide joints are supported here",
-                                 model_file.string(), model->nq, model->nv));
-  }
   for (const auto& name : sites) {
     const int sid = RequireId(model, model_file, mjOBJ_SITE, name);
     int gyro = -1, acc = -1;
@@ -57,9 +53,11 @@ KinematicSensors::KinematicSensors(const mjModel* model, const std::filesystem::
       if (model->sensor_type[s] == mjSENS_GYRO) gyro = model->sensor_adr[s];
       if (model->sensor_type[s] == mjSENS_ACCELEROMETER) acc = model->sensor_adr[s];
     }
+    // A site without both sensors gets its signals from MuJoCo's object velocity and acceleration, the
+    // functions its gyro and accelerometer sensors evaluate (tests/simgen/rig_test.cc compares the two).
     if (gyro < 0 || acc < 0) {
-      throw ModelError(fmt::format("{}: site '{}' needs a <gyro> and an <accelerometer> sensor",
-                                   model_file.string(), name));
+      gyro = acc = -1;
+      derive_signals_ = true;
     }
     site_ids_.push_back(sid);
     gyro_adr_.push_back(gyro);
@@ -70,9 +68,8 @@ KinematicSensors::KinematicSensors(const mjModel* model, const std::filesystem::
 void KinematicSensors::Evaluate(const double* qpos, const double* qvel, const double* qacc) {
   mjData* d = data_.get();
   const mjModel* m = model_.get();
-  const int n = m->nv;
-  for (int i = 0; i < n; ++i) {
-    d->qpos[i] = qpos[i];
+  for (int i = 0; i < m->nq; ++i) d->qpos[i] = qpos[i];
+  for (int i = 0; i < m->nv; ++i) {
     d->qvel[i] = qvel[i];
     d->qacc[i] = qacc[i];
   }
@@ -81,6 +78,9 @@ void KinematicSensors::Evaluate(const double* qpos, const double* qvel, const do
   mj_comVel(m, d);
   mj_sensorVel(m, d);
   mj_sensorAcc(m, d);
+  // cacc (body accelerations, gravity included) for the sites without sensors; mj_sensorAcc computes it only
+  // for a model that has acceleration sensors.
+  if (derive_signals_) mj_rnePostConstraint(m, d);
 }
 
 SiteState KinematicSensors::Site(std::size_t i) const {
@@ -93,6 +93,15 @@ SiteState KinematicSensors::Site(std::size_t i) const {
     for (int c = 0; c < 3; ++c) R_WS(r, c) = d->site_xmat[9 * sid + 3 * r + c];
   }
   s.q_WS = rfu::QuatFromMatrix(R_WS);
+  if (gyro_adr_[i] < 0) {
+    // [angular; linear] in the site frame; the linear acceleration is the specific force (cacc carries -g).
+    mjtNum vel[6], acc[6];
+    mj_objectVelocity(model_.get(), d, mjOBJ_SITE, sid, vel, 1);
+    mj_objectAcceleration(model_.get(), d, mjOBJ_SITE, sid, acc, 1);
+    s.gyr = rfu::Vec3(vel[0], vel[1], vel[2]);
+    s.acc = rfu::Vec3(acc[3], acc[4], acc[5]);
+    return s;
+  }
   const double* g = d->sensordata + gyro_adr_[i];
   const double* a = d->sensordata + acc_adr_[i];
   s.gyr = rfu::Vec3(g[0], g[1], g[2]);

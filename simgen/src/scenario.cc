@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "rfu/filter.h"
+#include "simgen/mujoco_model.h"
+#include "simgen/rig_motion.h"
 #include "rfu/units.h"
 #include "rfulab/version.h"
 
@@ -371,6 +373,149 @@ void CheckQuotedScalarsClosed(const YAML::Node& node, std::string_view text, con
   }
 }
 
+
+// A name that becomes part of a file or column name: not empty, no separators, spaces or control characters.
+bool PlainName(const std::string& n) {
+  if (n.empty() || n == "." || n == "..") return false;
+  return std::none_of(n.begin(), n.end(), [](char ch) {
+    const auto u = static_cast<unsigned char>(ch);
+    return ch == '/' || ch == '\\' || ch == ',' || ch == ' ' || u < 0x20 || u == 0x7f;
+  });
+}
+
+std::string PlainString(Fields& f, const std::string& key, const std::string& def, bool required) {
+  if (required && !f.Has(key)) f.Fail(f.Path(key), "", "missing");
+  const std::string v = f.String(key, def);
+  if (!PlainName(v)) f.Fail(f.Path(key), v, "must be a plain name (no spaces, commas, slashes or control characters)");
+  return v;
+}
+
+std::string Names(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& n : v) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// kind: rig. The model is loaded here, so that a site or joint that does not exist is reported with the
+// scenario's field; the motion file is read (and checked against the model's joints) here too.
+void ReadRig(Fields& top, Scenario& s) {
+  MjModelPtr model;
+  try {
+    model = LoadModel(s.model);
+  } catch (const ModelError& e) {
+    top.Fail("model", s.model.string(), e.what());
+  }
+  const mjModel* m = model.get();
+  std::vector<std::string> sites;
+  for (int i = 0; i < m->nsite; ++i) {
+    const char* n = mj_id2name(m, mjOBJ_SITE, i);
+    if (n) sites.push_back(n);
+  }
+  std::vector<std::string> imu_names;
+  for (Fields f : top.Items("imus")) {
+    RigImu imu;
+    imu.name = PlainString(f, "name", "", true);
+    imu.site = f.String("site", imu.name);
+    if (std::find(imu_names.begin(), imu_names.end(), imu.name) != imu_names.end()) {
+      f.Fail(f.Path("name"), imu.name, "appears twice");
+    }
+    if (imu.name.rfind("truth_", 0) == 0 || imu.name == "angles" || imu.name == "phases" || imu.name == "encoders") {
+      f.Fail(f.Path("name"), imu.name, "is the name of another file of a trial");
+    }
+    if (mj_name2id(m, mjOBJ_SITE, imu.site.c_str()) < 0) {
+      f.Fail(f.Path("site"), imu.site, fmt::format("no site of that name in {} (sites: {})", s.model.filename().string(),
+                                                   sites.empty() ? "none" : Names(sites)));
+    }
+    f.Finish();
+    imu_names.push_back(imu.name);
+    s.rig.imus.push_back(imu);
+  }
+  if (s.rig.imus.empty()) top.Fail("imus", "", "missing: a rig needs at least one IMU ({name, site})");
+  {
+    Fields f = top.Sub("motion");
+    if (!f.Has("file")) f.Fail(f.Path("file"), "", "missing: the motion CSV (t_s, then one column per joint)");
+    const std::string file = f.String("file", "");
+    const fs::path p(file);
+    s.rig.motion_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
+    std::error_code ec;
+    if (!fs::is_regular_file(s.rig.motion_file, ec)) f.Fail(f.Path("file"), file, "file does not exist");
+    f.Finish();
+    const RigMotion motion(s.rig.motion_file, m, s.model);
+    if (!top.Has("duration_s")) {
+      s.duration_s = motion.duration_s();
+    } else if (s.duration_s > motion.duration_s() + 1e-9) {
+      top.Fail("duration_s", fmt::format("{}", s.duration_s),
+               fmt::format("exceeds the motion's length ({} s in {})", motion.duration_s(),
+                           s.rig.motion_file.filename().string()));
+    }
+  }
+  std::vector<std::string> joints;
+  for (Fields f : top.Items("pairs")) {
+    RigPair pair;
+    pair.joint = PlainString(f, "joint", "", true);
+    if (std::find(joints.begin(), joints.end(), pair.joint) != joints.end()) f.Fail(f.Path("joint"), pair.joint, "appears twice");
+    for (auto [key, member] : {std::pair{"proximal", &pair.proximal}, std::pair{"distal", &pair.distal}}) {
+      if (!f.Has(key)) f.Fail(f.Path(key), "", "missing (an IMU name)");
+      *member = f.String(key, "");
+      if (std::find(imu_names.begin(), imu_names.end(), *member) == imu_names.end()) {
+        f.Fail(f.Path(key), *member, fmt::format("names no IMU of the rig (imus: {})", Names(imu_names)));
+      }
+    }
+    if (pair.proximal == pair.distal) f.Fail(f.Path("distal"), pair.distal, "is the proximal IMU too");
+    const std::string seq = f.String("sequence", "ZXY");
+    if (!rfu::ParseCardanSequence(seq, &pair.sequence)) {
+      f.Fail(f.Path("sequence"), seq, fmt::format("must be one of: {}", rfu::CardanSequenceNames()));
+    }
+    if (const YAML::Node n = f.Get("axis_names")) {
+      if (!n.IsSequence() || n.size() != 3) f.Fail(f.Path("axis_names"), "", "must be a list of 3 names");
+      for (std::size_t i = 0; i < 3; ++i) {
+        const std::string where = fmt::format("{}[{}]", f.Path("axis_names"), i);
+        if (!n[i].IsScalar() || !PlainName(n[i].Scalar()) || !dataset::ValidUtf8(n[i].Scalar())) {
+          f.Fail(where, n[i].IsScalar() ? n[i].Scalar() : "", "must be a plain name");
+        }
+        pair.axis_names[i] = n[i].Scalar();
+        for (std::size_t k = 0; k < i; ++k) {
+          if (pair.axis_names[k] == pair.axis_names[i]) f.Fail(where, pair.axis_names[i], "appears twice");
+        }
+      }
+    }
+    const rfu::Vec3 signs = f.Vector("signs", rfu::Vec3::Ones(), -1.0, 1.0);
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(signs[i]) != 1.0) f.Fail(fmt::format("{}[{}]", f.Path("signs"), i), fmt::format("{}", signs[i]), "must be 1 or -1");
+      pair.signs[static_cast<std::size_t>(i)] = signs[i];
+    }
+    f.Finish();
+    joints.push_back(pair.joint);
+    s.rig.pairs.push_back(pair);
+  }
+  std::vector<std::string> labels;
+  for (Fields f : top.Items("phases")) {
+    RigPhase ph;
+    ph.label = PlainString(f, "phase", "", true);
+    ph.t_start_s = f.Number("t_start_s", 0.0, 0.0, s.duration_s);
+    ph.t_end_s = f.Number("t_end_s", s.duration_s, 0.0, s.duration_s);
+    if (!(ph.t_end_s > ph.t_start_s)) f.Fail(f.Path("t_end_s"), fmt::format("{}", ph.t_end_s), "must be after t_start_s");
+    f.Finish();
+    labels.push_back(ph.label);
+    s.rig.phases.push_back(ph);
+  }
+  if (const YAML::Node n = top.Get("score_phases")) {
+    if (!n.IsSequence()) top.Fail("score_phases", "", "must be a list of phase labels");
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string v = n[i].IsScalar() ? n[i].Scalar() : "";
+      if (std::find(labels.begin(), labels.end(), v) == labels.end()) {
+        top.Fail(fmt::format("score_phases[{}]", i), v,
+                 fmt::format("names no phase of the scenario (phases: {})", labels.empty() ? "none" : Names(labels)));
+      }
+      s.rig.score_phases.push_back(v);
+    }
+  }
+  for (const auto& a : s.imu.attached) {
+    if (std::find(imu_names.begin(), imu_names.end(), a.imu) == imu_names.end()) {
+      top.Fail("imu.attached." + a.imu, "", fmt::format("no such IMU (the rig has {})", Names(imu_names)));
+    }
+  }
+}
 }  // namespace
 
 YAML::Node LoadYamlFile(const fs::path& file) {
@@ -406,8 +551,10 @@ Scenario LoadScenario(const fs::path& file) {
   s.file = file;
   Fields top(root, file, "");
   s.name = top.String("name", file.stem().string());
-  s.kind = top.String("kind", "gimbal", {"gimbal", "walking"});
+  s.kind = top.String("kind", "gimbal", {"gimbal", "walking", "rig"});
   const bool walking = s.kind == "walking";
+  const bool rig = s.kind == "rig";
+  if (rig && !top.Has("model")) top.Fail("model", "", "missing: a rig names its MJCF file (relative to the scenario)");
   const std::string model = top.String("model", walking ? "lower_limb" : "gimbal");
   // A bare name is a shipped model (models/<name>.xml); anything else is a path relative to the scenario
   // (checked when the model is loaded, where MuJoCo's message names the file).
@@ -425,8 +572,8 @@ Scenario LoadScenario(const fs::path& file) {
   s.seed = static_cast<std::uint64_t>(top.Integer("seed", 1, 0, (1LL << 62)));
   s.trials = static_cast<int>(top.Integer("trials", 5, 1, 10000));
   // Gimbal: the trial length; walking: the length of the walking phase (the protocol adds the calibrations).
-  s.duration_s = top.Number("duration_s", walking ? 180.0 : 120.0, 1.0, 86400.0);
-  s.subjects = static_cast<int>(top.Integer("subjects", 10, 1, 10000));
+  s.duration_s = top.Number("duration_s", walking ? 180.0 : 120.0, rig ? 1e-3 : 1.0, 86400.0);
+  if (!rig) s.subjects = static_cast<int>(top.Integer("subjects", 10, 1, 10000));
   if (walking) {
     Fields w = top.Sub("walking");
     auto& p = s.walking;
@@ -477,7 +624,7 @@ Scenario LoadScenario(const fs::path& file) {
     }
     f.Finish();
   }
-  {
+  if (!rig) {
     Fields f = top.Sub("encoders");
     s.encoders.rate_hz = f.Number("rate_hz", 500.0, 1.0, 100000.0);
     s.encoders.resolution_bits = static_cast<int>(f.Integer("resolution_bits", 14, 1, 32));
@@ -511,7 +658,9 @@ Scenario LoadScenario(const fs::path& file) {
     }
     f.Finish();
   }
-  {
+  if (rig) {
+    ReadRig(top, s);
+  } else {
     Fields f = top.Sub("motion");
     ManualMotionParams d1, d2, d3;
     d1.amplitude_deg = 15.0;
@@ -537,7 +686,7 @@ Scenario LoadScenario(const fs::path& file) {
     f.Finish();
   }
   top.Finish();
-  if (!walking && s.analysis.subset_s > s.duration_s) {
+  if (!walking && !rig && s.analysis.subset_s > s.duration_s) {
     top.Fail("analysis.subset_s", fmt::format("{}", s.analysis.subset_s), "must not exceed duration_s");
   }
   return s;
@@ -613,6 +762,21 @@ nlohmann::json Scenario::ToJson() const {
           {"mag_dip_tolerance_deg", analysis.complementary.mag_dip_tolerance_deg}}}}},
   };  // Written only when it differs from the IMU's period (the default), so datasets without it keep their bytes.
   if (imu.mag_sample_period_ms != imu.sample_period_ms) j["imu"]["mag_sample_period_ms"] = imu.mag_sample_period_ms;
+  if (kind == "rig") {
+    for (const char* other : {"encoders", "motion", "subjects", "walking"}) j.erase(other);
+    nlohmann::json imus = nlohmann::json::array(), pairs = nlohmann::json::array(), phases = nlohmann::json::array();
+    for (const auto& i : rig.imus) imus.push_back({{"name", i.name}, {"site", i.site}});
+    for (const auto& p : rig.pairs) {
+      pairs.push_back({{"joint", p.joint}, {"proximal", p.proximal}, {"distal", p.distal},
+                       {"sequence", p.sequence.Name()}, {"axis_names", p.axis_names}, {"signs", p.signs}});
+    }
+    for (const auto& p : rig.phases) phases.push_back({{"phase", p.label}, {"t_start_s", p.t_start_s}, {"t_end_s", p.t_end_s}});
+    j["imus"] = imus;
+    j["motion"] = {{"file", rig.motion_file.filename().string()}};
+    j["pairs"] = pairs;
+    j["phases"] = phases;
+    j["score_phases"] = rig.score_phases;
+  }
   return j;
 
 }

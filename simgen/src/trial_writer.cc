@@ -72,8 +72,8 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir, TableOu
   angle_cols.insert(angle_cols.end(), spec.angle_columns.begin(), spec.angle_columns.end());
   const std::unique_ptr<TableSink> angles = tables.Open(trial_dir / "angles.csv", angle_cols);
 
-  const auto nv = static_cast<std::size_t>(m->nv);
-  std::vector<double> q(nv, 0.0), qd(nv, 0.0), qdd(nv, 0.0);
+  const auto nq = static_cast<std::size_t>(m->nq), nv = static_cast<std::size_t>(m->nv);
+  std::vector<double> q(nq, 0.0), qd(nv, 0.0), qdd(nv, 0.0);
   std::vector<double> angle_row(angle_cols.size(), 0.0);
   // The state and MuJoCo's stages are pure functions of the instant: IMUs that sample at the same instant (no
   // clock error or jitter) share one evaluation, and so does the angles row at the nominal time. The instant is

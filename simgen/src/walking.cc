@@ -228,37 +228,24 @@ MotFile::MotFile(const fs::path& path) : path_(path) {
     }
   }
   if (cols[0].size() < 4) throw ScenarioError(fmt::format("{}: needs at least 4 rows, has {}", path.string(), cols[0].size()));
-  t_ = cols[0];
-  const double t0 = t_.front();
-  for (auto& t : t_) t -= t0;
-  const std::size_t n = t_.size();
+  std::vector<double> t = cols[0];
+  const double t0 = t.front();
+  for (auto& v : t) v -= t0;
+  auto splines = std::make_shared<SampledMotion>(std::move(t));
   for (std::size_t c = 0; c < columns_.size(); ++c) {
-    Spline s;
-    s.y = cols[c];
+    std::vector<double> y = cols[c];
     const std::string& name = columns_[c];
     const bool translation = name.size() > 3 && name[name.size() - 3] == '_' && name[name.size() - 2] == 't' &&
                              (name.back() == 'x' || name.back() == 'y' || name.back() == 'z');
     if (degrees && !translation && c > 0) {
-      for (auto& v : s.y) v = DegToRad(v);
+      for (auto& v : y) v = DegToRad(v);
     }
-    // Natural cubic spline: second derivatives m with m_0 = m_{n-1} = 0 (tridiagonal solve).
-    s.m.assign(n, 0.0);
-    std::vector<double> cp(n, 0.0), dp(n, 0.0);
-    for (std::size_t i = 1; i + 1 < n; ++i) {
-      const double h0 = t_[i] - t_[i - 1], h1 = t_[i + 1] - t_[i];
-      const double a = h0, b = 2 * (h0 + h1), cc = h1;
-      const double d = 6 * ((s.y[i + 1] - s.y[i]) / h1 - (s.y[i] - s.y[i - 1]) / h0);
-      const double denom = b - a * cp[i - 1];
-      cp[i] = cc / denom;
-      dp[i] = (d - a * dp[i - 1]) / denom;
-    }
-    for (std::size_t i = n - 2; i >= 1; --i) {
-      s.m[i] = dp[i] - cp[i] * s.m[i + 1];
-      if (i == 1) break;
-    }
-    splines_.push_back(std::move(s));
+    splines->AddCubic(std::move(y));
   }
+  splines_ = std::move(splines);
 }
+
+double MotFile::duration_s() const { return splines_->duration_s(); }
 
 bool MotFile::Has(const std::string& column) const {
   return std::find(columns_.begin(), columns_.end(), column) != columns_.end();
@@ -267,18 +254,7 @@ bool MotFile::Has(const std::string& column) const {
 Kin1 MotFile::Eval(const std::string& column, double t) const {
   const auto it = std::find(columns_.begin(), columns_.end(), column);
   if (it == columns_.end()) return {};
-  const Spline& s = splines_[static_cast<std::size_t>(it - columns_.begin())];
-  t = std::clamp(t, t_.front(), t_.back());
-  std::size_t i = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin());
-  i = std::clamp<std::size_t>(i, 1, t_.size() - 1);
-  const double h = t_[i] - t_[i - 1];
-  const double A = (t_[i] - t) / h, B = (t - t_[i - 1]) / h;
-  const double y0 = s.y[i - 1], y1 = s.y[i], m0 = s.m[i - 1], m1 = s.m[i];
-  Kin1 k;
-  k.q = A * y0 + B * y1 + ((A * A * A - A) * m0 + (B * B * B - B) * m1) * h * h / 6;
-  k.qd = (y1 - y0) / h + (-(3 * A * A - 1) * m0 + (3 * B * B - 1) * m1) * h / 6;
-  k.qdd = A * m0 + B * m1;
-  return k;
+  return splines_->Eval(static_cast<std::size_t>(it - columns_.begin()), t);
 }
 
 // ---------------------------------------------------------------------------------------------------------

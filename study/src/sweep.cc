@@ -182,6 +182,11 @@ JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) 
         root["model"] = (base_dir / m).lexically_normal().string();
       }
     }
+    if (c["kind"] && c["kind"].IsScalar() && c["kind"].Scalar() == "rig" && c["motion"] && c["motion"].IsMap() &&
+        c["motion"]["file"] && c["motion"]["file"].IsScalar()) {
+      const std::string m = c["motion"]["file"].Scalar();
+      if (!m.empty() && !fs::path(m).is_absolute()) root["motion"]["file"] = (base_dir / m).lexically_normal().string();
+    }
     if (c["walking"] && c["walking"].IsMap() && c["walking"]["motion_file"] && c["walking"]["motion_file"].IsScalar()) {
       const std::string m = c["walking"]["motion_file"].Scalar();
       if (!m.empty() && !fs::path(m).is_absolute()) root["walking"]["motion_file"] = (base_dir / m).lexically_normal().string();
@@ -239,8 +244,8 @@ JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) 
   } catch (const ScenarioError& e) {
     throw ScenarioError(fmt::format("{}: job {} ({}): {}", spec.file.string(), job.id, JobParams(spec, job), e.what()));
   }
-  if (js.scenario.kind != "walking") {
-    fail("base", spec.base.string(), fmt::format("kind '{}': sweeps run walking scenarios", js.scenario.kind));
+  if (js.scenario.kind != "walking" && js.scenario.kind != "rig") {
+    fail("base", spec.base.string(), fmt::format("kind '{}': sweeps run walking and rig scenarios", js.scenario.kind));
   }
   if (js.filter.empty()) js.filter = js.scenario.analysis.filter;
   return js;

@@ -376,3 +376,72 @@ TEST(JointAngles, GimbalLockFlagPassesThrough) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------------------
+// Every Tait-Bryan sequence (rig joints name theirs)
+// ---------------------------------------------------------------------------------------------------------
+
+Mat3 Elementary(int axis, double a) { return axis == 0 ? Rx(a) : axis == 1 ? Ry(a) : Rz(a); }
+
+TEST(CardanSequence, ParsesTheSixNamesAndRefusesOthers) {
+  for (const char* name : {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"}) {
+    rfu::CardanSequence s;
+    ASSERT_TRUE(rfu::ParseCardanSequence(name, &s)) << name;
+    EXPECT_EQ(s.Name(), name);
+  }
+  for (const char* bad : {"ZXZ", "XYX", "zxy", "ZX", "ZXYZ", "ABC", ""}) {
+    rfu::CardanSequence s;
+    EXPECT_FALSE(rfu::ParseCardanSequence(bad, &s)) << bad;
+  }
+}
+
+TEST(CardanSequence, EveryOrderMatchesTextbookMatricesAndRoundTrips) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-kPi, kPi), mid(-Deg(85), Deg(85));
+  for (const char* name : {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"}) {
+    rfu::CardanSequence s;
+    ASSERT_TRUE(rfu::ParseCardanSequence(name, &s));
+    for (int i = 0; i < 200; ++i) {
+      const double a = u(rng), b = mid(rng), c = u(rng);
+      const Mat3 expected = Elementary(s.axes[0], a) * Elementary(s.axes[1], b) * Elementary(s.axes[2], c);
+      const Quat q = rfu::QuatFromCardan(s, a, b, c);
+      ASSERT_TRUE(MatNear(q.toRotationMatrix(), expected, kMatrixTol)) << name;
+      const Cardan got = rfu::CardanDecompose(s, q);
+      ExpectAnglesNear(got, a, b, c, kAngleTol);
+      EXPECT_FALSE(got.gimbal_lock);
+      // -q is the same rotation.
+      ExpectAnglesNear(rfu::CardanDecompose(s, Quat(-q.coeffs())), a, b, c, kAngleTol);
+    }
+  }
+}
+
+TEST(CardanSequence, AgreesWithTheDedicatedZxyAndXyz) {
+  std::mt19937_64 rng(24);
+  rfu::CardanSequence zxy, xyz;
+  ASSERT_TRUE(rfu::ParseCardanSequence("ZXY", &zxy));
+  ASSERT_TRUE(rfu::ParseCardanSequence("XYZ", &xyz));
+  for (int i = 0; i < 100; ++i) {
+    const Quat q = Quat::UnitRandom();
+    const Cardan a = rfu::CardanDecompose(zxy, q), b = rfu::CardanZXY(q);
+    EXPECT_EQ(a.a1_rad, b.a1_rad);
+    EXPECT_EQ(a.a2_rad, b.a2_rad);
+    EXPECT_EQ(a.a3_rad, b.a3_rad);
+    const Cardan c = rfu::CardanDecompose(xyz, q), d = rfu::CardanXYZ(q);
+    EXPECT_EQ(c.a1_rad, d.a1_rad);
+    EXPECT_EQ(c.a3_rad, d.a3_rad);
+  }
+}
+
+TEST(CardanSequence, GimbalLockOfEveryOrderRebuildsTheRotation) {
+  for (const char* name : {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"}) {
+    rfu::CardanSequence s;
+    ASSERT_TRUE(rfu::ParseCardanSequence(name, &s));
+    for (const double b : {Deg(90), -Deg(90)}) {
+      const Quat q = rfu::QuatFromCardan(s, Deg(30), b, Deg(-20));
+      const Cardan got = rfu::CardanDecompose(s, q);
+      EXPECT_TRUE(got.gimbal_lock) << name;
+      EXPECT_EQ(got.a3_rad, 0.0);
+      EXPECT_TRUE(SameRotation(rfu::QuatFromCardan(s, got.a1_rad, got.a2_rad, got.a3_rad), q, kRotTol)) << name;
+    }
+  }
+}

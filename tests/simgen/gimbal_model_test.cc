@@ -156,19 +156,26 @@ TEST(GimbalModelLoad, MissingAndBrokenModelsNameTheFile) {
   }
 }
 
-TEST(GimbalModelLoad, SiteWithoutSensorsIsRejected) {
+// A site without sensors is read through mj_objectVelocity / mj_objectAcceleration (rig models need no
+// <sensor> block; tests/simgen/rig_test.cc checks those signals against finite differences and MuJoCo's
+// sensors); a site that does not exist is still refused by name.
+TEST(GimbalModelLoad, SiteWithoutSensorsGetsItsSignalsAndAMissingSiteIsRejected) {
   rfutest::TempDir dir;
   std::ofstream(dir / "m.xml") << "<mujoco><worldbody><body><joint type='hinge'/><geom type='sphere' size='0.1'/>"
                                   "<site name='imu1'/></body></worldbody></mujoco>";
   const auto m = simgen::LoadModel(dir / "m.xml");
+  simgen::KinematicSensors ks(m.get(), dir / "m.xml", {"imu1"});
+  const double q = 0.3, qd = 0.0, qdd = 0.0;
+  ks.Evaluate(&q, &qd, &qdd);
+  // At rest the specific force is -g seen in the site frame: |a| = 9.81 (MuJoCo's default gravity).
+  EXPECT_NEAR(ks.Site(0).acc.norm(), 9.81, 1e-12);
+  EXPECT_NEAR(ks.Site(0).gyr.norm(), 0.0, 1e-15);
   try {
-    simgen::KinematicSensors ks(m.get(), dir / "m.xml", {"imu1"});
+    simgen::KinematicSensors bad(m.get(), dir / "m.xml", {"imu9"});
     FAIL() << "no exception";
   } catch (const simgen::ModelError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("imu1"));
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("gyro"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("imu9"));
   }
-  EXPECT_THROW(simgen::KinematicSensors(m.get(), dir / "m.xml", {"imu9"}), simgen::ModelError);
 }
 
 }  // namespace

@@ -211,7 +211,7 @@ TEST(Scenario, AMissingShippedModelIsNamedByItsField) {
   rfutest::TempDir dir;
   const std::string msg = ErrorOf(Write(dir, "model: gimbl\n"));
   EXPECT_THAT(msg, HasSubstr("field 'model': value 'gimbl': no such shipped model"));
-  EXPECT_THAT(msg, HasSubstr("shipped: gimbal, lower_limb"));
+  EXPECT_THAT(msg, HasSubstr("shipped: arm, gimbal, lower_limb"));
 }
 
 TEST(Scenario, ControlCharactersInValuesAreEscaped) {

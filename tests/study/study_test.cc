@@ -5,6 +5,7 @@
 
 #include "dataset/dataset.h"
 #include "dataset/imu_csv.h"
+#include "rfulab/version.h"
 #include "simgen/generate.h"
 #include "simgen/scenario.h"
 #include "study/study.h"
@@ -102,3 +103,38 @@ TEST(MagnetometerRate, AQuarterRateMagnetometerWritesNanRowsAndTheStudyRunsOnIt)
 }
 
 }  // namespace
+
+// A rig: a copy of the shipped arm scenario whose relative paths (the model, the motion) live elsewhere.
+std::string ArmRig(double duration_s) {
+  const fs::path shipped = fs::path(rfulab::kModelsDir).parent_path() / "simgen" / "scenarios";
+  std::string text = rfutest::ReadFile(shipped / "arm_rig.yaml");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("model: ../../models/arm.xml", "model: " + (fs::path(rfulab::kModelsDir) / "arm.xml").string());
+  replace("file: arm_motion.csv", "file: " + (shipped / "arm_motion.csv").string());
+  replace("trials: 2", "trials: 2\nduration_s: " + std::to_string(duration_s));
+  replace("{phase: activities, t_start_s: 6, t_end_s: 30}", "{phase: activities, t_start_s: 6, t_end_s: 9}");
+  return text;
+}
+
+TEST(RigStudy, Table1OverTheRigsPairsWithTheMethodsThatNeedAHingeLeftOutOfTheOthers) {
+  rfutest::TempDir dir;
+  rfutest::WriteFile(dir / "arm.yaml", ArmRig(9.0));
+  const simgen::Scenario sc = simgen::LoadScenario(dir / "arm.yaml");
+  study::StudyOptions o;
+  o.figures = false;
+  const std::string text = study::RunStudy(sc, dir / "r", o);
+  EXPECT_THAT(text, HasSubstr("| wrist pronation |"));
+  EXPECT_THAT(text, HasSubstr("| shoulder abduction |"));
+  EXPECT_THAT(text, HasSubstr("not run"));
+  for (const char* f : {"rmse.csv", "table1.csv", "table1.md", "anova.csv", "dispersion.csv", "report.md"}) {
+    EXPECT_TRUE(fs::exists(dir / "r" / f)) << f;
+  }
+  const std::string table1 = rfutest::ReadFile(dir / "r" / "table1.csv");
+  EXPECT_THAT(table1, HasSubstr("elbow,flexion,yi2021,"));
+  EXPECT_EQ(table1.find("shoulder,flexion,yi2021,"), std::string::npos);
+  EXPECT_THAT(rfutest::ReadFile(dir / "r" / "report.md"), HasSubstr("--alignment truth"));
+}

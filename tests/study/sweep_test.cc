@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dataset/dataset.h"
+#include "rfulab/version.h"
 #include "simgen/scenario.h"
 #include "study/sweep.h"
 #include "test_util.h"
@@ -166,6 +167,32 @@ TEST_F(SweepTest, BadSweepFilesGiveOneLineErrorsNamingFieldAndValue) {
       EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
     }
   }
+}
+
+// A rig base scenario: its motion file is relative to it (the job's copy lives elsewhere), the hinge methods
+// run on the elbow only, and each job's rows name the rig's joints and axes.
+TEST_F(SweepTest, RunsRigScenarios) {
+  const fs::path shipped = fs::path(rfulab::kModelsDir).parent_path() / "simgen" / "scenarios";
+  fs::create_directories(dir_ / "rig");
+  fs::copy_file(shipped / "arm_motion.csv", dir_ / "rig" / "motion.csv");
+  rfutest::WriteFile(dir_ / "rig" / "arm.yaml",
+                     "kind: rig\nmodel: " + (fs::path(rfulab::kModelsDir) / "arm.xml").string() +
+                         "\ntrials: 1\nduration_s: 6\nmotion: {file: motion.csv}\n"
+                         "imus:\n  - {name: upper, site: imu_upper}\n  - {name: fore, site: imu_fore}\n"
+                         "  - {name: hand, site: imu_hand}\n"
+                         "pairs:\n  - {joint: elbow, proximal: upper, distal: fore}\n"
+                         "  - {joint: wrist, proximal: fore, distal: hand, sequence: YZX,"
+                         " axis_names: [pronation, flexion, deviation]}\n");
+  rfutest::WriteFile(dir_ / "rig.yaml", "name: r\nbase: rig/arm.yaml\nseeds: 1\nmethods: [none, joint_axis]\n"
+                                        "axes:\n  - {key: imu.preset, values: [ideal, xsens_mtw]}\n");
+  const study::SweepSpec s = study::LoadSweep(dir_ / "rig.yaml");
+  const auto r = study::RunSweep(s, dir_ / "out", Quiet());
+  EXPECT_TRUE(r.merged);
+  EXPECT_EQ(r.ran, 2);
+  const std::string results = rfutest::ReadFile(dir_ / "out" / "results.csv");
+  EXPECT_THAT(results, HasSubstr(",elbow,flexion,joint_axis,rmse_deg,"));
+  EXPECT_THAT(results, HasSubstr(",wrist,pronation,none,rmse_deg,"));
+  EXPECT_EQ(results.find(",wrist,pronation,joint_axis,"), std::string::npos);
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 // Output (docs/cli.md, "estimate"):
 //   <out>/manifest.json                     format "rfulab-estimates", version 1, dataset, filter, methods, trials
 //   <out>/<trial>/orientation_<imu>.csv     t_s, q_ES_qw, q_ES_qx, q_ES_qy, q_ES_qz
-//   <out>/<trial>/<pair>_<method>.csv       t_s, q_E1E2_qw..qz [, <joint>_flexion_deg, _adduction_deg, _rotation_deg]
+//   <out>/<trial>/<pair>_<method>.csv       t_s, q_E1E2_qw..qz [, <joint>_<axis>_deg x 3: flexion, adduction,
+//                                           rotation, or a rig pair's axis_names]; none for a hinge method on a
+//                                           rig joint that is not a hinge (summary status "not_hinge")
 //   <out>/<trial>/summary.json              joint axes, alignments (and their errors against the truth when the
 //                                           dataset has it), each method's status
 
@@ -20,8 +22,19 @@
 
 namespace eval {
 
+// How each IMU's mounting q_SB on its segment is found (docs/cli.md, "estimate").
+enum class Alignment {
+  kAuto,        // rig datasets: truth; others: functional where the dataset has the walking protocol
+  kTruth,       // the manifest's true mountings (simulation): isolates the filter and RFU errors
+  kFunctional,  // Palermo et al. 2014 from the static_pre and functional_pre phases (walking protocol)
+};
+const char* ToString(Alignment alignment);  // "auto", "truth", "functional"
+// Throws std::invalid_argument "--alignment: value '...'" for anything else.
+Alignment AlignmentFromName(const std::string& name);
+
 struct EstimateOptions {
   FilterConfig filter;
+  Alignment alignment = Alignment::kAuto;
   std::vector<std::string> methods = rfu::RfuMethodNames();
   rfu::RfuParams rfu;
   bool overwrite = false;

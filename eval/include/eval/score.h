@@ -1,7 +1,8 @@
 #pragma once
-// Scoring of `rfulab estimate` output against a simulated walking dataset's exact truth (docs/evaluation.md,
-// docs/cli.md "score"):
-//   rmse.csv              subject,trial,joint,axis,method,rmse_deg     over the walking phases
+// Scoring of `rfulab estimate` output against a simulated walking or rig dataset's exact truth
+// (docs/evaluation.md, docs/cli.md "score"):
+//   rmse.csv              subject,trial,joint,axis,method,rmse_deg     over the walking phases (a rig: its
+//                                                                      score_phases, or the whole trial)
 //   table1.csv            joint,axis,method,mean_deg,sd_deg,subjects   per-subject means over trials, then mean/SD
 //   table1.md             the paper's Table 1 form (mean +- SD over subjects)
 //   anova.csv             joint,axis,f,df_between,df_within,p,status,posthoc   one-way ANOVA across methods
@@ -72,9 +73,16 @@ struct DispersionRow {
   Dispersion dispersion;
 };
 
+struct SkippedMethod {
+  std::string joint, method, status;  // status: "not_hinge"
+};
+
 struct ScoreResult {
   std::vector<std::string> methods;  // as in the estimates, in order
   std::vector<std::string> joints;   // pairs with joint angles, in dataset order
+  std::vector<std::vector<std::string>> joint_axes;  // per joint: its three axis names (walking: kAxes)
+  std::string scored = "the walking phases";  // the samples scored, in words
+  std::vector<SkippedMethod> skipped;  // methods the estimates did not run on a joint
   std::vector<RmseRow> rmse;
   std::vector<CorrectionErrorRow> correction_error;
   std::vector<Table1Cell> table1;

@@ -14,6 +14,8 @@
 // angles rebuild the rotation to ~1e-15 rad and the middle angle is exact to an ulp (atan2 of the quaternion's
 // components, no asin); 1e-7 rad from the lock the first and third angles are still recovered to ~1e-9 rad.
 
+#include <string>
+
 #include "rfu/quat.h"
 
 namespace rfu {
@@ -32,6 +34,21 @@ Quat QuatFromCardanZXY(double a1_rad, double a2_rad, double a3_rad);
 // R = Rx(a1) Ry(a2) Rz(a3).
 Cardan CardanXYZ(const Quat& q);
 Quat QuatFromCardanXYZ(double a1_rad, double a2_rad, double a3_rad);
+
+// Any of the six Tait-Bryan (Cardan) sequences, intrinsic, named by its axes in order ("ZXY": R = Rz Rx Ry).
+// Cyclic sequences (XYZ, YZX, ZXY) and the others (XZY, YXZ, ZYX) share the closed form of CardanZXY; the
+// latter through the axis reflection that makes them cyclic. Same accuracy and gimbal-lock rule as above.
+struct CardanSequence {
+  int axes[3] = {2, 0, 1};  // 0 = X, 1 = Y, 2 = Z; all different
+  std::string Name() const;  // e.g. "ZXY"
+};
+// The sequence named `name` ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"; upper case); false if it is not one.
+bool ParseCardanSequence(const std::string& name, CardanSequence* out);
+// The six names, for messages.
+const char* CardanSequenceNames();
+// R = R_axes[0](a1) R_axes[1](a2) R_axes[2](a3).
+Cardan CardanDecompose(const CardanSequence& sequence, const Quat& q);
+Quat QuatFromCardan(const CardanSequence& sequence, double a1_rad, double a2_rad, double a3_rad);
 
 // Which joint of the right leg (segment frames: X anterior, Y superior, Z right/lateral).
 enum class Joint { kHip, kKnee, kAnkle };

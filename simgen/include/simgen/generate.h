@@ -22,7 +22,7 @@ struct GenerateOptions {
   TableOutput* tables = nullptr;
 };
 
-// Dispatches on scenario.kind ("gimbal", "walking").
+// Dispatches on scenario.kind ("gimbal", "walking", "rig").
 void GenerateDataset(const Scenario& scenario, const std::filesystem::path& out_dir, const GenerateOptions& options = {});
 
 using rfu::ParallelFor;

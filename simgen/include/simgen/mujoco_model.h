@@ -51,12 +51,14 @@ struct SiteState {
 // It works on its own KinematicsOnlyModel copy of the model (the values are the same).
 class KinematicSensors {
  public:
-  // `sites`: names of IMU sites, each with a gyro and an accelerometer sensor in the model.
+  // `sites`: names of IMU sites. A site with a <gyro> and an <accelerometer> sensor is read from them; one
+  // without gets the same quantities from mj_objectVelocity / mj_objectAcceleration (local frame).
   KinematicSensors(const mjModel* model, const std::filesystem::path& model_file,
                    const std::vector<std::string>& sites);
   // Scratch stack of the copy [mjtNums]: base + per element x (nv + nbody + nsensordata), at most the model's.
   static constexpr int kStackBase = 10000, kStackPerElement = 100;
-  // Sets the state and evaluates. Sizes must be model->nv (hinges only: nq == nv).
+  // Sets the state and evaluates: qpos of model->nq, qvel and qacc of model->nv (ball and free joints
+  // included: MuJoCo's qvel conventions, docs/scenarios.md "Rig").
   void Evaluate(const double* qpos, const double* qvel, const double* qacc);
   SiteState Site(std::size_t i) const;
   std::size_t num_sites() const { return site_ids_.size(); }
@@ -67,8 +69,9 @@ class KinematicSensors {
   MjModelPtr model_;  // the copy
   MjDataPtr data_;
   std::vector<int> site_ids_;
-  std::vector<int> gyro_adr_;
+  std::vector<int> gyro_adr_;  // -1: the site has no sensors
   std::vector<int> acc_adr_;
+  bool derive_signals_ = false;  // some site has no sensors: run mj_rnePostConstraint
 };
 
 // Id of a named element, or ModelError naming the file and element.

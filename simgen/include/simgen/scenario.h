@@ -2,6 +2,7 @@
 // Scenarios: what to simulate, read from YAML (docs/scenarios.md). Every field has a documented default;
 // unknown keys are rejected with the closest valid key; every value is range-checked.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 
 #include "dataset/error.h"
 #include "rfu/complementary_filter.h"
+#include "rfu/euler.h"
 #include "simgen/imu_error_model.h"
 #include "simgen/magnetic_field.h"
 #include "simgen/motion.h"
@@ -66,12 +68,40 @@ struct AnalysisScenario {
   double subset_s = 40.0;                // length of the subsets of the deviation analysis [s]
 };
 
+// kind: rig (docs/scenarios.md, "Rig"): any MJCF model, IMUs at its sites, motion from a CSV table.
+struct RigImu {
+  std::string name;  // file stem
+  std::string site;  // MJCF site; the IMU belongs to the body that holds it
+};
+
+// A joint whose angles are the distal IMU's body frame relative to the proximal IMU's body frame, decomposed in
+// `sequence` (intrinsic), each angle multiplied by its sign; truth columns <joint>_<axis_names[i]>_deg.
+struct RigPair {
+  std::string joint, proximal, distal;
+  rfu::CardanSequence sequence;  // ZXY by default
+  std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};
+  std::array<double, 3> signs = {1.0, 1.0, 1.0};
+};
+
+struct RigPhase {
+  std::string label;
+  double t_start_s = 0.0, t_end_s = 0.0;
+};
+
+struct RigScenario {
+  std::vector<RigImu> imus;
+  std::filesystem::path motion_file;  // resolved
+  std::vector<RigPair> pairs;
+  std::vector<RigPhase> phases;
+  std::vector<std::string> score_phases;  // empty: score the whole trial
+};
+
 struct Scenario {
   int subjects = 10;            // walking: population size
   WalkingParams walking;        // walking: protocol and gait
   std::filesystem::path file;   // where it was read from
   std::string name;
-  std::string kind = "gimbal";  // what is simulated: "gimbal" or "walking"
+  std::string kind = "gimbal";  // what is simulated: "gimbal", "walking" or "rig"
   std::filesystem::path model;  // resolved MJCF path
   std::uint64_t seed = 1;
   int trials = 5;
@@ -82,6 +112,7 @@ struct Scenario {
   FieldParams field;
   GimbalMotionScenario motion;
   AnalysisScenario analysis;
+  RigScenario rig;              // rig: IMUs, motion, pairs, phases
 
   // Everything resolved (defaults included), for the manifest.
   nlohmann::json ToJson() const;

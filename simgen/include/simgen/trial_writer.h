@@ -40,9 +40,9 @@ struct TrialSpec {
   // instant, when a magnetometer period has begun since row n - 1 (floor(n T / T_mag) grew; row 0 always);
   // the other rows' magnetometer columns are NaN, as a logger writes a slower magnetometer.
   double mag_period_s = 0.0;
-  // Joint state at time t (arrays of model->nv).
+  // Joint state at time t: qpos (model->nq), qvel and qacc (model->nv).
   std::function<void(double t, double* q, double* qd, double* qdd)> state;
-  // Ground-truth angle columns of angles.csv (besides t_s) and how to get them from qpos [deg].
+  // Ground-truth angle columns of angles.csv (besides t_s) and how to get them from qpos (model->nq) [deg].
   std::vector<std::string> angle_columns;
   std::function<void(const double* q, double* angles_deg)> angles;
 };

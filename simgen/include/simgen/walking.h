@@ -8,11 +8,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "rfu/quat.h"
 #include "simgen/motion.h"
+#include "simgen/sampled_motion.h"
 
 namespace simgen {
 
@@ -92,19 +94,15 @@ class MotFile {
  public:
   // Throws ScenarioError naming the file, line and column for malformed input.
   explicit MotFile(const std::filesystem::path& path);
-  double duration_s() const { return t_.back() - t_.front(); }
+  double duration_s() const;
   bool Has(const std::string& column) const;
   // Value and derivatives at t (seconds from the file's first row); SI (rad, m) whatever the file's unit.
   Kin1 Eval(const std::string& column, double t) const;
 
  private:
-  struct Spline {
-    std::vector<double> y, m;  // values and second derivatives at the knots
-  };
   std::filesystem::path path_;
-  std::vector<double> t_;
   std::vector<std::string> columns_;
-  std::vector<Spline> splines_;
+  std::shared_ptr<const SampledMotion> splines_;  // one column per file column (time included), in file order
 };
 
 struct GenerateOptions;

@@ -1,0 +1,31 @@
+#pragma once
+// kind: rig — any MJCF model driven by a motion table (simgen/rig_motion.h), IMUs at its sites,
+// joint angles of any body pairs (docs/scenarios.md, "Rig"), written as a dataset in format v1
+// (docs/dataset_format.md).
+
+#include <mujoco/mujoco.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "simgen/generate.h"
+#include "simgen/scenario.h"
+
+namespace simgen {
+
+// What lies between two bodies: the joints of the bodies from `distal` up to (not including)
+// `proximal`.
+struct JointPath {
+  bool connected = false;   // `proximal` is an ancestor of `distal` (or the same body)
+  std::vector<int> joints;  // joint ids, distal first
+  int dofs = 0;             // their degrees of freedom
+  bool hinge = false;       // exactly one hinge and nothing else: hinge-constraint methods apply
+};
+JointPath JointsBetween(const mjModel* m, int proximal_body, int distal_body);
+
+// Simulates every trial of a rig scenario into `out_dir` (staged, then moved into place).
+void GenerateRigDataset(const Scenario& scenario, const std::filesystem::path& out_dir,
+                        const GenerateOptions& options);
+
+}  // namespace simgen

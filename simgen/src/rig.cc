@@ -1,0 +1,180 @@
+#include "simgen/rig.h"
+
+#include <fmt/format.h>
+
+#include <map>
+#include <mutex>
+
+#include "dataset/dataset.h"
+#include "rfu/euler.h"
+#include "rfu/units.h"
+#include "simgen/mujoco_model.h"
+#include "simgen/rig_motion.h"
+#include "simgen/rng.h"
+#include "simgen/trial_writer.h"
+
+namespace simgen {
+namespace fs = std::filesystem;
+using rfu::Quat;
+using rfu::Vec3;
+
+JointPath JointsBetween(const mjModel* m, int proximal_body, int distal_body) {
+  JointPath p;
+  for (int b = distal_body; b >= 0; b = b == 0 ? -1 : m->body_parentid[b]) {
+    if (b == proximal_body) {
+      p.connected = true;
+      break;
+    }
+    for (int j = m->body_jntadr[b]; j >= 0 && j < m->body_jntadr[b] + m->body_jntnum[b]; ++j) {
+      p.joints.push_back(j);
+      const int t = m->jnt_type[j];
+      p.dofs += t == mjJNT_FREE ? 6 : t == mjJNT_BALL ? 3 : 1;
+    }
+  }
+  p.hinge = p.connected && p.joints.size() == 1 && m->jnt_type[p.joints.front()] == mjJNT_HINGE;
+  return p;
+}
+
+namespace {
+
+const char* JointTypeName(int t) {
+  return t == mjJNT_FREE ? "free" : t == mjJNT_BALL ? "ball" : t == mjJNT_SLIDE ? "slide" : "hinge";
+}
+
+Quat BodyQuat(const mjData* d, int body) {
+  return Quat(d->xquat[4 * body], d->xquat[4 * body + 1], d->xquat[4 * body + 2],
+              d->xquat[4 * body + 3]);
+}
+
+struct PairBodies {
+  int proximal, distal;
+};
+
+}  // namespace
+
+void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
+                        const GenerateOptions& options) {
+  const MjModelPtr model = LoadModel(sc.model);
+  const mjModel* m = model.get();
+  const RigMotion motion(sc.rig.motion_file, m, sc.model);
+  std::map<std::string, int> body_of;
+  nlohmann::json imus = nlohmann::json::array(), mountings = nlohmann::json::object();
+  for (const RigImu& imu : sc.rig.imus) {
+    const int sid = RequireId(m, sc.model, mjOBJ_SITE, imu.site);
+    const int body = m->site_bodyid[sid];
+    body_of[imu.name] = body;
+    const char* body_name = mj_id2name(m, mjOBJ_BODY, body);
+    const std::string segment = body_name ? body_name : fmt::format("body{}", body);
+    imus.push_back({{"name", imu.name}, {"site", imu.site}, {"body", segment}});
+    // The site's pose in its body is the true mounting: q_BS = site_quat (w, x, y, z).
+    const Quat q_BS(m->site_quat[4 * sid], m->site_quat[4 * sid + 1], m->site_quat[4 * sid + 2],
+                    m->site_quat[4 * sid + 3]);
+    mountings[imu.name] = {
+        {"segment", segment},
+        {"q_SB", QuatJson(q_BS.conjugate())},
+        {"p_BS_B_m",
+         Vec3Json(Vec3(m->site_pos[3 * sid], m->site_pos[3 * sid + 1], m->site_pos[3 * sid + 2]))}};
+  }
+  std::vector<PairBodies> bodies;
+  std::vector<std::string> angle_cols;
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const RigPair& p : sc.rig.pairs) {
+    const PairBodies pb{body_of.at(p.proximal), body_of.at(p.distal)};
+    bodies.push_back(pb);
+    const JointPath path = JointsBetween(m, pb.proximal, pb.distal);
+    nlohmann::json joints = nlohmann::json::array();
+    for (const int j : path.joints) {
+      const char* n = mj_id2name(m, mjOBJ_JOINT, j);
+      joints.push_back({{"name", n ? n : ""}, {"type", JointTypeName(m->jnt_type[j])}});
+    }
+    pairs.push_back({{"joint", p.joint},
+                     {"proximal", p.proximal},
+                     {"distal", p.distal},
+                     {"sequence", p.sequence.Name()},
+                     {"axis_names", p.axis_names},
+                     {"signs", p.signs},
+                     {"hinge", path.hinge},
+                     {"chain", path.connected ? "proximal_is_ancestor" : "not_a_chain"},
+                     {"joints_between", joints},
+                     {"dofs_between", path.dofs}});
+    for (const auto& a : p.axis_names) angle_cols.push_back(fmt::format("{}_{}_deg", p.joint, a));
+  }
+  dataset::StagedDir staged(out_dir, options.overwrite);
+  TableOutput& tables = options.tables ? *options.tables : CsvFiles();
+  const MagneticField field(sc.field);
+  std::vector<nlohmann::json> trial_json(static_cast<std::size_t>(sc.trials));
+  std::mutex progress_mutex;
+  int done = 0;
+  ParallelFor(sc.trials, options.jobs, [&](int k) {
+    const std::string id = fmt::format("trial{:02d}", k + 1);
+    const std::uint64_t trial_seed = DeriveSeed(sc.seed, id);
+    TrialSpec spec;
+    spec.model = m;
+    spec.model_file = sc.model;
+    spec.errors = sc.imu.errors;
+    spec.field = &field;
+    spec.duration_s = sc.duration_s;
+    spec.period_s = sc.imu.sample_period_ms * 1e-3;
+    spec.mag_period_s = sc.imu.mag_sample_period_ms * 1e-3;
+    for (const RigImu& ri : sc.rig.imus) {
+      TrialImu imu{ri.name, ri.site, DeriveSeed(sc.seed, "device/" + ri.name),
+                   DeriveSeed(trial_seed, "imu/" + ri.name), Vec3::Zero()};
+      for (const auto& a : sc.imu.attached) {
+        if (a.imu == ri.name) imu.attached_uT += a.FieldAtSensor_uT();
+      }
+      spec.imus.push_back(imu);
+    }
+    spec.state = [&](double t, double* q, double* qd, double* qdd) { motion.Eval(t, q, qd, qdd); };
+    // Truth angles from the body frames at the nominal instants (forward kinematics of its own).
+    const MjModelPtr kin = KinematicsOnlyModel(m);
+    const MjDataPtr data(mj_makeData(kin.get()));
+    spec.angle_columns = angle_cols;
+    spec.angles = [&](const double* q, double* out) {
+      mjData* d = data.get();
+      for (int i = 0; i < kin->nq; ++i) d->qpos[i] = q[i];
+      mj_kinematics(kin.get(), d);
+      std::size_t c = 0;
+      for (std::size_t i = 0; i < sc.rig.pairs.size(); ++i) {
+        const RigPair& p = sc.rig.pairs[i];
+        const Quat q_BpBd =
+            BodyQuat(d, bodies[i].proximal).conjugate() * BodyQuat(d, bodies[i].distal);
+        const rfu::Cardan a = rfu::CardanDecompose(p.sequence, q_BpBd);
+        out[c++] = p.signs[0] * rfu::RadToDeg(a.a1_rad);
+        out[c++] = p.signs[1] * rfu::RadToDeg(a.a2_rad);
+        out[c++] = p.signs[2] * rfu::RadToDeg(a.a3_rad);
+      }
+    };
+    const fs::path dir = staged.path() / "trials" / id;
+    const TrialOutput written = WriteTrial(spec, dir, tables);
+    std::vector<dataset::Phase> phases;
+    for (const auto& p : sc.rig.phases) phases.push_back({p.label, p.t_start_s, p.t_end_s});
+    dataset::WritePhases(dir / "phases.csv", phases);
+    trial_json[static_cast<std::size_t>(k)] = {{"id", id},
+                                               {"subject", "rig"},
+                                               {"index", k},
+                                               {"seed", trial_seed},
+                                               {"duration_s", sc.duration_s},
+                                               {"imu_samples", written.imu_samples},
+                                               {"imu_sample_period_s", spec.period_s},
+                                               {"devices", written.devices}};
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    if (options.progress) options.progress(done, sc.trials);
+  });
+  nlohmann::json manifest =
+      ManifestHeader(sc.ToJson(), sc.seed,
+                     "trial seed = DeriveSeed(scenario seed, trial id); device seed = "
+                     "DeriveSeed(scenario seed, device/<imu>); streams = DeriveSeed(trial "
+                     "seed, stream name)");
+  manifest["model"] = {
+      {"name", sc.model.stem().string()}, {"file", sc.model.filename().string()}, {"kind", "rig"}};
+  manifest["imus"] = imus;
+  manifest["pairs"] = pairs;
+  manifest["score_phases"] = sc.rig.score_phases;
+  manifest["subjects"] = nlohmann::json::array({{{"id", "rig"}, {"mountings", mountings}}});
+  manifest["trials"] = trial_json;
+  dataset::WriteJsonFile(staged.path() / "manifest.json", manifest);
+  staged.Commit();
+}
+
+}  // namespace simgen
