@@ -23,3 +23,9 @@ endforeach()
 # relative Markdown link and anchor exists (tests/docs/check_references.py; Debian's python3, standard library).
 add_test(NAME docs.references
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py ${PROJECT_SOURCE_DIR})
+
+# The Python example that scores an algorithm of its own through the documented estimates layout
+# (examples/score_your_algorithm.py; Debian's python3 with numpy).
+add_test(NAME examples.score_your_algorithm
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_score_example.py $<TARGET_FILE:rfulab>
+                 ${PROJECT_SOURCE_DIR})

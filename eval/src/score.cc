@@ -92,6 +92,7 @@ struct TrialScore {
   // per pair index, per method index (methods + "ideal" last): the trial's mean correction (none where the
   // method was not run on the pair)
   std::vector<std::vector<std::optional<Quat>>> mean_correction;
+  std::set<std::string> left_out;  // metrics the estimates do not allow, in words
 };
 
 const dataset::Table& Checked(const dataset::Table& t, const std::vector<double>& t_ref, const std::string& ref_file) {
@@ -127,8 +128,8 @@ namespace {
 double WrapDeg(double d) { return std::remainder(d, 360.0); }
 
 TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, const std::string& subject,
-                      const fs::path& est_dir, const std::vector<PairInfo>& pairs,
-                      const std::vector<std::string>& methods, const ScoredSpan& span) {
+                      const std::vector<PairInfo>& pairs, const std::vector<std::string>& methods,
+                      const ScoredSpan& span, const fs::path& dir) {
   const dataset::TrialData td = dataset::ReadTrial(m, info);
   const std::string angles_file = (info.dir / "angles.csv").string();
   const auto& t = td.angles.Col("t_s");
@@ -150,8 +151,9 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
   TrialScore out;
   out.subject = subject;
   out.trial = info.id;
-  const fs::path dir = est_dir / info.id;
   std::map<std::string, std::vector<Quat>> q_ES, q_WS;
+  // The estimates' orientations, where they have them (another program's estimates may carry joint angles alone).
+  auto has_orientation = [&](const std::string& imu) { return fs::exists(dir / ("orientation_" + imu + ".csv")); };
   auto orientation = [&](const std::string& imu) -> const std::vector<Quat>& {
     if (!q_ES.count(imu)) {
       dataset::TableRules rules;
@@ -167,12 +169,21 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
     return q_ES[imu];
   };
   for (const auto& p : pairs) {
-    const auto& q_E1S1 = orientation(p.proximal);
-    const auto& q_E2S2 = orientation(p.distal);
-    const auto& q_WS1 = q_WS.at(p.proximal);
-    const auto& q_WS2 = q_WS.at(p.distal);
-    std::vector<Quat> ideal(t.size());
-    for (std::size_t i = 0; i < t.size(); ++i) ideal[i] = rfu::IdealCorrection(q_E1S1[i], q_WS1[i], q_WS2[i], q_E2S2[i]);
+    // The ideal correction needs both IMUs' estimated orientations.
+    const bool with_ideal = has_orientation(p.proximal) && has_orientation(p.distal);
+    std::vector<Quat> ideal;
+    if (with_ideal) {
+      const auto& q_E1S1 = orientation(p.proximal);
+      const auto& q_E2S2 = orientation(p.distal);
+      const auto& q_WS1 = q_WS.at(p.proximal);
+      const auto& q_WS2 = q_WS.at(p.distal);
+      ideal.resize(t.size());
+      for (std::size_t i = 0; i < t.size(); ++i) ideal[i] = rfu::IdealCorrection(q_E1S1[i], q_WS1[i], q_WS2[i], q_E2S2[i]);
+    } else {
+      out.left_out.insert(fmt::format("{}: no orientation_{}.csv / orientation_{}.csv: no ideal correction, so no "
+                                      "correction error and no dispersion of the ideal",
+                                      p.joint, p.proximal, p.distal));
+    }
     std::vector<std::optional<Quat>> means;
     for (const auto& method : methods) {
       if (p.skipped.count(method)) {
@@ -180,10 +191,16 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
         continue;
       }
       dataset::TableRules rules;
-      rules.required = {"t_s", "q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz"};
+      rules.required = {"t_s"};
       for (const auto& a : p.axes) rules.required.push_back(fmt::format("{}_{}_deg", p.joint, a));
       const dataset::Table e = dataset::ReadTable(dir / (p.joint + "_" + method + ".csv"), rules);
       Checked(e, t, angles_file);
+      // The correction columns are optional: all four or none.
+      const int quat_cols = e.Has("q_E1E2_qw") + e.Has("q_E1E2_qx") + e.Has("q_E1E2_qy") + e.Has("q_E1E2_qz");
+      if (quat_cols != 0 && quat_cols != 4) {
+        throw dataset::FormatError(fmt::format("{}: columns q_E1E2_qw..qz: {} of the 4 present (all or none)",
+                                               e.path.string(), quat_cols));
+      }
       for (const auto& a : p.axes) {
         const std::string col = fmt::format("{}_{}_deg", p.joint, a);
         const auto& est = e.Col(col);
@@ -192,23 +209,33 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
         for (const std::size_t i : walk) ss += std::pow(WrapDeg(est[i] - truth[i]), 2);
         out.rmse.push_back({subject, info.id, p.joint, a, method, std::sqrt(ss / static_cast<double>(walk.size()))});
       }
+      if (quat_cols == 0) {
+        out.left_out.insert(fmt::format("{} {}: no q_E1E2 columns: no correction error and no dispersion", p.joint, method));
+        means.push_back(std::nullopt);
+        continue;
+      }
       const std::vector<Quat> q = QuatSeries(e, "q_E1E2");
-      double sum = 0.0, ss = 0.0;
       std::vector<Quat> walking_q;
       walking_q.reserve(walk.size());
+      for (const std::size_t i : walk) walking_q.push_back(q[i]);
+      means.push_back(MarkleyMean(walking_q));
+      if (!with_ideal) continue;
+      double sum = 0.0, ss = 0.0;
       for (const std::size_t i : walk) {
         const double d = rfu::RadToDeg(rfu::AngleBetween(q[i], ideal[i]));
         sum += d;
         ss += d * d;
-        walking_q.push_back(q[i]);
       }
       const double n = static_cast<double>(walk.size());
       out.correction_error.push_back({subject, info.id, p.joint, method, sum / n, std::sqrt(ss / n)});
-      means.push_back(MarkleyMean(walking_q));
     }
-    std::vector<Quat> walking_ideal;
-    for (const std::size_t i : walk) walking_ideal.push_back(ideal[i]);
-    means.push_back(MarkleyMean(walking_ideal));
+    if (with_ideal) {
+      std::vector<Quat> walking_ideal;
+      for (const std::size_t i : walk) walking_ideal.push_back(ideal[i]);
+      means.push_back(MarkleyMean(walking_ideal));
+    } else {
+      means.push_back(std::nullopt);
+    }
     out.mean_correction.push_back(std::move(means));
   }
   return out;
@@ -233,7 +260,8 @@ json ReadEstimatesManifest(const fs::path& dir) {
     throw dataset::FormatError(fmt::format("{}: field 'format_version': value {}: this version reads 1", file.string(),
                                            field("format_version").dump()));
   }
-  if (field("complete") != true) {
+  // Another program's estimates need not say "complete"; rfulab's own always do (true once committed).
+  if (j.contains("complete") && j.at("complete") != true) {
     throw dataset::FormatError(fmt::format("{}: field 'complete': value {}: the estimates are incomplete", file.string(),
                                            field("complete").dump()));
   }
@@ -321,7 +349,25 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
     subject_of[tj.at("id").get<std::string>()] = tj.contains("subject") ? tj.at("subject").get<std::string>() : "s";
   }
   std::vector<std::string> est_trials;
-  for (const auto& tj : em.at("trials")) est_trials.push_back(tj.at("id").get<std::string>());
+  std::map<std::string, fs::path> trial_dir;  // the trial's folder: "dir" (relative) where given, else the id
+  for (std::size_t i = 0; i < em.at("trials").size(); ++i) {
+    const json& tj = em.at("trials")[i];
+    const std::string id = tj.at("id").get<std::string>();
+    est_trials.push_back(id);
+    fs::path d = id;
+    if (tj.contains("dir")) {
+      const json& dj = tj.at("dir");
+      const fs::path rel = dj.is_string() ? fs::path(dj.get<std::string>()) : fs::path();
+      const bool escapes = std::any_of(rel.begin(), rel.end(), [](const fs::path& c) { return c == ".."; });
+      if (!dj.is_string() || rel.empty() || rel.is_absolute() || escapes) {
+        throw dataset::FormatError(fmt::format("{}: field 'trials[{}].dir': value {}: expected a relative folder inside "
+                                               "the estimates directory",
+                                               efile, i, dataset::JsonValueText(dj)));
+      }
+      d = rel;
+    }
+    trial_dir[id] = estimates_dir / d;
+  }
   for (const auto& info : m.trials) {
     if (std::find(est_trials.begin(), est_trials.end(), info.id) == est_trials.end()) {
       throw dataset::FormatError(fmt::format("{}: field 'trials': trial '{}' of {} is missing (estimates of another "
@@ -333,7 +379,8 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   std::mutex progress_mutex;
   rfu::ParallelFor(static_cast<int>(m.trials.size()), o.jobs, [&](int k) {
     const auto& info = m.trials[static_cast<std::size_t>(k)];
-    scores[static_cast<std::size_t>(k)] = ScoreTrial(m, info, subject_of[info.id], estimates_dir, pairs, r.methods, span);
+    scores[static_cast<std::size_t>(k)] =
+        ScoreTrial(m, info, subject_of[info.id], pairs, r.methods, span, trial_dir.at(info.id));
     const int d = ++done;
     if (o.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -346,6 +393,9 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
     if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end()) subjects.push_back(s.subject);
     r.rmse.insert(r.rmse.end(), s.rmse.begin(), s.rmse.end());
     r.correction_error.insert(r.correction_error.end(), s.correction_error.begin(), s.correction_error.end());
+    for (const auto& note : s.left_out) {
+      if (std::find(r.left_out.begin(), r.left_out.end(), note) == r.left_out.end()) r.left_out.push_back(note);
+    }
   }
   r.subjects = static_cast<int>(subjects.size());
   r.trials = static_cast<int>(scores.size());
@@ -539,6 +589,7 @@ std::string Table2Markdown(const ScoreResult& r, bool with_paper) {
     }
     s += "\n";
   }
+  for (const auto& note : r.left_out) s += "\nLeft out: " + note + ".\n";
   if (!r.skipped.empty()) {
     s += "\nNot run (the method needs a hinge joint):";
     for (const auto& k : r.skipped) s += fmt::format(" {} on {};", k.method, k.joint);

@@ -399,6 +399,8 @@ std::string Names(const std::vector<std::string>& v) {
 // kind: rig. The model is loaded here, so that a site or joint that does not exist is reported with the
 // scenario's field; the motion file is read (and checked against the model's joints) here too.
 void ReadRig(Fields& top, Scenario& s) {
+  std::error_code ec;
+  if (!fs::is_regular_file(s.model, ec)) top.Fail("model", s.model.string(), "is not a file (an MJCF model)");
   MjModelPtr model;
   try {
     model = LoadModel(s.model);
@@ -437,7 +439,6 @@ void ReadRig(Fields& top, Scenario& s) {
     const std::string file = f.String("file", "");
     const fs::path p(file);
     s.rig.motion_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
-    std::error_code ec;
     if (!fs::is_regular_file(s.rig.motion_file, ec)) f.Fail(f.Path("file"), file, "file does not exist");
     f.Finish();
     const RigMotion motion(s.rig.motion_file, m, s.model);

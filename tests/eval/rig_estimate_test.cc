@@ -8,6 +8,7 @@
 #include <cmath>
 #include <set>
 
+#include "dataset/csv.h"
 #include "dataset/dataset.h"
 #include "eval/estimate.h"
 #include "eval/score.h"
@@ -98,6 +99,88 @@ TEST(RigEstimate, FunctionalAlignmentIsRefusedOnARig) {
   }
   EXPECT_FALSE(fs::exists(dir / "e"));
   EXPECT_THROW(eval::AlignmentFromName("static"), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Estimates of another program: joint angles only, in the documented layout.
+
+void WriteExternal(const fs::path& data, const fs::path& est, double offset_deg,
+                   const std::string& manifest_extra) {
+  const dataset::Manifest m = dataset::ReadManifest(data);
+  nlohmann::json trials = nlohmann::json::array();
+  for (const auto& info : m.trials) {
+    const fs::path dir = est / "runs" / info.id;
+    fs::create_directories(dir);
+    trials.push_back({{"id", info.id}, {"dir", "runs/" + info.id}});
+    const dataset::Table angles = dataset::ReadTable(info.dir / "angles.csv");
+    for (const auto& pair : m.json.at("pairs")) {
+      const std::string joint = pair.at("joint").get<std::string>();
+      for (const char* method : {"mine", "offset"}) {
+        std::vector<std::string> cols = {"t_s"};
+        for (const auto& a : pair.at("axis_names"))
+          cols.push_back(joint + "_" + a.get<std::string>() + "_deg");
+        dataset::CsvWriter w(dir / (joint + "_" + method + ".csv"), cols);
+        for (std::size_t r = 0; r < angles.rows(); ++r) {
+          std::vector<double> row;
+          for (const auto& col : cols) row.push_back(angles.Col(col)[r]);
+          if (std::string(method) == "offset")
+            row[1] += offset_deg;  // a planted error on the first axis
+          w.Row(row);
+        }
+        w.Close();
+      }
+    }
+  }
+  rfutest::WriteFile(est / "manifest.json",
+                     R"({"format": "rfulab-estimates", "format_version": 1, )" + manifest_extra +
+                         R"("methods": ["mine", "offset"], "trials": )" + trials.dump() + "}");
+}
+
+TEST(ExternalEstimates, ExactAnglesScoreZeroAndAPlantedOffsetScoresItsSize) {
+  rfutest::TempDir dir;
+  simgen::GenerateDataset(Arm("xsens_mtw"), dir / "d");
+  WriteExternal(dir / "d", dir / "e", 2.5, "");
+  const eval::ScoreResult r = eval::ScoreEstimates(dir / "d", dir / "e");
+  ASSERT_EQ(r.rmse.size(), 2u * 2u * 9u);  // trials x methods x (3 joints x 3 axes)
+  for (const auto& row : r.rmse) {
+    const bool planted =
+        row.method == "offset" &&
+        ((row.axis == "flexion" && row.joint != "wrist") || row.axis == "pronation");
+    EXPECT_NEAR(row.rmse_deg, planted ? 2.5 : 0.0, 1e-12)
+        << row.joint << " " << row.axis << " " << row.method;
+  }
+  EXPECT_TRUE(r.correction_error.empty());
+  EXPECT_FALSE(r.left_out.empty());
+  for (const auto& d : r.dispersion)
+    EXPECT_FALSE(d.dispersion.defined()) << d.pair << " " << d.method;
+  const std::string md = eval::Table2Markdown(r, false);
+  EXPECT_NE(md.find("Left out: shoulder: no orientation_thorax.csv"), std::string::npos) << md;
+}
+
+TEST(ExternalEstimates, BadLayoutsNameTheFileFieldAndValue) {
+  rfutest::TempDir dir;
+  simgen::GenerateDataset(Arm("ideal"), dir / "d");
+  WriteExternal(dir / "d", dir / "e1", 0.0, R"("complete": false, )");
+  EXPECT_THROW(eval::ScoreEstimates(dir / "d", dir / "e1"), dataset::FormatError);
+  WriteExternal(dir / "d", dir / "e2", 0.0, "");
+  std::string manifest = rfutest::ReadFile(dir / "e2/manifest.json");
+  manifest.replace(manifest.find("runs/trial01"), 12, "../trial01");
+  rfutest::WriteFile(dir / "e2/manifest.json", manifest);
+  try {
+    eval::ScoreEstimates(dir / "d", dir / "e2");
+    ADD_FAILURE();
+  } catch (const dataset::FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("trials[0].dir"), std::string::npos) << e.what();
+  }
+  WriteExternal(dir / "d", dir / "e3", 0.0, "");
+  rfutest::WriteFile(dir / "e3/runs/trial01/elbow_mine.csv",
+                     "t_s,elbow_flexion_deg,elbow_adduction_deg,q_E1E2_qw\n0,0,0,1\n");
+  try {
+    eval::ScoreEstimates(dir / "d", dir / "e3");
+    ADD_FAILURE();
+  } catch (const dataset::FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("elbow_mine.csv"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -83,6 +83,9 @@ struct ScoreResult {
   std::vector<std::vector<std::string>> joint_axes;  // per joint: its three axis names (walking: kAxes)
   std::string scored = "the walking phases";  // the samples scored, in words
   std::vector<SkippedMethod> skipped;  // methods the estimates did not run on a joint
+  // Metrics the estimates do not allow (no orientation files, no q_E1E2 columns: another program's estimates),
+  // in words, in first-seen order; also under Table 2 in table1.md.
+  std::vector<std::string> left_out;
   std::vector<RmseRow> rmse;
   std::vector<CorrectionErrorRow> correction_error;
   std::vector<Table1Cell> table1;
@@ -109,8 +112,9 @@ Dispersion DispersionOf(const std::vector<std::vector<rfu::Quat>>& corrections);
 // Quaternion series from the four columns <stem>_qw.._qz of a table (e.g. "q_E1E2", "q_WS").
 std::vector<rfu::Quat> QuatSeries(const dataset::Table& t, const std::string& stem);
 
-// Reads and validates <dir>/manifest.json of `rfulab estimate` output (format "rfulab-estimates" v1, complete,
-// methods, trials). Throws dataset::FormatError naming the file, field and value.
+// Reads and validates <dir>/manifest.json of estimates (format "rfulab-estimates" v1, methods, trials; "complete"
+// must be true where present): `rfulab estimate` output or any program's (docs/dataset_format.md, "Estimates of
+// other programs"). Throws dataset::FormatError naming the file, field and value.
 nlohmann::json ReadEstimatesManifest(const std::filesystem::path& dir);
 
 // Computes everything from a dataset and an estimates directory. Throws dataset::FormatError for a dataset
