@@ -7,6 +7,7 @@ add_library(simgen
   src/sampled_motion.cc
   src/rig_motion.cc
   src/rig.cc
+  src/bvh.cc
   src/mujoco_model.cc
   src/scenario.cc
   src/table_sink.cc

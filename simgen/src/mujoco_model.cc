@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
 
 namespace simgen {
 
@@ -19,6 +20,29 @@ MjModelPtr LoadModel(const std::filesystem::path& mjcf) {
       if (c == '\n') c = ' ';
     }
     throw ModelError(fmt::format("{}: MuJoCo cannot load the model: {}", mjcf.string(), msg));
+  }
+  return MjModelPtr(m);
+}
+
+MjModelPtr LoadModelFromXml(const std::string& xml, const std::string& name) {
+  // MuJoCo reads from a virtual file system in memory (the struct is large: on the heap).
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const std::string file = "model.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), file.c_str(), static_cast<int>(xml.size())) != 0) {
+    throw ModelError(fmt::format("{}: cannot hold the generated MJCF in memory", name));
+  }
+  const int i = mj_findFileVFS(vfs.get(), file.c_str());
+  std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[i]));
+  std::array<char, 1024> error{};
+  mjModel* m = mj_loadXML(file.c_str(), vfs.get(), error.data(), static_cast<int>(error.size()));
+  mj_deleteVFS(vfs.get());
+  if (!m) {
+    std::string msg(error.data());
+    for (auto& ch : msg) {
+      if (ch == '\n') ch = ' ';
+    }
+    throw ModelError(fmt::format("{}: MuJoCo cannot load the generated model: {}", name, msg));
   }
   return MjModelPtr(m);
 }

@@ -35,6 +35,18 @@ JointPath JointsBetween(const mjModel* m, int proximal_body, int distal_body) {
   return p;
 }
 
+MjModelPtr LoadRigModel(const Scenario& sc) {
+  if (!sc.rig.model_xml.empty())
+    return LoadModelFromXml(sc.rig.model_xml, sc.rig.bvh_file.string());
+  return LoadModel(sc.model);
+}
+
+RigMotion MakeRigMotion(const Scenario& sc, const mjModel* m) {
+  if (sc.rig.bvh_motion)
+    return RigMotion(*sc.rig.bvh_motion, m, sc.rig.bvh_file.filename().string());
+  return RigMotion(sc.rig.motion_file, m, sc.model);
+}
+
 namespace {
 
 const char* JointTypeName(int t) {
@@ -54,9 +66,9 @@ struct PairBodies {
 
 void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
                         const GenerateOptions& options) {
-  const MjModelPtr model = LoadModel(sc.model);
+  const MjModelPtr model = LoadRigModel(sc);
   const mjModel* m = model.get();
-  const RigMotion motion(sc.rig.motion_file, m, sc.model);
+  const RigMotion motion = MakeRigMotion(sc, m);
   std::map<std::string, int> body_of;
   nlohmann::json imus = nlohmann::json::array(), mountings = nlohmann::json::object();
   for (const RigImu& imu : sc.rig.imus) {
@@ -93,7 +105,8 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
                      {"sequence", p.sequence.Name()},
                      {"axis_names", p.axis_names},
                      {"signs", p.signs},
-                     {"hinge", path.hinge},
+                     {"hinge", p.hinge.value_or(path.hinge)},
+                     {"hinge_from", p.hinge ? "scenario" : "model"},
                      {"chain", path.connected ? "proximal_is_ancestor" : "not_a_chain"},
                      {"joints_between", joints},
                      {"dofs_between", path.dofs}});
@@ -166,8 +179,18 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
                      "trial seed = DeriveSeed(scenario seed, trial id); device seed = "
                      "DeriveSeed(scenario seed, device/<imu>); streams = DeriveSeed(trial "
                      "seed, stream name)");
-  manifest["model"] = {
-      {"name", sc.model.stem().string()}, {"file", sc.model.filename().string()}, {"kind", "rig"}};
+  if (!sc.rig.model_xml.empty()) {
+    // The model built from the BVH goes with the data.
+    dataset::WriteTextFile(staged.path() / "model.xml", sc.rig.model_xml);
+    manifest["model"] = {{"name", sc.rig.bvh_file.stem().string()},
+                         {"file", "model.xml"},
+                         {"kind", "rig"},
+                         {"built_from", sc.rig.bvh_file.filename().string()}};
+  } else {
+    manifest["model"] = {{"name", sc.model.stem().string()},
+                         {"file", sc.model.filename().string()},
+                         {"kind", "rig"}};
+  }
   manifest["imus"] = imus;
   manifest["pairs"] = pairs;
   manifest["score_phases"] = sc.rig.score_phases;

@@ -86,14 +86,21 @@ Eigen::Vector3d ConjProductVec(const std::array<double, 4>& a, const std::array<
 
 }  // namespace
 
-RigMotion::RigMotion(const fs::path& file, const mjModel* m, const fs::path& model_file) {
-  dataset::TableRules rules;
-  rules.required = {"t_s"};
-  rules.check_units = false;
-  const dataset::Table table = dataset::ReadTable(file, rules);
-  if (table.columns.front() != "t_s") {
+RigMotion::RigMotion(const fs::path& file, const mjModel* m, const fs::path& model_file)
+    : RigMotion(
+          [&] {
+            dataset::TableRules rules;
+            rules.required = {"t_s"};
+            rules.check_units = false;
+            return dataset::ReadTable(file, rules);
+          }(),
+          m, model_file.filename().string()) {}
+
+RigMotion::RigMotion(const dataset::Table& table, const mjModel* m, const std::string& model_name) {
+  const fs::path& file = table.path;
+  if (table.columns.empty() || table.columns.front() != "t_s") {
     throw ScenarioError(fmt::format("{}: column '{}': the first column must be t_s", file.string(),
-                                    table.columns.front()));
+                                    table.columns.empty() ? "" : table.columns.front()));
   }
   if (table.rows() < 2) {
     throw ScenarioError(
@@ -109,7 +116,7 @@ RigMotion::RigMotion(const fs::path& file, const mjModel* m, const fs::path& mod
       throw ScenarioError(
           fmt::format("{}: column '{}': names no joint of {} (hinge <joint>_deg, slide <joint>_m, "
                       "ball <joint>_qw.._qz, free <joint>_x_m, _y_m, _z_m, _qw.._qz; joints: {})",
-                      file.string(), name, model_file.filename().string(), JointList(m)));
+                      file.string(), name, model_name, JointList(m)));
     }
     if (!groups[it->second.joint].emplace(it->second.role, c).second) {
       throw ScenarioError(fmt::format("{}: column '{}': appears twice", file.string(), name));

@@ -15,6 +15,8 @@
 
 #include "rfu/filter.h"
 #include "simgen/mujoco_model.h"
+#include "simgen/bvh.h"
+#include "simgen/rig.h"
 #include "simgen/rig_motion.h"
 #include "rfu/units.h"
 #include "rfulab/version.h"
@@ -400,12 +402,81 @@ std::string Names(const std::vector<std::string>& v) {
 // scenario's field; the motion file is read (and checked against the model's joints) here too.
 void ReadRig(Fields& top, Scenario& s) {
   std::error_code ec;
-  if (!fs::is_regular_file(s.model, ec)) top.Fail("model", s.model.string(), "is not a file (an MJCF model)");
+  Fields mot = top.Sub("motion");
+  const bool bvh = mot.Has("bvh");
+  if (bvh) {
+    if (mot.Has("file")) mot.Fail(mot.Path("file"), "", "give motion.file or motion.bvh, not both");
+    if (top.Has("model")) top.Fail("model", "", "a rig built from motion.bvh takes no model (the BVH defines it)");
+    const std::string file = mot.String("bvh", "");
+    const fs::path p(file);
+    s.rig.bvh_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
+    if (!fs::is_regular_file(s.rig.bvh_file, ec)) mot.Fail(mot.Path("bvh"), file, "file does not exist");
+    s.rig.bvh_unit_m = mot.Number("bvh_length_unit_m", s.rig.bvh_unit_m, 1e-6, 1e3);
+    s.model = s.rig.bvh_file;
+  } else {
+    if (!mot.Has("file")) mot.Fail(mot.Path("file"), "", "missing: the motion CSV (t_s, then one column per joint) or motion.bvh");
+    const std::string file = mot.String("file", "");
+    const fs::path p(file);
+    s.rig.motion_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
+    if (!fs::is_regular_file(s.rig.motion_file, ec)) mot.Fail(mot.Path("file"), file, "file does not exist");
+    if (!fs::is_regular_file(s.model, ec)) top.Fail("model", s.model.string(), "is not a file (an MJCF model)");
+  }
+  mot.Finish();
+  std::shared_ptr<const Bvh> hierarchy;
+  if (bvh) hierarchy = std::make_shared<const Bvh>(ReadBvh(s.rig.bvh_file));
+  std::vector<std::string> imu_names;
+  for (Fields f : top.Items("imus")) {
+    RigImu imu;
+    imu.name = PlainString(f, "name", "", true);
+    if (std::find(imu_names.begin(), imu_names.end(), imu.name) != imu_names.end()) {
+      f.Fail(f.Path("name"), imu.name, "appears twice");
+    }
+    if (imu.name.rfind("truth_", 0) == 0 || imu.name == "angles" || imu.name == "phases" || imu.name == "encoders") {
+      f.Fail(f.Path("name"), imu.name, "is the name of another file of a trial");
+    }
+    if (bvh) {
+      // On a BVH segment: the site is made where the scenario says.
+      if (!f.Has("segment")) f.Fail(f.Path("segment"), "", "missing: the BVH joint whose segment carries the IMU");
+      imu.segment = f.String("segment", "");
+      if (hierarchy->Find(imu.segment) < 0) {
+        std::vector<std::string> names;
+        for (const auto& j : hierarchy->joints) names.push_back(j.name);
+        f.Fail(f.Path("segment"), imu.segment,
+               fmt::format("no joint of that name in {} (joints: {})", s.rig.bvh_file.filename().string(), Names(names)));
+      }
+      imu.offset_m = f.Vector("offset_m", rfu::Vec3::Zero(), -100.0, 100.0);
+      if (const YAML::Node q = f.Get("q_SB")) {
+        if (!q.IsSequence() || q.size() != 4) f.Fail(f.Path("q_SB"), "", "must be a quaternion [w, x, y, z]");
+        double v[4] = {0, 0, 0, 0};
+        for (std::size_t i = 0; i < 4; ++i) {
+          if (!q[i].IsScalar() || !YAML::convert<double>::decode(q[i], v[i]) || !std::isfinite(v[i])) {
+            f.Fail(fmt::format("{}[{}]", f.Path("q_SB"), i), q[i].IsScalar() ? q[i].Scalar() : "", "must be a finite number");
+          }
+        }
+        const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+        if (!(norm > 1e-6)) f.Fail(f.Path("q_SB"), "", "must not be zero");
+        imu.q_SB = rfu::QuatFromWxyz(v[0], v[1], v[2], v[3]);
+      }
+      imu.site = BvhSiteName(imu.name);
+    } else {
+      imu.site = f.String("site", imu.name);
+    }
+    f.Finish();
+    imu_names.push_back(imu.name);
+    s.rig.imus.push_back(imu);
+  }
+  if (s.rig.imus.empty()) top.Fail("imus", "", "missing: a rig needs at least one IMU");
+  if (bvh) {
+    std::vector<BvhImu> imus;
+    for (const RigImu& i : s.rig.imus) imus.push_back({i.name, i.segment, i.offset_m, i.q_SB});
+    s.rig.model_xml = BvhModelXml(*hierarchy, s.rig.bvh_unit_m, imus, s.rig.bvh_file.stem().string());
+    s.rig.bvh_motion = std::make_shared<const dataset::Table>(BvhMotionTable(*hierarchy, s.rig.bvh_unit_m));
+  }
   MjModelPtr model;
   try {
-    model = LoadModel(s.model);
+    model = LoadRigModel(s);
   } catch (const ModelError& e) {
-    top.Fail("model", s.model.string(), e.what());
+    top.Fail(bvh ? "motion.bvh" : "model", s.model.string(), e.what());
   }
   const mjModel* m = model.get();
   std::vector<std::string> sites;
@@ -413,41 +484,22 @@ void ReadRig(Fields& top, Scenario& s) {
     const char* n = mj_id2name(m, mjOBJ_SITE, i);
     if (n) sites.push_back(n);
   }
-  std::vector<std::string> imu_names;
-  for (Fields f : top.Items("imus")) {
-    RigImu imu;
-    imu.name = PlainString(f, "name", "", true);
-    imu.site = f.String("site", imu.name);
-    if (std::find(imu_names.begin(), imu_names.end(), imu.name) != imu_names.end()) {
-      f.Fail(f.Path("name"), imu.name, "appears twice");
-    }
-    if (imu.name.rfind("truth_", 0) == 0 || imu.name == "angles" || imu.name == "phases" || imu.name == "encoders") {
-      f.Fail(f.Path("name"), imu.name, "is the name of another file of a trial");
-    }
+  for (std::size_t k = 0; k < s.rig.imus.size(); ++k) {
+    const RigImu& imu = s.rig.imus[k];
     if (mj_name2id(m, mjOBJ_SITE, imu.site.c_str()) < 0) {
-      f.Fail(f.Path("site"), imu.site, fmt::format("no site of that name in {} (sites: {})", s.model.filename().string(),
-                                                   sites.empty() ? "none" : Names(sites)));
+      top.Fail(fmt::format("imus[{}].site", k), imu.site,
+               fmt::format("no site of that name in {} (sites: {})", s.model.filename().string(),
+                           sites.empty() ? "none" : Names(sites)));
     }
-    f.Finish();
-    imu_names.push_back(imu.name);
-    s.rig.imus.push_back(imu);
   }
-  if (s.rig.imus.empty()) top.Fail("imus", "", "missing: a rig needs at least one IMU ({name, site})");
   {
-    Fields f = top.Sub("motion");
-    if (!f.Has("file")) f.Fail(f.Path("file"), "", "missing: the motion CSV (t_s, then one column per joint)");
-    const std::string file = f.String("file", "");
-    const fs::path p(file);
-    s.rig.motion_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
-    if (!fs::is_regular_file(s.rig.motion_file, ec)) f.Fail(f.Path("file"), file, "file does not exist");
-    f.Finish();
-    const RigMotion motion(s.rig.motion_file, m, s.model);
+    const RigMotion motion = MakeRigMotion(s, m);
+    const std::string source = (bvh ? s.rig.bvh_file : s.rig.motion_file).filename().string();
     if (!top.Has("duration_s")) {
       s.duration_s = motion.duration_s();
     } else if (s.duration_s > motion.duration_s() + 1e-9) {
       top.Fail("duration_s", fmt::format("{}", s.duration_s),
-               fmt::format("exceeds the motion's length ({} s in {})", motion.duration_s(),
-                           s.rig.motion_file.filename().string()));
+               fmt::format("exceeds the motion's length ({} s in {})", motion.duration_s(), source));
     }
   }
   std::vector<std::string> joints;
@@ -479,6 +531,13 @@ void ReadRig(Fields& top, Scenario& s) {
           if (pair.axis_names[k] == pair.axis_names[i]) f.Fail(where, pair.axis_names[i], "appears twice");
         }
       }
+    }
+    if (const YAML::Node h = f.Get("hinge")) {
+      bool v = false;
+      if (!h.IsScalar() || !YAML::convert<bool>::decode(h, v)) {
+        f.Fail(f.Path("hinge"), h.IsScalar() ? h.Scalar() : "", "must be true or false");
+      }
+      pair.hinge = v;
     }
     const rfu::Vec3 signs = f.Vector("signs", rfu::Vec3::Ones(), -1.0, 1.0);
     for (int i = 0; i < 3; ++i) {
@@ -555,7 +614,10 @@ Scenario LoadScenario(const fs::path& file) {
   s.kind = top.String("kind", "gimbal", {"gimbal", "walking", "rig"});
   const bool walking = s.kind == "walking";
   const bool rig = s.kind == "rig";
-  if (rig && !top.Has("model")) top.Fail("model", "", "missing: a rig names its MJCF file (relative to the scenario)");
+  const bool rig_bvh = rig && root["motion"] && root["motion"].IsMap() && root["motion"]["bvh"];
+  if (rig && !rig_bvh && !top.Has("model")) {
+    top.Fail("model", "", "missing: a rig names its MJCF file (relative to the scenario) or a motion.bvh");
+  }
   const std::string model = top.String("model", walking ? "lower_limb" : "gimbal");
   // A bare name is a shipped model (models/<name>.xml); anything else is a path relative to the scenario
   // (checked when the model is loaded, where MuJoCo's message names the file).
@@ -766,14 +828,25 @@ nlohmann::json Scenario::ToJson() const {
   if (kind == "rig") {
     for (const char* other : {"encoders", "motion", "subjects", "walking"}) j.erase(other);
     nlohmann::json imus = nlohmann::json::array(), pairs = nlohmann::json::array(), phases = nlohmann::json::array();
-    for (const auto& i : rig.imus) imus.push_back({{"name", i.name}, {"site", i.site}});
+    for (const auto& i : rig.imus) {
+      nlohmann::json ij = {{"name", i.name}, {"site", i.site}};
+      if (!rig.bvh_file.empty()) {
+        ij["segment"] = i.segment;
+        ij["offset_m"] = VecJson(i.offset_m);
+        ij["q_SB"] = {i.q_SB.w(), i.q_SB.x(), i.q_SB.y(), i.q_SB.z()};
+      }
+      imus.push_back(ij);
+    }
     for (const auto& p : rig.pairs) {
       pairs.push_back({{"joint", p.joint}, {"proximal", p.proximal}, {"distal", p.distal},
                        {"sequence", p.sequence.Name()}, {"axis_names", p.axis_names}, {"signs", p.signs}});
+      if (p.hinge) pairs.back()["hinge"] = *p.hinge;
     }
     for (const auto& p : rig.phases) phases.push_back({{"phase", p.label}, {"t_start_s", p.t_start_s}, {"t_end_s", p.t_end_s}});
     j["imus"] = imus;
-    j["motion"] = {{"file", rig.motion_file.filename().string()}};
+    j["motion"] = rig.bvh_file.empty() ? nlohmann::json{{"file", rig.motion_file.filename().string()}}
+                                       : nlohmann::json{{"bvh", rig.bvh_file.filename().string()},
+                                                        {"bvh_length_unit_m", rig.bvh_unit_m}};
     j["pairs"] = pairs;
     j["phases"] = phases;
     j["score_phases"] = rig.score_phases;

@@ -17,6 +17,7 @@
 #include "dataset/dataset.h"
 #include "rfu/units.h"
 #include "rfulab/version.h"
+#include "simgen/bvh.h"
 #include "simgen/generate.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/rig_motion.h"
@@ -374,6 +375,147 @@ TEST(RigScenario, BadInputNamesTheFileFieldAndValue) {
         std::string::npos)
         << e.what();
   }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Rigs built from a BVH file
+
+// A small hierarchy with two channel orders, and frames of smooth, large angles; `frames` rows at
+// 100 Hz.
+std::string SmallBvh(int frames) {
+  std::string s =
+      "HIERARCHY\nROOT Root\n{\n  OFFSET 1 2 3\n  CHANNELS 6 Xposition Yposition Zposition "
+      "Zrotation Xrotation Yrotation\n"
+      "  JOINT A\n  {\n    OFFSET 0 -40 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "    JOINT B\n    {\n      OFFSET 0 -30 5\n      CHANNELS 3 Xrotation Yrotation Zrotation\n"
+      "      End Site\n      {\n        OFFSET 0 -10 0\n      }\n    }\n  }\n}\n";
+  s += fmt::format("MOTION\nFrames: {}\nFrame Time: 0.01\n", frames);
+  for (int f = 0; f < frames; ++f) {
+    const double t = 0.01 * f;
+    const double v[12] = {
+        10 * std::sin(t),       90 + 5 * std::cos(2 * t), -20 * t,
+        30 * std::sin(0.7 * t), 20 * std::cos(t),         60 * std::sin(0.5 * t),
+        40 * std::sin(1.3 * t), -70 * std::sin(t),        25 * std::cos(0.9 * t),
+        80 * std::sin(1.1 * t), 15 * std::cos(1.7 * t),   -35 * std::sin(0.6 * t)};
+    for (int k = 0; k < 12; ++k) s += fmt::format("{:.9f}{}", v[k], k == 11 ? "\n" : " ");
+  }
+  return s;
+}
+
+const char* kBvhRig =
+    "kind: rig\nseed: 3\ntrials: 1\nimu: {preset: ideal, sample_period_ms: 10}\n"
+    "motion: {bvh: small.bvh, bvh_length_unit_m: 0.01}\n"
+    "imus:\n  - {name: root, segment: Root}\n"
+    "  - {name: a, segment: A, offset_m: [0.05, -0.2, 0], q_SB: [0.5, 0.5, 0.5, 0.5]}\n"
+    "  - {name: b, segment: B, offset_m: [0, -0.1, 0.03], q_SB: [0.9238795, 0, 0.3826834, 0]}\n"
+    "pairs:\n  - {joint: ja, proximal: root, distal: a, sequence: ZXY, axis_names: [z, x, y]}\n"
+    "  - {joint: jb, proximal: a, distal: b, sequence: XYZ, axis_names: [x, y, z]}\n";
+
+TEST(BvhRig, ReproducesTheJointRotationsAndTheRootPoseAtItsFrames) {
+  rfutest::TempDir dir;
+  rfutest::WriteFile(dir / "small.bvh", SmallBvh(301));
+  rfutest::WriteFile(dir / "s.yaml", kBvhRig);
+  const simgen::Scenario sc = simgen::LoadScenario(dir / "s.yaml");
+  EXPECT_NEAR(sc.duration_s, 3.0, 1e-12);
+  simgen::GenerateDataset(sc, dir / "d");
+  EXPECT_TRUE(fs::exists(dir / "d" / "model.xml"));
+  const simgen::Bvh bvh = simgen::ReadBvh(dir / "small.bvh");
+  const dataset::Table angles = dataset::ReadTable(dir / "d/trials/trial01/angles.csv");
+  const dataset::Table root = dataset::ReadTable(dir / "d/trials/trial01/truth_root.csv");
+  ASSERT_EQ(angles.rows(), bvh.frames.size());
+  const char* cols[6] = {"ja_z_deg", "ja_x_deg", "ja_y_deg", "jb_x_deg", "jb_y_deg", "jb_z_deg"};
+  double worst = 0.0;
+  for (std::size_t f = 0; f < bvh.frames.size(); ++f) {
+    for (int k = 0; k < 6; ++k) {
+      const double d =
+          std::abs(angles.Col(cols[k])[f] - bvh.frames[f][6 + static_cast<std::size_t>(k)]);
+      worst = std::max(worst, d);
+      ASSERT_LT(d, 1e-6) << cols[k] << " frame " << f;
+    }
+    // The root: W = the BVH frame turned +90 deg about X, lengths in centimetres, offset added.
+    const auto& fr = bvh.frames[f];
+    const Vec3 p_B = 0.01 * (Vec3(1, 2, 3) + Vec3(fr[0], fr[1], fr[2]));
+    const Vec3 p_W = simgen::WorldFromBvh() * p_B;
+    EXPECT_NEAR(root.Col("p_WS_W_x_m")[f], p_W.x(), 1e-12);
+    EXPECT_NEAR(root.Col("p_WS_W_y_m")[f], p_W.y(), 1e-12);
+    EXPECT_NEAR(root.Col("p_WS_W_z_m")[f], p_W.z(), 1e-12);
+    const Quat q =
+        simgen::WorldFromBvh() * Quat(Eigen::AngleAxisd(rfu::DegToRad(fr[3]), Vec3::UnitZ()) *
+                                      Eigen::AngleAxisd(rfu::DegToRad(fr[4]), Vec3::UnitX()) *
+                                      Eigen::AngleAxisd(rfu::DegToRad(fr[5]), Vec3::UnitY()));
+    const Quat got = rfu::QuatFromWxyz(root.Col("q_WS_qw")[f], root.Col("q_WS_qx")[f],
+                                       root.Col("q_WS_qy")[f], root.Col("q_WS_qz")[f]);
+    EXPECT_LT(rfu::AngleBetween(got, q), 1e-9) << f;
+  }
+  EXPECT_LT(worst, 1e-6);
+  // The IMUs sit where the scenario put them, with its mountings.
+  const dataset::Manifest m = dataset::ReadManifest(dir / "d");
+  const auto& mount = m.json.at("subjects")[0].at("mountings").at("b");
+  EXPECT_EQ(mount.at("segment"), "B");
+  const Quat q_SB = rfu::QuatFromWxyz(mount.at("q_SB")[0], mount.at("q_SB")[1], mount.at("q_SB")[2],
+                                      mount.at("q_SB")[3]);
+  EXPECT_LT(rfu::AngleBetween(q_SB, rfu::QuatFromWxyz(0.9238795, 0, 0.3826834, 0)), 1e-9);
+}
+
+TEST(BvhRig, ShippedLegsAnglesAreTheBvhChannelsWithTheScenariosSigns) {
+  rfutest::TempDir dir;
+  simgen::Scenario sc = simgen::LoadScenario(ShippedScenarios() / "legs_bvh.yaml");
+  sc.trials = 1;
+  sc.duration_s = 5.0;
+  simgen::GenerateDataset(sc, dir / "d");
+  const simgen::Bvh bvh = simgen::ReadBvh(ShippedScenarios() / "legs_walk.bvh");
+  const dataset::Table a = dataset::ReadTable(dir / "d/trials/trial01/angles.csv");
+  const auto channel = [&](const char* joint, int k, std::size_t f) {
+    return bvh.frames[f][bvh.joints[static_cast<std::size_t>(bvh.Find(joint))].first_channel +
+                         static_cast<std::size_t>(k)];
+  };
+  for (std::size_t f = 0; f < a.rows(); ++f) {
+    EXPECT_NEAR(a.Col("l_hip_flexion_deg")[f], -channel("LeftUpLeg", 1, f), 1e-6);
+    EXPECT_NEAR(a.Col("l_knee_flexion_deg")[f], channel("LeftLeg", 1, f), 1e-6);
+    EXPECT_NEAR(a.Col("r_ankle_dorsiflexion_deg")[f], -channel("RightFoot", 1, f), 1e-6);
+    EXPECT_NEAR(a.Col("r_hip_adduction_deg")[f], channel("RightUpLeg", 0, f), 1e-6);
+    EXPECT_NEAR(a.Col("l_knee_rotation_deg")[f], -channel("LeftLeg", 2, f), 1e-6);
+  }
+  // Every BVH joint is a ball; the scenario declares the knees hinge-like.
+  const dataset::Manifest m = dataset::ReadManifest(dir / "d");
+  for (const auto& p : m.json.at("pairs")) {
+    const bool knee = p.at("joint").get<std::string>().find("knee") != std::string::npos;
+    EXPECT_EQ(p.at("hinge").get<bool>(), knee) << p.dump();
+    EXPECT_EQ(p.at("hinge_from"), knee ? "scenario" : "model");
+    EXPECT_EQ(p.at("dofs_between"), 3);
+  }
+}
+
+TEST(BvhRig, BrokenHierarchiesNameTheFileAndLine) {
+  rfutest::TempDir dir;
+  rfutest::WriteFile(dir / "s.yaml", kBvhRig);
+  const std::string good = SmallBvh(10);
+  auto expect = [&](const std::string& bvh, const std::vector<std::string>& parts) {
+    rfutest::WriteFile(dir / "small.bvh", bvh);
+    ExpectScenarioError(dir / "s.yaml", parts);
+  };
+  std::string missing_brace = good;
+  missing_brace.erase(missing_brace.find("      }\n    }\n"), 8);  // the End Site's closing brace
+  expect(missing_brace, {"small.bvh:", "where"});
+  std::string unknown = good;
+  unknown.replace(unknown.find("JOINT B"), 7, "JOYNT B");
+  expect(unknown, {"small.bvh:10:", "JOYNT", "broken hierarchy"});
+  std::string channel = good;
+  channel.replace(channel.find("Xrotation Yrotation Zrotation"), 9, "Wrotation");
+  expect(channel, {"small.bvh:", "Wrotation"});
+  std::string frames = good;
+  frames.replace(frames.find("Frames: 10"), 10, "Frames: 11");
+  expect(frames, {"small.bvh:", "frame 11 of 11"});
+  std::string twice = good;
+  twice.replace(twice.find("JOINT B"), 7, "JOINT A");
+  expect(twice, {"small.bvh:", "'A' appears twice"});
+  rfutest::WriteFile(dir / "small.bvh", good);
+  std::string yaml = kBvhRig;
+  yaml.replace(yaml.find("segment: B,"), 11, "segment: C,");
+  rfutest::WriteFile(dir / "t.yaml", yaml);
+  ExpectScenarioError(dir / "t.yaml", {"t.yaml", "imus[2].segment", "'C'", "Root, A, B"});
+  rfutest::WriteFile(dir / "u.yaml", std::string(kBvhRig) + "model: arm\n");
+  ExpectScenarioError(dir / "u.yaml", {"u.yaml", "model", "BVH"});
 }
 
 }  // namespace

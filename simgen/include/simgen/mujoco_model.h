@@ -32,6 +32,10 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 // Loads an MJCF file; throws ModelError with MuJoCo's own error text (never throws through MuJoCo).
 MjModelPtr LoadModel(const std::filesystem::path& mjcf);
 
+// Loads MJCF text held in memory (a model rfulab generated, e.g. from a BVH hierarchy); `name` names it in
+// messages. Throws ModelError with MuJoCo's own error text.
+MjModelPtr LoadModelFromXml(const std::string& xml, const std::string& name);
+
 // A copy of `m` whose mjData is sized for the kinematics and sensor stages only: a small scratch stack (see
 // KinematicSensors::kStackBase) and no room for contacts or constraint rows. Those stages give the same values
 // with it; mj_makeData of the copy takes a fraction of a millisecond instead of zeroing ~13 MB.

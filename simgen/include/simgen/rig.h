@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "simgen/generate.h"
+#include "simgen/mujoco_model.h"
+#include "simgen/rig_motion.h"
 #include "simgen/scenario.h"
 
 namespace simgen {
@@ -23,6 +25,11 @@ struct JointPath {
   bool hinge = false;       // exactly one hinge and nothing else: hinge-constraint methods apply
 };
 JointPath JointsBetween(const mjModel* m, int proximal_body, int distal_body);
+
+// The rig's model: the MJCF built from its BVH, or its model file. Throws ModelError.
+MjModelPtr LoadRigModel(const Scenario& scenario);
+// The rig's motion bound to that model: the BVH's frames or the motion table.
+RigMotion MakeRigMotion(const Scenario& scenario, const mjModel* m);
 
 // Simulates every trial of a rig scenario into `out_dir` (staged, then moved into place).
 void GenerateRigDataset(const Scenario& scenario, const std::filesystem::path& out_dir,

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "dataset/csv.h"
 #include "simgen/sampled_motion.h"
 
 namespace simgen {
@@ -31,6 +32,9 @@ class RigMotion {
   // time that does not increase.
   RigMotion(const std::filesystem::path& file, const mjModel* m,
             const std::filesystem::path& model_file);
+  // The same from a table in memory (a BVH's frames, simgen/bvh.h); `model_name` names the model in
+  // messages.
+  RigMotion(const dataset::Table& table, const mjModel* m, const std::string& model_name);
 
   // Seconds from the first row to the last.
   double duration_s() const { return table_->duration_s(); }

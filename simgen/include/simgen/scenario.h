@@ -5,12 +5,15 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "dataset/csv.h"
 #include "dataset/error.h"
 #include "rfu/complementary_filter.h"
 #include "rfu/euler.h"
@@ -72,6 +75,10 @@ struct AnalysisScenario {
 struct RigImu {
   std::string name;  // file stem
   std::string site;  // MJCF site; the IMU belongs to the body that holds it
+  // A rig built from a BVH file: the site is made on this segment (a BVH joint), here, with this mounting.
+  std::string segment;
+  rfu::Vec3 offset_m = rfu::Vec3::Zero();  // site position in the segment frame [m]
+  rfu::Quat q_SB = rfu::Quat::Identity();  // segment frame in the sensor frame
 };
 
 // A joint whose angles are the distal IMU's body frame relative to the proximal IMU's body frame, decomposed in
@@ -81,6 +88,8 @@ struct RigPair {
   rfu::CardanSequence sequence;  // ZXY by default
   std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};
   std::array<double, 3> signs = {1.0, 1.0, 1.0};
+  // Whether the hinge-constraint methods apply; unset: from the model (exactly one hinge joint between the bodies).
+  std::optional<bool> hinge;
 };
 
 struct RigPhase {
@@ -90,7 +99,11 @@ struct RigPhase {
 
 struct RigScenario {
   std::vector<RigImu> imus;
-  std::filesystem::path motion_file;  // resolved
+  std::filesystem::path motion_file;  // resolved (a motion table), or empty with bvh_file
+  std::filesystem::path bvh_file;     // resolved: the BVH that gives the model and the motion
+  double bvh_unit_m = 0.01;           // metres per BVH length unit (centimetres by default)
+  std::string model_xml;              // the MJCF built from the BVH (empty: the `model` file)
+  std::shared_ptr<const dataset::Table> bvh_motion;  // the BVH's frames as a motion table
   std::vector<RigPair> pairs;
   std::vector<RigPhase> phases;
   std::vector<std::string> score_phases;  // empty: score the whole trial
