@@ -42,8 +42,10 @@ MjModelPtr LoadRigModel(const Scenario& sc) {
 }
 
 RigMotion MakeRigMotion(const Scenario& sc, const mjModel* m) {
-  if (sc.rig.bvh_motion)
-    return RigMotion(*sc.rig.bvh_motion, m, sc.rig.bvh_file.filename().string());
+  if (sc.rig.motion_table) {
+    return RigMotion(*sc.rig.motion_table, m,
+                     sc.rig.model_xml.empty() ? sc.model.filename().string() : sc.rig.bvh_file.filename().string());
+  }
   return RigMotion(sc.rig.motion_file, m, sc.model);
 }
 

@@ -18,6 +18,7 @@
 #include "simgen/bvh.h"
 #include "simgen/rig.h"
 #include "simgen/rig_motion.h"
+#include "simgen/walking.h"
 #include "rfu/units.h"
 #include "rfulab/version.h"
 
@@ -398,6 +399,47 @@ std::string Names(const std::vector<std::string>& v) {
   return out;
 }
 
+// A .mot file through the scenario's column map, as a motion table of the model: every column either drives a
+// hinge (<joint>_deg, degrees whatever the file's unit) or slide (<joint>_m) joint, or is listed in motion.ignore.
+dataset::Table MappedMot(const Scenario& s, const mjModel* m, const Fields& mot) {
+  const MotTable mt = ReadMotTable(s.rig.mot_file);
+  dataset::Table t;
+  t.path = s.rig.mot_file;
+  t.columns = {"t_s"};
+  const double t0 = mt.values[0].front();
+  std::vector<double> time = mt.values[0];
+  for (auto& v : time) v -= t0;
+  t.values.push_back(time);
+  std::set<std::string> used;
+  for (std::size_t c = 1; c < mt.columns.size(); ++c) {
+    const std::string& col = mt.columns[c];
+    if (std::find(s.rig.mot_ignore.begin(), s.rig.mot_ignore.end(), col) != s.rig.mot_ignore.end()) continue;
+    const auto it = s.rig.mot_columns.find(col);
+    if (it == s.rig.mot_columns.end()) {
+      mot.Fail(mot.Path("columns"), col,
+               fmt::format("column '{}' of {} is neither mapped to a joint nor listed in motion.ignore", col,
+                           s.rig.mot_file.filename().string()));
+    }
+    const int j = mj_name2id(m, mjOBJ_JOINT, it->second.c_str());
+    const std::string where = mot.Path("columns." + col);
+    if (j < 0) mot.Fail(where, it->second, fmt::format("no joint of that name in {}", s.model.filename().string()));
+    const int type = m->jnt_type[j];
+    if (type != mjJNT_HINGE && type != mjJNT_SLIDE) mot.Fail(where, it->second, "a .mot column drives a hinge or slide joint");
+    if (!used.insert(it->second).second) mot.Fail(where, it->second, "is driven by two columns");
+    const double sign = s.rig.mot_signs.count(col) ? s.rig.mot_signs.at(col) : 1.0;
+    std::vector<double> v = mt.values[c];
+    for (auto& x : v) x = sign * (type == mjJNT_SLIDE || mt.in_degrees ? x : rfu::RadToDeg(x));
+    t.columns.push_back(it->second + (type == mjJNT_HINGE ? "_deg" : "_m"));
+    t.values.push_back(std::move(v));
+  }
+  for (const auto& [col, joint] : s.rig.mot_columns) {
+    if (std::find(mt.columns.begin(), mt.columns.end(), col) == mt.columns.end()) {
+      mot.Fail(mot.Path("columns." + col), joint, fmt::format("{} has no column '{}'", s.rig.mot_file.filename().string(), col));
+    }
+  }
+  return t;
+}
+
 // kind: rig. The model is loaded here, so that a site or joint that does not exist is reported with the
 // scenario's field; the motion file is read (and checked against the model's joints) here too.
 void ReadRig(Fields& top, Scenario& s) {
@@ -413,8 +455,32 @@ void ReadRig(Fields& top, Scenario& s) {
     if (!fs::is_regular_file(s.rig.bvh_file, ec)) mot.Fail(mot.Path("bvh"), file, "file does not exist");
     s.rig.bvh_unit_m = mot.Number("bvh_length_unit_m", s.rig.bvh_unit_m, 1e-6, 1e3);
     s.model = s.rig.bvh_file;
+  } else if (mot.Has("mot")) {
+    if (mot.Has("file")) mot.Fail(mot.Path("file"), "", "give motion.file or motion.mot, not both");
+    const std::string file = mot.String("mot", "");
+    const fs::path p(file);
+    s.rig.mot_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
+    if (!fs::is_regular_file(s.rig.mot_file, ec)) mot.Fail(mot.Path("mot"), file, "file does not exist");
+    Fields cols = mot.Sub("columns");
+    for (const auto& k : cols.Keys()) s.rig.mot_columns[k] = cols.String(k, "");
+    cols.Finish();
+    Fields signs = mot.Sub("signs");
+    for (const auto& k : signs.Keys()) {
+      const double v = signs.Number(k, 1.0, -1.0, 1.0);
+      if (std::abs(v) != 1.0) signs.Fail(signs.Path(k), fmt::format("{}", v), "must be 1 or -1");
+      if (!s.rig.mot_columns.count(k)) signs.Fail(signs.Path(k), "", "is not a column of motion.columns");
+      s.rig.mot_signs[k] = v;
+    }
+    signs.Finish();
+    if (const YAML::Node ig = mot.Get("ignore")) {
+      if (!ig.IsSequence()) mot.Fail(mot.Path("ignore"), "", "must be a list of .mot column names");
+      for (const auto& v : ig) s.rig.mot_ignore.push_back(v.IsScalar() ? v.Scalar() : "");
+    }
+    if (!fs::is_regular_file(s.model, ec)) top.Fail("model", s.model.string(), "is not a file (an MJCF model)");
   } else {
-    if (!mot.Has("file")) mot.Fail(mot.Path("file"), "", "missing: the motion CSV (t_s, then one column per joint) or motion.bvh");
+    if (!mot.Has("file")) {
+      mot.Fail(mot.Path("file"), "", "missing: the motion CSV (t_s, then one column per joint), motion.mot or motion.bvh");
+    }
     const std::string file = mot.String("file", "");
     const fs::path p(file);
     s.rig.motion_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
@@ -470,7 +536,7 @@ void ReadRig(Fields& top, Scenario& s) {
     std::vector<BvhImu> imus;
     for (const RigImu& i : s.rig.imus) imus.push_back({i.name, i.segment, i.offset_m, i.q_SB});
     s.rig.model_xml = BvhModelXml(*hierarchy, s.rig.bvh_unit_m, imus, s.rig.bvh_file.stem().string());
-    s.rig.bvh_motion = std::make_shared<const dataset::Table>(BvhMotionTable(*hierarchy, s.rig.bvh_unit_m));
+    s.rig.motion_table = std::make_shared<const dataset::Table>(BvhMotionTable(*hierarchy, s.rig.bvh_unit_m));
   }
   MjModelPtr model;
   try {
@@ -479,6 +545,7 @@ void ReadRig(Fields& top, Scenario& s) {
     top.Fail(bvh ? "motion.bvh" : "model", s.model.string(), e.what());
   }
   const mjModel* m = model.get();
+  if (!s.rig.mot_file.empty()) s.rig.motion_table = std::make_shared<const dataset::Table>(MappedMot(s, m, mot));
   std::vector<std::string> sites;
   for (int i = 0; i < m->nsite; ++i) {
     const char* n = mj_id2name(m, mjOBJ_SITE, i);
@@ -494,7 +561,8 @@ void ReadRig(Fields& top, Scenario& s) {
   }
   {
     const RigMotion motion = MakeRigMotion(s, m);
-    const std::string source = (bvh ? s.rig.bvh_file : s.rig.motion_file).filename().string();
+    const std::string source =
+        (bvh ? s.rig.bvh_file : !s.rig.mot_file.empty() ? s.rig.mot_file : s.rig.motion_file).filename().string();
     if (!top.Has("duration_s")) {
       s.duration_s = motion.duration_s();
     } else if (s.duration_s > motion.duration_s() + 1e-9) {
@@ -844,9 +912,14 @@ nlohmann::json Scenario::ToJson() const {
     }
     for (const auto& p : rig.phases) phases.push_back({{"phase", p.label}, {"t_start_s", p.t_start_s}, {"t_end_s", p.t_end_s}});
     j["imus"] = imus;
-    j["motion"] = rig.bvh_file.empty() ? nlohmann::json{{"file", rig.motion_file.filename().string()}}
-                                       : nlohmann::json{{"bvh", rig.bvh_file.filename().string()},
-                                                        {"bvh_length_unit_m", rig.bvh_unit_m}};
+    if (!rig.bvh_file.empty()) {
+      j["motion"] = {{"bvh", rig.bvh_file.filename().string()}, {"bvh_length_unit_m", rig.bvh_unit_m}};
+    } else if (!rig.mot_file.empty()) {
+      j["motion"] = {{"mot", rig.mot_file.filename().string()}, {"columns", rig.mot_columns},
+                     {"signs", rig.mot_signs}, {"ignore", rig.mot_ignore}};
+    } else {
+      j["motion"] = {{"file", rig.motion_file.filename().string()}};
+    }
     j["pairs"] = pairs;
     j["phases"] = phases;
     j["score_phases"] = rig.score_phases;

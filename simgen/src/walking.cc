@@ -182,7 +182,8 @@ std::vector<ProtocolPhase> WalkingProtocol(const WalkingParams& p, double walkin
 // ---------------------------------------------------------------------------------------------------------
 // MotFile
 
-MotFile::MotFile(const fs::path& path) : path_(path) {
+MotTable ReadMotTable(const fs::path& path) {
+  MotTable out;
   std::ifstream in(path);
   if (!in) throw ScenarioError(fmt::format("{}: cannot open motion file", path.string()));
   std::string line;
@@ -200,25 +201,27 @@ MotFile::MotFile(const fs::path& path) : path_(path) {
   if (!header_done) throw ScenarioError(fmt::format("{}: no 'endheader' line (not an OpenSim .mot file)", path.string()));
   if (!std::getline(in, line)) throw ScenarioError(fmt::format("{}:{}: no column names", path.string(), lineno + 1));
   ++lineno;
+  std::vector<std::string>& columns = out.columns;
   {
     std::istringstream names(line);
     std::string c;
-    while (names >> c) columns_.push_back(c);
+    while (names >> c) columns.push_back(c);
   }
-  if (columns_.empty() || columns_.front() != "time") {
+  if (columns.empty() || columns.front() != "time") {
     throw ScenarioError(fmt::format("{}:{}: the first column must be 'time'", path.string(), lineno));
   }
-  std::vector<std::vector<double>> cols(columns_.size());
+  std::vector<std::vector<double>>& cols = out.values;
+  cols.resize(columns.size());
   while (std::getline(in, line)) {
     ++lineno;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     std::istringstream row(line);
-    for (std::size_t c = 0; c < columns_.size(); ++c) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
       std::string cell;
       double v = 0;
       if (!(row >> cell) || !dataset::ParseNumber(cell, &v) || !std::isfinite(v)) {
         throw ScenarioError(fmt::format("{}:{}: column '{}': value '{}' is not a finite number", path.string(), lineno,
-                                        columns_[c], cell));
+                                        columns[c], cell));
       }
       cols[c].push_back(v);
     }
@@ -228,6 +231,15 @@ MotFile::MotFile(const fs::path& path) : path_(path) {
     }
   }
   if (cols[0].size() < 4) throw ScenarioError(fmt::format("{}: needs at least 4 rows, has {}", path.string(), cols[0].size()));
+  out.in_degrees = degrees;
+  return out;
+}
+
+MotFile::MotFile(const fs::path& path) : path_(path) {
+  MotTable table = ReadMotTable(path);
+  columns_ = table.columns;
+  const bool degrees = table.in_degrees;
+  const std::vector<std::vector<double>>& cols = table.values;
   std::vector<double> t = cols[0];
   const double t0 = t.front();
   for (auto& v : t) v -= t0;

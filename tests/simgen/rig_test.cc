@@ -518,4 +518,79 @@ TEST(BvhRig, BrokenHierarchiesNameTheFileAndLine) {
   ExpectScenarioError(dir / "u.yaml", {"u.yaml", "model", "BVH"});
 }
 
+// ---------------------------------------------------------------------------------------------------------
+// Rigs driven by an OpenSim .mot through a column map
+
+std::string ArmMot(bool degrees) {
+  std::string s = fmt::format(
+      "arm\nversion=1\nnRows=401\nnColumns=5\ninDegrees={}\nendheader\n"
+      "time\tpelvis_tx\tr_elbow_flex\tpro_sup\twrist_flex\n",
+      degrees ? "yes" : "no");
+  for (int i = 0; i <= 400; ++i) {
+    const double t = 0.5 + 0.01 * i;  // the file's clock starts at 0.5 s
+    const double k = degrees ? 1.0 : rfu::kRadPerDeg;
+    s += fmt::format("{:.9f}\t{:.9f}\t{:.12f}\t{:.12f}\t{:.12f}\n", t, 0.3 * t,
+                     k * (60 + 50 * std::sin(1.1 * t)), k * 40 * std::sin(0.7 * t),
+                     k * 20 * std::cos(1.3 * t));
+  }
+  return s;
+}
+
+std::string ArmMotRig(const std::string& extra) {
+  return "kind: rig\nmodel: " + (fs::path(rfulab::kModelsDir) / "arm.xml").string() +
+         "\ntrials: 1\nimu: {preset: ideal, sample_period_ms: 10}\n"
+         "motion:\n  mot: arm.mot\n  columns: {r_elbow_flex: elbow_flexion, pro_sup: "
+         "forearm_pronation, "
+         "wrist_flex: wrist_flexion}\n  signs: {pro_sup: -1}\n" +
+         extra +
+         "imus:\n  - {name: upper, site: imu_upper}\n  - {name: fore, site: imu_fore}\n  - {name: "
+         "hand, site: imu_hand}\n"
+         "pairs:\n  - {joint: elbow, proximal: upper, distal: fore}\n"
+         "  - {joint: wrist, proximal: fore, distal: hand, sequence: YZX, axis_names: [pronation, "
+         "flexion, deviation]}\n";
+}
+
+TEST(MotRig, MappedColumnsDriveTheirJointsInEitherUnitWithTheirSigns) {
+  for (const bool degrees : {true, false}) {
+    rfutest::TempDir dir;
+    rfutest::WriteFile(dir / "arm.mot", ArmMot(degrees));
+    rfutest::WriteFile(dir / "s.yaml", ArmMotRig("  ignore: [pelvis_tx]\n"));
+    const simgen::Scenario sc = simgen::LoadScenario(dir / "s.yaml");
+    EXPECT_NEAR(sc.duration_s, 4.0, 1e-9);
+    simgen::GenerateDataset(sc, dir / "d");
+    const dataset::Table a = dataset::ReadTable(dir / "d/trials/trial01/angles.csv");
+    ASSERT_EQ(a.rows(), 401u);
+    for (std::size_t r = 0; r < a.rows(); ++r) {
+      const double t = 0.5 + 0.01 * static_cast<double>(r);  // the row's time in the file
+      EXPECT_NEAR(a.Col("elbow_flexion_deg")[r], 60 + 50 * std::sin(1.1 * t), 1e-6)
+          << degrees << " " << r;
+      EXPECT_NEAR(a.Col("wrist_pronation_deg")[r], -40 * std::sin(0.7 * t), 1e-6);
+      EXPECT_NEAR(a.Col("wrist_flexion_deg")[r], 20 * std::cos(1.3 * t), 1e-6);
+      EXPECT_NEAR(a.Col("wrist_deviation_deg")[r], 0.0, 1e-9);
+    }
+  }
+}
+
+TEST(MotRig, EveryColumnIsMappedOrIgnoredAndMapsToAHingeOrSlide) {
+  rfutest::TempDir dir;
+  rfutest::WriteFile(dir / "arm.mot", ArmMot(true));
+  rfutest::WriteFile(dir / "a.yaml", ArmMotRig(""));
+  ExpectScenarioError(dir / "a.yaml",
+                      {"a.yaml", "motion.columns", "pelvis_tx", "neither mapped", "motion.ignore"});
+  std::string b = ArmMotRig("  ignore: [pelvis_tx]\n");
+  b.replace(b.find("wrist_flex: wrist_flexion"), 25, "wrist_flex: wrist_flexon");
+  rfutest::WriteFile(dir / "b.yaml", b);
+  ExpectScenarioError(dir / "b.yaml",
+                      {"b.yaml", "motion.columns.wrist_flex", "wrist_flexon", "no joint"});
+  std::string c = ArmMotRig("  ignore: [pelvis_tx]\n");
+  c.replace(c.find("wrist_flex: wrist_flexion"), 25, "wrist_flex: shoulder");
+  rfutest::WriteFile(dir / "c.yaml", c);
+  ExpectScenarioError(dir / "c.yaml",
+                      {"c.yaml", "motion.columns.wrist_flex", "shoulder", "hinge or slide"});
+  std::string d = ArmMotRig("  ignore: [pelvis_tx]\n");
+  d.replace(d.find("pro_sup: forearm_pronation"), 26, "pro_sub: forearm_pronation");
+  rfutest::WriteFile(dir / "d.yaml", d);
+  ExpectScenarioError(dir / "d.yaml", {"d.yaml", "pro_s"});
+}
+
 }  // namespace

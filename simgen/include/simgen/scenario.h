@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -103,7 +104,12 @@ struct RigScenario {
   std::filesystem::path bvh_file;     // resolved: the BVH that gives the model and the motion
   double bvh_unit_m = 0.01;           // metres per BVH length unit (centimetres by default)
   std::string model_xml;              // the MJCF built from the BVH (empty: the `model` file)
-  std::shared_ptr<const dataset::Table> bvh_motion;  // the BVH's frames as a motion table
+  std::filesystem::path mot_file;     // resolved: an OpenSim .mot whose columns drive the model's joints
+  std::map<std::string, std::string> mot_columns;  // .mot column -> MJCF hinge or slide joint
+  std::map<std::string, double> mot_signs;         // .mot column -> -1 where the joint turns the other way
+  std::vector<std::string> mot_ignore;             // .mot columns that drive nothing
+  // The motion as a table in memory (a BVH's frames, a mapped .mot); null: motion_file.
+  std::shared_ptr<const dataset::Table> motion_table;
   std::vector<RigPair> pairs;
   std::vector<RigPhase> phases;
   std::vector<std::string> score_phases;  // empty: score the whole trial

@@ -89,6 +89,16 @@ class WalkingMotion {
   std::vector<ProtocolPhase> phases_;
 };
 
+// An OpenSim .mot file as read: the columns (time first, strictly increasing, at least 4 rows) and values in the
+// file's units; `in_degrees` from its header (rotational coordinates in degrees). Throws ScenarioError naming
+// the file, line and column.
+struct MotTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> values;  // values[column][row]
+  bool in_degrees = true;
+};
+MotTable ReadMotTable(const std::filesystem::path& path);
+
 // An OpenSim .mot joint-angle file, interpolated by natural cubic splines (continuous accelerations).
 class MotFile {
  public:
