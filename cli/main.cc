@@ -124,8 +124,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(rfu::AnalysisFilterNames()));
   std::string alignment = "auto";
   est->add_option("--alignment", alignment, "sensor-to-segment alignment: truth (the manifest's true mountings), "
-                                            "functional (walking protocol) or auto (rig: truth; else functional)")
-      ->check(CLI::IsMember({"auto", "truth", "functional"}));
+                                            "functional (walking protocol), static_pose (a known static pose, "
+                                            "OpenSense-style) or auto (rig: truth; else functional)")
+      ->check(CLI::IsMember({"auto", "truth", "functional", "static_pose"}));
   est->add_flag("--overwrite", overwrite, "replace an existing output directory");
   est->add_option("--jobs", jobs, "trials in parallel (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));

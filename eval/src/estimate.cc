@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "dataset/dataset.h"
+#include "eval/score.h"
 #include "rfu/alignment.h"
 #include "rfu/euler.h"
 #include "rfu/joint_axis.h"
@@ -127,6 +128,42 @@ std::vector<std::size_t> InPhase(const std::vector<double>& t, const std::vector
   return out;
 }
 
+Quat JsonQuat(const json& j) { return rfu::QuatFromWxyz(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>(), j.at(3).get<double>()); }
+
+// OpenSense-style alignment (Alignment::kStaticPose): q_SB = q_ES(static)* q_EW q_WB(known pose), with one
+// heading q_EW about the vertical for every IMU, from the base IMU: its heading axis seen in E (through its
+// orientation estimate) against its segment's heading axis in W (through the known pose).
+void StaticPoseAlignment(const dataset::Manifest& m, const dataset::TrialData& trial,
+                         const std::map<std::string, std::vector<Quat>>& q_ES, const std::map<std::string, Quat>& true_q_SB,
+                         std::map<std::string, Quat>* q_SB, json* summary) {
+  const json& sp = m.json.at("static_pose");
+  const std::string label = sp.at("phase").get<std::string>();
+  std::map<std::string, Quat> mean;
+  for (const auto& imu : m.imus) {
+    const auto& t = trial.imu.at(imu).imu.t_s;
+    std::vector<Quat> in;
+    for (const std::size_t i : InPhase(t, trial.phases, label)) in.push_back(q_ES.at(imu)[i]);
+    if (in.empty()) {
+      throw dataset::FormatError(fmt::format("{}: no samples of IMU '{}' in the static_pose phase '{}'",
+                                             (trial.info.dir / "phases.csv").string(), imu, label));
+    }
+    mean[imu] = MarkleyMean(in);
+  }
+  const std::string base = sp.at("base_imu").get<std::string>();
+  const Vec3 h_E = mean.at(base) * JsonVec(sp.at("heading_axis_S"));
+  const Vec3 h_W = JsonQuat(sp.at("q_WB").at(base)) * JsonVec(sp.at("heading_axis_B"));
+  const double psi = std::atan2(h_E.y(), h_E.x()) - std::atan2(h_W.y(), h_W.x());
+  const Quat q_EW(Eigen::AngleAxisd(psi, Vec3::UnitZ()));
+  for (const auto& imu : m.imus) {
+    const Quat q = (mean.at(imu).conjugate() * q_EW * JsonQuat(sp.at("q_WB").at(imu))).normalized();
+    (*q_SB)[imu] = q;
+    json aj = {{"q_SB", QuatJson(q)}, {"method", "static pose (" + label + "), heading from " + base}, {"ok", true},
+               {"heading_deg", rfu::RadToDeg(psi)}};
+    if (true_q_SB.count(imu)) aj["error_deg"] = rfu::RadToDeg(rfu::AngleBetween(q, true_q_SB.at(imu)));
+    (*summary)["alignments"][imu] = aj;
+  }
+}
+
 json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, const fs::path& dir,
                    const EstimateOptions& o, const std::vector<Pair>& pairs) {
   const dataset::TrialData trial = dataset::ReadTrial(m, info);
@@ -171,6 +208,8 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
       q_SB[imu] = true_q_SB[imu];
       summary["alignments"][imu] = {{"q_SB", QuatJson(q_SB[imu])}, {"method", "truth"}, {"ok", true}, {"error_deg", 0.0}};
     }
+  } else if (o.alignment == Alignment::kStaticPose && any_angles) {
+    StaticPoseAlignment(m, trial, q_ES, true_q_SB, &q_SB, &summary);
   } else if (walking) {
     // Functional calibration (Palermo 2014): static_pre for Y, functional_pre for Z.
     std::map<std::string, Vec3> lateral;
@@ -283,15 +322,17 @@ const char* ToString(Alignment a) {
     case Alignment::kAuto: return "auto";
     case Alignment::kTruth: return "truth";
     case Alignment::kFunctional: return "functional";
+    case Alignment::kStaticPose: return "static_pose";
   }
   return "unknown";
 }
 
 Alignment AlignmentFromName(const std::string& name) {
-  for (const Alignment a : {Alignment::kAuto, Alignment::kTruth, Alignment::kFunctional}) {
+  for (const Alignment a : {Alignment::kAuto, Alignment::kTruth, Alignment::kFunctional, Alignment::kStaticPose}) {
     if (name == ToString(a)) return a;
   }
-  throw std::invalid_argument(fmt::format("--alignment: value '{}': must be auto, truth or functional", name));
+  throw std::invalid_argument(
+      fmt::format("--alignment: value '{}': must be auto, truth, functional or static_pose", name));
 }
 
 void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir, const EstimateOptions& options) {
@@ -312,6 +353,24 @@ void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir, const Est
     // Rigs: their true mountings (a rig has no calibration protocol); everything else: as before (the walking
     // protocol's functional calibration where it has one).
     o.alignment = IsRig(m) ? Alignment::kTruth : Alignment::kFunctional;
+  }
+  if (o.alignment == Alignment::kStaticPose) {
+    const json* sp = m.json.contains("static_pose") ? &m.json.at("static_pose") : nullptr;
+    const bool ok = sp && sp->is_object() && sp->contains("phase") && sp->at("phase").is_string() &&
+                    sp->contains("q_WB") && sp->at("q_WB").is_object() && sp->contains("base_imu") &&
+                    sp->contains("heading_axis_S") && sp->contains("heading_axis_B");
+    if (!ok) {
+      throw std::invalid_argument(fmt::format("--alignment static_pose: {} has no usable static_pose block (phase, "
+                                              "q_WB per IMU, base_imu, heading_axis_B, heading_axis_S; a rig with a "
+                                              "static_pre phase writes one)",
+                                              (dataset_dir / "manifest.json").string()));
+    }
+    for (const auto& imu : m.imus) {
+      if (!sp->at("q_WB").contains(imu)) {
+        throw std::invalid_argument(fmt::format("--alignment static_pose: {}: field 'static_pose.q_WB': no pose of IMU "
+                                                "'{}'", (dataset_dir / "manifest.json").string(), imu));
+      }
+    }
   }
   if (o.alignment == Alignment::kFunctional && IsRig(m)) {
     throw std::invalid_argument(fmt::format("--alignment functional: {} is a rig dataset without the walking "

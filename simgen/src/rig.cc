@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 #include <mutex>
+#include <optional>
 
 #include "dataset/dataset.h"
 #include "rfu/euler.h"
@@ -44,7 +46,8 @@ MjModelPtr LoadRigModel(const Scenario& sc) {
 RigMotion MakeRigMotion(const Scenario& sc, const mjModel* m) {
   if (sc.rig.motion_table) {
     return RigMotion(*sc.rig.motion_table, m,
-                     sc.rig.model_xml.empty() ? sc.model.filename().string() : sc.rig.bvh_file.filename().string());
+                     sc.rig.model_xml.empty() ? sc.model.filename().string()
+                                              : sc.rig.bvh_file.filename().string());
   }
   return RigMotion(sc.rig.motion_file, m, sc.model);
 }
@@ -60,9 +63,67 @@ Quat BodyQuat(const mjData* d, int body) {
               d->xquat[4 * body + 3]);
 }
 
+std::string RigImuSite(const Scenario& sc, const std::string& imu) {
+  for (const RigImu& i : sc.rig.imus) {
+    if (i.name == imu) return i.site;
+  }
+  return imu;
+}
+
 struct PairBodies {
   int proximal, distal;
 };
+
+// What an experimenter knows of a static calibration pose (the rig's "static_pre" phase): each
+// IMU's segment orientation in W at the phase's middle (the pose the subject is asked to hold; the
+// motion holds it), and for the base IMU (the first pair's proximal one) the sensor axis nearest to
+// its segment's most horizontal axis, the prior that OpenSense-style alignment needs to fix the
+// heading (eval/estimate.h, Alignment::kStaticPose).
+std::optional<nlohmann::json> StaticPose(const Scenario& sc, const mjModel* m,
+                                         const RigMotion& motion) {
+  const auto phase = std::find_if(sc.rig.phases.begin(), sc.rig.phases.end(),
+                                  [](const RigPhase& p) { return p.label == "static_pre"; });
+  if (phase == sc.rig.phases.end() || sc.rig.pairs.empty()) return std::nullopt;
+  const MjModelPtr kin = KinematicsOnlyModel(m);
+  const MjDataPtr data(mj_makeData(kin.get()));
+  std::vector<double> q(static_cast<std::size_t>(m->nq)), qd(static_cast<std::size_t>(m->nv)),
+      qdd(qd.size());
+  motion.Eval(0.5 * (phase->t_start_s + phase->t_end_s), q.data(), qd.data(), qdd.data());
+  for (int i = 0; i < m->nq; ++i) data->qpos[i] = q[static_cast<std::size_t>(i)];
+  mj_kinematics(kin.get(), data.get());
+  nlohmann::json q_WB = nlohmann::json::object();
+  for (const RigImu& imu : sc.rig.imus) {
+    const int sid = mj_name2id(m, mjOBJ_SITE, imu.site.c_str());
+    q_WB[imu.name] = QuatJson(BodyQuat(data.get(), m->site_bodyid[sid]));
+  }
+  const std::string base = sc.rig.pairs.front().proximal;
+  const int sid = mj_name2id(m, mjOBJ_SITE, RigImuSite(sc, base).c_str());
+  const Quat q_WBb = BodyQuat(data.get(), m->site_bodyid[sid]);
+  const Quat q_SB(Quat(m->site_quat[4 * sid], m->site_quat[4 * sid + 1], m->site_quat[4 * sid + 2],
+                       m->site_quat[4 * sid + 3])
+                      .conjugate());
+  // The base segment's most horizontal axis (X before Y before Z on ties), and the sensor axis
+  // nearest to it.
+  Vec3 axis_B = Vec3::UnitX();
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs((q_WBb * Vec3::Unit(k)).z()) < std::abs((q_WBb * axis_B).z()) - 1e-9)
+      axis_B = Vec3::Unit(k);
+  }
+  const Vec3 in_S = q_SB * axis_B;
+  Eigen::Index k = 0;
+  in_S.cwiseAbs().maxCoeff(&k);
+  const Vec3 axis_S = (in_S[k] > 0 ? 1.0 : -1.0) * Vec3::Unit(k);
+  return nlohmann::json{
+      {"phase", phase->label},
+      {"t_s", 0.5 * (phase->t_start_s + phase->t_end_s)},
+      {"q_WB", q_WB},
+      {"base_imu", base},
+      {"heading_axis_B", Vec3Json(axis_B)},
+      {"heading_axis_S", Vec3Json(axis_S)},
+      {"note",
+       "q_WB: each IMU's segment in W during the phase; heading_axis_S: the base IMU's "
+       "sensor axis nearest to its segment's heading_axis_B (placement knowledge)"}};
+}
 
 }  // namespace
 
@@ -196,6 +257,7 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
   manifest["imus"] = imus;
   manifest["pairs"] = pairs;
   manifest["score_phases"] = sc.rig.score_phases;
+  if (const auto pose = StaticPose(sc, m, motion)) manifest["static_pose"] = *pose;
   manifest["subjects"] = nlohmann::json::array({{{"id", "rig"}, {"mountings", mountings}}});
   manifest["trials"] = trial_json;
   dataset::WriteJsonFile(staged.path() / "manifest.json", manifest);

@@ -86,6 +86,43 @@ TEST(RigEstimate, RealisticImusGiveErrorsThatTheScoreReports) {
   EXPECT_EQ(r.table1.size(), 9u * 2u);
 }
 
+// OpenSense-style alignment from the static_pre pose: with the simulated orientations (E = W) the
+// mean static orientation and the known pose give the true mountings, and the angles are exact
+// again.
+TEST(RigEstimate, StaticPoseAlignmentRecoversTheTrueMountingsFromTheKnownPose) {
+  rfutest::TempDir dir;
+  simgen::GenerateDataset(Arm("ideal"), dir / "d");
+  eval::EstimateOptions o;
+  o.filter.name = "truth";
+  o.alignment = eval::Alignment::kStaticPose;
+  o.methods = {"none"};
+  eval::RunEstimate(dir / "d", dir / "e", o);
+  std::ifstream in(dir / "e/trial02/summary.json");
+  const auto summary = dataset::ParseJson(in, dir / "e/trial02/summary.json");
+  for (const char* imu : {"thorax", "upper", "fore", "hand"}) {
+    EXPECT_LT(summary.at("alignments").at(imu).at("error_deg").get<double>(), 1e-6) << imu;
+  }
+  EXPECT_NEAR(summary.at("alignments").at("fore").at("heading_deg").get<double>(), 0.0, 1e-9);
+  const eval::ScoreResult r = eval::ScoreEstimates(dir / "d", dir / "e");
+  for (const auto& row : r.rmse) EXPECT_LT(row.rmse_deg, 1e-6) << row.joint << " " << row.axis;
+}
+
+TEST(RigEstimate, StaticPoseNeedsTheManifestsKnownPose) {
+  rfutest::TempDir dir;
+  simgen::Scenario sc = Arm("ideal");
+  sc.rig.phases = {{"activities", 0, 9}};  // no static_pre: no known pose in the manifest
+  simgen::GenerateDataset(sc, dir / "d");
+  eval::EstimateOptions o;
+  o.alignment = eval::Alignment::kStaticPose;
+  try {
+    eval::RunEstimate(dir / "d", dir / "e", o);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no usable static_pose block"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(RigEstimate, FunctionalAlignmentIsRefusedOnARig) {
   rfutest::TempDir dir;
   simgen::GenerateDataset(Arm("ideal"), dir / "d");
@@ -99,6 +136,7 @@ TEST(RigEstimate, FunctionalAlignmentIsRefusedOnARig) {
   }
   EXPECT_FALSE(fs::exists(dir / "e"));
   EXPECT_THROW(eval::AlignmentFromName("static"), std::invalid_argument);
+  EXPECT_EQ(eval::AlignmentFromName("static_pose"), eval::Alignment::kStaticPose);
 }
 
 // ---------------------------------------------------------------------------------------------------------

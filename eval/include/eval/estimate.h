@@ -27,8 +27,11 @@ enum class Alignment {
   kAuto,        // rig datasets: truth; others: functional where the dataset has the walking protocol
   kTruth,       // the manifest's true mountings (simulation): isolates the filter and RFU errors
   kFunctional,  // Palermo et al. 2014 from the static_pre and functional_pre phases (walking protocol)
+  // OpenSense-style: each IMU's mean orientation over a static phase in which the segments' pose is known (the
+  // manifest's static_pose block), one common heading from the base IMU's heading axis (docs/cli.md)
+  kStaticPose,
 };
-const char* ToString(Alignment alignment);  // "auto", "truth", "functional"
+const char* ToString(Alignment alignment);  // "auto", "truth", "functional", "static_pose"
 // Throws std::invalid_argument "--alignment: value '...'" for anything else.
 Alignment AlignmentFromName(const std::string& name);
 
