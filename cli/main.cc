@@ -227,7 +227,7 @@ int main(int argc, char** argv) {
       const eval::ScoreResult r = eval::RunScore(dataset_dir, estimates_dir, out_dir, overwrite, so);
       std::cout << "Joint angle RMSE over " << r.scored << " [deg]\n\n" << eval::Table1Markdown(r, false)
                 << "\nDispersion of the correction quaternions [deg]\n\n" << eval::Table2Markdown(r, false);
-      std::cout << fmt::format("wrote {} (rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv)\n",
+      std::cout << fmt::format("wrote {} (rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv, orientation_error.csv)\n",
                                out_dir);
       return 0;
     }

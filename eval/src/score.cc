@@ -15,8 +15,10 @@
 
 #include "dataset/csv.h"
 #include "dataset/dataset.h"
+#include "eval/filter_eval.h"
 #include "eval/paper_figures.h"
 #include "eval/tidy_csv.h"
+#include "rfu/magnetometer_free_filter.h"
 #include "rfu/parallel.h"
 #include "rfu/rfu_methods.h"
 #include "rfu/units.h"
@@ -93,6 +95,7 @@ struct TrialScore {
   // method was not run on the pair)
   std::vector<std::vector<std::optional<Quat>>> mean_correction;
   std::set<std::string> left_out;  // metrics the estimates do not allow, in words
+  std::vector<OrientationRow> orientation;
 };
 
 const dataset::Table& Checked(const dataset::Table& t, const std::vector<double>& t_ref, const std::string& ref_file) {
@@ -168,6 +171,14 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
     }
     return q_ES[imu];
   };
+  // Each IMU's orientation estimate against the simulated q_WS (BROAD's metric) over the scored samples.
+  std::vector<bool> scored(t.size(), false);
+  for (const std::size_t i : walk) scored[i] = true;
+  for (const auto& imu : m.imus) {
+    if (!has_orientation(imu)) continue;
+    const auto& q = orientation(imu);
+    out.orientation.push_back({subject, info.id, imu, BroadError(q, q_WS.at(imu), scored)});
+  }
   for (const auto& p : pairs) {
     // The ideal correction needs both IMUs' estimated orientations.
     const bool with_ideal = has_orientation(p.proximal) && has_orientation(p.distal);
@@ -316,6 +327,8 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   const std::string efile = (estimates_dir / "manifest.json").string();
   ScoreResult r;
   r.scored = span.Text();
+  r.heading_scored = !(em.contains("filter") && em.at("filter").is_string() &&
+                       rfu::IsMagnetometerFree(em.at("filter").get<std::string>()));
   for (const auto& mth : em.at("methods")) r.methods.push_back(mth.get<std::string>());
   std::map<std::string, std::set<std::string>> skipped;  // by joint, from the estimates
   if (em.contains("pairs") && em.at("pairs").is_array()) {
@@ -393,6 +406,7 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
     if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end()) subjects.push_back(s.subject);
     r.rmse.insert(r.rmse.end(), s.rmse.begin(), s.rmse.end());
     r.correction_error.insert(r.correction_error.end(), s.correction_error.begin(), s.correction_error.end());
+    r.orientation.insert(r.orientation.end(), s.orientation.begin(), s.orientation.end());
     for (const auto& note : s.left_out) {
       if (std::find(r.left_out.begin(), r.left_out.end(), note) == r.left_out.end()) r.left_out.push_back(note);
     }
@@ -484,6 +498,13 @@ void WriteScore(const ScoreResult& r, const fs::path& out) {
   }
   disp.Write(out / "dispersion.csv");
   disp_pair.Write(out / "dispersion_pair.csv");
+  // A 6D estimate has no heading to score (docs/filters.md): its total and heading cells are empty.
+  TidyCsv oe({"subject", "trial", "imu", "total_rmse_deg", "heading_rmse_deg", "inclination_rmse_deg"});
+  for (const auto& x : r.orientation) {
+    oe.Row({x.subject, x.trial, x.imu, r.heading_scored ? Num(x.error.total_rmse_deg) : "",
+            r.heading_scored ? Num(x.error.heading_rmse_deg) : "", Num(x.error.inclination_rmse_deg)});
+  }
+  oe.Write(out / "orientation_error.csv");
   TidyCsv ce({"subject", "trial", "pair", "method", "mean_deg", "rmse_deg"});
   for (const auto& x : r.correction_error) ce.Row({x.subject, x.trial, x.pair, x.method, Num(x.mean_deg), Num(x.rmse_deg)});
   ce.Write(out / "correction_error.csv");

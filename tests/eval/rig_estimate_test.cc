@@ -221,4 +221,40 @@ TEST(ExternalEstimates, BadLayoutsNameTheFileFieldAndValue) {
   }
 }
 
+// Orientation estimates scored against the simulated q_WS with BROAD's metric: planted errors in E
+// (a heading offset, a tilt) come out as themselves.
+TEST(ExternalEstimates, OrientationFilesAreScoredAgainstTheTruthWithBroadsMetric) {
+  rfutest::TempDir dir;
+  simgen::GenerateDataset(Arm("xsens_mtw"), dir / "d");
+  WriteExternal(dir / "d", dir / "e", 0.0, "");
+  const dataset::Manifest m = dataset::ReadManifest(dir / "d");
+  const rfu::Quat heading(Eigen::AngleAxisd(rfu::DegToRad(3.0), rfu::Vec3::UnitZ()));
+  const rfu::Quat tilt(Eigen::AngleAxisd(rfu::DegToRad(2.0), rfu::Vec3::UnitX()));
+  for (const auto& info : m.trials) {
+    for (const auto& [imu, error] : {std::pair{"thorax", heading}, std::pair{"upper", tilt}}) {
+      const dataset::Table truth =
+          dataset::ReadTable(info.dir / ("truth_" + std::string(imu) + ".csv"));
+      dataset::CsvWriter w(dir / "e/runs" / info.id / ("orientation_" + std::string(imu) + ".csv"),
+                           {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
+      const std::vector<rfu::Quat> q_WS = eval::QuatSeries(truth, "q_WS");
+      for (std::size_t i = 0; i < q_WS.size(); ++i) {
+        const auto q =
+            rfu::QuatToWxyz(error * q_WS[i]);  // q_err = q_est q_ref* = the planted error
+        w.Row({truth.Col("t_s")[i], q[0], q[1], q[2], q[3]});
+      }
+      w.Close();
+    }
+  }
+  const eval::ScoreResult r = eval::ScoreEstimates(dir / "d", dir / "e");
+  ASSERT_EQ(r.orientation.size(), 4u);  // 2 trials x 2 IMUs
+  for (const auto& o : r.orientation) {
+    const bool h = o.imu == "thorax";
+    EXPECT_NEAR(o.error.total_rmse_deg, h ? 3.0 : 2.0, 1e-9) << o.imu;
+    EXPECT_NEAR(o.error.heading_rmse_deg, h ? 3.0 : 0.0, 1e-9) << o.imu;
+    // BROAD's inclination is 2 acos(sqrt(w^2 + z^2)): next to zero the acos of a number within an
+    // ulp of 1 is ~1e-8 rad (8e-7 deg), the formula's own floor, hence 2e-6 deg for the zero case.
+    EXPECT_NEAR(o.error.inclination_rmse_deg, h ? 0.0 : 2.0, h ? 2e-6 : 1e-9) << o.imu;
+  }
+}
+
 }  // namespace

@@ -10,6 +10,8 @@
 //   dispersion.csv        method,dispersion_deg,corrections,status     Eq. 10-11 as restated, pooled over joints
 //   dispersion_pair.csv   pair,method,dispersion_deg,corrections,status the same per joint pair
 //   correction_error.csv  subject,trial,pair,method,mean_deg,rmse_deg  angle to the ideal correction (simulation)
+//   orientation_error.csv subject,trial,imu,total_rmse_deg,heading_rmse_deg,inclination_rmse_deg  each IMU's
+//                         orientation estimate against the simulated q_WS (BROAD's metric; 6D: inclination only)
 // Dispersion also lists the ideal correction itself (method "ideal"): how much the true q_E1E2 varies between a
 // subject's trials, the floor below which a method's dispersion says nothing about its accuracy.
 // No cell is NaN: where a figure is undefined (an ANOVA without within-group freedom, a dispersion of fewer than
@@ -23,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dataset/csv.h"
+#include "eval/filter_eval.h"
 #include "eval/stats.h"
 #include "rfu/quat.h"
 
@@ -73,6 +76,13 @@ struct DispersionRow {
   Dispersion dispersion;
 };
 
+// An IMU's orientation estimate (the estimates' orientation_<imu>.csv) against the simulated q_WS, BROAD's metric
+// (eval/filter_eval.h) over the scored samples.
+struct OrientationRow {
+  std::string subject, trial, imu;
+  OrientationError error;
+};
+
 struct SkippedMethod {
   std::string joint, method, status;  // status: "not_hinge"
 };
@@ -86,6 +96,8 @@ struct ScoreResult {
   // Metrics the estimates do not allow (no orientation files, no q_E1E2 columns: another program's estimates),
   // in words, in first-seen order; also under Table 2 in table1.md.
   std::vector<std::string> left_out;
+  std::vector<OrientationRow> orientation;  // per trial and IMU that has an orientation file
+  bool heading_scored = true;               // false for a 6D filter's estimates: total and heading mean nothing
   std::vector<RmseRow> rmse;
   std::vector<CorrectionErrorRow> correction_error;
   std::vector<Table1Cell> table1;
