@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "rfu/filter.h"
-#include "simgen/mujoco_model.h"
+#include "rfu/units.h"
+#include "rfulab/version.h"
 #include "simgen/bvh.h"
+#include "simgen/mujoco_model.h"
 #include "simgen/rig.h"
 #include "simgen/rig_motion.h"
 #include "simgen/walking.h"
-#include "rfu/units.h"
-#include "rfulab/version.h"
 
 namespace simgen {
 namespace fs = std::filesystem;
@@ -31,7 +31,8 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      cur[j] =
+          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
     }
     std::swap(prev, cur);
   }
@@ -45,15 +46,20 @@ class Fields {
  public:
   Fields(YAML::Node node, const fs::path& file, std::string prefix)
       : node_(std::move(node)), file_(file), prefix_(std::move(prefix)) {
-    if (node_ && !node_.IsNull() && !node_.IsMap()) Fail(prefix_.empty() ? "(top level)" : prefix_, "", "must be a mapping");
+    if (node_ && !node_.IsNull() && !node_.IsMap())
+      Fail(prefix_.empty() ? "(top level)" : prefix_, "", "must be a mapping");
   }
 
-  [[noreturn]] void Fail(const std::string& field, const std::string& value, const std::string& what) const {
-    const std::string v = value.empty() ? "" : fmt::format(": value '{}'", dataset::Shown(value, 200));
+  [[noreturn]] void Fail(const std::string& field, const std::string& value,
+                         const std::string& what) const {
+    const std::string v =
+        value.empty() ? "" : fmt::format(": value '{}'", dataset::Shown(value, 200));
     throw ScenarioError(fmt::format("{}: field '{}'{}: {}", file_.string(), field, v, what));
   }
 
-  std::string Path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  std::string Path(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
 
   YAML::Node Get(const std::string& key) {
     known_.insert(key);
@@ -66,10 +72,13 @@ class Fields {
     if (!n || n.IsNull()) return def;
     double v = 0.0;
     const std::string text = n.IsScalar() ? n.Scalar() : "";
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) Fail(Path(key), text, "must be a number");
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v))
+      Fail(Path(key), text, "must be a number");
     // +inf is accepted only where the upper bound is +inf itself (e.g. "no saturation").
-    if (std::isnan(v) || (std::isinf(v) && !(std::isinf(hi) && v == hi))) Fail(Path(key), text, "must be finite");
-    if (!(v >= lo && v <= hi)) Fail(Path(key), text, fmt::format("must be within [{}, {}]", lo, hi));
+    if (std::isnan(v) || (std::isinf(v) && !(std::isinf(hi) && v == hi)))
+      Fail(Path(key), text, "must be finite");
+    if (!(v >= lo && v <= hi))
+      Fail(Path(key), text, fmt::format("must be within [{}, {}]", lo, hi));
     return v;
   }
 
@@ -79,7 +88,8 @@ class Fields {
     std::vector<Fields> out;
     if (!n || n.IsNull()) return out;
     if (!n.IsSequence()) Fail(Path(key), "", "must be a list");
-    for (std::size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], file_, fmt::format("{}[{}]", Path(key), i));
+    for (std::size_t i = 0; i < n.size(); ++i)
+      out.emplace_back(n[i], file_, fmt::format("{}[{}]", Path(key), i));
     return out;
   }
 
@@ -95,13 +105,16 @@ class Fields {
   // A key as text; a list or mapping used as a key (YAML's "? [a, b]") is refused.
   std::string KeyText(const YAML::Node& key) const {
     if (!key.IsScalar()) {
-      throw ScenarioError(fmt::format("{}:{}: field '{}': a key must be a plain name, not a {}", file_.string(),
-                                      key.Mark().line + 1, prefix_.empty() ? "(top level)" : prefix_,
-                                      key.IsSequence() ? "list" : key.IsMap() ? "mapping" : "null"));
+      throw ScenarioError(fmt::format("{}:{}: field '{}': a key must be a plain name, not a {}",
+                                      file_.string(), key.Mark().line + 1,
+                                      prefix_.empty() ? "(top level)" : prefix_,
+                                      key.IsSequence() ? "list"
+                                      : key.IsMap()    ? "mapping"
+                                                       : "null"));
     }
     if (!dataset::ValidUtf8(key.Scalar())) {
-      throw ScenarioError(fmt::format("{}:{}: key '{}' is not valid UTF-8 text", file_.string(), key.Mark().line + 1,
-                                      dataset::Shown(key.Scalar(), 60)));
+      throw ScenarioError(fmt::format("{}:{}: key '{}' is not valid UTF-8 text", file_.string(),
+                                      key.Mark().line + 1, dataset::Shown(key.Scalar(), 60)));
     }
     return key.Scalar();
   }
@@ -113,17 +126,20 @@ class Fields {
     if (!n || n.IsNull()) return def;
     long long v = 0;
     const std::string text = n.IsScalar() ? n.Scalar() : "";
-    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v)) Fail(Path(key), text, "must be an integer");
+    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v))
+      Fail(Path(key), text, "must be an integer");
     if (v < lo || v > hi) Fail(Path(key), text, fmt::format("must be within [{}, {}]", lo, hi));
     return v;
   }
 
-  std::string String(const std::string& key, const std::string& def, const std::vector<std::string>& allowed = {}) {
+  std::string String(const std::string& key, const std::string& def,
+                     const std::vector<std::string>& allowed = {}) {
     const YAML::Node n = Get(key);
     if (!n || n.IsNull()) return def;
     if (!n.IsScalar()) Fail(Path(key), "", "must be a string");
     const std::string v = n.Scalar();
-    // Strings go into manifest.json, which is UTF-8 (raw bytes or escapes such as "\ud800" can be invalid).
+    // Strings go into manifest.json, which is UTF-8 (raw bytes or escapes such as "\ud800" can be
+    // invalid).
     if (!dataset::ValidUtf8(v)) Fail(Path(key), v, "is not valid UTF-8 text");
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
       std::string list;
@@ -139,11 +155,13 @@ class Fields {
     if (!n.IsSequence() || n.size() != 3) Fail(Path(key), "", "must be a 3x3 list of lists");
     rfu::Mat3 out;
     for (std::size_t i = 0; i < 3; ++i) {
-      if (!n[i].IsSequence() || n[i].size() != 3) Fail(fmt::format("{}[{}]", Path(key), i), "", "must be a list of 3 numbers");
+      if (!n[i].IsSequence() || n[i].size() != 3)
+        Fail(fmt::format("{}[{}]", Path(key), i), "", "must be a list of 3 numbers");
       for (std::size_t j = 0; j < 3; ++j) {
         double v = 0.0;
         const std::string text = n[i][j].IsScalar() ? n[i][j].Scalar() : "";
-        if (!n[i][j].IsScalar() || !YAML::convert<double>::decode(n[i][j], v) || !std::isfinite(v)) {
+        if (!n[i][j].IsScalar() || !YAML::convert<double>::decode(n[i][j], v) ||
+            !std::isfinite(v)) {
           Fail(fmt::format("{}[{}][{}]", Path(key), i, j), text, "must be a finite number");
         }
         out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
@@ -159,7 +177,8 @@ class Fields {
       const double v = Number(key, 0.0, lo, hi);
       return rfu::Vec3::Constant(v);
     }
-    if (!n.IsSequence() || n.size() != 3) Fail(Path(key), "", "must be a number or a list of 3 numbers");
+    if (!n.IsSequence() || n.size() != 3)
+      Fail(Path(key), "", "must be a number or a list of 3 numbers");
     rfu::Vec3 out;
     for (std::size_t i = 0; i < 3; ++i) {
       double v = 0.0;
@@ -167,7 +186,9 @@ class Fields {
       if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], v) || !std::isfinite(v)) {
         Fail(fmt::format("{}[{}]", Path(key), i), text, "must be a finite number");
       }
-      if (!(v >= lo && v <= hi)) Fail(fmt::format("{}[{}]", Path(key), i), text, fmt::format("must be within [{}, {}]", lo, hi));
+      if (!(v >= lo && v <= hi))
+        Fail(fmt::format("{}[{}]", Path(key), i), text,
+             fmt::format("must be within [{}, {}]", lo, hi));
       out[static_cast<Eigen::Index>(i)] = v;
     }
     return out;
@@ -181,8 +202,8 @@ class Fields {
     for (const auto& kv : node_) {
       const std::string key = KeyText(kv.first);
       if (!seen.insert(key).second) {
-        throw ScenarioError(fmt::format("{}:{}: key '{}' appears twice", file_.string(), kv.first.Mark().line + 1,
-                                        Path(key)));
+        throw ScenarioError(fmt::format("{}:{}: key '{}' appears twice", file_.string(),
+                                        kv.first.Mark().line + 1, Path(key)));
       }
       if (known_.count(key)) continue;
       std::string best;
@@ -197,8 +218,8 @@ class Fields {
       const std::string hint = best_d <= std::max<std::size_t>(3, key.size() / 2)
                                    ? fmt::format(" (did you mean '{}'?)", Path(best))
                                    : "";
-      throw ScenarioError(fmt::format("{}:{}: unknown key '{}'{}", file_.string(), kv.first.Mark().line + 1,
-                                      Path(key), hint));
+      throw ScenarioError(fmt::format("{}:{}: unknown key '{}'{}", file_.string(),
+                                      kv.first.Mark().line + 1, Path(key), hint));
     }
   }
 
@@ -209,10 +230,10 @@ class Fields {
   std::set<std::string> known_;
 };
 
-// A triad's full scale must hold at least one code (TriadErrorParams::range), named by its scenario keys in the
-// scenario's units (`*_unit` = SI per user unit).
-void RequireRangeOfAnLsb(const Fields& f, const TriadErrorParams& t, const char* range_key, double range_unit,
-                         const char* lsb_key, double lsb_unit) {
+// A triad's full scale must hold at least one code (TriadErrorParams::range), named by its scenario
+// keys in the scenario's units (`*_unit` = SI per user unit).
+void RequireRangeOfAnLsb(const Fields& f, const TriadErrorParams& t, const char* range_key,
+                         double range_unit, const char* lsb_key, double lsb_unit) {
   if (t.lsb > 0.0 && t.range < t.lsb) {
     f.Fail(f.Path(range_key), fmt::format("{}", t.range / range_unit),
            fmt::format("must be at least one LSB ({} = {})", f.Path(lsb_key), t.lsb / lsb_unit));
@@ -232,9 +253,12 @@ ManualMotionParams ReadMotion(Fields f, const ManualMotionParams& def) {
   p.pause_max_s = f.Number("pause_max_s", def.pause_max_s, 0.0, 1e6);
   p.ramp_s = f.Number("ramp_s", def.ramp_s, 1e-3, 1e3);
   f.Finish();
-  if (p.f_max_hz < p.f_min_hz) f.Fail(f.Path("f_max_hz"), fmt::format("{}", p.f_max_hz), "must be >= f_min_hz");
-  if (p.active_max_s < p.active_min_s) f.Fail(f.Path("active_max_s"), fmt::format("{}", p.active_max_s), "must be >= active_min_s");
-  if (p.pause_max_s < p.pause_min_s) f.Fail(f.Path("pause_max_s"), fmt::format("{}", p.pause_max_s), "must be >= pause_min_s");
+  if (p.f_max_hz < p.f_min_hz)
+    f.Fail(f.Path("f_max_hz"), fmt::format("{}", p.f_max_hz), "must be >= f_min_hz");
+  if (p.active_max_s < p.active_min_s)
+    f.Fail(f.Path("active_max_s"), fmt::format("{}", p.active_max_s), "must be >= active_min_s");
+  if (p.pause_max_s < p.pause_min_s)
+    f.Fail(f.Path("pause_max_s"), fmt::format("{}", p.pause_max_s), "must be >= pause_min_s");
   return p;
 }
 
@@ -249,11 +273,15 @@ ImuErrorParams ReadImuErrors(Fields& f, ImuErrorParams e) {
     t.noise_density = kDps * g.Number("noise_density_dps_rthz", t.noise_density / kDps, 0.0, 100.0);
     t.bias_sigma = kDps * g.Vector("bias_sigma_dps", t.bias_sigma / kDps, 0.0, 1000.0);
     t.turn_on_sigma = kDps * g.Vector("turn_on_sigma_dps", t.turn_on_sigma / kDps, 0.0, 1000.0);
-    t.bias_instability = kDps * g.Number("bias_instability_dps", t.bias_instability / kDps, 0.0, 100.0);
-    t.bias_correlation_time_s = g.Number("bias_correlation_time_s", t.bias_correlation_time_s, 1e-3, 1e9);
-    t.bias_random_walk = kDps * g.Number("bias_random_walk_dps_rts", t.bias_random_walk / kDps, 0.0, 100.0);
+    t.bias_instability =
+        kDps * g.Number("bias_instability_dps", t.bias_instability / kDps, 0.0, 100.0);
+    t.bias_correlation_time_s =
+        g.Number("bias_correlation_time_s", t.bias_correlation_time_s, 1e-3, 1e9);
+    t.bias_random_walk =
+        kDps * g.Number("bias_random_walk_dps_rts", t.bias_random_walk / kDps, 0.0, 100.0);
     t.scale_sigma = 0.01 * g.Number("scale_sigma_pct", 100.0 * t.scale_sigma, 0.0, 50.0);
-    t.cross_axis_sigma = 0.01 * g.Number("cross_axis_sigma_pct", 100.0 * t.cross_axis_sigma, 0.0, 50.0);
+    t.cross_axis_sigma =
+        0.01 * g.Number("cross_axis_sigma_pct", 100.0 * t.cross_axis_sigma, 0.0, 50.0);
     t.lsb = kDps * g.Number("lsb_dps", t.lsb / kDps, 0.0, 100.0);
     t.range = kDps * g.Number("range_dps", t.range / kDps, 1.0, kInf);
     RequireRangeOfAnLsb(g, t, "range_dps", kDps, "lsb_dps", kDps);
@@ -266,10 +294,13 @@ ImuErrorParams ReadImuErrors(Fields& f, ImuErrorParams e) {
     t.bias_sigma = kMg * a.Vector("bias_sigma_mg", t.bias_sigma / kMg, 0.0, 1e4);
     t.turn_on_sigma = kMg * a.Vector("turn_on_sigma_mg", t.turn_on_sigma / kMg, 0.0, 1e4);
     t.bias_instability = kMg * a.Number("bias_instability_mg", t.bias_instability / kMg, 0.0, 1e4);
-    t.bias_correlation_time_s = a.Number("bias_correlation_time_s", t.bias_correlation_time_s, 1e-3, 1e9);
-    t.bias_random_walk = kMg * a.Number("bias_random_walk_mg_rts", t.bias_random_walk / kMg, 0.0, 1e4);
+    t.bias_correlation_time_s =
+        a.Number("bias_correlation_time_s", t.bias_correlation_time_s, 1e-3, 1e9);
+    t.bias_random_walk =
+        kMg * a.Number("bias_random_walk_mg_rts", t.bias_random_walk / kMg, 0.0, 1e4);
     t.scale_sigma = 0.01 * a.Number("scale_sigma_pct", 100.0 * t.scale_sigma, 0.0, 50.0);
-    t.cross_axis_sigma = 0.01 * a.Number("cross_axis_sigma_pct", 100.0 * t.cross_axis_sigma, 0.0, 50.0);
+    t.cross_axis_sigma =
+        0.01 * a.Number("cross_axis_sigma_pct", 100.0 * t.cross_axis_sigma, 0.0, 50.0);
     t.lsb = kMg * a.Number("lsb_mg", t.lsb / kMg, 0.0, 1e4);
     t.range = kStandardGravity * a.Number("range_g", t.range / kStandardGravity, 0.1, kInf);
     RequireRangeOfAnLsb(a, t, "range_g", kStandardGravity, "lsb_mg", kMg);
@@ -282,40 +313,46 @@ ImuErrorParams ReadImuErrors(Fields& f, ImuErrorParams e) {
     t.bias_sigma = m.Vector("hard_iron_sigma_uT", t.bias_sigma, 0.0, 1e4);
     t.turn_on_sigma = m.Vector("turn_on_sigma_uT", t.turn_on_sigma, 0.0, 1e4);
     t.scale_sigma = 0.01 * m.Number("soft_iron_scale_sigma_pct", 100.0 * t.scale_sigma, 0.0, 50.0);
-    t.cross_axis_sigma = 0.01 * m.Number("soft_iron_cross_sigma_pct", 100.0 * t.cross_axis_sigma, 0.0, 50.0);
+    t.cross_axis_sigma =
+        0.01 * m.Number("soft_iron_cross_sigma_pct", 100.0 * t.cross_axis_sigma, 0.0, 50.0);
     t.lsb = m.Number("lsb_uT", t.lsb, 0.0, 1e3);
     t.range = m.Number("range_uT", t.range, 1.0, kInf);
     RequireRangeOfAnLsb(m, t, "range_uT", 1.0, "lsb_uT", 1.0);
     m.Finish();
   }
-  e.g_sensitivity_sigma =
-      (kDps / kStandardGravity) * f.Number("g_sensitivity_sigma_dps_per_g", e.g_sensitivity_sigma * kStandardGravity / kDps, 0.0, 100.0);
+  e.g_sensitivity_sigma = (kDps / kStandardGravity) *
+                          f.Number("g_sensitivity_sigma_dps_per_g",
+                                   e.g_sensitivity_sigma * kStandardGravity / kDps, 0.0, 100.0);
   e.clock_ppm_sigma = f.Number("clock_ppm_sigma", e.clock_ppm_sigma, 0.0, 1e5);
   e.jitter_sigma_s = 1e-6 * f.Number("jitter_sigma_us", 1e6 * e.jitter_sigma_s, 0.0, 1e5);
   return e;
 }
 
-nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json TriadJson(const TriadErrorParams& t, const std::string& unit) {
-  return {{"noise_density_" + unit + "_rthz", t.noise_density},
-          {"noise_rms_" + unit, t.noise_rms},
-          {"bias_sigma_" + unit, {t.bias_sigma.x(), t.bias_sigma.y(), t.bias_sigma.z()}},
-          {"turn_on_sigma_" + unit, {t.turn_on_sigma.x(), t.turn_on_sigma.y(), t.turn_on_sigma.z()}},
-          {"bias_instability_" + unit, t.bias_instability},
-          {"bias_correlation_time_s", t.bias_correlation_time_s},
-          {"bias_random_walk_" + unit + "_rts", t.bias_random_walk},
-          {"scale_sigma", t.scale_sigma},
-          {"cross_axis_sigma", t.cross_axis_sigma},
-          {"lsb_" + unit, t.lsb},
-          {"range_" + unit, NumberOrNull(t.range)}};
+  return {
+      {"noise_density_" + unit + "_rthz", t.noise_density},
+      {"noise_rms_" + unit, t.noise_rms},
+      {"bias_sigma_" + unit, {t.bias_sigma.x(), t.bias_sigma.y(), t.bias_sigma.z()}},
+      {"turn_on_sigma_" + unit, {t.turn_on_sigma.x(), t.turn_on_sigma.y(), t.turn_on_sigma.z()}},
+      {"bias_instability_" + unit, t.bias_instability},
+      {"bias_correlation_time_s", t.bias_correlation_time_s},
+      {"bias_random_walk_" + unit + "_rts", t.bias_random_walk},
+      {"scale_sigma", t.scale_sigma},
+      {"cross_axis_sigma", t.cross_axis_sigma},
+      {"lsb_" + unit, t.lsb},
+      {"range_" + unit, NumberOrNull(t.range)}};
 }
 
 nlohmann::json MotionJson(const ManualMotionParams& p) {
-  return {{"amplitude_deg", p.amplitude_deg}, {"f_min_hz", p.f_min_hz},         {"f_max_hz", p.f_max_hz},
-          {"components", p.components},       {"rest_start_s", p.rest_start_s}, {"active_min_s", p.active_min_s},
-          {"active_max_s", p.active_max_s},   {"pause_min_s", p.pause_min_s},   {"pause_max_s", p.pause_max_s},
-          {"ramp_s", p.ramp_s}};
+  return {{"amplitude_deg", p.amplitude_deg}, {"f_min_hz", p.f_min_hz},
+          {"f_max_hz", p.f_max_hz},           {"components", p.components},
+          {"rest_start_s", p.rest_start_s},   {"active_min_s", p.active_min_s},
+          {"active_max_s", p.active_max_s},   {"pause_min_s", p.pause_min_s},
+          {"pause_max_s", p.pause_max_s},     {"ramp_s", p.ramp_s}};
 }
 
 nlohmann::json VecJson(const rfu::Vec3& v) { return {v.x(), v.y(), v.z()}; }
@@ -333,11 +370,11 @@ std::string ShippedModels() {
   return out;
 }
 
-
-// yaml-cpp 0.7 reads a quoted scalar whose closing quote never comes to the end of the file when the file ends
-// in a newline (`name: "abc` then EOF loads name "abc "). Every quoted scalar is found again in the text from
-// its mark and scanned for its closing quote by YAML's rules: in double quotes a backslash escapes the next
-// character; in single quotes '' is a quote. Recursion is bounded by yaml-cpp's own depth guard.
+// yaml-cpp 0.7 reads a quoted scalar whose closing quote never comes to the end of the file when
+// the file ends in a newline (`name: "abc` then EOF loads name "abc "). Every quoted scalar is
+// found again in the text from its mark and scanned for its closing quote by YAML's rules: in
+// double quotes a backslash escapes the next character; in single quotes '' is a quote. Recursion
+// is bounded by yaml-cpp's own depth guard.
 bool QuoteCloses(std::string_view text, std::size_t open) {
   const char q = text[open];
   for (std::size_t i = open + 1; i < text.size(); ++i) {
@@ -360,10 +397,10 @@ void CheckQuotedScalarsClosed(const YAML::Node& node, std::string_view text, con
     if (node.Tag() == "!" && m.pos >= 0 && static_cast<std::size_t>(m.pos) < text.size()) {
       const auto pos = static_cast<std::size_t>(m.pos);
       if ((text[pos] == '"' || text[pos] == '\'') && !QuoteCloses(text, pos)) {
-        throw ScenarioError(fmt::format("{}:{}: malformed YAML: the {}-quoted string opened at column {} is never "
-                                        "closed",
-                                        file.string(), m.line + 1, text[pos] == '"' ? "double" : "single",
-                                        m.column + 1));
+        throw ScenarioError(fmt::format(
+            "{}:{}: malformed YAML: the {}-quoted string opened at column {} is never "
+            "closed",
+            file.string(), m.line + 1, text[pos] == '"' ? "double" : "single", m.column + 1));
       }
     }
   } else if (node.IsMap()) {
@@ -376,8 +413,8 @@ void CheckQuotedScalarsClosed(const YAML::Node& node, std::string_view text, con
   }
 }
 
-
-// A name that becomes part of a file or column name: not empty, no separators, spaces or control characters.
+// A name that becomes part of a file or column name: not empty, no separators, spaces or control
+// characters.
 bool PlainName(const std::string& n) {
   if (n.empty() || n == "." || n == "..") return false;
   return std::none_of(n.begin(), n.end(), [](char ch) {
@@ -389,7 +426,9 @@ bool PlainName(const std::string& n) {
 std::string PlainString(Fields& f, const std::string& key, const std::string& def, bool required) {
   if (required && !f.Has(key)) f.Fail(f.Path(key), "", "missing");
   const std::string v = f.String(key, def);
-  if (!PlainName(v)) f.Fail(f.Path(key), v, "must be a plain name (no spaces, commas, slashes or control characters)");
+  if (!PlainName(v))
+    f.Fail(f.Path(key), v,
+           "must be a plain name (no spaces, commas, slashes or control characters)");
   return v;
 }
 
@@ -399,8 +438,9 @@ std::string Names(const std::vector<std::string>& v) {
   return out;
 }
 
-// A .mot file through the scenario's column map, as a motion table of the model: every column either drives a
-// hinge (<joint>_deg, degrees whatever the file's unit) or slide (<joint>_m) joint, or is listed in motion.ignore.
+// A .mot file through the scenario's column map, as a motion table of the model: every column
+// either drives a hinge (<joint>_deg, degrees whatever the file's unit) or slide (<joint>_m) joint,
+// or is listed in motion.ignore.
 dataset::Table MappedMot(const Scenario& s, const mjModel* m, const Fields& mot) {
   const MotTable mt = ReadMotTable(s.rig.mot_file);
   dataset::Table t;
@@ -413,18 +453,23 @@ dataset::Table MappedMot(const Scenario& s, const mjModel* m, const Fields& mot)
   std::set<std::string> used;
   for (std::size_t c = 1; c < mt.columns.size(); ++c) {
     const std::string& col = mt.columns[c];
-    if (std::find(s.rig.mot_ignore.begin(), s.rig.mot_ignore.end(), col) != s.rig.mot_ignore.end()) continue;
+    if (std::find(s.rig.mot_ignore.begin(), s.rig.mot_ignore.end(), col) != s.rig.mot_ignore.end())
+      continue;
     const auto it = s.rig.mot_columns.find(col);
     if (it == s.rig.mot_columns.end()) {
-      mot.Fail(mot.Path("columns"), col,
-               fmt::format("column '{}' of {} is neither mapped to a joint nor listed in motion.ignore", col,
-                           s.rig.mot_file.filename().string()));
+      mot.Fail(
+          mot.Path("columns"), col,
+          fmt::format("column '{}' of {} is neither mapped to a joint nor listed in motion.ignore",
+                      col, s.rig.mot_file.filename().string()));
     }
     const int j = mj_name2id(m, mjOBJ_JOINT, it->second.c_str());
     const std::string where = mot.Path("columns." + col);
-    if (j < 0) mot.Fail(where, it->second, fmt::format("no joint of that name in {}", s.model.filename().string()));
+    if (j < 0)
+      mot.Fail(where, it->second,
+               fmt::format("no joint of that name in {}", s.model.filename().string()));
     const int type = m->jnt_type[j];
-    if (type != mjJNT_HINGE && type != mjJNT_SLIDE) mot.Fail(where, it->second, "a .mot column drives a hinge or slide joint");
+    if (type != mjJNT_HINGE && type != mjJNT_SLIDE)
+      mot.Fail(where, it->second, "a .mot column drives a hinge or slide joint");
     if (!used.insert(it->second).second) mot.Fail(where, it->second, "is driven by two columns");
     const double sign = s.rig.mot_signs.count(col) ? s.rig.mot_signs.at(col) : 1.0;
     std::vector<double> v = mt.values[c];
@@ -434,25 +479,28 @@ dataset::Table MappedMot(const Scenario& s, const mjModel* m, const Fields& mot)
   }
   for (const auto& [col, joint] : s.rig.mot_columns) {
     if (std::find(mt.columns.begin(), mt.columns.end(), col) == mt.columns.end()) {
-      mot.Fail(mot.Path("columns." + col), joint, fmt::format("{} has no column '{}'", s.rig.mot_file.filename().string(), col));
+      mot.Fail(mot.Path("columns." + col), joint,
+               fmt::format("{} has no column '{}'", s.rig.mot_file.filename().string(), col));
     }
   }
   return t;
 }
 
-// kind: rig. The model is loaded here, so that a site or joint that does not exist is reported with the
-// scenario's field; the motion file is read (and checked against the model's joints) here too.
+// kind: rig. The model is loaded here, so that a site or joint that does not exist is reported with
+// the scenario's field; the motion file is read (and checked against the model's joints) here too.
 void ReadRig(Fields& top, Scenario& s) {
   std::error_code ec;
   Fields mot = top.Sub("motion");
   const bool bvh = mot.Has("bvh");
   if (bvh) {
     if (mot.Has("file")) mot.Fail(mot.Path("file"), "", "give motion.file or motion.bvh, not both");
-    if (top.Has("model")) top.Fail("model", "", "a rig built from motion.bvh takes no model (the BVH defines it)");
+    if (top.Has("model"))
+      top.Fail("model", "", "a rig built from motion.bvh takes no model (the BVH defines it)");
     const std::string file = mot.String("bvh", "");
     const fs::path p(file);
     s.rig.bvh_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
-    if (!fs::is_regular_file(s.rig.bvh_file, ec)) mot.Fail(mot.Path("bvh"), file, "file does not exist");
+    if (!fs::is_regular_file(s.rig.bvh_file, ec))
+      mot.Fail(mot.Path("bvh"), file, "file does not exist");
     s.rig.bvh_unit_m = mot.Number("bvh_length_unit_m", s.rig.bvh_unit_m, 1e-6, 1e3);
     s.model = s.rig.bvh_file;
   } else if (mot.Has("mot")) {
@@ -460,7 +508,8 @@ void ReadRig(Fields& top, Scenario& s) {
     const std::string file = mot.String("mot", "");
     const fs::path p(file);
     s.rig.mot_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
-    if (!fs::is_regular_file(s.rig.mot_file, ec)) mot.Fail(mot.Path("mot"), file, "file does not exist");
+    if (!fs::is_regular_file(s.rig.mot_file, ec))
+      mot.Fail(mot.Path("mot"), file, "file does not exist");
     Fields cols = mot.Sub("columns");
     for (const auto& k : cols.Keys()) s.rig.mot_columns[k] = cols.String(k, "");
     cols.Finish();
@@ -468,7 +517,8 @@ void ReadRig(Fields& top, Scenario& s) {
     for (const auto& k : signs.Keys()) {
       const double v = signs.Number(k, 1.0, -1.0, 1.0);
       if (std::abs(v) != 1.0) signs.Fail(signs.Path(k), fmt::format("{}", v), "must be 1 or -1");
-      if (!s.rig.mot_columns.count(k)) signs.Fail(signs.Path(k), "", "is not a column of motion.columns");
+      if (!s.rig.mot_columns.count(k))
+        signs.Fail(signs.Path(k), "", "is not a column of motion.columns");
       s.rig.mot_signs[k] = v;
     }
     signs.Finish();
@@ -476,16 +526,21 @@ void ReadRig(Fields& top, Scenario& s) {
       if (!ig.IsSequence()) mot.Fail(mot.Path("ignore"), "", "must be a list of .mot column names");
       for (const auto& v : ig) s.rig.mot_ignore.push_back(v.IsScalar() ? v.Scalar() : "");
     }
-    if (!fs::is_regular_file(s.model, ec)) top.Fail("model", s.model.string(), "is not a file (an MJCF model)");
+    if (!fs::is_regular_file(s.model, ec))
+      top.Fail("model", s.model.string(), "is not a file (an MJCF model)");
   } else {
     if (!mot.Has("file")) {
-      mot.Fail(mot.Path("file"), "", "missing: the motion CSV (t_s, then one column per joint), motion.mot or motion.bvh");
+      mot.Fail(
+          mot.Path("file"), "",
+          "missing: the motion CSV (t_s, then one column per joint), motion.mot or motion.bvh");
     }
     const std::string file = mot.String("file", "");
     const fs::path p(file);
     s.rig.motion_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
-    if (!fs::is_regular_file(s.rig.motion_file, ec)) mot.Fail(mot.Path("file"), file, "file does not exist");
-    if (!fs::is_regular_file(s.model, ec)) top.Fail("model", s.model.string(), "is not a file (an MJCF model)");
+    if (!fs::is_regular_file(s.rig.motion_file, ec))
+      mot.Fail(mot.Path("file"), file, "file does not exist");
+    if (!fs::is_regular_file(s.model, ec))
+      top.Fail("model", s.model.string(), "is not a file (an MJCF model)");
   }
   mot.Finish();
   std::shared_ptr<const Bvh> hierarchy;
@@ -497,26 +552,32 @@ void ReadRig(Fields& top, Scenario& s) {
     if (std::find(imu_names.begin(), imu_names.end(), imu.name) != imu_names.end()) {
       f.Fail(f.Path("name"), imu.name, "appears twice");
     }
-    if (imu.name.rfind("truth_", 0) == 0 || imu.name == "angles" || imu.name == "phases" || imu.name == "encoders") {
+    if (imu.name.rfind("truth_", 0) == 0 || imu.name == "angles" || imu.name == "phases" ||
+        imu.name == "encoders") {
       f.Fail(f.Path("name"), imu.name, "is the name of another file of a trial");
     }
     if (bvh) {
       // On a BVH segment: the site is made where the scenario says.
-      if (!f.Has("segment")) f.Fail(f.Path("segment"), "", "missing: the BVH joint whose segment carries the IMU");
+      if (!f.Has("segment"))
+        f.Fail(f.Path("segment"), "", "missing: the BVH joint whose segment carries the IMU");
       imu.segment = f.String("segment", "");
       if (hierarchy->Find(imu.segment) < 0) {
         std::vector<std::string> names;
         for (const auto& j : hierarchy->joints) names.push_back(j.name);
         f.Fail(f.Path("segment"), imu.segment,
-               fmt::format("no joint of that name in {} (joints: {})", s.rig.bvh_file.filename().string(), Names(names)));
+               fmt::format("no joint of that name in {} (joints: {})",
+                           s.rig.bvh_file.filename().string(), Names(names)));
       }
       imu.offset_m = f.Vector("offset_m", rfu::Vec3::Zero(), -100.0, 100.0);
       if (const YAML::Node q = f.Get("q_SB")) {
-        if (!q.IsSequence() || q.size() != 4) f.Fail(f.Path("q_SB"), "", "must be a quaternion [w, x, y, z]");
+        if (!q.IsSequence() || q.size() != 4)
+          f.Fail(f.Path("q_SB"), "", "must be a quaternion [w, x, y, z]");
         double v[4] = {0, 0, 0, 0};
         for (std::size_t i = 0; i < 4; ++i) {
-          if (!q[i].IsScalar() || !YAML::convert<double>::decode(q[i], v[i]) || !std::isfinite(v[i])) {
-            f.Fail(fmt::format("{}[{}]", f.Path("q_SB"), i), q[i].IsScalar() ? q[i].Scalar() : "", "must be a finite number");
+          if (!q[i].IsScalar() || !YAML::convert<double>::decode(q[i], v[i]) ||
+              !std::isfinite(v[i])) {
+            f.Fail(fmt::format("{}[{}]", f.Path("q_SB"), i), q[i].IsScalar() ? q[i].Scalar() : "",
+                   "must be a finite number");
           }
         }
         const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
@@ -535,8 +596,10 @@ void ReadRig(Fields& top, Scenario& s) {
   if (bvh) {
     std::vector<BvhImu> imus;
     for (const RigImu& i : s.rig.imus) imus.push_back({i.name, i.segment, i.offset_m, i.q_SB});
-    s.rig.model_xml = BvhModelXml(*hierarchy, s.rig.bvh_unit_m, imus, s.rig.bvh_file.stem().string());
-    s.rig.motion_table = std::make_shared<const dataset::Table>(BvhMotionTable(*hierarchy, s.rig.bvh_unit_m));
+    s.rig.model_xml =
+        BvhModelXml(*hierarchy, s.rig.bvh_unit_m, imus, s.rig.bvh_file.stem().string());
+    s.rig.motion_table =
+        std::make_shared<const dataset::Table>(BvhMotionTable(*hierarchy, s.rig.bvh_unit_m));
   }
   MjModelPtr model;
   try {
@@ -545,7 +608,8 @@ void ReadRig(Fields& top, Scenario& s) {
     top.Fail(bvh ? "motion.bvh" : "model", s.model.string(), e.what());
   }
   const mjModel* m = model.get();
-  if (!s.rig.mot_file.empty()) s.rig.motion_table = std::make_shared<const dataset::Table>(MappedMot(s, m, mot));
+  if (!s.rig.mot_file.empty())
+    s.rig.motion_table = std::make_shared<const dataset::Table>(MappedMot(s, m, mot));
   std::vector<std::string> sites;
   for (int i = 0; i < m->nsite; ++i) {
     const char* n = mj_id2name(m, mjOBJ_SITE, i);
@@ -561,34 +625,44 @@ void ReadRig(Fields& top, Scenario& s) {
   }
   {
     const RigMotion motion = MakeRigMotion(s, m);
-    const std::string source =
-        (bvh ? s.rig.bvh_file : !s.rig.mot_file.empty() ? s.rig.mot_file : s.rig.motion_file).filename().string();
+    const std::string source = (bvh                       ? s.rig.bvh_file
+                                : !s.rig.mot_file.empty() ? s.rig.mot_file
+                                                          : s.rig.motion_file)
+                                   .filename()
+                                   .string();
     if (!top.Has("duration_s")) {
       s.duration_s = motion.duration_s();
     } else if (s.duration_s > motion.duration_s() + 1e-9) {
-      top.Fail("duration_s", fmt::format("{}", s.duration_s),
-               fmt::format("exceeds the motion's length ({} s in {})", motion.duration_s(), source));
+      top.Fail(
+          "duration_s", fmt::format("{}", s.duration_s),
+          fmt::format("exceeds the motion's length ({} s in {})", motion.duration_s(), source));
     }
   }
   std::vector<std::string> joints;
   for (Fields f : top.Items("pairs")) {
     RigPair pair;
     pair.joint = PlainString(f, "joint", "", true);
-    if (std::find(joints.begin(), joints.end(), pair.joint) != joints.end()) f.Fail(f.Path("joint"), pair.joint, "appears twice");
-    for (auto [key, member] : {std::pair{"proximal", &pair.proximal}, std::pair{"distal", &pair.distal}}) {
+    if (std::find(joints.begin(), joints.end(), pair.joint) != joints.end())
+      f.Fail(f.Path("joint"), pair.joint, "appears twice");
+    for (auto [key, member] :
+         {std::pair{"proximal", &pair.proximal}, std::pair{"distal", &pair.distal}}) {
       if (!f.Has(key)) f.Fail(f.Path(key), "", "missing (an IMU name)");
       *member = f.String(key, "");
       if (std::find(imu_names.begin(), imu_names.end(), *member) == imu_names.end()) {
-        f.Fail(f.Path(key), *member, fmt::format("names no IMU of the rig (imus: {})", Names(imu_names)));
+        f.Fail(f.Path(key), *member,
+               fmt::format("names no IMU of the rig (imus: {})", Names(imu_names)));
       }
     }
-    if (pair.proximal == pair.distal) f.Fail(f.Path("distal"), pair.distal, "is the proximal IMU too");
+    if (pair.proximal == pair.distal)
+      f.Fail(f.Path("distal"), pair.distal, "is the proximal IMU too");
     const std::string seq = f.String("sequence", "ZXY");
     if (!rfu::ParseCardanSequence(seq, &pair.sequence)) {
-      f.Fail(f.Path("sequence"), seq, fmt::format("must be one of: {}", rfu::CardanSequenceNames()));
+      f.Fail(f.Path("sequence"), seq,
+             fmt::format("must be one of: {}", rfu::CardanSequenceNames()));
     }
     if (const YAML::Node n = f.Get("axis_names")) {
-      if (!n.IsSequence() || n.size() != 3) f.Fail(f.Path("axis_names"), "", "must be a list of 3 names");
+      if (!n.IsSequence() || n.size() != 3)
+        f.Fail(f.Path("axis_names"), "", "must be a list of 3 names");
       for (std::size_t i = 0; i < 3; ++i) {
         const std::string where = fmt::format("{}[{}]", f.Path("axis_names"), i);
         if (!n[i].IsScalar() || !PlainName(n[i].Scalar()) || !dataset::ValidUtf8(n[i].Scalar())) {
@@ -596,7 +670,8 @@ void ReadRig(Fields& top, Scenario& s) {
         }
         pair.axis_names[i] = n[i].Scalar();
         for (std::size_t k = 0; k < i; ++k) {
-          if (pair.axis_names[k] == pair.axis_names[i]) f.Fail(where, pair.axis_names[i], "appears twice");
+          if (pair.axis_names[k] == pair.axis_names[i])
+            f.Fail(where, pair.axis_names[i], "appears twice");
         }
       }
     }
@@ -609,7 +684,9 @@ void ReadRig(Fields& top, Scenario& s) {
     }
     const rfu::Vec3 signs = f.Vector("signs", rfu::Vec3::Ones(), -1.0, 1.0);
     for (int i = 0; i < 3; ++i) {
-      if (std::abs(signs[i]) != 1.0) f.Fail(fmt::format("{}[{}]", f.Path("signs"), i), fmt::format("{}", signs[i]), "must be 1 or -1");
+      if (std::abs(signs[i]) != 1.0)
+        f.Fail(fmt::format("{}[{}]", f.Path("signs"), i), fmt::format("{}", signs[i]),
+               "must be 1 or -1");
       pair.signs[static_cast<std::size_t>(i)] = signs[i];
     }
     f.Finish();
@@ -622,7 +699,8 @@ void ReadRig(Fields& top, Scenario& s) {
     ph.label = PlainString(f, "phase", "", true);
     ph.t_start_s = f.Number("t_start_s", 0.0, 0.0, s.duration_s);
     ph.t_end_s = f.Number("t_end_s", s.duration_s, 0.0, s.duration_s);
-    if (!(ph.t_end_s > ph.t_start_s)) f.Fail(f.Path("t_end_s"), fmt::format("{}", ph.t_end_s), "must be after t_start_s");
+    if (!(ph.t_end_s > ph.t_start_s))
+      f.Fail(f.Path("t_end_s"), fmt::format("{}", ph.t_end_s), "must be after t_start_s");
     f.Finish();
     labels.push_back(ph.label);
     s.rig.phases.push_back(ph);
@@ -633,14 +711,16 @@ void ReadRig(Fields& top, Scenario& s) {
       const std::string v = n[i].IsScalar() ? n[i].Scalar() : "";
       if (std::find(labels.begin(), labels.end(), v) == labels.end()) {
         top.Fail(fmt::format("score_phases[{}]", i), v,
-                 fmt::format("names no phase of the scenario (phases: {})", labels.empty() ? "none" : Names(labels)));
+                 fmt::format("names no phase of the scenario (phases: {})",
+                             labels.empty() ? "none" : Names(labels)));
       }
       s.rig.score_phases.push_back(v);
     }
   }
   for (const auto& a : s.imu.attached) {
     if (std::find(imu_names.begin(), imu_names.end(), a.imu) == imu_names.end()) {
-      top.Fail("imu.attached." + a.imu, "", fmt::format("no such IMU (the rig has {})", Names(imu_names)));
+      top.Fail("imu.attached." + a.imu, "",
+               fmt::format("no such IMU (the rig has {})", Names(imu_names)));
     }
   }
 }
@@ -648,8 +728,10 @@ void ReadRig(Fields& top, Scenario& s) {
 
 YAML::Node LoadYamlFile(const fs::path& file) {
   std::error_code ec;
-  if (!fs::exists(file, ec)) throw ScenarioError(fmt::format("{}: file does not exist", file.string()));
-  if (fs::is_directory(file, ec)) throw ScenarioError(fmt::format("{}: is a directory, not a YAML file", file.string()));
+  if (!fs::exists(file, ec))
+    throw ScenarioError(fmt::format("{}: file does not exist", file.string()));
+  if (fs::is_directory(file, ec))
+    throw ScenarioError(fmt::format("{}: is a directory, not a YAML file", file.string()));
   std::string text;
   try {
     std::ifstream in(file, std::ios::binary);
@@ -663,17 +745,19 @@ YAML::Node LoadYamlFile(const fs::path& file) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
-    throw ScenarioError(fmt::format("{}:{}: malformed YAML: nested deeper than {} levels", file.string(),
-                                    e.mark.line + 1, e.depth()));
+    throw ScenarioError(fmt::format("{}:{}: malformed YAML: nested deeper than {} levels",
+                                    file.string(), e.mark.line + 1, e.depth()));
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(fmt::format("{}:{}: malformed YAML: {}", file.string(), e.mark.line + 1, e.msg));
+    throw ScenarioError(
+        fmt::format("{}:{}: malformed YAML: {}", file.string(), e.mark.line + 1, e.msg));
   }
   CheckQuotedScalarsClosed(root, text, file);
   return root;
 }
 
-Scenario LoadScenario(const fs::path& file) {
-  const YAML::Node root = LoadYamlFile(file);
+Scenario LoadScenario(const fs::path& file) { return LoadScenario(LoadYamlFile(file), file); }
+
+Scenario LoadScenario(const YAML::Node& root, const fs::path& file) {
   if (!root || root.IsNull()) throw ScenarioError(fmt::format("{}: empty scenario", file.string()));
   Scenario s;
   s.file = file;
@@ -684,17 +768,19 @@ Scenario LoadScenario(const fs::path& file) {
   const bool rig = s.kind == "rig";
   const bool rig_bvh = rig && root["motion"] && root["motion"].IsMap() && root["motion"]["bvh"];
   if (rig && !rig_bvh && !top.Has("model")) {
-    top.Fail("model", "", "missing: a rig names its MJCF file (relative to the scenario) or a motion.bvh");
+    top.Fail("model", "",
+             "missing: a rig names its MJCF file (relative to the scenario) or a motion.bvh");
   }
   const std::string model = top.String("model", walking ? "lower_limb" : "gimbal");
-  // A bare name is a shipped model (models/<name>.xml); anything else is a path relative to the scenario
-  // (checked when the model is loaded, where MuJoCo's message names the file).
+  // A bare name is a shipped model (models/<name>.xml); anything else is a path relative to the
+  // scenario (checked when the model is loaded, where MuJoCo's message names the file).
   if (model.find('/') == std::string::npos && model.find(".xml") == std::string::npos) {
     s.model = fs::path(rfulab::kModelsDir) / (model + ".xml");
     std::error_code ec;
     if (!fs::is_regular_file(s.model, ec)) {
-      top.Fail("model", model, fmt::format("no such shipped model ({} does not exist; shipped: {})",
-                                           s.model.string(), ShippedModels()));
+      top.Fail("model", model,
+               fmt::format("no such shipped model ({} does not exist; shipped: {})",
+                           s.model.string(), ShippedModels()));
     }
   } else {
     const fs::path p(model);
@@ -702,7 +788,8 @@ Scenario LoadScenario(const fs::path& file) {
   }
   s.seed = static_cast<std::uint64_t>(top.Integer("seed", 1, 0, (1LL << 62)));
   s.trials = static_cast<int>(top.Integer("trials", 5, 1, 10000));
-  // Gimbal: the trial length; walking: the length of the walking phase (the protocol adds the calibrations).
+  // Gimbal: the trial length; walking: the length of the walking phase (the protocol adds the
+  // calibrations).
   s.duration_s = top.Number("duration_s", walking ? 180.0 : 120.0, rig ? 1e-3 : 1.0, 86400.0);
   if (!rig) s.subjects = static_cast<int>(top.Integer("subjects", 10, 1, 10000));
   if (walking) {
@@ -711,13 +798,15 @@ Scenario LoadScenario(const fs::path& file) {
     p.mode = w.String("mode", p.mode, {"treadmill", "overground"});
     p.speed_m_s = w.Number("speed_m_s", p.speed_m_s, 0.3, 3.0);
     p.speed_sd_m_s = w.Number("speed_sd_m_s", p.speed_sd_m_s, 0.0, 1.0);
-    p.stride_variability_pct = w.Number("stride_variability_pct", p.stride_variability_pct, 0.0, 20.0);
+    p.stride_variability_pct =
+        w.Number("stride_variability_pct", p.stride_variability_pct, 0.0, 20.0);
     p.amplitude_sd_pct = w.Number("amplitude_sd_pct", p.amplitude_sd_pct, 0.0, 40.0);
     p.offset_sd_deg = w.Number("offset_sd_deg", p.offset_sd_deg, 0.0, 20.0);
     p.misalignment_min_deg = w.Number("misalignment_min_deg", p.misalignment_min_deg, 0.0, 90.0);
     p.misalignment_max_deg = w.Number("misalignment_max_deg", p.misalignment_max_deg, 0.0, 90.0);
     if (p.misalignment_max_deg < p.misalignment_min_deg) {
-      w.Fail(w.Path("misalignment_max_deg"), fmt::format("{}", p.misalignment_max_deg), "must be >= misalignment_min_deg");
+      w.Fail(w.Path("misalignment_max_deg"), fmt::format("{}", p.misalignment_max_deg),
+             "must be >= misalignment_min_deg");
     }
     p.static_s = w.Number("static_s", p.static_s, 0.5, 600.0);
     p.functional_s = w.Number("functional_s", p.functional_s, 2.0, 600.0);
@@ -730,14 +819,16 @@ Scenario LoadScenario(const fs::path& file) {
       if (!fs::exists(p.motion_file)) w.Fail(w.Path("motion_file"), mot, "file does not exist");
     }
     w.Finish();
-    // The walking phase lasts as long as the motion file (a malformed file is reported here, naming it).
+    // The walking phase lasts as long as the motion file (a malformed file is reported here, naming
+    // it).
     if (!p.motion_file.empty()) s.duration_s = MotFile(p.motion_file).duration_s();
   }
 
   {
     Fields f = top.Sub("imu");
     s.imu.sample_period_ms = f.Number("sample_period_ms", 13.5, 0.1, 1000.0);
-    // A magnetometer slower than the gyroscope and accelerometer; never faster (one row per gyro sample).
+    // A magnetometer slower than the gyroscope and accelerometer; never faster (one row per gyro
+    // sample).
     s.imu.mag_sample_period_ms =
         f.Number("mag_sample_period_ms", s.imu.sample_period_ms, s.imu.sample_period_ms, 60000.0);
     s.imu.preset = f.String("preset", "trigno_avanti", ImuErrorParams::PresetNames());
@@ -749,7 +840,8 @@ Scenario LoadScenario(const fs::path& file) {
       m.imu = name;
       m.moment_S = a.Vector("moment_Am2", rfu::Vec3::Zero(), -1e3, 1e3);
       m.offset_S = a.Vector("offset_m", rfu::Vec3(0, 0, 0.02), -10.0, 10.0);
-      if (!(m.offset_S.norm() > 1e-3)) a.Fail(a.Path("offset_m"), "", "must be at least 1 mm from the sensor");
+      if (!(m.offset_S.norm() > 1e-3))
+        a.Fail(a.Path("offset_m"), "", "must be at least 1 mm from the sensor");
       a.Finish();
       s.imu.attached.push_back(m);
     }
@@ -812,13 +904,15 @@ Scenario LoadScenario(const fs::path& file) {
     cp.mag_time_constant_s = c.Number("mag_time_constant_s", cp.mag_time_constant_s, 1e-3, 1e6);
     cp.acc_norm_tolerance = c.Number("acc_norm_tolerance", cp.acc_norm_tolerance, 1e-6, 100.0);
     cp.mag_norm_tolerance = c.Number("mag_norm_tolerance", cp.mag_norm_tolerance, 1e-6, 100.0);
-    cp.mag_dip_tolerance_deg = c.Number("mag_dip_tolerance_deg", cp.mag_dip_tolerance_deg, 1e-6, 180.0);
+    cp.mag_dip_tolerance_deg =
+        c.Number("mag_dip_tolerance_deg", cp.mag_dip_tolerance_deg, 1e-6, 180.0);
     c.Finish();
     f.Finish();
   }
   top.Finish();
   if (!walking && !rig && s.analysis.subset_s > s.duration_s) {
-    top.Fail("analysis.subset_s", fmt::format("{}", s.analysis.subset_s), "must not exceed duration_s");
+    top.Fail("analysis.subset_s", fmt::format("{}", s.analysis.subset_s),
+             "must not exceed duration_s");
   }
   return s;
 }
@@ -827,17 +921,23 @@ nlohmann::json Scenario::ToJson() const {
   const auto& e = imu.errors;
   nlohmann::json attached = nlohmann::json::array();
   for (const auto& a : imu.attached) {
-    attached.push_back({{"imu", a.imu}, {"moment_Am2", VecJson(a.moment_S)}, {"offset_m", VecJson(a.offset_S)},
+    attached.push_back({{"imu", a.imu},
+                        {"moment_Am2", VecJson(a.moment_S)},
+                        {"offset_m", VecJson(a.offset_S)},
                         {"field_at_sensor_uT", VecJson(a.FieldAtSensor_uT())}});
   }
   nlohmann::json dipoles = nlohmann::json::array();
-  for (const auto& d : field.dipoles) dipoles.push_back({{"p_m", VecJson(d.p_W)}, {"moment_Am2", VecJson(d.moment_W)}});
+  for (const auto& d : field.dipoles)
+    dipoles.push_back({{"p_m", VecJson(d.p_W)}, {"moment_Am2", VecJson(d.moment_W)}});
   nlohmann::json zones = nlohmann::json::array();
   for (const auto& z : field.heading_zones) {
-    zones.push_back({{"center_m", VecJson(z.center_W)}, {"radius_m", z.radius_m}, {"rotation_deg", z.rotation_deg}});
+    zones.push_back({{"center_m", VecJson(z.center_W)},
+                     {"radius_m", z.radius_m},
+                     {"rotation_deg", z.rotation_deg}});
   }
   nlohmann::json gradient = nlohmann::json::array();
-  for (int i = 0; i < 3; ++i) gradient.push_back(VecJson(field.gradient_uT_per_m.row(i).transpose()));
+  for (int i = 0; i < 3; ++i)
+    gradient.push_back(VecJson(field.gradient_uT_per_m.row(i).transpose()));
   nlohmann::json j = {
       {"name", name},
       {"kind", kind},
@@ -856,7 +956,9 @@ nlohmann::json Scenario::ToJson() const {
         {"jitter_sigma_s", e.jitter_sigma_s},
         {"attached", attached}}},
       {"encoders",
-       {{"rate_hz", encoders.rate_hz}, {"resolution_bits", encoders.resolution_bits}, {"noise_deg", encoders.noise_deg}}},
+       {{"rate_hz", encoders.rate_hz},
+        {"resolution_bits", encoders.resolution_bits},
+        {"noise_deg", encoders.noise_deg}}},
       {"field",
        {{"preset", field_preset},
         {"earth_strength_uT", field.earth.strength_uT},
@@ -866,7 +968,10 @@ nlohmann::json Scenario::ToJson() const {
         {"gradient_uT_per_m", gradient},
         {"gradient_origin_m", VecJson(field.gradient_origin_W)},
         {"heading_zones", zones}}},
-      {"motion", {{"j1", MotionJson(motion.j1)}, {"j2", MotionJson(motion.j2)}, {"j3", MotionJson(motion.j3)}}},
+      {"motion",
+       {{"j1", MotionJson(motion.j1)},
+        {"j2", MotionJson(motion.j2)},
+        {"j3", MotionJson(motion.j3)}}},
       {"subjects", subjects},
       {"walking",
        {{"mode", walking.mode},
@@ -891,11 +996,14 @@ nlohmann::json Scenario::ToJson() const {
           {"acc_norm_tolerance", analysis.complementary.acc_norm_tolerance},
           {"mag_norm_tolerance", analysis.complementary.mag_norm_tolerance},
           {"mag_dip_tolerance_deg", analysis.complementary.mag_dip_tolerance_deg}}}}},
-  };  // Written only when it differs from the IMU's period (the default), so datasets without it keep their bytes.
-  if (imu.mag_sample_period_ms != imu.sample_period_ms) j["imu"]["mag_sample_period_ms"] = imu.mag_sample_period_ms;
+  };  // Written only when it differs from the IMU's period (the default), so datasets without it
+      // keep their bytes.
+  if (imu.mag_sample_period_ms != imu.sample_period_ms)
+    j["imu"]["mag_sample_period_ms"] = imu.mag_sample_period_ms;
   if (kind == "rig") {
     for (const char* other : {"encoders", "motion", "subjects", "walking"}) j.erase(other);
-    nlohmann::json imus = nlohmann::json::array(), pairs = nlohmann::json::array(), phases = nlohmann::json::array();
+    nlohmann::json imus = nlohmann::json::array(), pairs = nlohmann::json::array(),
+                   phases = nlohmann::json::array();
     for (const auto& i : rig.imus) {
       nlohmann::json ij = {{"name", i.name}, {"site", i.site}};
       if (!rig.bvh_file.empty()) {
@@ -906,17 +1014,25 @@ nlohmann::json Scenario::ToJson() const {
       imus.push_back(ij);
     }
     for (const auto& p : rig.pairs) {
-      pairs.push_back({{"joint", p.joint}, {"proximal", p.proximal}, {"distal", p.distal},
-                       {"sequence", p.sequence.Name()}, {"axis_names", p.axis_names}, {"signs", p.signs}});
+      pairs.push_back({{"joint", p.joint},
+                       {"proximal", p.proximal},
+                       {"distal", p.distal},
+                       {"sequence", p.sequence.Name()},
+                       {"axis_names", p.axis_names},
+                       {"signs", p.signs}});
       if (p.hinge) pairs.back()["hinge"] = *p.hinge;
     }
-    for (const auto& p : rig.phases) phases.push_back({{"phase", p.label}, {"t_start_s", p.t_start_s}, {"t_end_s", p.t_end_s}});
+    for (const auto& p : rig.phases)
+      phases.push_back({{"phase", p.label}, {"t_start_s", p.t_start_s}, {"t_end_s", p.t_end_s}});
     j["imus"] = imus;
     if (!rig.bvh_file.empty()) {
-      j["motion"] = {{"bvh", rig.bvh_file.filename().string()}, {"bvh_length_unit_m", rig.bvh_unit_m}};
+      j["motion"] = {{"bvh", rig.bvh_file.filename().string()},
+                     {"bvh_length_unit_m", rig.bvh_unit_m}};
     } else if (!rig.mot_file.empty()) {
-      j["motion"] = {{"mot", rig.mot_file.filename().string()}, {"columns", rig.mot_columns},
-                     {"signs", rig.mot_signs}, {"ignore", rig.mot_ignore}};
+      j["motion"] = {{"mot", rig.mot_file.filename().string()},
+                     {"columns", rig.mot_columns},
+                     {"signs", rig.mot_signs},
+                     {"ignore", rig.mot_ignore}};
     } else {
       j["motion"] = {{"file", rig.motion_file.filename().string()}};
     }
@@ -925,7 +1041,6 @@ nlohmann::json Scenario::ToJson() const {
     j["score_phases"] = rig.score_phases;
   }
   return j;
-
 }
 
 rfu::Vec3 AttachedMagnet::FieldAtSensor_uT() const { return DipoleField_uT(moment_S, -offset_S); }

@@ -36,14 +36,21 @@ using simgen::ScenarioError;
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"name", "base", "seeds", "seed_mode", "filter", "methods", "axes"};
+const std::vector<std::string> kTopKeys = {"name",   "base",    "seeds", "seed_mode",
+                                           "filter", "methods", "axes"};
 const std::vector<std::string> kAxisKeys = {"key", "name", "values", "labels"};
-const std::vector<std::string> kRfuKeys = {"smoothing_time_s",    "fixed_weight",      "joint_axis_min_rate_rad_s",
-                                           "heading_window_s",    "heading_time_constant_s", "yi_window",
-                                           "yi_interval",         "yi_initial_weight", "yi_smoothing_time_s"};
+const std::vector<std::string> kRfuKeys = {"smoothing_time_s",
+                                           "fixed_weight",
+                                           "joint_axis_min_rate_rad_s",
+                                           "heading_window_s",
+                                           "heading_time_constant_s",
+                                           "yi_window",
+                                           "yi_interval",
+                                           "yi_initial_weight",
+                                           "yi_smoothing_time_s"};
 // Columns of a job's result file besides the axes; an axis may not take one of these names.
-const std::vector<std::string> kResultColumns = {"job",   "replicate", "seed",   "subject", "trial",
-                                                 "joint", "axis",      "method", "metric",  "value"};
+const std::vector<std::string> kResultColumns = {
+    "job", "replicate", "seed", "subject", "trial", "joint", "axis", "method", "metric", "value"};
 
 std::string Closest(const std::string& key, const std::vector<std::string>& valid) {
   std::string best;
@@ -69,13 +76,15 @@ std::string Flow(const YAML::Node& n) {
 
 struct Fail {
   fs::path file;
-  [[noreturn]] void operator()(const std::string& field, const std::string& value, const std::string& what) const {
+  [[noreturn]] void operator()(const std::string& field, const std::string& value,
+                               const std::string& what) const {
     throw ScenarioError(fmt::format("{}: field '{}'{}: {}", file.string(), field,
                                     value.empty() ? "" : fmt::format(": value '{}'", value), what));
   }
 };
 
-void CheckKeys(const YAML::Node& map, const std::vector<std::string>& valid, const std::string& prefix, const Fail& fail) {
+void CheckKeys(const YAML::Node& map, const std::vector<std::string>& valid,
+               const std::string& prefix, const Fail& fail) {
   for (const auto& kv : map) {
     const std::string k = kv.first.as<std::string>();
     if (std::find(valid.begin(), valid.end(), k) == valid.end()) {
@@ -96,7 +105,8 @@ std::vector<Token> ParsePath(const std::string& path, const std::string& field, 
   while (i < path.size()) {
     if (path[i] == '[') {
       const std::size_t close = path.find(']', i);
-      const std::string digits = close == std::string::npos ? "" : path.substr(i + 1, close - i - 1);
+      const std::string digits =
+          close == std::string::npos ? "" : path.substr(i + 1, close - i - 1);
       if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) {
         fail(field, path, "a list index must be [<digits>]");
       }
@@ -124,15 +134,19 @@ void SetPath(YAML::Node node, const std::vector<Token>& t, std::size_t i, const 
     if (!node.IsSequence() || k.index >= node.size()) {
       fail(field, path, fmt::format("the base scenario has no list element [{}] there", k.index));
     }
-    if (last) node[k.index] = value;
-    else SetPath(node[k.index], t, i + 1, value, field, path, fail);
+    if (last)
+      node[k.index] = value;
+    else
+      SetPath(node[k.index], t, i + 1, value, field, path, fail);
     return;
   }
   if (node.IsDefined() && !node.IsNull() && !node.IsMap()) {
     fail(field, path, fmt::format("'{}' is under a value that is not a mapping", k.key));
   }
-  if (last) node[k.key] = value;
-  else SetPath(node[k.key], t, i + 1, value, field, path, fail);
+  if (last)
+    node[k.key] = value;
+  else
+    SetPath(node[k.key], t, i + 1, value, field, path, fail);
 }
 
 std::string Hex(std::uint64_t v) { return fmt::format("{:016x}", v); }
@@ -147,8 +161,10 @@ std::string ReadText(const fs::path& p) {
 std::string AxisColumn(const std::string& key) {
   std::string out;
   for (const char c : key) {
-    if (c == '.' || c == '[') out += '_';
-    else if (c != ']') out += c;
+    if (c == '.' || c == '[')
+      out += '_';
+    else if (c != ']')
+      out += c;
   }
   return out;
 }
@@ -178,18 +194,22 @@ JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) 
     // Paths in the base scenario are relative to it; the job's copy lives elsewhere.
     if (c["model"] && c["model"].IsScalar()) {
       const std::string m = c["model"].Scalar();
-      if ((m.find('/') != std::string::npos || m.find(".xml") != std::string::npos) && !fs::path(m).is_absolute()) {
+      if ((m.find('/') != std::string::npos || m.find(".xml") != std::string::npos) &&
+          !fs::path(m).is_absolute()) {
         root["model"] = (base_dir / m).lexically_normal().string();
       }
     }
-    if (c["kind"] && c["kind"].IsScalar() && c["kind"].Scalar() == "rig" && c["motion"] && c["motion"].IsMap() &&
-        c["motion"]["file"] && c["motion"]["file"].IsScalar()) {
+    if (c["kind"] && c["kind"].IsScalar() && c["kind"].Scalar() == "rig" && c["motion"] &&
+        c["motion"].IsMap() && c["motion"]["file"] && c["motion"]["file"].IsScalar()) {
       const std::string m = c["motion"]["file"].Scalar();
-      if (!m.empty() && !fs::path(m).is_absolute()) root["motion"]["file"] = (base_dir / m).lexically_normal().string();
+      if (!m.empty() && !fs::path(m).is_absolute())
+        root["motion"]["file"] = (base_dir / m).lexically_normal().string();
     }
-    if (c["walking"] && c["walking"].IsMap() && c["walking"]["motion_file"] && c["walking"]["motion_file"].IsScalar()) {
+    if (c["walking"] && c["walking"].IsMap() && c["walking"]["motion_file"] &&
+        c["walking"]["motion_file"].IsScalar()) {
       const std::string m = c["walking"]["motion_file"].Scalar();
-      if (!m.empty() && !fs::path(m).is_absolute()) root["walking"]["motion_file"] = (base_dir / m).lexically_normal().string();
+      if (!m.empty() && !fs::path(m).is_absolute())
+        root["walking"]["motion_file"] = (base_dir / m).lexically_normal().string();
     }
   }
   JobSetup js;
@@ -210,42 +230,51 @@ JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) 
       }
       auto& r = js.rfu;
       auto as_int = [&]() {
-        if (x != static_cast<double>(static_cast<int>(x))) fail(field, ax.values[job.value[a]], "expected an integer");
+        if (x != static_cast<double>(static_cast<int>(x)))
+          fail(field, ax.values[job.value[a]], "expected an integer");
         return static_cast<int>(x);
       };
-      if (p == "smoothing_time_s") r.smoothing_time_s = x;
-      else if (p == "fixed_weight") r.fixed_weight = x;
-      else if (p == "joint_axis_min_rate_rad_s") r.joint_axis_min_rate_rad_s = x;
-      else if (p == "heading_window_s") r.heading_window_s = x;
-      else if (p == "heading_time_constant_s") r.heading_time_constant_s = x;
-      else if (p == "yi_window") r.yi_window = as_int();
-      else if (p == "yi_interval") r.yi_interval = as_int();
-      else if (p == "yi_initial_weight") r.yi_initial_weight = x;
-      else if (p == "yi_smoothing_time_s") r.yi_smoothing_time_s = x;
+      if (p == "smoothing_time_s")
+        r.smoothing_time_s = x;
+      else if (p == "fixed_weight")
+        r.fixed_weight = x;
+      else if (p == "joint_axis_min_rate_rad_s")
+        r.joint_axis_min_rate_rad_s = x;
+      else if (p == "heading_window_s")
+        r.heading_window_s = x;
+      else if (p == "heading_time_constant_s")
+        r.heading_time_constant_s = x;
+      else if (p == "yi_window")
+        r.yi_window = as_int();
+      else if (p == "yi_interval")
+        r.yi_interval = as_int();
+      else if (p == "yi_initial_weight")
+        r.yi_initial_weight = x;
+      else if (p == "yi_smoothing_time_s")
+        r.yi_smoothing_time_s = x;
       try {
         r.Validate();
       } catch (const std::invalid_argument& e) {
         fail(field, ax.values[job.value[a]], e.what());
       }
     } else {
-      SetPath(root, ParsePath(ax.key, fmt::format("axes[{}].key", a), fail), 0, v, field, ax.key, fail);
+      SetPath(root, ParsePath(ax.key, fmt::format("axes[{}].key", a), fail), 0, v, field, ax.key,
+              fail);
     }
   }
   root["seed"] = job.seed;
   fs::create_directories(dir);
-  const fs::path file = dir / "scenario.yaml";
-  {
-    YAML::Emitter e;
-    e << root;
-    dataset::WriteTextFile(file, std::string(e.c_str()) + "\n");
-  }
   try {
-    js.scenario = simgen::LoadScenario(file);
+    // Read from the tree in memory, named as the base (its relative paths were made absolute
+    // above).
+    js.scenario = simgen::LoadScenario(root, spec.base);
   } catch (const ScenarioError& e) {
-    throw ScenarioError(fmt::format("{}: job {} ({}): {}", spec.file.string(), job.id, JobParams(spec, job), e.what()));
+    throw ScenarioError(fmt::format("{}: job {} ({}): {}", spec.file.string(), job.id,
+                                    JobParams(spec, job), e.what()));
   }
   if (js.scenario.kind != "walking" && js.scenario.kind != "rig") {
-    fail("base", spec.base.string(), fmt::format("kind '{}': sweeps run walking and rig scenarios", js.scenario.kind));
+    fail("base", spec.base.string(),
+         fmt::format("kind '{}': sweeps run walking and rig scenarios", js.scenario.kind));
   }
   if (js.filter.empty()) js.filter = js.scenario.analysis.filter;
   return js;
@@ -279,17 +308,20 @@ void RunJob(const SweepSpec& spec, const SweepJob& job, const fs::path& out) {
   auto row = [&](const std::string& subject, const std::string& trial, const std::string& joint,
                  const std::string& axis, const std::string& method, const char* metric, double v) {
     std::vector<std::string> c = {job.id};
-    for (std::size_t a = 0; a < spec.axes.size(); ++a) c.push_back(spec.axes[a].labels[job.value[a]]);
-    c.insert(c.end(), {std::to_string(job.replicate), std::to_string(job.seed), subject, trial, joint, axis, method,
-                       metric, Num(v)});
+    for (std::size_t a = 0; a < spec.axes.size(); ++a)
+      c.push_back(spec.axes[a].labels[job.value[a]]);
+    c.insert(c.end(), {std::to_string(job.replicate), std::to_string(job.seed), subject, trial,
+                       joint, axis, method, metric, Num(v)});
     rows.Row(std::move(c));
   };
-  for (const auto& x : r.rmse) row(x.subject, x.trial, x.joint, x.axis, x.method, "rmse_deg", x.rmse_deg);
+  for (const auto& x : r.rmse)
+    row(x.subject, x.trial, x.joint, x.axis, x.method, "rmse_deg", x.rmse_deg);
   for (const auto& x : r.correction_error) {
     row(x.subject, x.trial, x.pair, "all", x.method, "correction_error_deg", x.rmse_deg);
   }
-  // The scratch goes first, then the result is committed (written under a temporary name and renamed): a job
-  // that reads as done never leaves its scratch behind, whenever the run is stopped.
+  // The scratch goes first, then the result is committed (written under a temporary name and
+  // renamed): a job that reads as done never leaves its scratch behind, whenever the run is
+  // stopped.
   fs::remove_all(tmp);
   rows.Write(out / "jobs" / (job.id + ".csv"));
 }
@@ -302,7 +334,8 @@ json SpecJson(const SweepSpec& spec, bool complete) {
   json jobs = json::array();
   for (const auto& j : spec.jobs) {
     json labels = json::object();
-    for (std::size_t a = 0; a < spec.axes.size(); ++a) labels[spec.axes[a].name] = spec.axes[a].labels[j.value[a]];
+    for (std::size_t a = 0; a < spec.axes.size(); ++a)
+      labels[spec.axes[a].name] = spec.axes[a].labels[j.value[a]];
     jobs.push_back({{"id", j.id}, {"axes", labels}, {"replicate", j.replicate}, {"seed", j.seed}});
   }
   return {{"format", "rfulab-sweep"},
@@ -326,12 +359,12 @@ std::string FingerprintOf(const fs::path& dir) {
   if (!in) return {};
   const json j = dataset::ParseJson(in, file);
   if (!j.is_object() || !j.contains("fingerprint") || !j.at("fingerprint").is_string()) {
-    throw dataset::FormatError(fmt::format("{}: field 'fingerprint': value {}: expected the sweep's fingerprint (a "
-                                           "string); not a sweep directory?",
-                                           file.string(),
-                                           j.is_object() && j.contains("fingerprint")
-                                               ? dataset::JsonValueText(j.at("fingerprint"))
-                                               : std::string("(missing)")));
+    throw dataset::FormatError(fmt::format(
+        "{}: field 'fingerprint': value {}: expected the sweep's fingerprint (a "
+        "string); not a sweep directory?",
+        file.string(),
+        j.is_object() && j.contains("fingerprint") ? dataset::JsonValueText(j.at("fingerprint"))
+                                                   : std::string("(missing)")));
   }
   return j.at("fingerprint").get<std::string>();
 }
@@ -340,12 +373,14 @@ void CheckSameSweep(const SweepSpec& spec, const fs::path& dir, bool must_exist)
   const std::string fp = FingerprintOf(dir);
   if (fp.empty() && !must_exist) return;
   if (fp.empty()) {
-    throw ScenarioError(fmt::format("{}: missing (not a sweep directory)", (dir / "sweep.json").string()));
+    throw ScenarioError(
+        fmt::format("{}: missing (not a sweep directory)", (dir / "sweep.json").string()));
   }
   if (fp != spec.fingerprint) {
-    throw ScenarioError(fmt::format("{}: field 'fingerprint': value '{}': made by a different sweep, base scenario "
-                                    "or rfulab version than {} ({}); use another --out",
-                                    (dir / "sweep.json").string(), fp, spec.file.string(), spec.fingerprint));
+    throw ScenarioError(
+        fmt::format("{}: field 'fingerprint': value '{}': made by a different sweep, base scenario "
+                    "or rfulab version than {} ({}); use another --out",
+                    (dir / "sweep.json").string(), fp, spec.file.string(), spec.fingerprint));
   }
 }
 
@@ -356,20 +391,21 @@ void Merge(const SweepSpec& spec, const fs::path& out, bool figures) {
     const TidyCsv t = eval::ReadTidyCsv(out / "jobs" / (job.id + ".csv"));
     if (t.columns() != header) {
       throw dataset::FormatError(fmt::format("{}: line 1: columns '{}', expected '{}'",
-                                             (out / "jobs" / (job.id + ".csv")).string(), Join(t.columns(), ","),
-                                             Join(header, ",")));
+                                             (out / "jobs" / (job.id + ".csv")).string(),
+                                             Join(t.columns(), ","), Join(header, ",")));
     }
     for (const auto& r : t.cells()) all.Row(r);
   }
   all.Write(out / "results.csv");
-  // summary.csv: mean, SD and count over replicates, subjects and trials, per grid point, joint, axis, method and
-  // metric (in first-appearance order).
+  // summary.csv: mean, SD and count over replicates, subjects and trials, per grid point, joint,
+  // axis, method and metric (in first-appearance order).
   const std::size_t na = spec.axes.size();
   std::vector<std::vector<std::string>> keys;
   std::map<std::vector<std::string>, std::vector<double>> groups;
   for (const auto& r : all.cells()) {
     std::vector<std::string> k(r.begin() + 1, r.begin() + 1 + static_cast<std::ptrdiff_t>(na));
-    for (const std::size_t c : {na + 5, na + 6, na + 7, na + 8}) k.push_back(r[c]);  // joint, axis, method, metric
+    for (const std::size_t c : {na + 5, na + 6, na + 7, na + 8})
+      k.push_back(r[c]);  // joint, axis, method, metric
     auto it = groups.find(k);
     if (it == groups.end()) {
       keys.push_back(k);
@@ -389,21 +425,26 @@ void Merge(const SweepSpec& spec, const fs::path& out, bool figures) {
   }
   summary.Write(out / "summary.csv");
 
-  // report.md: per axis, the mean over everything else of the joint-angle RMSE (all joints and axes) and of the
-  // correction error, per method.
+  // report.md: per axis, the mean over everything else of the joint-angle RMSE (all joints and
+  // axes) and of the correction error, per method.
   std::vector<std::string> methods;
   for (const auto& k : keys) {
-    if (std::find(methods.begin(), methods.end(), k[na + 2]) == methods.end()) methods.push_back(k[na + 2]);
+    if (std::find(methods.begin(), methods.end(), k[na + 2]) == methods.end())
+      methods.push_back(k[na + 2]);
   }
-  std::string md = fmt::format("# Sweep `{}`\n\nBase scenario `{}`, {} jobs ({} replicate(s) per grid point, seed mode "
-                               "`{}`), filter `{}`; rfulab {}. Fingerprint `{}`.\n\n",
-                               spec.name, spec.base.filename().string(), spec.jobs.size(), spec.seeds, spec.seed_mode,
-                               spec.filter.empty() ? "(the scenario's)" : spec.filter, rfulab::kVersion,
-                               spec.fingerprint);
-  md += "Each cell: the mean over replicates, subjects, trials (and the other axes' values) — joint angle RMSE over "
-        "all joints and axes [deg] / RMS angle between the correction and the ideal correction [deg].\n";
+  std::string md = fmt::format(
+      "# Sweep `{}`\n\nBase scenario `{}`, {} jobs ({} replicate(s) per grid point, seed mode "
+      "`{}`), filter `{}`; rfulab {}. Fingerprint `{}`.\n\n",
+      spec.name, spec.base.filename().string(), spec.jobs.size(), spec.seeds, spec.seed_mode,
+      spec.filter.empty() ? "(the scenario's)" : spec.filter, rfulab::kVersion, spec.fingerprint);
+  md +=
+      "Each cell: the mean over replicates, subjects, trials (and the other axes' values) — joint "
+      "angle RMSE over "
+      "all joints and axes [deg] / RMS angle between the correction and the ideal correction "
+      "[deg].\n";
   for (std::size_t a = 0; a < na; ++a) {
-    md += fmt::format("\n## {} (`{}`)\n\n| {} |", spec.axes[a].name, spec.axes[a].key, spec.axes[a].name);
+    md += fmt::format("\n## {} (`{}`)\n\n| {} |", spec.axes[a].name, spec.axes[a].key,
+                      spec.axes[a].name);
     for (const auto& m : methods) md += " " + m + " |";
     md += "\n|---|";
     for (std::size_t i = 0; i < methods.size(); ++i) md += "---|";
@@ -422,9 +463,12 @@ void Merge(const SweepSpec& spec, const fs::path& out, bool figures) {
     }
     if (figures) md += fmt::format("\n![{0}](sweep_{0}.png)\n", spec.axes[a].name);
   }
-  md += "\nFiles: `results.csv` (every job, tidy: one row per subject, trial, joint, axis, method and metric), "
-        "`summary.csv` (mean, SD, n per grid point), `sweep.json` (the expanded jobs and their seeds), "
-        "`jobs/<id>.csv` (each job's rows).\n";
+  md +=
+      "\nFiles: `results.csv` (every job, tidy: one row per subject, trial, joint, axis, method "
+      "and metric), "
+      "`summary.csv` (mean, SD, n per grid point), `sweep.json` (the expanded jobs and their "
+      "seeds), "
+      "`jobs/<id>.csv` (each job's rows).\n";
   std::string note;
   if (figures) {
     dataset::WriteJsonFile(out / "sweep.json", SpecJson(spec, false));
@@ -467,14 +511,16 @@ SweepSpec LoadSweep(const fs::path& file) {
     s.seeds = n;
   }
   s.seed_mode = str("seed_mode", "common");
-  if (s.seed_mode != "common" && s.seed_mode != "per_job") fail("seed_mode", s.seed_mode, "expected 'common' or 'per_job'");
+  if (s.seed_mode != "common" && s.seed_mode != "per_job")
+    fail("seed_mode", s.seed_mode, "expected 'common' or 'per_job'");
   const std::vector<std::string> filters = rfu::AnalysisFilterNames();
   s.filter = str("filter", "");
   if (!s.filter.empty() && std::find(filters.begin(), filters.end(), s.filter) == filters.end()) {
     fail("filter", s.filter, "unknown filter (known: " + Join(filters) + ")");
   }
   if (root["methods"]) {
-    if (!root["methods"].IsSequence()) fail("methods", Flow(root["methods"]), "expected a list of RFU methods");
+    if (!root["methods"].IsSequence())
+      fail("methods", Flow(root["methods"]), "expected a list of RFU methods");
     const auto known = rfu::RfuMethodNames();
     for (const auto& m : root["methods"]) {
       const std::string name = m.IsScalar() ? m.Scalar() : Flow(m);
@@ -485,26 +531,32 @@ SweepSpec LoadSweep(const fs::path& file) {
     }
   }
   if (!root["axes"] || !root["axes"].IsSequence() || root["axes"].size() == 0) {
-    fail("axes", root["axes"] ? Flow(root["axes"]) : "", "expected a non-empty list of {key, values} axes");
+    fail("axes", root["axes"] ? Flow(root["axes"]) : "",
+         "expected a non-empty list of {key, values} axes");
   }
   std::set<std::string> names;
   for (std::size_t a = 0; a < root["axes"].size(); ++a) {
     const YAML::Node ax = root["axes"][a];
     const std::string p = fmt::format("axes[{}].", a);
-    if (!ax.IsMap()) fail(p.substr(0, p.size() - 1), Flow(ax), "expected a mapping with key and values");
+    if (!ax.IsMap())
+      fail(p.substr(0, p.size() - 1), Flow(ax), "expected a mapping with key and values");
     CheckKeys(ax, kAxisKeys, p, fail);
     SweepAxis out;
     if (!ax["key"] || !ax["key"].IsScalar()) fail(p + "key", "", "missing");
     out.key = ax["key"].Scalar();
     if (out.key.rfind("rfu.", 0) == 0 &&
         std::find(kRfuKeys.begin(), kRfuKeys.end(), out.key.substr(4)) == kRfuKeys.end()) {
-      fail(p + "key", out.key, fmt::format("unknown RFU parameter (did you mean 'rfu.{}'?)", Closest(out.key.substr(4), kRfuKeys)));
+      fail(p + "key", out.key,
+           fmt::format("unknown RFU parameter (did you mean 'rfu.{}'?)",
+                       Closest(out.key.substr(4), kRfuKeys)));
     }
     if (out.key == "seed") fail(p + "key", out.key, "the seed is set by 'seeds' and 'seed_mode'");
     out.name = ax["name"] ? ax["name"].as<std::string>() : AxisColumn(out.key);
     if (out.name.empty() || out.name.find_first_of(",\n\r") != std::string::npos ||
-        std::find(kResultColumns.begin(), kResultColumns.end(), out.name) != kResultColumns.end() || names.count(out.name)) {
-      fail(p + "name", out.name, "must be a unique column name, not one of " + Join(kResultColumns) + ", without ','");
+        std::find(kResultColumns.begin(), kResultColumns.end(), out.name) != kResultColumns.end() ||
+        names.count(out.name)) {
+      fail(p + "name", out.name,
+           "must be a unique column name, not one of " + Join(kResultColumns) + ", without ','");
     }
     names.insert(out.name);
     if (!ax["values"] || !ax["values"].IsSequence() || ax["values"].size() == 0) {
@@ -513,31 +565,38 @@ SweepSpec LoadSweep(const fs::path& file) {
     for (const auto& v : ax["values"]) {
       out.values.push_back(Flow(v));
       if (!ax["labels"]) {
-        if (!v.IsScalar()) fail(p + "values", Flow(v), "a value that is not a plain scalar needs 'labels'");
+        if (!v.IsScalar())
+          fail(p + "values", Flow(v), "a value that is not a plain scalar needs 'labels'");
         out.labels.push_back(v.Scalar());
       }
     }
     if (ax["labels"]) {
       if (!ax["labels"].IsSequence() || ax["labels"].size() != out.values.size()) {
-        fail(p + "labels", Flow(ax["labels"]), fmt::format("expected a list of {} labels, one per value", out.values.size()));
+        fail(p + "labels", Flow(ax["labels"]),
+             fmt::format("expected a list of {} labels, one per value", out.values.size()));
       }
       for (const auto& l : ax["labels"]) out.labels.push_back(l.IsScalar() ? l.Scalar() : Flow(l));
     }
     for (std::size_t i = 0; i < out.labels.size(); ++i) {
       if (out.labels[i].empty() || out.labels[i].find_first_of(",\n\r") != std::string::npos) {
-        fail(p + "labels", out.labels[i], "a label must be non-empty, without ',' (it is a CSV cell)");
+        fail(p + "labels", out.labels[i],
+             "a label must be non-empty, without ',' (it is a CSV cell)");
       }
       for (std::size_t j = 0; j < i; ++j) {
-        if (out.labels[j] == out.labels[i]) fail(p + "labels", out.labels[i], "labels must be unique");
+        if (out.labels[j] == out.labels[i])
+          fail(p + "labels", out.labels[i], "labels must be unique");
       }
     }
     s.axes.push_back(std::move(out));
   }
   // Fingerprint: everything that changes results.
   {
-    std::string text = std::string("rfulab ") + rfulab::kVersion + "\nbase:\n" + ReadText(s.base) + "\n";
-    text += fmt::format("seeds={} seed_mode={} filter={} methods={}\n", s.seeds, s.seed_mode, s.filter, Join(s.methods));
-    for (const auto& a : s.axes) text += a.key + "|" + a.name + "|" + Join(a.values, "|") + "|" + Join(a.labels, "|") + "\n";
+    std::string text =
+        std::string("rfulab ") + rfulab::kVersion + "\nbase:\n" + ReadText(s.base) + "\n";
+    text += fmt::format("seeds={} seed_mode={} filter={} methods={}\n", s.seeds, s.seed_mode,
+                        s.filter, Join(s.methods));
+    for (const auto& a : s.axes)
+      text += a.key + "|" + a.name + "|" + Join(a.values, "|") + "|" + Join(a.labels, "|") + "\n";
     s.fingerprint = Hex(simgen::DeriveSeed(0x5eedf00dULL, text));
   }
   // Jobs: the grid (last axis fastest), then replicates.
@@ -551,7 +610,8 @@ SweepSpec LoadSweep(const fs::path& file) {
   std::size_t grid = 1;
   for (const auto& a : s.axes) grid *= a.values.size();
   if (grid * static_cast<std::size_t>(s.seeds) > 100000) {
-    fail("axes", "", fmt::format("{} jobs: more than 100000", grid * static_cast<std::size_t>(s.seeds)));
+    fail("axes", "",
+         fmt::format("{} jobs: more than 100000", grid * static_cast<std::size_t>(s.seeds)));
   }
   for (std::size_t g = 0; g < grid; ++g) {
     std::vector<std::size_t> value(s.axes.size());
@@ -568,12 +628,16 @@ SweepSpec LoadSweep(const fs::path& file) {
       j.replicate = r;
       s.jobs.push_back(j);
       SweepJob& jj = s.jobs.back();
-      // 53 bits: scenario seeds are at most 2^62, and a 53-bit seed reads back exactly as a double (MATLAB, JSON).
-      jj.seed = (s.seed_mode == "common" ? simgen::DeriveSeed(base.seed, fmt::format("replicate={}", r))
-                                         : simgen::DeriveSeed(base.seed, JobParams(s, jj))) >> 11;
+      // 53 bits: scenario seeds are at most 2^62, and a 53-bit seed reads back exactly as a double
+      // (MATLAB, JSON).
+      jj.seed =
+          (s.seed_mode == "common" ? simgen::DeriveSeed(base.seed, fmt::format("replicate={}", r))
+                                   : simgen::DeriveSeed(base.seed, JobParams(s, jj))) >>
+          11;
     }
   }
-  // Check every grid point's scenario now (one replicate each), so that a bad value fails before any work.
+  // Check every grid point's scenario now (one replicate each), so that a bad value fails before
+  // any work.
   char tmpl[] = "/tmp/rfulab-sweep-XXXXXX";
   const char* tmp = ::mkdtemp(tmpl);
   if (!tmp) throw dataset::IoError("cannot create a temporary directory under /tmp");
@@ -591,15 +655,19 @@ SweepSpec LoadSweep(const fs::path& file) {
 
 SweepOutcome RunSweep(const SweepSpec& spec, const fs::path& out, const SweepOptions& o) {
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards) {
-    throw std::invalid_argument(fmt::format("--shard: value {}/{}: expected I/N with 1 <= I <= N", o.shard, o.shards));
+    throw std::invalid_argument(
+        fmt::format("--shard: value {}/{}: expected I/N with 1 <= I <= N", o.shard, o.shards));
   }
   fs::create_directories(out / "jobs");
   CheckSameSweep(spec, out, false);
   if (FingerprintOf(out).empty()) dataset::WriteJsonFile(out / "sweep.json", SpecJson(spec, false));
   SweepOutcome r;
   r.total = static_cast<int>(spec.jobs.size());
-  auto done = [&](const SweepJob& j) { return fs::is_regular_file(out / "jobs" / (j.id + ".csv")); };
-  // Bring in other shards' results (copied under a temporary name, then renamed: never half a file).
+  auto done = [&](const SweepJob& j) {
+    return fs::is_regular_file(out / "jobs" / (j.id + ".csv"));
+  };
+  // Bring in other shards' results (copied under a temporary name, then renamed: never half a
+  // file).
   for (const auto& from : o.merge_from) {
     CheckSameSweep(spec, from, true);
     for (const auto& j : spec.jobs) {
@@ -614,12 +682,13 @@ SweepOutcome RunSweep(const SweepSpec& spec, const fs::path& out, const SweepOpt
   std::vector<const SweepJob*> pending;
   for (const auto& j : spec.jobs) {
     if (done(j)) {
-      // The scratch of a done job is no one's (a run stopped by an older version between commit and cleanup).
+      // The scratch of a done job is no one's (a run stopped by an older version between commit and
+      // cleanup).
       std::error_code ignored;
       fs::remove_all(out / "tmp" / j.id, ignored);
       ++r.skipped;
-    }
-    else if (!o.merge_only && j.index % o.shards == o.shard - 1) pending.push_back(&j);
+    } else if (!o.merge_only && j.index % o.shards == o.shard - 1)
+      pending.push_back(&j);
   }
   std::atomic<int> finished{0};
   std::mutex progress_mutex;
@@ -644,9 +713,10 @@ SweepOutcome RunSweep(const SweepSpec& spec, const fs::path& out, const SweepOpt
         break;
       }
     }
-    throw dataset::FormatError(fmt::format("{}: {} of {} jobs have no result (first: {}); run the remaining shards "
-                                           "or merge their directories with --merge-from",
-                                           (out / "jobs").string(), r.missing, r.total, first));
+    throw dataset::FormatError(
+        fmt::format("{}: {} of {} jobs have no result (first: {}); run the remaining shards "
+                    "or merge their directories with --merge-from",
+                    (out / "jobs").string(), r.missing, r.total, first));
   }
   if (r.missing == 0 && (o.shards == 1 || o.merge_only)) {
     Merge(spec, out, o.figures);

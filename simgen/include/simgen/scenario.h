@@ -1,18 +1,17 @@
 #pragma once
-// Scenarios: what to simulate, read from YAML (docs/scenarios.md). Every field has a documented default;
-// unknown keys are rejected with the closest valid key; every value is range-checked.
+// Scenarios: what to simulate, read from YAML (docs/scenarios.md). Every field has a documented
+// default; unknown keys are rejected with the closest valid key; every value is range-checked.
 
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "dataset/csv.h"
 #include "dataset/error.h"
@@ -29,8 +28,8 @@ class Node;
 
 namespace simgen {
 
-// Bad scenario input; the message is one line naming the file, field and value (control characters that
-// the input put into it are escaped, dataset::OneLine).
+// Bad scenario input; the message is one line naming the file, field and value (control characters
+// that the input put into it are escaped, dataset::OneLine).
 class ScenarioError : public std::runtime_error {
  public:
   explicit ScenarioError(const std::string& what) : std::runtime_error(dataset::OneLine(what)) {}
@@ -38,58 +37,62 @@ class ScenarioError : public std::runtime_error {
 };
 
 struct EncoderParams {
-  double rate_hz = 500.0;     // Hall encoder sample rate (the paper: 500 Hz) [Hz]
-  int resolution_bits = 14;   // counts per turn = 2^bits (14 bits: AS5048-class magnetic encoders)
-  double noise_deg = 0.0;     // white noise before quantisation, 1 sigma [deg]
+  double rate_hz = 500.0;    // Hall encoder sample rate (the paper: 500 Hz) [Hz]
+  int resolution_bits = 14;  // counts per turn = 2^bits (14 bits: AS5048-class magnetic encoders)
+  double noise_deg = 0.0;    // white noise before quantisation, 1 sigma [deg]
 };
 
-// A magnet (or any small permanent source) attached to one IMU's housing: it moves with the sensor, so its
-// field is constant in S and adds to that IMU's hard iron (BROAD's attached-magnet trials).
+// A magnet (or any small permanent source) attached to one IMU's housing: it moves with the sensor,
+// so its field is constant in S and adds to that IMU's hard iron (BROAD's attached-magnet trials).
 struct AttachedMagnet {
-  std::string imu;                            // IMU name
-  rfu::Vec3 moment_S = rfu::Vec3::Zero();     // moment in the sensor frame [A m^2]
-  rfu::Vec3 offset_S = rfu::Vec3::Zero();     // position of the magnet in the sensor frame [m]
-  rfu::Vec3 FieldAtSensor_uT() const;         // its field at the sensor's origin, in S
+  std::string imu;                         // IMU name
+  rfu::Vec3 moment_S = rfu::Vec3::Zero();  // moment in the sensor frame [A m^2]
+  rfu::Vec3 offset_S = rfu::Vec3::Zero();  // position of the magnet in the sensor frame [m]
+  rfu::Vec3 FieldAtSensor_uT() const;      // its field at the sensor's origin, in S
 };
 
 struct ImuScenario {
   double sample_period_ms = 13.5;  // Delsys Trigno: 13.5 ms (74.074 Hz) [ms]
-  // The magnetometer's own period, >= sample_period_ms (the scenario's default: the same). The IMU CSV keeps a
-  // row per gyroscope sample with NaN magnetometer columns where there is no new field sample [ms].
+  // The magnetometer's own period, >= sample_period_ms (the scenario's default: the same). The IMU
+  // CSV keeps a row per gyroscope sample with NaN magnetometer columns where there is no new field
+  // sample [ms].
   double mag_sample_period_ms = 13.5;
   std::string preset = "trigno_avanti";
-  ImuErrorParams errors;           // the preset with the scenario's overrides applied
+  ImuErrorParams errors;  // the preset with the scenario's overrides applied
   std::vector<AttachedMagnet> attached;
 };
 
 struct GimbalMotionScenario {
-  ManualMotionParams j1, j2, j3;   // per hinge; j2 is the paper's main axis
+  ManualMotionParams j1, j2, j3;  // per hinge; j2 is the paper's main axis
 };
 
 struct AnalysisScenario {
-  std::string filter = "complementary";  // orientation filter (or "truth")
+  std::string filter = "complementary";    // orientation filter (or "truth")
   rfu::ComplementaryParams complementary;  // its parameters
-  double subset_s = 40.0;                // length of the subsets of the deviation analysis [s]
+  double subset_s = 40.0;                  // length of the subsets of the deviation analysis [s]
 };
 
 // kind: rig (docs/scenarios.md, "Rig"): any MJCF model, IMUs at its sites, motion from a CSV table.
 struct RigImu {
   std::string name;  // file stem
   std::string site;  // MJCF site; the IMU belongs to the body that holds it
-  // A rig built from a BVH file: the site is made on this segment (a BVH joint), here, with this mounting.
+  // A rig built from a BVH file: the site is made on this segment (a BVH joint), here, with this
+  // mounting.
   std::string segment;
   rfu::Vec3 offset_m = rfu::Vec3::Zero();  // site position in the segment frame [m]
   rfu::Quat q_SB = rfu::Quat::Identity();  // segment frame in the sensor frame
 };
 
-// A joint whose angles are the distal IMU's body frame relative to the proximal IMU's body frame, decomposed in
-// `sequence` (intrinsic), each angle multiplied by its sign; truth columns <joint>_<axis_names[i]>_deg.
+// A joint whose angles are the distal IMU's body frame relative to the proximal IMU's body frame,
+// decomposed in `sequence` (intrinsic), each angle multiplied by its sign; truth columns
+// <joint>_<axis_names[i]>_deg.
 struct RigPair {
   std::string joint, proximal, distal;
   rfu::CardanSequence sequence;  // ZXY by default
   std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};
   std::array<double, 3> signs = {1.0, 1.0, 1.0};
-  // Whether the hinge-constraint methods apply; unset: from the model (exactly one hinge joint between the bodies).
+  // Whether the hinge-constraint methods apply; unset: from the model (exactly one hinge joint
+  // between the bodies).
   std::optional<bool> hinge;
 };
 
@@ -104,10 +107,11 @@ struct RigScenario {
   std::filesystem::path bvh_file;     // resolved: the BVH that gives the model and the motion
   double bvh_unit_m = 0.01;           // metres per BVH length unit (centimetres by default)
   std::string model_xml;              // the MJCF built from the BVH (empty: the `model` file)
-  std::filesystem::path mot_file;     // resolved: an OpenSim .mot whose columns drive the model's joints
+  std::filesystem::path
+      mot_file;  // resolved: an OpenSim .mot whose columns drive the model's joints
   std::map<std::string, std::string> mot_columns;  // .mot column -> MJCF hinge or slide joint
-  std::map<std::string, double> mot_signs;         // .mot column -> -1 where the joint turns the other way
-  std::vector<std::string> mot_ignore;             // .mot columns that drive nothing
+  std::map<std::string, double> mot_signs;  // .mot column -> -1 where the joint turns the other way
+  std::vector<std::string> mot_ignore;      // .mot columns that drive nothing
   // The motion as a table in memory (a BVH's frames, a mapped .mot); null: motion_file.
   std::shared_ptr<const dataset::Table> motion_table;
   std::vector<RigPair> pairs;
@@ -116,9 +120,9 @@ struct RigScenario {
 };
 
 struct Scenario {
-  int subjects = 10;            // walking: population size
-  WalkingParams walking;        // walking: protocol and gait
-  std::filesystem::path file;   // where it was read from
+  int subjects = 10;           // walking: population size
+  WalkingParams walking;       // walking: protocol and gait
+  std::filesystem::path file;  // where it was read from
   std::string name;
   std::string kind = "gimbal";  // what is simulated: "gimbal", "walking" or "rig"
   std::filesystem::path model;  // resolved MJCF path
@@ -131,7 +135,7 @@ struct Scenario {
   FieldParams field;
   GimbalMotionScenario motion;
   AnalysisScenario analysis;
-  RigScenario rig;              // rig: IMUs, motion, pairs, phases
+  RigScenario rig;  // rig: IMUs, motion, pairs, phases
 
   // Everything resolved (defaults included), for the manifest.
   nlohmann::json ToJson() const;
@@ -140,12 +144,16 @@ struct Scenario {
 // Levenshtein distance, for "did you mean" hints on unknown keys (the scenario and sweep readers).
 std::size_t EditDistance(const std::string& a, const std::string& b);
 
-// Reads a YAML file (a scenario, a sweep) into a node tree; throws ScenarioError "<file>:<line>: malformed
-// YAML: ..." for anything yaml-cpp refuses, for nesting past its depth guard, and for a quoted scalar that is
-// never closed (yaml-cpp 0.7 accepts one that runs to the end of a file ending in a newline).
+// Reads a YAML file (a scenario, a sweep) into a node tree; throws ScenarioError "<file>:<line>:
+// malformed YAML: ..." for anything yaml-cpp refuses, for nesting past its depth guard, and for a
+// quoted scalar that is never closed (yaml-cpp 0.7 accepts one that runs to the end of a file
+// ending in a newline).
 YAML::Node LoadYamlFile(const std::filesystem::path& file);
 
 // Reads a scenario; throws ScenarioError naming the file, field and value.
 Scenario LoadScenario(const std::filesystem::path& file);
+// The same from a YAML tree already in memory (a sweep's job); `file` names it in messages, gives
+// the default name, and is where relative paths (model, motion files) are resolved from.
+Scenario LoadScenario(const YAML::Node& root, const std::filesystem::path& file);
 
 }  // namespace simgen
