@@ -1,10 +1,10 @@
 // rfulab: the command-line interface. A thin layer over the libraries: parse, call, report.
 // Exit status: 0 success, 2 bad input (options, files, scenario, model, dataset), 1 anything else.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -31,8 +31,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Progress on a terminal only (stderr), silent when stderr is a file or pipe: "what: 12/50 trials, ETA 0:34".
-// The ETA extrapolates the elapsed time of the current stage.
+// Progress on a terminal only (stderr), silent when stderr is a file or pipe: "what: 12/50 trials,
+// ETA 0:34". The ETA extrapolates the elapsed time of the current stage.
 void Progress(const std::string& what, int done, int total, const char* unit = "trials") {
   if (!::isatty(2)) return;
   static std::string stage;
@@ -71,8 +71,9 @@ simgen::Scenario LoadWithSeed(const std::string& file, std::optional<long long> 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"rfulab: simulated ground truth and validation for IMU-based joint angle estimation "
-               "and reference frame unification (Yi et al. 2021)"};
+  CLI::App app{
+      "rfulab: simulated ground truth and validation for IMU-based joint angle estimation "
+      "and reference frame unification (Yi et al. 2021)"};
   app.set_version_flag("--version", std::string("rfulab ") + rfulab::kVersion);
   app.require_subcommand(1);
 
@@ -86,95 +87,134 @@ int main(int argc, char** argv) {
   gen->add_option("--out", out_dir, "dataset directory to create")->required();
   gen->add_option("--seed", seed, "replace the scenario's seed");
   gen->add_flag("--overwrite", overwrite, "replace an existing output directory");
-  gen->add_option("--jobs", jobs, "worker threads (default: all cores; the output is the same for any value)")
+  gen->add_option("--jobs", jobs,
+                  "worker threads (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
 
   auto* study = app.add_subcommand("study", "generate, estimate, analyse and report");
   study->add_option("scenario", scenario_file, "scenario YAML")->required();
   study->add_option("--out", out_dir, "results directory to create")->required();
   study->add_option("--seed", seed, "replace the scenario's seed");
-  study->add_option("--filter", filter, "orientation filter: " + JoinNames(rfu::AnalysisFilterNames()) +
-                                            " (default: the scenario's analysis.filter)")
+  study
+      ->add_option("--filter", filter,
+                   "orientation filter: " + JoinNames(rfu::AnalysisFilterNames()) +
+                       " (default: the scenario's analysis.filter)")
       ->check(CLI::IsMember(rfu::AnalysisFilterNames()));
   study->add_flag("--overwrite", overwrite, "replace an existing output directory");
   study->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
-  study->add_flag("--keep-data", keep_data, "walking: keep the dataset and estimates (dataset/, estimates/) in the "
-                                            "results (GBs for the paper protocol; they can be regenerated from the seed)");
-  study->add_option("--jobs", jobs, "worker threads (default: all cores; the output is the same for any value)")
+  study->add_flag("--keep-data", keep_data,
+                  "walking: keep the dataset and estimates (dataset/, estimates/) in the "
+                  "results (GBs for the paper protocol; they can be regenerated from the seed)");
+  study
+      ->add_option("--jobs", jobs,
+                   "worker threads (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
 
   std::string eval_dir;
   std::vector<std::string> filters;
-  auto* feval = app.add_subcommand("filter-eval", "score the orientation filters on recordings with a reference "
-                                                   "(BROAD layout and error metric)");
-  feval->add_option("dir", eval_dir, "folder of IMU CSVs with ref_qw..ref_qz and movement columns")->required();
-  feval->add_option("--out", out_dir, "results folder (filter_eval.csv, filter_eval_summary.csv)")->required();
-  feval->add_option("--filters", filters, "comma-separated filter names (default: all)")->delimiter(',');
+  auto* feval = app.add_subcommand("filter-eval",
+                                   "score the orientation filters on recordings with a reference "
+                                   "(BROAD layout and error metric)");
+  feval->add_option("dir", eval_dir, "folder of IMU CSVs with ref_qw..ref_qz and movement columns")
+      ->required();
+  feval->add_option("--out", out_dir, "results folder (filter_eval.csv, filter_eval_summary.csv)")
+      ->required();
+  feval->add_option("--filters", filters, "comma-separated filter names (default: all)")
+      ->delimiter(',');
   feval->add_flag("--overwrite", overwrite, "replace an existing output directory");
 
   std::string dataset_dir;
   std::vector<std::string> methods;
   std::string est_filter = "complementary";
-  auto* est = app.add_subcommand("estimate", "filters, joint axes, alignment, every RFU method and joint angles over "
-                                             "a dataset (simulated or recorded)");
+  auto* est =
+      app.add_subcommand("estimate",
+                         "filters, joint axes, alignment, every RFU method and joint angles over "
+                         "a dataset (simulated or recorded)");
   est->add_option("dataset", dataset_dir, "dataset directory (format v1)")->required();
   est->add_option("--out", out_dir, "estimates directory to create")->required();
-  est->add_option("--methods", methods, "comma-separated RFU methods (default: all)")->delimiter(',');
-  est->add_option("--filter", est_filter, "orientation filter: " + JoinNames(rfu::AnalysisFilterNames()))
+  est->add_option("--methods", methods, "comma-separated RFU methods (default: all)")
+      ->delimiter(',');
+  est->add_option("--filter", est_filter,
+                  "orientation filter: " + JoinNames(rfu::AnalysisFilterNames()))
       ->check(CLI::IsMember(rfu::AnalysisFilterNames()));
   std::string alignment = "auto";
-  est->add_option("--alignment", alignment, "sensor-to-segment alignment: truth (the manifest's true mountings), "
-                                            "functional (walking protocol), static_pose (a known static pose, "
-                                            "OpenSense-style) or auto (rig: truth; else functional)")
+  est->add_option("--alignment", alignment,
+                  "sensor-to-segment alignment: truth (the manifest's true mountings), "
+                  "functional (walking protocol), static_pose (a known static pose, "
+                  "OpenSense-style) or auto (rig: truth; else functional)")
       ->check(CLI::IsMember({"auto", "truth", "functional", "static_pose"}));
   est->add_flag("--overwrite", overwrite, "replace an existing output directory");
-  est->add_option("--jobs", jobs, "trials in parallel (default: all cores; the output is the same for any value)")
+  est->add_option("--jobs", jobs,
+                  "trials in parallel (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
 
   std::string estimates_dir;
-  auto* score = app.add_subcommand("score", "score estimates against a simulated walking or rig dataset's exact joint angles "
-                                            "(rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv)");
+  auto* score = app.add_subcommand(
+      "score",
+      "score estimates against a simulated walking or rig dataset's exact joint angles "
+      "(rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv)");
   score->add_option("dataset", dataset_dir, "simulated walking dataset (format v1)")->required();
-  score->add_option("estimates", estimates_dir, "output of 'rfulab estimate' on that dataset")->required();
+  score->add_option("estimates", estimates_dir, "output of 'rfulab estimate' on that dataset")
+      ->required();
   score->add_option("--out", out_dir, "results directory to create")->required();
   score->add_flag("--overwrite", overwrite, "replace an existing output directory");
-  score->add_option("--jobs", jobs, "trials in parallel (default: all cores; the output is the same for any value)")
+  score
+      ->add_option("--jobs", jobs,
+                   "trials in parallel (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
 
   std::string sweep_file, shard;
   std::vector<std::string> merge_from;
   bool merge_only = false;
-  auto* sweep = app.add_subcommand("sweep", "ablations and stress tests: expand a sweep file into independent jobs, "
-                                            "run them (resumable, shardable) and merge (docs/sweeps.md)");
-  sweep->add_option("sweep", sweep_file, "sweep YAML (base scenario, axes to vary, seeds)")->required();
+  auto* sweep =
+      app.add_subcommand("sweep",
+                         "ablations and stress tests: expand a sweep file into independent jobs, "
+                         "run them (resumable, shardable) and merge (docs/sweeps.md)");
+  sweep->add_option("sweep", sweep_file, "sweep YAML (base scenario, axes to vary, seeds)")
+      ->required();
   sweep->add_option("--out", out_dir, "sweep directory (created; rerun to resume)")->required();
-  sweep->add_option("--shard", shard, "run only share I of N (1 <= I <= N), e.g. 3/8; merge afterwards with --merge");
-  sweep->add_flag("--merge", merge_only, "run nothing: merge the finished jobs into results.csv (all must be done)");
-  sweep->add_option("--merge-from", merge_from, "another sweep directory (a shard's --out) whose results to bring in; "
-                                                "repeatable")->check(CLI::ExistingDirectory);
+  sweep->add_option("--shard", shard,
+                    "run only share I of N (1 <= I <= N), e.g. 3/8; merge afterwards with --merge");
+  sweep->add_flag("--merge", merge_only,
+                  "run nothing: merge the finished jobs into results.csv (all must be done)");
+  sweep
+      ->add_option("--merge-from", merge_from,
+                   "another sweep directory (a shard's --out) whose results to bring in; "
+                   "repeatable")
+      ->check(CLI::ExistingDirectory);
   sweep->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
-  sweep->add_option("--jobs", jobs, "sweep jobs in parallel (default: all cores; the results are the same for any "
-                                    "value)")->check(CLI::Range(0, 1024));
+  sweep
+      ->add_option("--jobs", jobs,
+                   "sweep jobs in parallel (default: all cores; the results are the same for any "
+                   "value)")
+      ->check(CLI::Range(0, 1024));
 
   std::string export_frame = "enu", export_order = "wxyz";
-  auto* exp = app.add_subcommand("export", "a copy of a dataset in other tools' conventions: world frame ENU or NED, "
-                                           "quaternions [w,x,y,z] or [x,y,z,w] (docs/dataset_format.md)");
-  exp->add_option("dataset", dataset_dir, "dataset directory (format v1, or an earlier export)")->required();
+  auto* exp =
+      app.add_subcommand("export",
+                         "a copy of a dataset in other tools' conventions: world frame ENU or NED, "
+                         "quaternions [w,x,y,z] or [x,y,z,w] (docs/dataset_format.md)");
+  exp->add_option("dataset", dataset_dir, "dataset directory (format v1, or an earlier export)")
+      ->required();
   exp->add_option("--out", out_dir, "directory of the converted copy")->required();
-  exp->add_option("--frame", export_frame, "world frame: enu (rfulab's) or ned")->check(CLI::IsMember({"enu", "ned"}));
+  exp->add_option("--frame", export_frame, "world frame: enu (rfulab's) or ned")
+      ->check(CLI::IsMember({"enu", "ned"}));
   exp->add_option("--quat-order", export_order, "quaternion order: wxyz (rfulab's) or xyzw")
       ->check(CLI::IsMember({"wxyz", "xyzw"}));
   exp->add_flag("--overwrite", overwrite, "replace an existing output directory");
 
   bool quick = false, no_memory = false;
   int repeats = 0;
-  auto* bench_cmd = app.add_subcommand("bench", "performance: the MuJoCo floor, simgen, every filter and RFU method, "
-                                                "growth with trial length, peak memory (docs/performance.md)");
+  auto* bench_cmd =
+      app.add_subcommand("bench",
+                         "performance: the MuJoCo floor, simgen, every filter and RFU method, "
+                         "growth with trial length, peak memory (docs/performance.md)");
   bench_cmd->add_option("--out", out_dir, "folder for bench.csv (created if missing)");
   bench_cmd->add_option("--repeats", repeats, "timed runs per measurement (medians are reported)")
       ->check(CLI::Range(1, 1000));
   bench_cmd->add_flag("--quick", quick, "3 repeats, half-length trials, lengths 1x and 4x only");
-  bench_cmd->add_flag("--no-memory", no_memory, "skip the peak-memory measurements (child processes)");
+  bench_cmd->add_flag("--no-memory", no_memory,
+                      "skip the peak-memory measurements (child processes)");
 
   try {
     app.parse(argc, argv);
@@ -188,7 +228,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    // SIGINT/SIGTERM/SIGHUP: remove the staging directories of unfinished outputs, then end by that signal.
+    // SIGINT/SIGTERM/SIGHUP: remove the staging directories of unfinished outputs, then end by that
+    // signal.
     dataset::InstallInterruptCleanup();
     if (gen->parsed()) {
       const simgen::Scenario sc = LoadWithSeed(scenario_file, seed);
@@ -198,13 +239,16 @@ int main(int argc, char** argv) {
       opts.jobs = jobs;
       simgen::GenerateDataset(sc, out_dir, opts);
       if (sc.kind == "walking") {
-        std::cout << fmt::format("wrote dataset {} ({} subjects x {} trials, {} s of walking each)\n", out_dir,
-                                 sc.subjects, sc.trials, sc.duration_s);
+        std::cout << fmt::format(
+            "wrote dataset {} ({} subjects x {} trials, {} s of walking each)\n", out_dir,
+            sc.subjects, sc.trials, sc.duration_s);
       } else if (sc.kind == "rig") {
-        std::cout << fmt::format("wrote dataset {} ({} trials of {} s; {} IMUs, {} joint pairs)\n", out_dir, sc.trials,
-                                 sc.duration_s, sc.rig.imus.size(), sc.rig.pairs.size());
+        std::cout << fmt::format("wrote dataset {} ({} trials of {} s; {} IMUs, {} joint pairs)\n",
+                                 out_dir, sc.trials, sc.duration_s, sc.rig.imus.size(),
+                                 sc.rig.pairs.size());
       } else {
-        std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials, sc.duration_s);
+        std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials,
+                                 sc.duration_s);
       }
       return 0;
     }
@@ -217,18 +261,24 @@ int main(int argc, char** argv) {
       eo.jobs = jobs;
       eo.progress = [](int d, int t) { Progress("estimate", d, t); };
       eval::RunEstimate(dataset_dir, out_dir, eo);
-      std::cout << fmt::format("wrote estimates {} (filter {}, {} methods)\n", out_dir, est_filter, eo.methods.size());
+      std::cout << fmt::format("wrote estimates {} (filter {}, {} methods)\n", out_dir, est_filter,
+                               eo.methods.size());
       return 0;
     }
     if (score->parsed()) {
       eval::ScoreOptions so;
       so.jobs = jobs;
       so.progress = [](int d, int t) { Progress("score", d, t); };
-      const eval::ScoreResult r = eval::RunScore(dataset_dir, estimates_dir, out_dir, overwrite, so);
-      std::cout << "Joint angle RMSE over " << r.scored << " [deg]\n\n" << eval::Table1Markdown(r, false)
-                << "\nDispersion of the correction quaternions [deg]\n\n" << eval::Table2Markdown(r, false);
-      std::cout << fmt::format("wrote {} (rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv, orientation_error.csv)\n",
-                               out_dir);
+      const eval::ScoreResult r =
+          eval::RunScore(dataset_dir, estimates_dir, out_dir, overwrite, so);
+      std::cout << "Joint angle RMSE over " << r.scored << " [deg]\n\n"
+                << eval::Table1Markdown(r, false)
+                << "\nDispersion of the correction quaternions [deg]\n\n"
+                << eval::Table2Markdown(r, false);
+      std::cout << fmt::format(
+          "wrote {} (rmse.csv, table1.md, anova.csv, dispersion.csv, correction_error.csv, "
+          "orientation_error.csv)\n",
+          out_dir);
       return 0;
     }
     if (exp->parsed()) {
@@ -237,8 +287,9 @@ int main(int argc, char** argv) {
       eo.quat_order = rfu::QuatOrderFromName(export_order);
       eo.overwrite = overwrite;
       const dataset::ExportSummary s = dataset::ExportDataset(dataset_dir, out_dir, eo);
-      std::cout << fmt::format("wrote {} (frame {}, quaternions {}; {} files converted, {} copied)\n", out_dir,
-                               export_frame, export_order, s.converted_files, s.copied_files);
+      std::cout << fmt::format(
+          "wrote {} (frame {}, quaternions {}; {} files converted, {} copied)\n", out_dir,
+          export_frame, export_order, s.converted_files, s.copied_files);
       return 0;
     }
     if (bench_cmd->parsed()) {
@@ -257,7 +308,8 @@ int main(int argc, char** argv) {
         int i = 0, n = 0;
         char extra = 0;
         if (std::sscanf(shard.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 1 || i > n) {
-          throw std::invalid_argument(fmt::format("--shard: value '{}': expected I/N with 1 <= I <= N", shard));
+          throw std::invalid_argument(
+              fmt::format("--shard: value '{}': expected I/N with 1 <= I <= N", shard));
         }
         so.shard = i, so.shards = n;
       }
@@ -268,21 +320,25 @@ int main(int argc, char** argv) {
       so.progress = [](int d, int t) { Progress("sweep", d, t, "jobs"); };
       const study::SweepSpec spec = study::LoadSweep(sweep_file);
       const study::SweepOutcome r = study::RunSweep(spec, out_dir, so);
-      std::cout << fmt::format("sweep {}: {} jobs; ran {}, already done {}, not done {}\n", spec.name, r.total, r.ran,
-                               r.skipped, r.missing);
+      std::cout << fmt::format("sweep {}: {} jobs; ran {}, already done {}, not done {}\n",
+                               spec.name, r.total, r.ran, r.skipped, r.missing);
       if (r.merged) {
         std::cout << fmt::format("merged: {}/results.csv, summary.csv, report.md\n", out_dir);
       } else if (r.missing == 0) {
-        std::cout << fmt::format("all jobs done; merge with: rfulab sweep {} --out {} --merge\n", sweep_file, out_dir);
+        std::cout << fmt::format("all jobs done; merge with: rfulab sweep {} --out {} --merge\n",
+                                 sweep_file, out_dir);
       }
       return 0;
     }
     if (feval->parsed()) {
       if (filters.empty()) filters = rfu::FilterNames();
       const auto rows = eval::RunFilterEval(eval_dir, out_dir, filters, overwrite);
-      std::cout << fmt::format("{:<40} {:<17} {:>9} {:>9} {:>9}\n", "trial", "filter", "total", "heading", "incl.");
+      std::cout << fmt::format("{:<40} {:<17} {:>9} {:>9} {:>9}\n", "trial", "filter", "total",
+                               "heading", "incl.");
       for (const auto& r : rows) {
-        const auto headed = [&](double v) { return r.heading_scored ? fmt::format("{:.3f}", v) : "n/a"; };
+        const auto headed = [&](double v) {
+          return r.heading_scored ? fmt::format("{:.3f}", v) : "n/a";
+        };
         std::cout << fmt::format("{:<40} {:<17} {:>9} {:>9} {:>9.3f}\n", r.trial, r.filter,
                                  headed(r.error.total_rmse_deg), headed(r.error.heading_rmse_deg),
                                  r.error.inclination_rmse_deg);

@@ -1,5 +1,6 @@
-// libFuzzer target: dataset::ReadTable (dataset/csv.h). The first byte picks the rules, the rest is the file.
-// Bad input must be a FormatError with a one-line message; a table that reads must keep its promises.
+// libFuzzer target: dataset::ReadTable (dataset/csv.h). The first byte picks the rules, the rest is
+// the file. Bad input must be a FormatError with a one-line message; a table that reads must keep
+// its promises.
 
 #include <cmath>
 
@@ -35,7 +36,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& req : rules.required) fuzz::Check(t.Has(req), "required columns present");
     if (!rules.time_column.empty() && t.Has(rules.time_column)) {
       const auto& ts = t.Col(rules.time_column);
-      for (std::size_t i = 1; i < ts.size(); ++i) fuzz::Check(ts[i] > ts[i - 1], "time strictly increasing");
+      for (std::size_t i = 1; i < ts.size(); ++i)
+        fuzz::Check(ts[i] > ts[i - 1], "time strictly increasing");
     }
   } catch (const dataset::FormatError& e) {
     fuzz::CheckMessage(e.what());

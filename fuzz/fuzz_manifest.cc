@@ -1,6 +1,6 @@
-// libFuzzer target: dataset::ReadManifest (dataset/dataset.h). The input is <dir>/manifest.json of a folder
-// that holds the trial folders and IMU files of the seed manifests, so that valid inputs get past the file
-// checks and into everything after them.
+// libFuzzer target: dataset::ReadManifest (dataset/dataset.h). The input is <dir>/manifest.json of
+// a folder that holds the trial folders and IMU files of the seed manifests, so that valid inputs
+// get past the file checks and into everything after them.
 
 #include <filesystem>
 
@@ -13,7 +13,8 @@ const std::filesystem::path& DatasetDir() {
   static const std::filesystem::path dir = [] {
     const auto d = fuzz::Dir() / "dataset";
     const char* trials[] = {"trial01", "trial02", "trial_001", "s01_t1", "s02_t1"};
-    const char* imus[] = {"imu1", "imu2", "imu3", "imu4", "imu_outer", "pelvis", "thigh", "shank", "foot"};
+    const char* imus[] = {"imu1",   "imu2",  "imu3",  "imu4", "imu_outer",
+                          "pelvis", "thigh", "shank", "foot"};
     for (const char* t : trials) {
       std::filesystem::create_directories(d / "trials" / t);
       for (const char* i : imus) std::ofstream(d / "trials" / t / (std::string(i) + ".csv"));
@@ -36,7 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fuzz::Check(t.dir.parent_path() == m.dir / "trials", "trial folders inside the dataset");
     }
     for (const auto& imu : m.imus) {
-      fuzz::Check((m.dir / (imu + ".csv")).parent_path() == m.dir, "IMU files inside the trial folder");
+      fuzz::Check((m.dir / (imu + ".csv")).parent_path() == m.dir,
+                  "IMU files inside the trial folder");
     }
     (void)m.json.dump();  // what a caller may print
   } catch (const dataset::FormatError& e) {

@@ -10,8 +10,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::WriteInput(file, data, size);
   try {
     for (const auto& p : dataset::ReadPhases(file)) {
-      fuzz::Check(std::isfinite(p.t_start_s) && std::isfinite(p.t_end_s) && p.t_end_s >= p.t_start_s,
-                  "finite phases that do not end before they start");
+      fuzz::Check(
+          std::isfinite(p.t_start_s) && std::isfinite(p.t_end_s) && p.t_end_s >= p.t_start_s,
+          "finite phases that do not end before they start");
     }
   } catch (const dataset::FormatError& e) {
     fuzz::CheckMessage(e.what());

@@ -1,5 +1,6 @@
-// libFuzzer target: simgen::LoadScenario (simgen/scenario.h). Bad input must be one of the errors the CLI
-// maps to exit status 2, with a one-line message; a scenario that loads must give a manifest-ready JSON.
+// libFuzzer target: simgen::LoadScenario (simgen/scenario.h). Bad input must be one of the errors
+// the CLI maps to exit status 2, with a one-line message; a scenario that loads must give a
+// manifest-ready JSON.
 
 #include "dataset/error.h"
 #include "fuzz_util.h"

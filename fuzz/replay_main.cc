@@ -1,8 +1,9 @@
-// A main() for a fuzz target without libFuzzer: feeds every file named on the command line (a folder: every
-// regular file in it, in name order) to the target's LLVMFuzzerTestOneInput once. The ordinary builds (GCC,
-// Release and the ASan + UBSan preset) link each fuzz target with it and run the seed corpus as a test
-// (tests/robustness/CMakeLists.txt), so the targets' invariants are checked on every build and the targets
-// keep compiling. A broken invariant aborts, which fails the test. docs/robustness.md.
+// A main() for a fuzz target without libFuzzer: feeds every file named on the command line (a
+// folder: every regular file in it, in name order) to the target's LLVMFuzzerTestOneInput once. The
+// ordinary builds (GCC, Release and the ASan + UBSan preset) link each fuzz target with it and run
+// the seed corpus as a test (tests/robustness/CMakeLists.txt), so the targets' invariants are
+// checked on every build and the targets keep compiling. A broken invariant aborts, which fails the
+// test. docs/robustness.md.
 
 #include <algorithm>
 #include <cstdint>
@@ -24,8 +25,10 @@ bool Replay(const std::filesystem::path& file) {
     std::fprintf(stderr, "fuzz replay: cannot read %s\n", file.c_str());
     return false;
   }
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // A copy of exactly the input's size, so that a read past the end is an ASan report, as under libFuzzer.
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+  // A copy of exactly the input's size, so that a read past the end is an ASan report, as under
+  // libFuzzer.
   std::vector<std::uint8_t> input(bytes.begin(), bytes.end());
   LLVMFuzzerTestOneInput(input.empty() ? nullptr : input.data(), input.size());
   return true;
@@ -48,7 +51,8 @@ int main(int argc, char** argv) {
         if (entry.is_regular_file()) files.push_back(entry.path());
       }
       if (ec) {
-        std::fprintf(stderr, "fuzz replay: cannot list %s: %s\n", arg.c_str(), ec.message().c_str());
+        std::fprintf(stderr, "fuzz replay: cannot list %s: %s\n", arg.c_str(),
+                     ec.message().c_str());
         return 1;
       }
       std::sort(files.begin(), files.end());

@@ -29,3 +29,7 @@ add_test(NAME docs.references
 add_test(NAME examples.score_your_algorithm
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_score_example.py $<TARGET_FILE:rfulab>
                  ${PROJECT_SOURCE_DIR})
+
+# Every C++ file follows .clang-format (clang-format 14; skipped where it is missing or another version).
+add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format.clang_format PROPERTIES SKIP_RETURN_CODE 77)

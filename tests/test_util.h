@@ -1,5 +1,6 @@
 #pragma once
-// Shared helpers of the test suite: sign-aware quaternion matchers, temporary directories and file trees.
+// Shared helpers of the test suite: sign-aware quaternion matchers, temporary directories and file
+// trees.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -18,19 +19,20 @@
 namespace rfutest {
 
 // Passes when two quaternions are the same rotation (q and -q alike) within `tol_rad`.
-inline ::testing::AssertionResult SameRotation(const rfu::Quat& a, const rfu::Quat& b, double tol_rad) {
+inline ::testing::AssertionResult SameRotation(const rfu::Quat& a, const rfu::Quat& b,
+                                               double tol_rad) {
   const double angle = rfu::AngleBetween(a, b);
   if (angle <= tol_rad) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "rotations differ by " << rfu::RadToDeg(angle) << " deg (tolerance "
-                                       << rfu::RadToDeg(tol_rad) << " deg): [" << a.w() << ", " << a.x() << ", "
-                                       << a.y() << ", " << a.z() << "] vs [" << b.w() << ", " << b.x() << ", "
-                                       << b.y() << ", " << b.z() << "]";
+  return ::testing::AssertionFailure()
+         << "rotations differ by " << rfu::RadToDeg(angle) << " deg (tolerance "
+         << rfu::RadToDeg(tol_rad) << " deg): [" << a.w() << ", " << a.x() << ", " << a.y() << ", "
+         << a.z() << "] vs [" << b.w() << ", " << b.x() << ", " << b.y() << ", " << b.z() << "]";
 }
 
 inline ::testing::AssertionResult VecNear(const rfu::Vec3& a, const rfu::Vec3& b, double tol) {
   if ((a - b).norm() <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "(" << a.transpose() << ") vs (" << b.transpose() << "), |diff| = "
-                                       << (a - b).norm() << " > " << tol;
+  return ::testing::AssertionFailure() << "(" << a.transpose() << ") vs (" << b.transpose()
+                                       << "), |diff| = " << (a - b).norm() << " > " << tol;
 }
 
 // A fresh directory under the system temp folder, removed when the object goes.
@@ -67,7 +69,8 @@ inline std::string ReadFile(const std::filesystem::path& path) {
 // File names in a directory, sorted.
 inline std::vector<std::string> Listing(const std::filesystem::path& dir) {
   std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -83,14 +86,17 @@ inline std::vector<std::filesystem::path> Tree(const std::filesystem::path& dir)
 }
 
 // Passes when both trees hold the same files with the same bytes.
-inline ::testing::AssertionResult SameTree(const std::filesystem::path& a, const std::filesystem::path& b) {
+inline ::testing::AssertionResult SameTree(const std::filesystem::path& a,
+                                           const std::filesystem::path& b) {
   const auto fa = Tree(a), fb = Tree(b);
   if (fa != fb) {
     auto failure = ::testing::AssertionFailure();
     failure << a << " has " << fa.size() << " files, " << b << " has " << fb.size() << ";";
     std::vector<std::filesystem::path> only;
-    std::set_symmetric_difference(fa.begin(), fa.end(), fb.begin(), fb.end(), std::back_inserter(only));
-    for (std::size_t i = 0; i < only.size() && i < 10; ++i) failure << " " << only[i] << " in one only";
+    std::set_symmetric_difference(fa.begin(), fa.end(), fb.begin(), fb.end(),
+                                  std::back_inserter(only));
+    for (std::size_t i = 0; i < only.size() && i < 10; ++i)
+      failure << " " << only[i] << " in one only";
     return failure;
   }
   for (const auto& f : fa) {

@@ -1,6 +1,6 @@
-// Micro-benchmarks of the rfu algorithms per sample (Google Benchmark): every orientation filter's Update() and
-// every RFU method's streaming Update() on a synthetic rotating sensor pair. The bench (bench/) measures the same
-// code in batch on simulated data; these isolate one call.
+// Micro-benchmarks of the rfu algorithms per sample (Google Benchmark): every orientation filter's
+// Update() and every RFU method's streaming Update() on a synthetic rotating sensor pair. The bench
+// (bench/) measures the same code in batch on simulated data; these isolate one call.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -18,7 +18,8 @@ using rfu::Vec3;
 constexpr double kDt = 0.0135;
 constexpr std::size_t kSamples = 4096;
 
-// A sensor swinging about a tilted hinge in the Earth field: exact gyro, accelerometer and magnetometer.
+// A sensor swinging about a tilted hinge in the Earth field: exact gyro, accelerometer and
+// magnetometer.
 struct Synthetic {
   std::vector<Vec3> gyr, acc, mag;
   std::vector<Quat> q_WS;
@@ -31,7 +32,8 @@ Synthetic MakeSynthetic(double phase) {
   for (std::size_t i = 0; i < kSamples; ++i) {
     const double t = static_cast<double>(i) * kDt;
     const double angle = 0.8 * std::sin(2.0 * 3.14159265358979 * 0.9 * t + phase);
-    const double rate = 0.8 * 2.0 * 3.14159265358979 * 0.9 * std::cos(2.0 * 3.14159265358979 * 0.9 * t + phase);
+    const double rate =
+        0.8 * 2.0 * 3.14159265358979 * 0.9 * std::cos(2.0 * 3.14159265358979 * 0.9 * t + phase);
     const Quat q(Eigen::AngleAxisd(angle, axis));
     s.q_WS.push_back(q);
     s.gyr.push_back(rate * axis);  // the axis is fixed in both frames
@@ -63,7 +65,8 @@ void RfuStreamUpdate(benchmark::State& state, const std::string& method) {
     p.t_s = t;
     p.q_E1S1 = a.q_WS[i];
     p.q_E2S2 = b.q_WS[i];
-    p.gyr1 = a.gyr[i], p.gyr2 = b.gyr[i], p.acc1 = a.acc[i], p.acc2 = b.acc[i], p.mag1_uT = a.mag[i], p.mag2_uT = b.mag[i];
+    p.gyr1 = a.gyr[i], p.gyr2 = b.gyr[i], p.acc1 = a.acc[i], p.acc2 = b.acc[i],
+    p.mag1_uT = a.mag[i], p.mag2_uT = b.mag[i];
     benchmark::DoNotOptimize(stream.Update(p));
     t += kDt;
     if (++i == kSamples) i = 0;
@@ -75,8 +78,10 @@ const int kRegistered = [] {
   for (const auto& name : rfu::FilterNames()) {
     benchmark::RegisterBenchmark(("filter_update/" + name).c_str(), FilterUpdate, name);
   }
-  for (const auto& m : {"none", "gravity", "fixed_fusion", "heading", "yi2021"}) {  // the causal methods
-    benchmark::RegisterBenchmark((std::string("rfu_stream_update/") + m).c_str(), RfuStreamUpdate, std::string(m));
+  for (const auto& m :
+       {"none", "gravity", "fixed_fusion", "heading", "yi2021"}) {  // the causal methods
+    benchmark::RegisterBenchmark((std::string("rfu_stream_update/") + m).c_str(), RfuStreamUpdate,
+                                 std::string(m));
   }
   return 0;
 }();

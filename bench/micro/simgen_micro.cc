@@ -1,5 +1,6 @@
-// Micro-benchmarks of simgen's per-sample pieces (Google Benchmark): MuJoCo's kinematics and sensor stages,
-// the walking motion, the magnetic field, the IMU error model, seeded normals and number formatting.
+// Micro-benchmarks of simgen's per-sample pieces (Google Benchmark): MuJoCo's kinematics and sensor
+// stages, the walking motion, the magnetic field, the IMU error model, seeded normals and number
+// formatting.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -58,7 +59,8 @@ BENCHMARK(MagneticFieldEval);
 
 void ImuErrorModelApply(benchmark::State& state) {
   simgen::ImuErrorModel model(simgen::ImuErrorParams::TrignoAvanti(), 0.0135, 7);
-  const simgen::ImuTruth truth{rfu::Vec3(0.1, 0.2, 0.3), rfu::Vec3(0.0, 0.5, 9.8), rfu::Vec3(20, 10, -40)};
+  const simgen::ImuTruth truth{rfu::Vec3(0.1, 0.2, 0.3), rfu::Vec3(0.0, 0.5, 9.8),
+                               rfu::Vec3(20, 10, -40)};
   for (auto _ : state) benchmark::DoNotOptimize(model.Apply(truth));
 }
 BENCHMARK(ImuErrorModelApply);

@@ -28,13 +28,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kMinMeasureS = 0.05;  // short stages repeat their work inside one timed run to last this long
+constexpr double kMinMeasureS =
+    0.05;  // short stages repeat their work inside one timed run to last this long
 
 // Goals of issue #7 (docs/performance.md).
-constexpr double kGoalSimgenVsFloor = 2.0;    // simgen end to end, writing included, at most 2x the floor
-constexpr double kGoalRealtimeFactor = 1e4;   // every RFU method, per pair, one core
-constexpr double kGoalFilterNs = 1000.0;      // every filter, per sample
-constexpr double kGoalMemoryGrowthMb = 2.0;   // peak memory of generation, longest trial minus base trial
+constexpr double kGoalSimgenVsFloor =
+    2.0;  // simgen end to end, writing included, at most 2x the floor
+constexpr double kGoalRealtimeFactor = 1e4;  // every RFU method, per pair, one core
+constexpr double kGoalFilterNs = 1000.0;     // every filter, per sample
+constexpr double kGoalMemoryGrowthMb =
+    2.0;  // peak memory of generation, longest trial minus base trial
 
 // Generation variants: tables discarded or written as CSV.
 constexpr const char* kVariants[] = {"nowrite", "write"};
@@ -115,12 +118,15 @@ void AddTimed(Sampled& s, const std::function<void()>& work, int inner) {
 }  // namespace
 
 void BenchOptions::Validate() const {
-  if (repeats < 1) throw std::invalid_argument(fmt::format("bench: repeats = {}: must be >= 1", repeats));
-  if (!(scale > 0.0) || !std::isfinite(scale)) throw std::invalid_argument(fmt::format("bench: scale = {}: must be > 0", scale));
+  if (repeats < 1)
+    throw std::invalid_argument(fmt::format("bench: repeats = {}: must be >= 1", repeats));
+  if (!(scale > 0.0) || !std::isfinite(scale))
+    throw std::invalid_argument(fmt::format("bench: scale = {}: must be > 0", scale));
   if (lengths.empty()) throw std::invalid_argument("bench: lengths: must not be empty");
   for (std::size_t i = 0; i < lengths.size(); ++i) {
     if (lengths[i] < 1 || (i > 0 && lengths[i] <= lengths[i - 1])) {
-      throw std::invalid_argument(fmt::format("bench: lengths[{}] = {}: must be increasing and >= 1", i, lengths[i]));
+      throw std::invalid_argument(
+          fmt::format("bench: lengths[{}] = {}: must be increasing and >= 1", i, lengths[i]));
     }
   }
 }
@@ -133,7 +139,8 @@ BenchOptions QuickBenchOptions() {
   return o;
 }
 
-const BenchRow* BenchReport::Find(const std::string& stage, const std::string& variant, const std::string& metric) const {
+const BenchRow* BenchReport::Find(const std::string& stage, const std::string& variant,
+                                  const std::string& metric) const {
   for (const auto& r : rows) {
     if (r.stage == stage && r.variant == variant && r.metric == metric) return &r;
   }
@@ -146,13 +153,17 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
   report.options = options;
   report.build_type = RFULAB_BENCH_BUILD_TYPE;
   const int R = options.repeats;
-  auto add = [&](std::string stage, std::string variant, std::string metric, double value, std::string unit, int reps) {
-    report.rows.push_back({std::move(stage), std::move(variant), std::move(metric), value, std::move(unit), reps});
+  auto add = [&](std::string stage, std::string variant, std::string metric, double value,
+                 std::string unit, int reps) {
+    report.rows.push_back(
+        {std::move(stage), std::move(variant), std::move(metric), value, std::move(unit), reps});
   };
   WorkDir work(options.work_dir);
-  progress << fmt::format("bench: build {}, {} repeats, trial length x{} (lengths {}x), scratch {}\n",
-                          report.build_type, R, options.scale, fmt::join(options.lengths, "x, "), work.path().string());
-  add("meta", "host", "cores", static_cast<double>(std::thread::hardware_concurrency()), "count", 0);
+  progress << fmt::format(
+      "bench: build {}, {} repeats, trial length x{} (lengths {}x), scratch {}\n",
+      report.build_type, R, options.scale, fmt::join(options.lengths, "x, "), work.path().string());
+  add("meta", "host", "cores", static_cast<double>(std::thread::hardware_concurrency()), "count",
+      0);
   add("meta", "host", "load_avg_1min_start", LoadAverage1(), "", 0);
 #ifdef NDEBUG
   add("meta", "build", "ndebug", 1.0, "bool", 0);
@@ -171,7 +182,12 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
   std::vector<Workload> loads;
   for (const int L : options.lengths) {
     for (const Model m : kModels) {
-      Workload w{m, L, MakeScenario(m, options.scale * L, work.path() / "scenarios" / fmt::format("{}x", L)), {}, 1};
+      Workload w{
+          m,
+          L,
+          MakeScenario(m, options.scale * L, work.path() / "scenarios" / fmt::format("{}x", L)),
+          {},
+          1};
       w.floor = PrepareFloor(w.sc);
       loads.push_back(std::move(w));
     }
@@ -186,12 +202,14 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
     progress << fmt::format("bench: floor and simgen, repeat {}/{}\n", r + 1, R) << std::flush;
     for (auto& w : loads) {
       const std::string base = std::string(ModelName(w.model)) + LengthTag(w.length);
-      AddTimed(timed[Key(base, "floor")], [&] { RunFloor(w.floor); }, w.floor_inner);
+      AddTimed(
+          timed[Key(base, "floor")], [&] { RunFloor(w.floor); }, w.floor_inner);
       for (const char* v : kVariants) {
         const fs::path out = work.path() / "gen" / fmt::format("{}_{}", base, v);
         Remove(out);
         simgen::TableOutput* tables = std::string_view(v) == "write" ? nullptr : &discard;
-        AddTimed(timed[Key(base, v)], [&] { Generate(w.sc, out, tables); }, 1);
+        AddTimed(
+            timed[Key(base, v)], [&] { Generate(w.sc, out, tables); }, 1);
         if (std::string_view(v) == "write") megabytes[base] = DirMegabytes(out);
         Remove(out);
       }
@@ -220,14 +238,18 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
       add("simgen", variant, "ratio_to_floor", s.wall_median() / floor_s, "x", R);
       add("simgen", variant, "cpu_ratio_to_floor", s.cpu_median() / floor_cpu_s, "x", R);
       add("simgen", variant, "instants_per_sample", instants, "count", 0);
-      add("simgen", variant, "ratio_to_floor_per_instant", s.wall_median() / (instants * floor_s), "x", R);
-      add("simgen", variant, "cpu_ratio_to_floor_per_instant", s.cpu_median() / (instants * floor_cpu_s), "x", R);
-      if (std::string_view(v) == "write") add("simgen", variant, "written_mb", megabytes[base], "MB", 0);
+      add("simgen", variant, "ratio_to_floor_per_instant", s.wall_median() / (instants * floor_s),
+          "x", R);
+      add("simgen", variant, "cpu_ratio_to_floor_per_instant",
+          s.cpu_median() / (instants * floor_cpu_s), "x", R);
+      if (std::string_view(v) == "write")
+        add("simgen", variant, "written_mb", megabytes[base], "MB", 0);
     }
   }
 
-  // ---- Growth with the trial length: time, its exponent, and the straight line time = fixed + marginal x samples
-  // (the fixed part: loading the model, the manifest; the marginal part: the cost of one more sample).
+  // ---- Growth with the trial length: time, its exponent, and the straight line time = fixed +
+  // marginal x samples (the fixed part: loading the model, the manifest; the marginal part: the
+  // cost of one more sample).
   for (const Model m : kModels) {
     const std::string model = ModelName(m);
     double floor_marginal = 0.0;
@@ -250,8 +272,11 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
         const Line line = FitLine(x, c);
         add("growth", variant, "cpu_fixed_s", line.intercept, "s", R);
         add("growth", variant, "cpu_marginal_ns_per_sample", 1e9 * line.slope, "ns", R);
-        if (std::string_view(v) == "floor") floor_marginal = line.slope;
-        else if (floor_marginal > 0.0) add("growth", variant, "cpu_marginal_ratio_to_floor", line.slope / floor_marginal, "x", R);
+        if (std::string_view(v) == "floor")
+          floor_marginal = line.slope;
+        else if (floor_marginal > 0.0)
+          add("growth", variant, "cpu_marginal_ratio_to_floor", line.slope / floor_marginal, "x",
+              R);
       }
     }
   }
@@ -265,7 +290,8 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
         std::vector<double> x, peak;
         for (auto& w : loads) {
           if (w.model != m) continue;
-          const fs::path out = work.path() / "gen" / fmt::format("{}{}_mem_{}", model, LengthTag(w.length), v);
+          const fs::path out =
+              work.path() / "gen" / fmt::format("{}{}_mem_{}", model, LengthTag(w.length), v);
           Remove(out);
           const ChildMemory mem = MeasureInChild([&] {
             if (std::string_view(v) == "floor") {
@@ -277,13 +303,16 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
           });
           Remove(out);
           if (!mem.ok) {
-            progress << fmt::format("bench: memory of {} {} {}: {}\n", model, v, LengthTag(w.length), mem.error);
+            progress << fmt::format("bench: memory of {} {} {}: {}\n", model, v,
+                                    LengthTag(w.length), mem.error);
             continue;
           }
           const std::string variant = model + "_" + v;
           add("memory", variant, "peak_rss_mb" + LengthTag(w.length), mem.peak_mb, "MB", 1);
-          add("memory", variant, "added_rss_mb" + LengthTag(w.length), mem.peak_mb - mem.start_mb, "MB", 1);
-          if (!mem.hwm_reset) add("memory", variant, "hwm_not_reset" + LengthTag(w.length), 1.0, "bool", 0);
+          add("memory", variant, "added_rss_mb" + LengthTag(w.length), mem.peak_mb - mem.start_mb,
+              "MB", 1);
+          if (!mem.hwm_reset)
+            add("memory", variant, "hwm_not_reset" + LengthTag(w.length), 1.0, "bool", 0);
           x.push_back(static_cast<double>(w.length));
           peak.push_back(mem.peak_mb);
         }
@@ -320,14 +349,17 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
   }
   for (int r = 0; r < R; ++r) {
     for (std::size_t k = 0; k < filters.size(); ++k) {
-      AddTimed(filter_t[filters[k]], [&] { rfu::EstimateBatch(*filter_obj[k], pair.imu); }, filter_inner[filters[k]]);
+      AddTimed(
+          filter_t[filters[k]], [&] { rfu::EstimateBatch(*filter_obj[k], pair.imu); },
+          filter_inner[filters[k]]);
     }
     for (const auto& m : methods) {
-      AddTimed(rfu_t[m], [&] { rfu::EstimateCorrection(m, pair.pair); }, rfu_inner[m]);
+      AddTimed(
+          rfu_t[m], [&] { rfu::EstimateCorrection(m, pair.pair); }, rfu_inner[m]);
     }
   }
-  // Wall and CPU time: the goals are about compute (one core), so they are judged on CPU time; on a shared
-  // machine the wall time also holds the time other processes had the core.
+  // Wall and CPU time: the goals are about compute (one core), so they are judged on CPU time; on a
+  // shared machine the wall time also holds the time other processes had the core.
   for (const auto& f : filters) {
     add("filter", f, "samples", pair_n, "count", 0);
     add("filter", f, "ns_per_sample", 1e9 * filter_t[f].wall_median() / pair_n, "ns", R);
@@ -346,7 +378,8 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
   if (options.memory) {
     for (std::size_t k = 0; k < filters.size(); ++k) {
       const ChildMemory mem = MeasureInChild([&] { rfu::EstimateBatch(*filter_obj[k], pair.imu); });
-      if (mem.ok) add("memory", "filter_" + filters[k], "added_rss_mb", mem.peak_mb - mem.start_mb, "MB", 1);
+      if (mem.ok)
+        add("memory", "filter_" + filters[k], "added_rss_mb", mem.peak_mb - mem.start_mb, "MB", 1);
     }
     for (const auto& m : methods) {
       const ChildMemory mem = MeasureInChild([&] { rfu::EstimateCorrection(m, pair.pair); });
@@ -363,27 +396,32 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
   for (const Model m : kModels) {
     const std::string model = ModelName(m);
     if (const BenchRow* r = report.Find("simgen", model + "_write", "ratio_to_floor")) {
-      goal(fmt::format("simgen {} end to end (writing) / floor, wall", model), r->value, kGoalSimgenVsFloor, "x", true);
+      goal(fmt::format("simgen {} end to end (writing) / floor, wall", model), r->value,
+           kGoalSimgenVsFloor, "x", true);
     }
     if (const BenchRow* r = report.Find("simgen", model + "_write", "cpu_ratio_to_floor")) {
-      goal(fmt::format("simgen {} end to end (writing) / floor, cpu", model), r->value, kGoalSimgenVsFloor, "x", true);
+      goal(fmt::format("simgen {} end to end (writing) / floor, cpu", model), r->value,
+           kGoalSimgenVsFloor, "x", true);
     }
-    if (const BenchRow* r = report.Find("growth", model + "_write", "cpu_marginal_ratio_to_floor")) {
-      goal(fmt::format("simgen {} (writing) / floor, cpu per extra sample", model), r->value, kGoalSimgenVsFloor, "x", true);
+    if (const BenchRow* r =
+            report.Find("growth", model + "_write", "cpu_marginal_ratio_to_floor")) {
+      goal(fmt::format("simgen {} (writing) / floor, cpu per extra sample", model), r->value,
+           kGoalSimgenVsFloor, "x", true);
     }
   }
   for (const auto& f : filters) {
-    goal(fmt::format("filter {} per sample, cpu", f), report.Find("filter", f, "cpu_ns_per_sample")->value, kGoalFilterNs,
-         "ns", true);
+    goal(fmt::format("filter {} per sample, cpu", f),
+         report.Find("filter", f, "cpu_ns_per_sample")->value, kGoalFilterNs, "ns", true);
   }
   for (const auto& m : methods) {
-    goal(fmt::format("rfu {} real-time factor per pair, cpu", m), report.Find("rfu", m, "cpu_realtime_factor")->value,
-         kGoalRealtimeFactor, "x", false);
+    goal(fmt::format("rfu {} real-time factor per pair, cpu", m),
+         report.Find("rfu", m, "cpu_realtime_factor")->value, kGoalRealtimeFactor, "x", false);
   }
   for (const Model m : kModels) {
     const std::string model = ModelName(m);
     if (const BenchRow* r = report.Find("memory", model + "_write", "peak_growth_mb")) {
-      goal(fmt::format("simgen {} peak memory growth {}x -> {}x", model, options.lengths.front(), options.lengths.back()),
+      goal(fmt::format("simgen {} peak memory growth {}x -> {}x", model, options.lengths.front(),
+                       options.lengths.back()),
            r->value, kGoalMemoryGrowthMb, "MB", true);
     }
   }
@@ -399,13 +437,15 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
 void WriteBenchCsv(const BenchReport& report, const fs::path& file) {
   std::string text = "stage,variant,metric,value,unit,repeats\n";
   for (const auto& r : report.rows) {
-    text += fmt::format("{},{},{},{},{},{}\n", r.stage, r.variant, r.metric, dataset::FormatNumber(r.value), r.unit, r.repeats);
+    text += fmt::format("{},{},{},{},{},{}\n", r.stage, r.variant, r.metric,
+                        dataset::FormatNumber(r.value), r.unit, r.repeats);
   }
   for (const auto& g : report.goals) {
     std::string variant = g.what;
     std::replace(variant.begin(), variant.end(), ',', ';');
     text += fmt::format("goal,{},value,{},{},0\n", variant, dataset::FormatNumber(g.value), g.unit);
-    text += fmt::format("goal,{},target,{},{},0\n", variant, dataset::FormatNumber(g.target), g.unit);
+    text +=
+        fmt::format("goal,{},target,{},{},0\n", variant, dataset::FormatNumber(g.target), g.unit);
     text += fmt::format("goal,{},met,{},bool,0\n", variant, g.met ? 1 : 0);
   }
   dataset::WriteTextFile(file, text);
@@ -431,50 +471,58 @@ std::string FormatBenchTable(const BenchReport& report) {
     const BenchRow* r = report.Find(s, v, m);
     return r ? r->value : std::nan("");
   };
-  std::string out = fmt::format("rfulab bench: {} build, medians of {} repeats, trial length x{}, one thread\n\n",
-                                report.build_type, o.repeats, o.scale);
-  out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>9} {:>9} {:>10}\n", "stage", "variant", "samples",
-                     "wall", "wall/smp", "cpu/smp", "wall/flr", "cpu/flr", "cpu/f.inst");
+  std::string out =
+      fmt::format("rfulab bench: {} build, medians of {} repeats, trial length x{}, one thread\n\n",
+                  report.build_type, o.repeats, o.scale);
+  out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>9} {:>9} {:>10}\n", "stage",
+                     "variant", "samples", "wall", "wall/smp", "cpu/smp", "wall/flr", "cpu/flr",
+                     "cpu/f.inst");
   for (const Model m : kModels) {
     const std::string model = ModelName(m);
     const double n = val("floor", model, "samples");
     const double tf = val("floor", model, "time_s");
-    out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>9} {:>9} {:>10}\n", "floor", model, n, Si(tf),
-                       Si(tf / n), Si(val("floor", model, "cpu_s") / n), "1x", "1x", "");
+    out +=
+        fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>9} {:>9} {:>10}\n", "floor", model,
+                    n, Si(tf), Si(tf / n), Si(val("floor", model, "cpu_s") / n), "1x", "1x", "");
     for (const char* v : kVariants) {
       const std::string variant = model + "_" + v;
       const double t = val("simgen", variant, "time_s");
       const double cpu_ratio = val("simgen", variant, "cpu_ratio_to_floor");
-      out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>9} {:>9} {:>10}\n", "simgen", variant, n, Si(t),
-                         Si(t / n), Si(val("simgen", variant, "cpu_s") / n),
+      out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>9} {:>9} {:>10}\n", "simgen",
+                         variant, n, Si(t), Si(t / n), Si(val("simgen", variant, "cpu_s") / n),
                          Num(val("simgen", variant, "ratio_to_floor")) + "x", Num(cpu_ratio) + "x",
                          Num(cpu_ratio / val("simgen", variant, "instants_per_sample")) + "x");
     }
   }
   out += "\n";
-  out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "stage", "variant", "samples", "wall",
-                     "wall/smp", "cpu/smp", "real-time", "cpu r-time");
+  out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "stage", "variant",
+                     "samples", "wall", "wall/smp", "cpu/smp", "real-time", "cpu r-time");
   for (const auto& r : report.rows) {
     if (r.stage == "filter" && r.metric == "ns_per_sample") {
       const double n = val("filter", r.variant, "samples");
-      out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "filter", r.variant, n,
-                         Si(r.value * 1e-9 * n), Si(r.value * 1e-9), Si(val("filter", r.variant, "cpu_ns_per_sample") * 1e-9),
-                         "", "");
+      out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "filter",
+                         r.variant, n, Si(r.value * 1e-9 * n), Si(r.value * 1e-9),
+                         Si(val("filter", r.variant, "cpu_ns_per_sample") * 1e-9), "", "");
     }
   }
   for (const auto& r : report.rows) {
     if (r.stage == "rfu" && r.metric == "realtime_factor") {
       const double n = val("rfu", r.variant, "samples");
       const double t = val("rfu", r.variant, "time_s");
-      out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "rfu", r.variant, n, Si(t), Si(t / n),
-                         Si(val("rfu", r.variant, "cpu_s") / n), Num(r.value) + "x",
-                         Num(val("rfu", r.variant, "cpu_realtime_factor")) + "x");
+      out +=
+          fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "rfu", r.variant,
+                      n, Si(t), Si(t / n), Si(val("rfu", r.variant, "cpu_s") / n),
+                      Num(r.value) + "x", Num(val("rfu", r.variant, "cpu_realtime_factor")) + "x");
     }
   }
-  out += "\ngrowth with trial length (time: median wall; exp: fitted exponent of time vs samples, wall and cpu;\n"
-         "cpu/smp+: marginal cpu cost of one more sample, from the straight-line fit; MB: peak RSS of a child process)\n";
+  out +=
+      "\ngrowth with trial length (time: median wall; exp: fitted exponent of time vs samples, "
+      "wall and cpu;\n"
+      "cpu/smp+: marginal cpu cost of one more sample, from the straight-line fit; MB: peak RSS of "
+      "a child process)\n";
   std::string header = fmt::format("{:<18}", "variant");
-  for (const int L : o.lengths) header += fmt::format(" {:>10}", fmt::format("time{}", LengthTag(L)));
+  for (const int L : o.lengths)
+    header += fmt::format(" {:>10}", fmt::format("time{}", LengthTag(L)));
   header += fmt::format(" {:>7} {:>7} {:>10} {:>8}", "exp", "cpu exp", "cpu/smp+", "vs floor");
   for (const int L : o.lengths) header += fmt::format(" {:>8}", fmt::format("MB{}", LengthTag(L)));
   out += header + "\n";
@@ -482,23 +530,27 @@ std::string FormatBenchTable(const BenchReport& report) {
     for (const char* v : {"floor", "nowrite", "write"}) {
       const std::string variant = std::string(ModelName(m)) + "_" + v;
       std::string line = fmt::format("{:<18}", variant);
-      for (const int L : o.lengths) line += fmt::format(" {:>10}", Si(val("growth", variant, "time_s" + LengthTag(L))));
+      for (const int L : o.lengths)
+        line += fmt::format(" {:>10}", Si(val("growth", variant, "time_s" + LengthTag(L))));
       const double marginal_ratio = val("growth", variant, "cpu_marginal_ratio_to_floor");
-      line += fmt::format(" {:>7.3f} {:>7.3f} {:>10} {:>8}", val("growth", variant, "time_exponent"),
-                          val("growth", variant, "cpu_exponent"), Si(1e-9 * val("growth", variant, "cpu_marginal_ns_per_sample")),
-                          std::isnan(marginal_ratio) ? std::string(std::string_view(v) == "floor" ? "1x" : "-")
-                                                     : Num(marginal_ratio) + "x");
+      line += fmt::format(
+          " {:>7.3f} {:>7.3f} {:>10} {:>8}", val("growth", variant, "time_exponent"),
+          val("growth", variant, "cpu_exponent"),
+          Si(1e-9 * val("growth", variant, "cpu_marginal_ns_per_sample")),
+          std::isnan(marginal_ratio) ? std::string(std::string_view(v) == "floor" ? "1x" : "-")
+                                     : Num(marginal_ratio) + "x");
       for (const int L : o.lengths) {
         const double mb = val("memory", variant, "peak_rss_mb" + LengthTag(L));
-        line += fmt::format(" {:>8}", std::isnan(mb) ? std::string("-") : fmt::format("{:.1f}", mb));
+        line +=
+            fmt::format(" {:>8}", std::isnan(mb) ? std::string("-") : fmt::format("{:.1f}", mb));
       }
       out += line + "\n";
     }
   }
   out += "\ngoals\n";
   for (const auto& g : report.goals) {
-    out += fmt::format("  [{}] {:<52} {:>10} {} {} {}\n", g.met ? "met " : "MISS", g.what, Num(g.value),
-                       g.at_most ? "<=" : ">=", Num(g.target), g.unit);
+    out += fmt::format("  [{}] {:<52} {:>10} {} {} {}\n", g.met ? "met " : "MISS", g.what,
+                       Num(g.value), g.at_most ? "<=" : ">=", Num(g.target), g.unit);
   }
   return out;
 }

@@ -18,12 +18,18 @@ int main(int argc, char** argv) {
         if (i + 1 >= argc) throw std::invalid_argument(a + ": needs a value");
         return argv[++i];
       };
-      if (a == "--quick") quick = true;
-      else if (a == "--no-memory") memory = false;
-      else if (a == "--out") out = value();
-      else if (a == "--work") work = value();
-      else if (a == "--repeats") repeats = std::stoi(value());
-      else throw std::invalid_argument("unknown option '" + a + "'");
+      if (a == "--quick")
+        quick = true;
+      else if (a == "--no-memory")
+        memory = false;
+      else if (a == "--out")
+        out = value();
+      else if (a == "--work")
+        work = value();
+      else if (a == "--repeats")
+        repeats = std::stoi(value());
+      else
+        throw std::invalid_argument("unknown option '" + a + "'");
     }
     bench::BenchOptions o = quick ? bench::QuickBenchOptions() : bench::BenchOptions{};
     if (repeats > 0) o.repeats = repeats;

@@ -24,10 +24,12 @@ simgen::Scenario MakeScenario(Model model, double length, const fs::path& dir) {
   const fs::path file = dir / fmt::format("bench_{}.yaml", ModelName(model));
   std::ofstream out(file);
   if (model == Model::kWalking) {
-    out << "name: bench_walking\nkind: walking\nmodel: lower_limb\nseed: 11\nsubjects: 1\ntrials: 1\n"
+    out << "name: bench_walking\nkind: walking\nmodel: lower_limb\nseed: 11\nsubjects: 1\ntrials: "
+           "1\n"
         << fmt::format("duration_s: {}\n", 20.0 * length)
         << "imu: {preset: trigno_avanti}\nfield: {preset: plates_treadmill}\n"
-           "walking: {mode: treadmill, static_s: 3, functional_s: 8, hip_abduction_s: 6, transition_s: 1}\n";
+           "walking: {mode: treadmill, static_s: 3, functional_s: 8, hip_abduction_s: 6, "
+           "transition_s: 1}\n";
   } else {
     const double duration = 30.0 * length;
     out << "name: bench_gimbal\nkind: gimbal\nmodel: gimbal\nseed: 7\ntrials: 1\n"
@@ -35,7 +37,9 @@ simgen::Scenario MakeScenario(Model model, double length, const fs::path& dir) {
         << "imu: {preset: mpu9250, sample_period_ms: 13.5}\nfield: {preset: lab}\n"
         << fmt::format("analysis: {{subset_s: {}}}\n", duration / 3.0) << "motion:\n";
     for (const char* j : {"j1", "j2", "j3"}) {
-      out << "  " << j << ": {rest_start_s: 2, active_min_s: 4, active_max_s: 8, pause_min_s: 1, pause_max_s: 3}\n";
+      out << "  " << j
+          << ": {rest_start_s: 2, active_min_s: 4, active_max_s: 8, pause_min_s: 1, pause_max_s: "
+             "3}\n";
     }
   }
   out.close();
@@ -47,7 +51,8 @@ namespace {
 double TrialDuration(const simgen::Scenario& sc) {
   if (sc.kind != "walking") return sc.duration_s;
   double end = 0.0;
-  for (const auto& p : simgen::WalkingProtocol(sc.walking, sc.duration_s)) end = std::max(end, p.t_end_s);
+  for (const auto& p : simgen::WalkingProtocol(sc.walking, sc.duration_s))
+    end = std::max(end, p.t_end_s);
   return end;
 }
 
@@ -75,13 +80,15 @@ FloorInput PrepareFloor(const simgen::Scenario& sc) {
   in.qdd.assign(in.samples * nv, 0.0);
   const double period = sc.imu.sample_period_ms * 1e-3;
   if (sc.kind == "walking") {
-    const auto subjects = simgen::MakePopulation(sc.subjects, sc.walking, simgen::DeriveSeed(sc.seed, "population"));
+    const auto subjects =
+        simgen::MakePopulation(sc.subjects, sc.walking, simgen::DeriveSeed(sc.seed, "population"));
     const std::uint64_t trial_seed = simgen::DeriveSeed(sc.seed, "s01_t1");
     const simgen::WalkingMotion motion(subjects.front(), sc.walking, sc.duration_s,
                                        simgen::DeriveSeed(trial_seed, "motion"));
     std::array<std::size_t, simgen::kLimbDofs.size()> adr{};
     for (std::size_t k = 0; k < adr.size(); ++k) {
-      adr[k] = static_cast<std::size_t>(m->jnt_qposadr[simgen::RequireId(m, sc.model, mjOBJ_JOINT, simgen::kLimbDofs[k])]);
+      adr[k] = static_cast<std::size_t>(
+          m->jnt_qposadr[simgen::RequireId(m, sc.model, mjOBJ_JOINT, simgen::kLimbDofs[k])]);
     }
     std::array<double, simgen::kLimbDofs.size()> q{}, qd{}, qdd{};
     for (std::size_t n = 0; n < in.samples; ++n) {
@@ -96,9 +103,11 @@ FloorInput PrepareFloor(const simgen::Scenario& sc) {
     const std::uint64_t trial_seed = simgen::DeriveSeed(sc.seed, "trial01");
     const simgen::ManualMotionParams* params[] = {&sc.motion.j1, &sc.motion.j2, &sc.motion.j3};
     for (std::size_t j = 0; j < 3; ++j) {
-      const simgen::ManualMotion motion(*params[j], sc.duration_s,
-                                        simgen::DeriveSeed(trial_seed, fmt::format("motion/{}", simgen::kGimbalJoints[j])));
-      const auto a = static_cast<std::size_t>(m->jnt_qposadr[simgen::RequireId(m, sc.model, mjOBJ_JOINT, simgen::kGimbalJoints[j])]);
+      const simgen::ManualMotion motion(
+          *params[j], sc.duration_s,
+          simgen::DeriveSeed(trial_seed, fmt::format("motion/{}", simgen::kGimbalJoints[j])));
+      const auto a = static_cast<std::size_t>(
+          m->jnt_qposadr[simgen::RequireId(m, sc.model, mjOBJ_JOINT, simgen::kGimbalJoints[j])]);
       for (std::size_t n = 0; n < in.samples; ++n) {
         const simgen::Kin1 k = motion.Eval(static_cast<double>(n) * period);
         in.q[n * nv + a] = k.q;
@@ -152,7 +161,8 @@ PairInput PreparePair(const fs::path& walking_dataset) {
   d.t_s = s1.t_s;
   d.q_E1S1 = rfu::EstimateBatch(*filter, s1);
   d.q_E2S2 = rfu::EstimateBatch(*filter, s2);
-  d.gyr1 = s1.gyr, d.gyr2 = s2.gyr, d.acc1 = s1.acc, d.acc2 = s2.acc, d.mag1_uT = s1.mag_uT, d.mag2_uT = s2.mag_uT;
+  d.gyr1 = s1.gyr, d.gyr2 = s2.gyr, d.acc1 = s1.acc, d.acc2 = s2.acc, d.mag1_uT = s1.mag_uT,
+  d.mag2_uT = s2.mag_uT;
   std::vector<rfu::Vec3> g1, g2;
   for (const auto& ph : trial.phases) {
     if (ph.label.rfind("hip_abduction", 0) == 0) d.together.push_back({ph.t_start_s, ph.t_end_s});
@@ -164,11 +174,13 @@ PairInput PreparePair(const fs::path& walking_dataset) {
       }
     }
   }
-  const rfu::JointAxisResult axis = rfu::IdentifyJointAxis(g1, g2, {}, hint("thigh"), hint("shank"));
+  const rfu::JointAxisResult axis =
+      rfu::IdentifyJointAxis(g1, g2, {}, hint("thigh"), hint("shank"));
   d.j1_S1 = axis.j1_S1;
   d.j2_S2 = axis.j2_S2;
   d.Validate();
-  const double period = s1.size() > 1 ? (s1.t_s.back() - s1.t_s.front()) / static_cast<double>(s1.size() - 1) : 0.0;
+  const double period =
+      s1.size() > 1 ? (s1.t_s.back() - s1.t_s.front()) / static_cast<double>(s1.size() - 1) : 0.0;
   in.data_s = period * static_cast<double>(s1.size());
   return in;
 }

@@ -1,6 +1,6 @@
 #pragma once
-// The bench's workloads (internal): its two scenarios, the floor's input and loop, the knee pair of a walking
-// trial for the filters and RFU methods.
+// The bench's workloads (internal): its two scenarios, the floor's input and loop, the knee pair of
+// a walking trial for the filters and RFU methods.
 
 #include <cstddef>
 #include <filesystem>
@@ -18,16 +18,17 @@ enum class Model { kWalking, kGimbal };
 inline constexpr Model kModels[] = {Model::kWalking, Model::kGimbal};
 const char* ModelName(Model model);
 
-// The bench scenario of `model` with a trial `length` times the base (walking: quick_walking's protocol with a
-// 20-s walk, one subject, trigno_avanti, plates_treadmill; gimbal: quick_gimbal's 30-s trial with mpu9250 and
-// the lab field), written as YAML into `dir` and loaded from there. One trial each.
+// The bench scenario of `model` with a trial `length` times the base (walking: quick_walking's
+// protocol with a 20-s walk, one subject, trigno_avanti, plates_treadmill; gimbal: quick_gimbal's
+// 30-s trial with mpu9250 and the lab field), written as YAML into `dir` and loaded from there. One
+// trial each.
 simgen::Scenario MakeScenario(Model model, double length, const std::filesystem::path& dir);
 
 // IMU samples (per IMU) of the scenario's trial, as simgen counts them.
 std::size_t TrialSamples(const simgen::Scenario& sc);
 
-// Distinct sampling instants per sample that the scenario's IMUs need: every IMU its own when clocks drift or
-// jitter, else one shared instant.
+// Distinct sampling instants per sample that the scenario's IMUs need: every IMU its own when
+// clocks drift or jitter, else one shared instant.
 std::size_t InstantsPerSample(const simgen::Scenario& sc);
 
 // The floor's input: the joint state of the scenario's first trial at every IMU sample time.
@@ -39,13 +40,13 @@ struct FloorInput {
 };
 FloorInput PrepareFloor(const simgen::Scenario& sc);
 
-// One pass of the floor over every sample: MuJoCo's kinematics and sensor stages and nothing else. Returns a
-// sum of sensor values so that the work cannot be dropped.
+// One pass of the floor over every sample: MuJoCo's kinematics and sensor stages and nothing else.
+// Returns a sum of sensor values so that the work cannot be dropped.
 double RunFloor(FloorInput& in);
 
-// The knee pair (thigh, shank) of the first trial of a walking dataset, as `rfulab estimate` builds it:
-// complementary-filter estimates, the joint axis identified over the walking phase, the hip abduction
-// calibrations. `imu` is the thigh's series (the filters' input).
+// The knee pair (thigh, shank) of the first trial of a walking dataset, as `rfulab estimate` builds
+// it: complementary-filter estimates, the joint axis identified over the walking phase, the hip
+// abduction calibrations. `imu` is the thigh's series (the filters' input).
 struct PairInput {
   rfu::PairData pair;
   rfu::ImuSeries imu;

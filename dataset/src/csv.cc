@@ -31,7 +31,8 @@ std::vector<std::string_view> SplitCommas(std::string_view line) {
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -44,7 +45,8 @@ enum class Parsed { kOk, kNotANumber, kOutOfRange };
 Parsed ParseCell(std::string_view s, double* out) {
   if (s.empty()) return Parsed::kNotANumber;
   std::string lower(s);
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (lower == "nan" || lower == "+nan" || lower == "-nan") {
     *out = std::nan("");
     return Parsed::kOk;
@@ -78,8 +80,9 @@ namespace {
 
 // "gyr_x_rad_s" -> "gyr_x" for the unit check; known unit suffixes only.
 std::string Stem(const std::string& column) {
-  static const char* kSuffixes[] = {"_rad_s", "_m_s2", "_uT", "_s", "_deg", "_dps", "_g", "_mG", "_G",
-                                    "_T", "_nT", "_ms", "_rad", "_m", "_deg_s", "_mg"};
+  static const char* kSuffixes[] = {"_rad_s", "_m_s2", "_uT",    "_s", "_deg", "_dps",
+                                    "_g",     "_mG",   "_G",     "_T", "_nT",  "_ms",
+                                    "_rad",   "_m",    "_deg_s", "_mg"};
   std::string best;
   for (const char* suf : kSuffixes) {
     const std::string s(suf);
@@ -115,10 +118,12 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
   Table table;
   table.path = path;
   std::string line;
-  if (!std::getline(in, line)) throw FormatError(fmt::format("{}:1: empty file (no header row)", path.string()));
+  if (!std::getline(in, line))
+    throw FormatError(fmt::format("{}:1: empty file (no header row)", path.string()));
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark
   {
-    std::unordered_set<std::string_view> names;  // views into `line`, unchanged in this block (no O(n^2) search)
+    std::unordered_set<std::string_view>
+        names;  // views into `line`, unchanged in this block (no O(n^2) search)
     for (const auto cell : SplitCommas(line)) {
       const std::string_view name = Trim(cell);
       if (name.empty()) {
@@ -126,7 +131,8 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
                                       table.columns.size() + 1));
       }
       if (!names.insert(name).second) {
-        throw FormatError(fmt::format("{}:1: duplicate column '{}'", path.string(), Shown(name, 60)));
+        throw FormatError(
+            fmt::format("{}:1: duplicate column '{}'", path.string(), Shown(name, 60)));
       }
       table.columns.emplace_back(name);
     }
@@ -152,8 +158,9 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
       nan_ok[c] = true;
     }
     if (std::find(rules.required.begin(), rules.required.end(), table.columns[c]) !=
-        rules.required.end() && std::find(rules.nan_allowed.begin(), rules.nan_allowed.end(),
-                                          table.columns[c]) == rules.nan_allowed.end()) {
+            rules.required.end() &&
+        std::find(rules.nan_allowed.begin(), rules.nan_allowed.end(), table.columns[c]) ==
+            rules.nan_allowed.end()) {
       nan_ok[c] = false;
     }
   }
@@ -174,18 +181,19 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
     }
     const auto cells = SplitCommas(trimmed);
     if (cells.size() != ncols) {
-      throw FormatError(fmt::format("{}:{}: row has {} cells, header has {} columns (truncated row?)",
-                                    path.string(), lineno, cells.size(), ncols));
+      throw FormatError(
+          fmt::format("{}:{}: row has {} cells, header has {} columns (truncated row?)",
+                      path.string(), lineno, cells.size(), ncols));
     }
     for (std::size_t c = 0; c < ncols; ++c) {
       double v = 0.0;
       const std::string_view cell = Trim(cells[c]);
       const Parsed parsed = ParseCell(cell, &v);
       if (parsed != Parsed::kOk) {
-        throw FormatError(fmt::format("{}:{}: column '{}': value '{}' {}", path.string(), lineno,
-                                      Shown(table.columns[c], 60), Shown(cell),
-                                      parsed == Parsed::kOutOfRange ? "is out of the range of a double"
-                                                                    : "is not a number"));
+        throw FormatError(fmt::format(
+            "{}:{}: column '{}': value '{}' {}", path.string(), lineno, Shown(table.columns[c], 60),
+            Shown(cell),
+            parsed == Parsed::kOutOfRange ? "is out of the range of a double" : "is not a number"));
       }
       if (!std::isfinite(v) && !nan_ok[c]) {
         throw FormatError(fmt::format("{}:{}: column '{}': value '{}' is not finite", path.string(),
@@ -203,7 +211,8 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
       prev_t = t;
     }
   }
-  if (table.rows() == 0) throw FormatError(fmt::format("{}:2: no data rows after the header", path.string()));
+  if (table.rows() == 0)
+    throw FormatError(fmt::format("{}:2: no data rows after the header", path.string()));
   return table;
 }
 

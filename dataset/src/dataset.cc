@@ -19,8 +19,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 json UnitsJson() {
-  return {{"time", "s"},           {"angular_rate", "rad/s"}, {"specific_force", "m/s^2"},
-          {"magnetic_field", "uT"}, {"position", "m"},        {"angle", "deg"}};
+  return {{"time", "s"},
+          {"angular_rate", "rad/s"},
+          {"specific_force", "m/s^2"},
+          {"magnetic_field", "uT"},
+          {"position", "m"},
+          {"angle", "deg"}};
 }
 
 json ConventionsJson() {
@@ -30,8 +34,9 @@ json ConventionsJson() {
           {"gyroscope", "w_WS_S"},
           {"accelerometer", "specific force q_WS* (a_WSo_W - g_W)"},
           {"magnetometer", "q_WS* m_W(p_WoSo_W)"},
-          {"joint_angles", "ISB: q_BpBd decomposed Z, X', Y''; hip/knee/ankle flexion, adduction, "
-                           "internal rotation positive; knee flexion = -Z"},
+          {"joint_angles",
+           "ISB: q_BpBd decomposed Z, X', Y''; hip/knee/ankle flexion, adduction, "
+           "internal rotation positive; knee flexion = -Z"},
           {"gimbal_angles", "hinge angles j1, j2, j3 (right-handed about the hinge axes)"}};
 }
 
@@ -60,7 +65,8 @@ const json& Field(const json& j, const fs::path& file, const std::string& name) 
   return j.at(name);
 }
 
-// A name that becomes one path component: not empty, not "." or "..", no separators or control characters.
+// A name that becomes one path component: not empty, not "." or "..", no separators or control
+// characters.
 bool PlainName(const std::string& name) {
   if (name.empty() || name == "." || name == "..") return false;
   return std::none_of(name.begin(), name.end(), [](char ch) {
@@ -74,38 +80,46 @@ bool IsStagingName(const fs::path& dir) {
   const fs::path d = dir.has_filename() ? dir : dir.parent_path();
   const std::string name = d.filename().string();
   const std::string suffix = ".partial";
-  return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return name.size() > suffix.size() &&
+         name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // `j` is an array of `n` finite numbers (a vector or quaternion of the manifest).
 void NumberArray(const json& j, const fs::path& file, const std::string& field, std::size_t n) {
-  if (!j.is_array() || j.size() != n) Bad(file, field, fmt::format("value {} is not a list of {} numbers", JsonValueText(j), n));
+  if (!j.is_array() || j.size() != n)
+    Bad(file, field, fmt::format("value {} is not a list of {} numbers", JsonValueText(j), n));
   for (std::size_t i = 0; i < n; ++i) {
     if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) {
-      Bad(file, fmt::format("{}[{}]", field, i), fmt::format("value {} is not a finite number", JsonValueText(j[i])));
+      Bad(file, fmt::format("{}[{}]", field, i),
+          fmt::format("value {} is not a finite number", JsonValueText(j[i])));
     }
   }
 }
 
 // `j` is a string naming one of the manifest's IMUs.
-void ImuRef(const json& j, const fs::path& file, const std::string& field, const std::set<std::string>& imus) {
+void ImuRef(const json& j, const fs::path& file, const std::string& field,
+            const std::set<std::string>& imus) {
   if (!j.is_string()) Bad(file, field, fmt::format("value {} is not a string", JsonValueText(j)));
-  if (!imus.count(j.get<std::string>())) Bad(file, field, fmt::format("value {} is not one of the manifest's imus", JsonValueText(j)));
+  if (!imus.count(j.get<std::string>()))
+    Bad(file, field, fmt::format("value {} is not one of the manifest's imus", JsonValueText(j)));
 }
 
-// The optional blocks readers of a dataset rely on (docs/dataset_format.md): the gimbal geometry, the joint
-// pairs, the IMUs' lateral hints and the subjects' true mountings.
+// The optional blocks readers of a dataset rely on (docs/dataset_format.md): the gimbal geometry,
+// the joint pairs, the IMUs' lateral hints and the subjects' true mountings.
 void CheckOptionalBlocks(const json& j, const fs::path& file, const std::set<std::string>& imus) {
   const json& imu_list = j.at("imus");
   for (std::size_t i = 0; i < imu_list.size(); ++i) {
     if (imu_list[i].contains("lateral_hint_S")) {
-      NumberArray(imu_list[i].at("lateral_hint_S"), file, fmt::format("imus[{}].lateral_hint_S", i), 3);
+      NumberArray(imu_list[i].at("lateral_hint_S"), file, fmt::format("imus[{}].lateral_hint_S", i),
+                  3);
     }
   }
   if (j.contains("gimbal")) {
     const json& g = j.at("gimbal");
-    if (!g.is_object()) Bad(file, "gimbal", fmt::format("value {} is not an object", JsonValueText(g)));
-    if (!g.contains("joint") || !g.at("joint").is_string()) Bad(file, "gimbal.joint", "missing or not a string");
+    if (!g.is_object())
+      Bad(file, "gimbal", fmt::format("value {} is not an object", JsonValueText(g)));
+    if (!g.contains("joint") || !g.at("joint").is_string())
+      Bad(file, "gimbal.joint", "missing or not a string");
     for (const char* f : {"proximal_imu", "distal_imu"}) {
       if (!g.contains(f)) Bad(file, std::string("gimbal.") + f, "missing");
       ImuRef(g.at(f), file, std::string("gimbal.") + f, imus);
@@ -121,8 +135,10 @@ void CheckOptionalBlocks(const json& j, const fs::path& file, const std::set<std
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       const std::string where = fmt::format("pairs[{}]", i);
       const json& p = pairs[i];
-      if (!p.is_object()) Bad(file, where, fmt::format("value {} is not an object", JsonValueText(p)));
-      if (!p.contains("joint") || !p.at("joint").is_string()) Bad(file, where + ".joint", "missing or not a string");
+      if (!p.is_object())
+        Bad(file, where, fmt::format("value {} is not an object", JsonValueText(p)));
+      if (!p.contains("joint") || !p.at("joint").is_string())
+        Bad(file, where + ".joint", "missing or not a string");
       for (const char* f : {"proximal", "distal"}) {
         if (!p.contains(f)) Bad(file, where + "." + f, "missing");
         ImuRef(p.at(f), file, where + "." + f, imus);
@@ -131,14 +147,18 @@ void CheckOptionalBlocks(const json& j, const fs::path& file, const std::set<std
   }
   if (j.contains("subjects")) {
     const json& subjects = j.at("subjects");
-    if (!subjects.is_array()) Bad(file, "subjects", fmt::format("value {} is not an array", JsonValueText(subjects)));
+    if (!subjects.is_array())
+      Bad(file, "subjects", fmt::format("value {} is not an array", JsonValueText(subjects)));
     for (std::size_t i = 0; i < subjects.size(); ++i) {
       const std::string where = fmt::format("subjects[{}]", i);
       const json& sj = subjects[i];
-      if (!sj.is_object() || !sj.contains("id") || !sj.at("id").is_string()) Bad(file, where + ".id", "missing or not a string");
+      if (!sj.is_object() || !sj.contains("id") || !sj.at("id").is_string())
+        Bad(file, where + ".id", "missing or not a string");
       if (!sj.contains("mountings")) continue;
       const json& mountings = sj.at("mountings");
-      if (!mountings.is_object()) Bad(file, where + ".mountings", fmt::format("value {} is not an object", JsonValueText(mountings)));
+      if (!mountings.is_object())
+        Bad(file, where + ".mountings",
+            fmt::format("value {} is not an object", JsonValueText(mountings)));
       for (const auto& [imu, mount] : mountings.items()) {
         const std::string at = where + ".mountings." + Shown(imu);
         if (!mount.is_object() || !mount.contains("q_SB")) Bad(file, at + ".q_SB", "missing");
@@ -155,18 +175,20 @@ void CheckImuTimes(const fs::path& manifest_file, const TrialInfo& trial, const 
     const double max_step = kMaxStepInPeriods * trial.imu_sample_period_s;
     for (std::size_t i = 1; i < t.size(); ++i) {
       if (t[i] - t[i - 1] > max_step) {
-        throw FormatError(fmt::format("{}:{}: column 't_s': value '{}': a gap of {} s after {} (more than {} "
-                                      "sample periods of {} s, {} field 'trials[{}].imu_sample_period_s')",
-                                      csv.string(), i + 2, FormatNumber(t[i]), FormatNumber(t[i] - t[i - 1]),
-                                      FormatNumber(t[i - 1]), kMaxStepInPeriods, FormatNumber(trial.imu_sample_period_s),
-                                      manifest_file.filename().string(), trial.index));
+        throw FormatError(fmt::format(
+            "{}:{}: column 't_s': value '{}': a gap of {} s after {} (more than {} "
+            "sample periods of {} s, {} field 'trials[{}].imu_sample_period_s')",
+            csv.string(), i + 2, FormatNumber(t[i]), FormatNumber(t[i] - t[i - 1]),
+            FormatNumber(t[i - 1]), kMaxStepInPeriods, FormatNumber(trial.imu_sample_period_s),
+            manifest_file.filename().string(), trial.index));
       }
     }
   }
   if (trial.imu_samples && t.size() != *trial.imu_samples) {
-    throw FormatError(fmt::format("{}: {} data rows, but {} field 'trials[{}].imu_samples' has value {} "
-                                  "(a truncated or extended file)",
-                                  csv.string(), t.size(), manifest_file.string(), trial.index, *trial.imu_samples));
+    throw FormatError(fmt::format(
+        "{}: {} data rows, but {} field 'trials[{}].imu_samples' has value {} "
+        "(a truncated or extended file)",
+        csv.string(), t.size(), manifest_file.string(), trial.index, *trial.imu_samples));
   }
 }
 
@@ -174,11 +196,12 @@ void CheckImuTimes(const fs::path& manifest_file, const TrialInfo& trial, const 
 
 json ParseJson(std::istream& in, const fs::path& file) {
   try {
-    // The callback sees every value with its depth: deep nesting is refused before it is built (copying or
-    // printing it would recurse once per level).
+    // The callback sees every value with its depth: deep nesting is refused before it is built
+    // (copying or printing it would recurse once per level).
     return json::parse(in, [&file](int depth, json::parse_event_t, json&) {
       if (depth > kMaxJsonDepth) {
-        throw FormatError(fmt::format("{}: nested deeper than {} levels", file.string(), kMaxJsonDepth));
+        throw FormatError(
+            fmt::format("{}: nested deeper than {} levels", file.string(), kMaxJsonDepth));
       }
       return true;
     });
@@ -197,43 +220,57 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
   const fs::path file = dir / "manifest.json";
   if (!fs::is_directory(dir)) throw FormatError(fmt::format("{}: not a directory", dir.string()));
   if (IsStagingName(dir)) {
-    throw FormatError(fmt::format("{}: a staging directory of an unfinished or interrupted run (.partial), "
-                                  "not a dataset", dir.string()));
+    throw FormatError(
+        fmt::format("{}: a staging directory of an unfinished or interrupted run (.partial), "
+                    "not a dataset",
+                    dir.string()));
   }
   std::ifstream in(file);
   if (!in) {
-    throw FormatError(fmt::format("{}: no manifest (not a dataset, or an incomplete one)", file.string()));
+    throw FormatError(
+        fmt::format("{}: no manifest (not a dataset, or an incomplete one)", file.string()));
   }
   Manifest m;
   m.dir = fs::absolute(dir);
   m.json = ParseJson(in, file);
   const json& j = m.json;
   const json& format = Field(j, file, "format");
-  if (format != kFormatName) Bad(file, "format", fmt::format("value {} is not \"{}\"", JsonValueText(format), kFormatName));
+  if (format != kFormatName)
+    Bad(file, "format", fmt::format("value {} is not \"{}\"", JsonValueText(format), kFormatName));
   const json& version = Field(j, file, "format_version");
   if (!version.is_number_integer() || version != kFormatVersion) {
     Bad(file, "format_version",
-        fmt::format("value {} is not supported (this reader reads version {})", JsonValueText(version), kFormatVersion));
+        fmt::format("value {} is not supported (this reader reads version {})",
+                    JsonValueText(version), kFormatVersion));
   }
   if (j.is_object() && j.contains("export") && !accept_export) {
     const json& e = j.at("export");
-    const std::string frame = e.is_object() && e.value("frame", json()).is_string() ? e.at("frame").get<std::string>() : "?";
-    const std::string order =
-        e.is_object() && e.value("quat_order", json()).is_string() ? e.at("quat_order").get<std::string>() : "?";
+    const std::string frame = e.is_object() && e.value("frame", json()).is_string()
+                                  ? e.at("frame").get<std::string>()
+                                  : "?";
+    const std::string order = e.is_object() && e.value("quat_order", json()).is_string()
+                                  ? e.at("quat_order").get<std::string>()
+                                  : "?";
     Bad(file, "export",
-        fmt::format("a copy in other tools' conventions (frame {}, quaternion order {}); rfulab reads its own: "
-                    "convert it back with 'rfulab export {} --out <dir> --frame enu --quat-order wxyz'",
-                    frame, order, dir.string()));
+        fmt::format(
+            "a copy in other tools' conventions (frame {}, quaternion order {}); rfulab reads its "
+            "own: "
+            "convert it back with 'rfulab export {} --out <dir> --frame enu --quat-order wxyz'",
+            frame, order, dir.string()));
   }
   const json& complete = Field(j, file, "complete");
-  if (complete != true) Bad(file, "complete", fmt::format("value {}: the dataset was not finished", JsonValueText(complete)));
+  if (complete != true)
+    Bad(file, "complete",
+        fmt::format("value {}: the dataset was not finished", JsonValueText(complete)));
   const json& units = Field(j, file, "units");
   const json expected = UnitsJson();
-  if (!units.is_object()) Bad(file, "units", fmt::format("value {} is not an object", JsonValueText(units)));
+  if (!units.is_object())
+    Bad(file, "units", fmt::format("value {} is not an object", JsonValueText(units)));
   for (const auto& [key, value] : expected.items()) {
     if (!units.contains(key)) Bad(file, "units." + key, "missing");
     if (units.at(key) != value) {
-      Bad(file, "units." + key, fmt::format("value {} (expected {})", JsonValueText(units.at(key)), value.dump()));
+      Bad(file, "units." + key,
+          fmt::format("value {} (expected {})", JsonValueText(units.at(key)), value.dump()));
     }
   }
   const json& model = Field(j, file, "model");
@@ -250,8 +287,10 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
       Bad(file, where, "missing or not a string");
     }
     const std::string name = imus[i].at("name").get<std::string>();
-    if (!PlainName(name)) Bad(file, where, fmt::format("value \"{}\" is not a plain file name", Shown(name)));
-    if (!imu_names.insert(name).second) Bad(file, where, fmt::format("value \"{}\" appears twice", Shown(name)));
+    if (!PlainName(name))
+      Bad(file, where, fmt::format("value \"{}\" is not a plain file name", Shown(name)));
+    if (!imu_names.insert(name).second)
+      Bad(file, where, fmt::format("value \"{}\" appears twice", Shown(name)));
     m.imus.push_back(name);
   }
   const json& trials = Field(j, file, "trials");
@@ -260,39 +299,46 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const std::string where = fmt::format("trials[{}]", i);
     const json& t = trials[i];
-    if (!t.is_object() || !t.contains("id") || !t.at("id").is_string()) Bad(file, where + ".id", "missing or not a string");
+    if (!t.is_object() || !t.contains("id") || !t.at("id").is_string())
+      Bad(file, where + ".id", "missing or not a string");
     TrialInfo info;
     info.index = i;
     info.id = t.at("id").get<std::string>();
     if (!PlainName(info.id)) {
-      Bad(file, where + ".id", fmt::format("value \"{}\" is not a plain folder name", Shown(info.id)));
+      Bad(file, where + ".id",
+          fmt::format("value \"{}\" is not a plain folder name", Shown(info.id)));
     }
     if (!trial_ids.insert(info.id).second) {
       Bad(file, where + ".id", fmt::format("value \"{}\" appears twice", Shown(info.id)));
     }
     info.dir = m.dir / "trials" / info.id;
-    if (!t.contains("duration_s") || !t.at("duration_s").is_number() || !(t.at("duration_s").get<double>() > 0)) {
+    if (!t.contains("duration_s") || !t.at("duration_s").is_number() ||
+        !(t.at("duration_s").get<double>() > 0)) {
       Bad(file, where + ".duration_s", "missing or not a positive number");
     }
     info.duration_s = t.at("duration_s").get<double>();
     if (t.contains("subject") && !t.at("subject").is_string()) {
-      Bad(file, where + ".subject", fmt::format("value {} is not a string", JsonValueText(t.at("subject"))));
+      Bad(file, where + ".subject",
+          fmt::format("value {} is not a string", JsonValueText(t.at("subject"))));
     }
     if (t.contains("imu_samples")) {
       const json& n = t.at("imu_samples");
       if (!n.is_number_unsigned() || n.get<std::uint64_t>() < 1) {
-        Bad(file, where + ".imu_samples", fmt::format("value {} is not a positive integer", JsonValueText(n)));
+        Bad(file, where + ".imu_samples",
+            fmt::format("value {} is not a positive integer", JsonValueText(n)));
       }
       info.imu_samples = static_cast<std::size_t>(n.get<std::uint64_t>());
     }
     if (t.contains("imu_sample_period_s")) {
       const json& p = t.at("imu_sample_period_s");
       if (!p.is_number() || !(p.get<double>() > 0.0)) {
-        Bad(file, where + ".imu_sample_period_s", fmt::format("value {} is not a positive number", JsonValueText(p)));
+        Bad(file, where + ".imu_sample_period_s",
+            fmt::format("value {} is not a positive number", JsonValueText(p)));
       }
       info.imu_sample_period_s = p.get<double>();
     }
-    if (!fs::is_directory(info.dir)) Bad(file, where + ".id", fmt::format("trial folder {} is missing", info.dir.string()));
+    if (!fs::is_directory(info.dir))
+      Bad(file, where + ".id", fmt::format("trial folder {} is missing", info.dir.string()));
     for (const auto& imu : m.imus) {
       if (!fs::exists(info.dir / (imu + ".csv"))) {
         Bad(file, where, fmt::format("file {} is missing", (info.dir / (imu + ".csv")).string()));
@@ -309,8 +355,9 @@ void WritePhases(const fs::path& path, const std::vector<Phase>& phases) {
   out << "phase,t_start_s,t_end_s\n";
   for (const auto& p : phases) {
     if (p.label.empty() || p.label.find_first_of(",\r\n") != std::string::npos) {
-      throw std::invalid_argument(fmt::format("{}: phase label \"{}\" must be non-empty without commas or line breaks",
-                                              path.string(), p.label));
+      throw std::invalid_argument(
+          fmt::format("{}: phase label \"{}\" must be non-empty without commas or line breaks",
+                      path.string(), p.label));
     }
     out << p.label << ',' << FormatNumber(p.t_start_s) << ',' << FormatNumber(p.t_end_s) << '\n';
   }
@@ -324,7 +371,8 @@ std::vector<Phase> ReadPhases(const fs::path& path) {
   std::getline(in, line);
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line != "phase,t_start_s,t_end_s") {
-    throw FormatError(fmt::format("{}:1: header '{}' is not 'phase,t_start_s,t_end_s'", path.string(), line));
+    throw FormatError(
+        fmt::format("{}:1: header '{}' is not 'phase,t_start_s,t_end_s'", path.string(), line));
   }
   std::vector<Phase> out;
   std::size_t lineno = 1;
@@ -336,15 +384,17 @@ std::vector<Phase> ReadPhases(const fs::path& path) {
     Phase p;
     std::string a, b;
     if (!std::getline(row, p.label, ',') || !std::getline(row, a, ',') || !std::getline(row, b)) {
-      throw FormatError(fmt::format("{}:{}: row '{}' does not have 3 cells", path.string(), lineno, line));
+      throw FormatError(
+          fmt::format("{}:{}: row '{}' does not have 3 cells", path.string(), lineno, line));
     }
-    if (!ParseNumber(a, &p.t_start_s) || !ParseNumber(b, &p.t_end_s) || !std::isfinite(p.t_start_s) ||
-        !std::isfinite(p.t_end_s)) {
-      throw FormatError(fmt::format("{}:{}: times '{}', '{}' are not finite numbers", path.string(), lineno, a, b));
+    if (!ParseNumber(a, &p.t_start_s) || !ParseNumber(b, &p.t_end_s) ||
+        !std::isfinite(p.t_start_s) || !std::isfinite(p.t_end_s)) {
+      throw FormatError(fmt::format("{}:{}: times '{}', '{}' are not finite numbers", path.string(),
+                                    lineno, a, b));
     }
     if (!(p.t_end_s >= p.t_start_s)) {
-      throw FormatError(fmt::format("{}:{}: phase '{}' ends ({}) before it starts ({})", path.string(),
-                                    lineno, p.label, b, a));
+      throw FormatError(fmt::format("{}:{}: phase '{}' ends ({}) before it starts ({})",
+                                    path.string(), lineno, p.label, b, a));
     }
     out.push_back(p);
   }
@@ -375,13 +425,16 @@ TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial) {
 StagedDir::StagedDir(fs::path final_dir, bool overwrite)
     : final_(WithoutTrailingSlash(std::move(final_dir))), lock_(final_) {
   if (fs::exists(final_) && !overwrite) {
-    throw IoError(fmt::format("{}: already exists (pass --overwrite to replace it)", final_.string()));
+    throw IoError(
+        fmt::format("{}: already exists (pass --overwrite to replace it)", final_.string()));
   }
   staging_ = final_;
   staging_ += ".partial";
   std::error_code ec;
   fs::remove_all(staging_, ec);  // left over from an interrupted run
-  if (ec) throw IoError(fmt::format("{}: cannot remove the leftover of an earlier run: {}", staging_.string(), ec.message()));
+  if (ec)
+    throw IoError(fmt::format("{}: cannot remove the leftover of an earlier run: {}",
+                              staging_.string(), ec.message()));
   if (final_.has_parent_path()) fs::create_directories(final_.parent_path(), ec);
   {
     std::lock_guard<std::mutex> lock(detail::StagingMutex());
@@ -403,7 +456,8 @@ StagedDir::~StagedDir() {
 }
 
 void StagedDir::Commit() {
-  // With the lock held, an interrupt cleanup (dataset/interrupt.h) runs before or after the whole commit.
+  // With the lock held, an interrupt cleanup (dataset/interrupt.h) runs before or after the whole
+  // commit.
   std::lock_guard<std::mutex> lock(detail::StagingMutex());
   std::error_code ec;
   if (fs::exists(final_)) {
@@ -411,7 +465,8 @@ void StagedDir::Commit() {
     if (ec) throw IoError(fmt::format("{}: cannot replace: {}", final_.string(), ec.message()));
   }
   fs::rename(staging_, final_, ec);
-  if (ec) throw IoError(fmt::format("{}: cannot move into place: {}", final_.string(), ec.message()));
+  if (ec)
+    throw IoError(fmt::format("{}: cannot move into place: {}", final_.string(), ec.message()));
   detail::StagingDirs().erase(staging_);
   committed_ = true;
 }

@@ -18,8 +18,10 @@ std::array<std::string, 3> VecColumns(const std::string& stem, const std::string
 ImuRecording ReadImuCsv(const std::filesystem::path& path) {
   TableRules rules;
   rules.required.assign(kImuColumns.begin(), kImuColumns.end());
-  rules.allow_nan_everywhere_else = true;  // extra columns (e.g. lost optical references) may be NaN
-  // A magnetometer slower than the gyroscope: its three columns are NaN in the rows without a new sample.
+  rules.allow_nan_everywhere_else =
+      true;  // extra columns (e.g. lost optical references) may be NaN
+  // A magnetometer slower than the gyroscope: its three columns are NaN in the rows without a new
+  // sample.
   rules.nan_allowed = {"mag_x_uT", "mag_y_uT", "mag_z_uT"};
   const Table t = ReadTable(path, rules);
   ImuRecording rec;
@@ -35,10 +37,11 @@ ImuRecording ReadImuCsv(const std::filesystem::path& path) {
     const bool none = std::isnan(mx) && std::isnan(my) && std::isnan(mz);
     if (!none && !(std::isfinite(mx) && std::isfinite(my) && std::isfinite(mz))) {
       const int c = !std::isfinite(mx) ? 6 : !std::isfinite(my) ? 7 : 8;
-      throw FormatError(fmt::format("{}:{}: column '{}': value '{}' is not finite: the magnetometer columns of a "
-                                    "row must be three finite numbers or all three nan (no new field sample)",
-                                    path.string(), i + 2, kImuColumns[static_cast<std::size_t>(c) + 1],
-                                    FormatNumber((*cols[static_cast<std::size_t>(c)])[i])));
+      throw FormatError(
+          fmt::format("{}:{}: column '{}': value '{}' is not finite: the magnetometer columns of a "
+                      "row must be three finite numbers or all three nan (no new field sample)",
+                      path.string(), i + 2, kImuColumns[static_cast<std::size_t>(c) + 1],
+                      FormatNumber((*cols[static_cast<std::size_t>(c)])[i])));
     }
     rec.imu.t_s.push_back(ts[i]);
     rec.imu.gyr.emplace_back((*cols[0])[i], (*cols[1])[i], (*cols[2])[i]);

@@ -53,7 +53,8 @@ extern "C" void OnSignal(int sig) {
       std::filesystem::remove_all(dir, ec);
       if (!std::filesystem::exists(dir, ec)) break;
     }
-    // `<out>.partial` -> `<out>.lock`: this process holds it; removing it first keeps a newcomer's lock valid.
+    // `<out>.partial` -> `<out>.lock`: this process holds it; removing it first keeps a newcomer's
+    // lock valid.
     std::filesystem::path out = dir;
     out.replace_extension();
     std::error_code ec;

@@ -1,12 +1,12 @@
 #include "eval/allan.h"
 
 #include <Eigen/Dense>
-
 #include <cmath>
 
 namespace eval {
 
-std::vector<AllanPoint> AllanDeviation(const std::vector<double>& rate, double dt_s, const std::vector<double>& taus_s) {
+std::vector<AllanPoint> AllanDeviation(const std::vector<double>& rate, double dt_s,
+                                       const std::vector<double>& taus_s) {
   const std::size_t n = rate.size();
   // theta[k] = integral of the rate up to sample k (theta[0] = 0).
   std::vector<double> theta(n + 1, 0.0);
@@ -33,7 +33,8 @@ std::vector<AllanPoint> AllanDeviation(const std::vector<double>& rate, double d
 std::vector<double> LogTaus(double tau_min_s, double tau_max_s, int per_decade) {
   std::vector<double> out;
   const double step = 1.0 / per_decade;
-  for (double e = std::log10(tau_min_s); e <= std::log10(tau_max_s) + 1e-12; e += step) out.push_back(std::pow(10.0, e));
+  for (double e = std::log10(tau_min_s); e <= std::log10(tau_max_s) + 1e-12; e += step)
+    out.push_back(std::pow(10.0, e));
   return out;
 }
 

@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <atomic>
-#include <mutex>
+#include <cmath>
 #include <map>
+#include <mutex>
 #include <optional>
 
 #include "dataset/dataset.h"
@@ -31,24 +31,33 @@ namespace {
 struct Pair {
   std::string name;  // hip, knee, ankle (walking), the gimbal's joint, or a rig's joint
   std::string proximal, distal;
-  std::optional<Vec3> hint1, hint2;  // joint-axis sign hints in each sensor (from the manifest, if it has them)
+  std::optional<Vec3> hint1,
+      hint2;  // joint-axis sign hints in each sensor (from the manifest, if it has them)
   bool joint_angles = false;
   rfu::Joint joint = rfu::Joint::kKnee;
-  // A rig's joint (the manifest gives its sequence): angles decomposed in `sequence`, times `signs`.
+  // A rig's joint (the manifest gives its sequence): angles decomposed in `sequence`, times
+  // `signs`.
   std::optional<rfu::CardanSequence> sequence;
   std::vector<std::string> axis_names = {"flexion", "adduction", "rotation"};
   std::array<double, 3> signs = {1.0, 1.0, 1.0};
-  bool hinge = true;  // false: the methods that rest on a hinge constraint are not run (status not_hinge)
+  bool hinge =
+      true;  // false: the methods that rest on a hinge constraint are not run (status not_hinge)
 };
 
 bool IsRig(const dataset::Manifest& m) {
-  return m.json.contains("model") && m.json.at("model").is_object() && m.json.at("model").value("kind", "") == "rig";
+  return m.json.contains("model") && m.json.at("model").is_object() &&
+         m.json.at("model").value("kind", "") == "rig";
 }
 
-// Methods whose correction rests on the hinge-joint axis (rfu/rfu_methods.h): joint_axis, heading, yi2021.
-bool NeedsHinge(const std::string& method) { return method == "joint_axis" || method == "heading" || method == "yi2021"; }
+// Methods whose correction rests on the hinge-joint axis (rfu/rfu_methods.h): joint_axis, heading,
+// yi2021.
+bool NeedsHinge(const std::string& method) {
+  return method == "joint_axis" || method == "heading" || method == "yi2021";
+}
 
-Vec3 JsonVec(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Vec3 JsonVec(const json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
 json VecJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 json QuatJson(const Quat& q) {
   const auto w = rfu::QuatToWxyz(rfu::Canonical(q));
@@ -61,7 +70,8 @@ std::vector<Pair> PairsOf(const dataset::Manifest& m) {
   if (m.json.contains("pairs")) {
     std::map<std::string, Vec3> hint;
     for (const auto& imu : m.json.at("imus")) {
-      if (imu.contains("lateral_hint_S")) hint[imu.at("name").get<std::string>()] = JsonVec(imu.at("lateral_hint_S"));
+      if (imu.contains("lateral_hint_S"))
+        hint[imu.at("name").get<std::string>()] = JsonVec(imu.at("lateral_hint_S"));
     }
     for (const auto& p : m.json.at("pairs")) {
       Pair q;
@@ -74,28 +84,35 @@ std::vector<Pair> PairsOf(const dataset::Manifest& m) {
       if (p.contains("sequence")) {
         const std::string where = fmt::format("pairs[{}]", out.size());
         rfu::CardanSequence s;
-        if (!p.at("sequence").is_string() || !rfu::ParseCardanSequence(p.at("sequence").get<std::string>(), &s)) {
-          throw dataset::FormatError(fmt::format("{}: field '{}.sequence': value {}: must be one of {}", file, where,
-                                                 dataset::JsonValueText(p.at("sequence")), rfu::CardanSequenceNames()));
+        if (!p.at("sequence").is_string() ||
+            !rfu::ParseCardanSequence(p.at("sequence").get<std::string>(), &s)) {
+          throw dataset::FormatError(
+              fmt::format("{}: field '{}.sequence': value {}: must be one of {}", file, where,
+                          dataset::JsonValueText(p.at("sequence")), rfu::CardanSequenceNames()));
         }
         q.sequence = s;
-        const json& names = p.value("axis_names", json::array({"flexion", "adduction", "rotation"}));
+        const json& names =
+            p.value("axis_names", json::array({"flexion", "adduction", "rotation"}));
         const json& signs = p.value("signs", json::array({1, 1, 1}));
         if (!names.is_array() || names.size() != 3 || !signs.is_array() || signs.size() != 3) {
-          throw dataset::FormatError(fmt::format("{}: field '{}.axis_names' / '{}.signs': expected 3 each", file, where, where));
+          throw dataset::FormatError(fmt::format(
+              "{}: field '{}.axis_names' / '{}.signs': expected 3 each", file, where, where));
         }
         for (std::size_t i = 0; i < 3; ++i) {
-          if (!names[i].is_string() || !signs[i].is_number() || std::abs(signs[i].get<double>()) != 1.0) {
-            throw dataset::FormatError(fmt::format("{}: field '{}.axis_names[{}]' or '.signs[{}]': value {} / {}", file,
-                                                   where, i, i, dataset::JsonValueText(names[i]),
-                                                   dataset::JsonValueText(signs[i])));
+          if (!names[i].is_string() || !signs[i].is_number() ||
+              std::abs(signs[i].get<double>()) != 1.0) {
+            throw dataset::FormatError(fmt::format(
+                "{}: field '{}.axis_names[{}]' or '.signs[{}]': value {} / {}", file, where, i, i,
+                dataset::JsonValueText(names[i]), dataset::JsonValueText(signs[i])));
           }
           q.axis_names[i] = names[i].get<std::string>();
           q.signs[i] = signs[i].get<double>();
         }
         if (p.contains("hinge") && p.at("hinge").is_boolean()) q.hinge = p.at("hinge").get<bool>();
       } else {
-        q.joint = q.name == "hip" ? rfu::Joint::kHip : q.name == "knee" ? rfu::Joint::kKnee : rfu::Joint::kAnkle;
+        q.joint = q.name == "hip"    ? rfu::Joint::kHip
+                  : q.name == "knee" ? rfu::Joint::kKnee
+                                     : rfu::Joint::kAnkle;
       }
       out.push_back(q);
     }
@@ -111,12 +128,14 @@ std::vector<Pair> PairsOf(const dataset::Manifest& m) {
     q.hint1 = q_S3S2.conjugate() * *q.hint2;
     out.push_back(q);
   } else {
-    throw dataset::FormatError(fmt::format("{}: field 'pairs': missing (no joint pairs to estimate)", file));
+    throw dataset::FormatError(
+        fmt::format("{}: field 'pairs': missing (no joint pairs to estimate)", file));
   }
   return out;
 }
 
-std::vector<std::size_t> InPhase(const std::vector<double>& t, const std::vector<dataset::Phase>& phases,
+std::vector<std::size_t> InPhase(const std::vector<double>& t,
+                                 const std::vector<dataset::Phase>& phases,
                                  const std::string& label) {
   std::vector<std::size_t> out;
   for (const auto& p : phases) {
@@ -128,13 +147,18 @@ std::vector<std::size_t> InPhase(const std::vector<double>& t, const std::vector
   return out;
 }
 
-Quat JsonQuat(const json& j) { return rfu::QuatFromWxyz(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>(), j.at(3).get<double>()); }
+Quat JsonQuat(const json& j) {
+  return rfu::QuatFromWxyz(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>(),
+                           j.at(3).get<double>());
+}
 
-// OpenSense-style alignment (Alignment::kStaticPose): q_SB = q_ES(static)* q_EW q_WB(known pose), with one
-// heading q_EW about the vertical for every IMU, from the base IMU: its heading axis seen in E (through its
-// orientation estimate) against its segment's heading axis in W (through the known pose).
+// OpenSense-style alignment (Alignment::kStaticPose): q_SB = q_ES(static)* q_EW q_WB(known pose),
+// with one heading q_EW about the vertical for every IMU, from the base IMU: its heading axis seen
+// in E (through its orientation estimate) against its segment's heading axis in W (through the
+// known pose).
 void StaticPoseAlignment(const dataset::Manifest& m, const dataset::TrialData& trial,
-                         const std::map<std::string, std::vector<Quat>>& q_ES, const std::map<std::string, Quat>& true_q_SB,
+                         const std::map<std::string, std::vector<Quat>>& q_ES,
+                         const std::map<std::string, Quat>& true_q_SB,
                          std::map<std::string, Quat>* q_SB, json* summary) {
   const json& sp = m.json.at("static_pose");
   const std::string label = sp.at("phase").get<std::string>();
@@ -144,8 +168,9 @@ void StaticPoseAlignment(const dataset::Manifest& m, const dataset::TrialData& t
     std::vector<Quat> in;
     for (const std::size_t i : InPhase(t, trial.phases, label)) in.push_back(q_ES.at(imu)[i]);
     if (in.empty()) {
-      throw dataset::FormatError(fmt::format("{}: no samples of IMU '{}' in the static_pose phase '{}'",
-                                             (trial.info.dir / "phases.csv").string(), imu, label));
+      throw dataset::FormatError(
+          fmt::format("{}: no samples of IMU '{}' in the static_pose phase '{}'",
+                      (trial.info.dir / "phases.csv").string(), imu, label));
     }
     mean[imu] = MarkleyMean(in);
   }
@@ -157,9 +182,12 @@ void StaticPoseAlignment(const dataset::Manifest& m, const dataset::TrialData& t
   for (const auto& imu : m.imus) {
     const Quat q = (mean.at(imu).conjugate() * q_EW * JsonQuat(sp.at("q_WB").at(imu))).normalized();
     (*q_SB)[imu] = q;
-    json aj = {{"q_SB", QuatJson(q)}, {"method", "static pose (" + label + "), heading from " + base}, {"ok", true},
+    json aj = {{"q_SB", QuatJson(q)},
+               {"method", "static pose (" + label + "), heading from " + base},
+               {"ok", true},
                {"heading_deg", rfu::RadToDeg(psi)}};
-    if (true_q_SB.count(imu)) aj["error_deg"] = rfu::RadToDeg(rfu::AngleBetween(q, true_q_SB.at(imu)));
+    if (true_q_SB.count(imu))
+      aj["error_deg"] = rfu::RadToDeg(rfu::AngleBetween(q, true_q_SB.at(imu)));
     (*summary)["alignments"][imu] = aj;
   }
 }
@@ -171,7 +199,8 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
   std::map<std::string, std::vector<Quat>> q_ES;
   for (const auto& imu : m.imus) {
     q_ES[imu] = EstimateOrientation(trial, imu, o.filter);
-    dataset::CsvWriter w(dir / ("orientation_" + imu + ".csv"), {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
+    dataset::CsvWriter w(dir / ("orientation_" + imu + ".csv"),
+                         {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
     const auto& t = trial.imu.at(imu).imu.t_s;
     for (std::size_t i = 0; i < t.size(); ++i) {
       const auto c = rfu::QuatToWxyz(rfu::Canonical(q_ES[imu][i]));
@@ -193,20 +222,28 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
       }
     }
   }
-  json summary = {{"trial", info.id}, {"filter", o.filter.name}, {"pairs", json::object()}, {"alignments", json::object()}};
+  json summary = {{"trial", info.id},
+                  {"filter", o.filter.name},
+                  {"pairs", json::object()},
+                  {"alignments", json::object()}};
   std::map<std::string, Quat> q_SB;
-  const bool walking = std::any_of(trial.phases.begin(), trial.phases.end(), [](const auto& p) { return p.label == "walking"; });
-  const bool any_angles = std::any_of(pairs.begin(), pairs.end(), [](const Pair& p) { return p.joint_angles; });
+  const bool walking = std::any_of(trial.phases.begin(), trial.phases.end(),
+                                   [](const auto& p) { return p.label == "walking"; });
+  const bool any_angles =
+      std::any_of(pairs.begin(), pairs.end(), [](const Pair& p) { return p.joint_angles; });
   if (o.alignment == Alignment::kTruth && any_angles) {
-    // The manifest's true mountings: joint-angle errors are then the filter's and the correction's alone.
+    // The manifest's true mountings: joint-angle errors are then the filter's and the correction's
+    // alone.
     for (const auto& imu : m.imus) {
       if (!true_q_SB.count(imu)) {
-        throw dataset::FormatError(fmt::format("{}: trial '{}': no true mounting of IMU '{}' (subjects[].mountings): "
-                                               "--alignment truth needs a simulated dataset",
-                                               (m.dir / "manifest.json").string(), info.id, imu));
+        throw dataset::FormatError(
+            fmt::format("{}: trial '{}': no true mounting of IMU '{}' (subjects[].mountings): "
+                        "--alignment truth needs a simulated dataset",
+                        (m.dir / "manifest.json").string(), info.id, imu));
       }
       q_SB[imu] = true_q_SB[imu];
-      summary["alignments"][imu] = {{"q_SB", QuatJson(q_SB[imu])}, {"method", "truth"}, {"ok", true}, {"error_deg", 0.0}};
+      summary["alignments"][imu] = {
+          {"q_SB", QuatJson(q_SB[imu])}, {"method", "truth"}, {"ok", true}, {"error_deg", 0.0}};
     }
   } else if (o.alignment == Alignment::kStaticPose && any_angles) {
     StaticPoseAlignment(m, trial, q_ES, true_q_SB, &q_SB, &summary);
@@ -220,20 +257,26 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
     for (const auto& imu : m.imus) {
       const auto& s = trial.imu.at(imu).imu;
       std::vector<Vec3> acc, gyr;
-      for (const std::size_t i : InPhase(s.t_s, trial.phases, "static_pre")) acc.push_back(s.acc[i]);
-      for (const std::size_t i : InPhase(s.t_s, trial.phases, "functional_pre")) gyr.push_back(s.gyr[i]);
+      for (const std::size_t i : InPhase(s.t_s, trial.phases, "static_pre"))
+        acc.push_back(s.acc[i]);
+      for (const std::size_t i : InPhase(s.t_s, trial.phases, "functional_pre"))
+        gyr.push_back(s.gyr[i]);
       const Vec3 hint = lateral.count(imu) ? lateral[imu] : Vec3::UnitZ();
       rfu::AlignmentResult a = rfu::AlignSegment(acc, gyr, hint);
       std::string how = "functional calibration";
       if (a.status == rfu::AlignmentStatus::kNoMotion || a.axis_share < 0.5) {
-        // A segment the functional movement does not rotate (the pelvis): Z from the placement hint.
+        // A segment the functional movement does not rotate (the pelvis): Z from the placement
+        // hint.
         a = rfu::AlignSegment(acc, {hint}, hint, 0.0);
         how = "static posture + placement hint";
       }
       q_SB[imu] = a.q_SB;
-      json aj = {{"q_SB", QuatJson(a.q_SB)}, {"method", how}, {"ok", a.status == rfu::AlignmentStatus::kOk},
+      json aj = {{"q_SB", QuatJson(a.q_SB)},
+                 {"method", how},
+                 {"ok", a.status == rfu::AlignmentStatus::kOk},
                  {"axis_share", a.axis_share}};
-      if (true_q_SB.count(imu)) aj["error_deg"] = rfu::RadToDeg(rfu::AngleBetween(a.q_SB, true_q_SB[imu]));
+      if (true_q_SB.count(imu))
+        aj["error_deg"] = rfu::RadToDeg(rfu::AngleBetween(a.q_SB, true_q_SB[imu]));
       summary["alignments"][imu] = aj;
     }
   }
@@ -241,10 +284,11 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
     const auto& s1 = trial.imu.at(p.proximal).imu;
     const auto& s2 = trial.imu.at(p.distal).imu;
     if (s1.t_s != s2.t_s) {
-      throw dataset::FormatError(fmt::format("{}: {} and {} are not sampled at the same times", info.dir.string(),
-                                             p.proximal, p.distal));
+      throw dataset::FormatError(fmt::format("{}: {} and {} are not sampled at the same times",
+                                             info.dir.string(), p.proximal, p.distal));
     }
-    std::vector<std::size_t> moving = walking ? InPhase(s1.t_s, trial.phases, "walking") : std::vector<std::size_t>{};
+    std::vector<std::size_t> moving =
+        walking ? InPhase(s1.t_s, trial.phases, "walking") : std::vector<std::size_t>{};
     if (moving.empty()) {
       for (std::size_t i = 0; i < s1.size(); ++i) moving.push_back(i);
     }
@@ -258,21 +302,28 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
     d.t_s = s1.t_s;
     d.q_E1S1 = q_ES.at(p.proximal);
     d.q_E2S2 = q_ES.at(p.distal);
-    d.gyr1 = s1.gyr, d.gyr2 = s2.gyr, d.acc1 = s1.acc, d.acc2 = s2.acc, d.mag1_uT = s1.mag_uT, d.mag2_uT = s2.mag_uT;
+    d.gyr1 = s1.gyr, d.gyr2 = s2.gyr, d.acc1 = s1.acc, d.acc2 = s2.acc, d.mag1_uT = s1.mag_uT,
+    d.mag2_uT = s2.mag_uT;
     d.j1_S1 = axis.j1_S1;
     d.j2_S2 = axis.j2_S2;
     for (const auto& ph : trial.phases) {
       if (ph.label.rfind("hip_abduction", 0) == 0) d.together.push_back({ph.t_start_s, ph.t_end_s});
     }
-    json pj = {{"proximal", p.proximal}, {"distal", p.distal},
-               {"joint_axis", {{"j1_S1", VecJson(axis.j1_S1)}, {"j2_S2", VecJson(axis.j2_S2)},
-                               {"ok", axis.status == rfu::JointAxisStatus::kOk},
-                               {"relative_residual", axis.relative_residual}, {"samples", axis.samples_used}}},
+    json pj = {{"proximal", p.proximal},
+               {"distal", p.distal},
+               {"joint_axis",
+                {{"j1_S1", VecJson(axis.j1_S1)},
+                 {"j2_S2", VecJson(axis.j2_S2)},
+                 {"ok", axis.status == rfu::JointAxisStatus::kOk},
+                 {"relative_residual", axis.relative_residual},
+                 {"samples", axis.samples_used}}},
                {"methods", json::object()}};
-    const char* kStatus[] = {"ok", "no_calibration", "one_calibration", "degenerate", "no_magnetometer"};
+    const char* kStatus[] = {"ok", "no_calibration", "one_calibration", "degenerate",
+                             "no_magnetometer"};
     for (const auto& method : o.methods) {
       if (!p.hinge && NeedsHinge(method)) {
-        // No file: a hinge constraint on a joint that is not a hinge would be a silent wrong answer.
+        // No file: a hinge constraint on a joint that is not a hinge would be a silent wrong
+        // answer.
         pj["methods"][method] = {{"status", "not_hinge"}};
         continue;
       }
@@ -291,14 +342,15 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
         row[k++] = d.t_s[i];
         for (const double v : c) row[k++] = v;
         if (angles && p.sequence) {
-          const Quat q_BpBd = (d.q_E1S1[i] * q_SB[p.proximal]).conjugate() * r.q_E1E2[i] * (d.q_E2S2[i] * q_SB[p.distal]);
+          const Quat q_BpBd = (d.q_E1S1[i] * q_SB[p.proximal]).conjugate() * r.q_E1E2[i] *
+                              (d.q_E2S2[i] * q_SB[p.distal]);
           const rfu::Cardan a = rfu::CardanDecompose(*p.sequence, q_BpBd.normalized());
           row[k++] = p.signs[0] * rfu::RadToDeg(a.a1_rad);
           row[k++] = p.signs[1] * rfu::RadToDeg(a.a2_rad);
           row[k++] = p.signs[2] * rfu::RadToDeg(a.a3_rad);
         } else if (angles) {
-          const rfu::JointAngles ja = rfu::JointAnglesFromEstimates(p.joint, d.q_E1S1[i], q_SB[p.proximal], r.q_E1E2[i],
-                                                                    d.q_E2S2[i], q_SB[p.distal]);
+          const rfu::JointAngles ja = rfu::JointAnglesFromEstimates(
+              p.joint, d.q_E1S1[i], q_SB[p.proximal], r.q_E1E2[i], d.q_E2S2[i], q_SB[p.distal]);
           row[k++] = rfu::RadToDeg(ja.flexion_rad);
           row[k++] = rfu::RadToDeg(ja.adduction_rad);
           row[k++] = rfu::RadToDeg(ja.rotation_rad);
@@ -319,23 +371,29 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
 
 const char* ToString(Alignment a) {
   switch (a) {
-    case Alignment::kAuto: return "auto";
-    case Alignment::kTruth: return "truth";
-    case Alignment::kFunctional: return "functional";
-    case Alignment::kStaticPose: return "static_pose";
+    case Alignment::kAuto:
+      return "auto";
+    case Alignment::kTruth:
+      return "truth";
+    case Alignment::kFunctional:
+      return "functional";
+    case Alignment::kStaticPose:
+      return "static_pose";
   }
   return "unknown";
 }
 
 Alignment AlignmentFromName(const std::string& name) {
-  for (const Alignment a : {Alignment::kAuto, Alignment::kTruth, Alignment::kFunctional, Alignment::kStaticPose}) {
+  for (const Alignment a :
+       {Alignment::kAuto, Alignment::kTruth, Alignment::kFunctional, Alignment::kStaticPose}) {
     if (name == ToString(a)) return a;
   }
   throw std::invalid_argument(
       fmt::format("--alignment: value '{}': must be auto, truth, functional or static_pose", name));
 }
 
-void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir, const EstimateOptions& options) {
+void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir,
+                 const EstimateOptions& options) {
   // 6D orientations: the RFU methods must not read the field either.
   EstimateOptions o = options;
   o.rfu.use_magnetometer = !rfu::IsMagnetometerFree(o.filter.name);
@@ -344,38 +402,44 @@ void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir, const Est
     if (std::find(names.begin(), names.end(), m) == names.end()) {
       std::string known;
       for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-      throw std::invalid_argument(fmt::format("--methods: unknown method '{}' (known: {})", m, known));
+      throw std::invalid_argument(
+          fmt::format("--methods: unknown method '{}' (known: {})", m, known));
     }
   }
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
   const std::vector<Pair> pairs = PairsOf(m);
   if (o.alignment == Alignment::kAuto) {
-    // Rigs: their true mountings (a rig has no calibration protocol); everything else: as before (the walking
-    // protocol's functional calibration where it has one).
+    // Rigs: their true mountings (a rig has no calibration protocol); everything else: as before
+    // (the walking protocol's functional calibration where it has one).
     o.alignment = IsRig(m) ? Alignment::kTruth : Alignment::kFunctional;
   }
   if (o.alignment == Alignment::kStaticPose) {
     const json* sp = m.json.contains("static_pose") ? &m.json.at("static_pose") : nullptr;
     const bool ok = sp && sp->is_object() && sp->contains("phase") && sp->at("phase").is_string() &&
-                    sp->contains("q_WB") && sp->at("q_WB").is_object() && sp->contains("base_imu") &&
-                    sp->contains("heading_axis_S") && sp->contains("heading_axis_B");
+                    sp->contains("q_WB") && sp->at("q_WB").is_object() &&
+                    sp->contains("base_imu") && sp->contains("heading_axis_S") &&
+                    sp->contains("heading_axis_B");
     if (!ok) {
-      throw std::invalid_argument(fmt::format("--alignment static_pose: {} has no usable static_pose block (phase, "
-                                              "q_WB per IMU, base_imu, heading_axis_B, heading_axis_S; a rig with a "
-                                              "static_pre phase writes one)",
-                                              (dataset_dir / "manifest.json").string()));
+      throw std::invalid_argument(
+          fmt::format("--alignment static_pose: {} has no usable static_pose block (phase, "
+                      "q_WB per IMU, base_imu, heading_axis_B, heading_axis_S; a rig with a "
+                      "static_pre phase writes one)",
+                      (dataset_dir / "manifest.json").string()));
     }
     for (const auto& imu : m.imus) {
       if (!sp->at("q_WB").contains(imu)) {
-        throw std::invalid_argument(fmt::format("--alignment static_pose: {}: field 'static_pose.q_WB': no pose of IMU "
-                                                "'{}'", (dataset_dir / "manifest.json").string(), imu));
+        throw std::invalid_argument(
+            fmt::format("--alignment static_pose: {}: field 'static_pose.q_WB': no pose of IMU "
+                        "'{}'",
+                        (dataset_dir / "manifest.json").string(), imu));
       }
     }
   }
   if (o.alignment == Alignment::kFunctional && IsRig(m)) {
-    throw std::invalid_argument(fmt::format("--alignment functional: {} is a rig dataset without the walking "
-                                            "protocol's calibration phases (use --alignment truth)",
-                                            dataset_dir.string()));
+    throw std::invalid_argument(
+        fmt::format("--alignment functional: {} is a rig dataset without the walking "
+                    "protocol's calibration phases (use --alignment truth)",
+                    dataset_dir.string()));
   }
   dataset::StagedDir staged(out_dir, o.overwrite);
   std::vector<json> trials(m.trials.size());

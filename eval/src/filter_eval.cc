@@ -44,57 +44,69 @@ OrientationError BroadError(const std::vector<rfu::Quat>& est, const std::vector
 std::vector<FilterEvalRow> RunFilterEval(const fs::path& dir, const fs::path& out_dir,
                                          const std::vector<std::string>& filters, bool overwrite) {
   for (const auto& f : filters) rfu::MakeFilter(f);  // unknown names fail before any work
-  if (!fs::is_directory(dir)) throw dataset::FormatError(fmt::format("{}: not a directory", dir.string()));
+  if (!fs::is_directory(dir))
+    throw dataset::FormatError(fmt::format("{}: not a directory", dir.string()));
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.is_regular_file() && e.path().extension() == ".csv") files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
   if (files.empty()) throw dataset::FormatError(fmt::format("{}: no .csv files", dir.string()));
-  // Locked and staged like every other output: nothing appears under out_dir until both tables are written.
+  // Locked and staged like every other output: nothing appears under out_dir until both tables are
+  // written.
   dataset::StagedDir staged(out_dir, overwrite);
   std::vector<FilterEvalRow> rows;
   for (const auto& file : files) {
     const dataset::ImuRecording rec = dataset::ReadImuCsv(file);
     for (const char* c : {"ref_qw", "ref_qx", "ref_qy", "ref_qz", "movement"}) {
       if (!rec.extra.count(c)) {
-        throw dataset::FormatError(fmt::format("{}:1: missing column '{}' (a BROAD-style reference)", file.string(), c));
+        throw dataset::FormatError(
+            fmt::format("{}:1: missing column '{}' (a BROAD-style reference)", file.string(), c));
       }
     }
-    const auto &w = rec.extra.at("ref_qw"), &x = rec.extra.at("ref_qx"), &y = rec.extra.at("ref_qy"),
-               &z = rec.extra.at("ref_qz"), &mv = rec.extra.at("movement");
+    const auto &w = rec.extra.at("ref_qw"), &x = rec.extra.at("ref_qx"),
+               &y = rec.extra.at("ref_qy"), &z = rec.extra.at("ref_qz"),
+               &mv = rec.extra.at("movement");
     std::vector<rfu::Quat> ref;
     std::vector<bool> valid;
     for (std::size_t i = 0; i < w.size(); ++i) {
-      const bool ok = std::isfinite(w[i]) && std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i]) &&
-                      mv[i] == 1.0;
+      const bool ok = std::isfinite(w[i]) && std::isfinite(x[i]) && std::isfinite(y[i]) &&
+                      std::isfinite(z[i]) && mv[i] == 1.0;
       valid.push_back(ok);
       ref.push_back(ok ? rfu::QuatFromWxyz(w[i], x[i], y[i], z[i]) : rfu::Quat::Identity());
     }
     for (const auto& name : filters) {
       auto f = rfu::MakeFilter(name);
       const auto est = rfu::EstimateBatch(*f, rec.imu);
-      rows.push_back({file.stem().string(), name, BroadError(est, ref, valid), !rfu::IsMagnetometerFree(name)});
+      rows.push_back({file.stem().string(), name, BroadError(est, ref, valid),
+                      !rfu::IsMagnetometerFree(name)});
     }
   }
   std::ostringstream csv, summary;
-  // 6D estimates have no heading to compare: their total and heading cells are empty (docs/filters.md).
-  const auto headed = [](bool heading_scored, double v) { return heading_scored ? dataset::FormatNumber(v) : ""; };
+  // 6D estimates have no heading to compare: their total and heading cells are empty
+  // (docs/filters.md).
+  const auto headed = [](bool heading_scored, double v) {
+    return heading_scored ? dataset::FormatNumber(v) : "";
+  };
   csv << "trial,filter,mode,total_rmse_deg,heading_rmse_deg,inclination_rmse_deg\n";
   std::map<std::string, std::array<double, 4>> sums;
   for (const auto& r : rows) {
     csv << r.trial << ',' << r.filter << ',' << (r.heading_scored ? "9d" : "6d") << ','
-        << headed(r.heading_scored, r.error.total_rmse_deg) << ',' << headed(r.heading_scored, r.error.heading_rmse_deg)
-        << ',' << dataset::FormatNumber(r.error.inclination_rmse_deg) << '\n';
+        << headed(r.heading_scored, r.error.total_rmse_deg) << ','
+        << headed(r.heading_scored, r.error.heading_rmse_deg) << ','
+        << dataset::FormatNumber(r.error.inclination_rmse_deg) << '\n';
     auto& s = sums[r.filter];
-    s[0] += r.error.total_rmse_deg, s[1] += r.error.heading_rmse_deg, s[2] += r.error.inclination_rmse_deg, s[3] += 1;
+    s[0] += r.error.total_rmse_deg, s[1] += r.error.heading_rmse_deg,
+        s[2] += r.error.inclination_rmse_deg, s[3] += 1;
   }
-  summary << "filter,mode,trials,mean_total_rmse_deg,mean_heading_rmse_deg,mean_inclination_rmse_deg\n";
+  summary
+      << "filter,mode,trials,mean_total_rmse_deg,mean_heading_rmse_deg,mean_inclination_rmse_deg\n";
   for (const auto& name : filters) {
     const auto& s = sums[name];
     const bool nine_d = !rfu::IsMagnetometerFree(name);
-    summary << name << ',' << (nine_d ? "9d" : "6d") << ',' << s[3] << ',' << headed(nine_d, s[0] / s[3]) << ','
-            << headed(nine_d, s[1] / s[3]) << ',' << dataset::FormatNumber(s[2] / s[3]) << '\n';
+    summary << name << ',' << (nine_d ? "9d" : "6d") << ',' << s[3] << ','
+            << headed(nine_d, s[0] / s[3]) << ',' << headed(nine_d, s[1] / s[3]) << ','
+            << dataset::FormatNumber(s[2] / s[3]) << '\n';
   }
   dataset::WriteTextFile(staged.path() / "filter_eval.csv", csv.str());
   dataset::WriteTextFile(staged.path() / "filter_eval_summary.csv", summary.str());

@@ -11,11 +11,13 @@
 
 namespace eval {
 
-GimbalGeometry GimbalGeometry::FromManifest(const nlohmann::json& manifest, const std::string& file) {
+GimbalGeometry GimbalGeometry::FromManifest(const nlohmann::json& manifest,
+                                            const std::string& file) {
   auto bad = [&file](const std::string& field, const std::string& what) {
     throw dataset::FormatError(fmt::format("{}: field '{}': {}", file, field, what));
   };
-  if (!manifest.contains("gimbal") || !manifest.at("gimbal").is_object()) bad("gimbal", "missing (not a gimbal dataset)");
+  if (!manifest.contains("gimbal") || !manifest.at("gimbal").is_object())
+    bad("gimbal", "missing (not a gimbal dataset)");
   const auto& g = manifest.at("gimbal");
   auto numbers = [&](const char* key, std::size_t n) {
     if (!g.contains(key) || !g.at(key).is_array() || g.at(key).size() != n) {
@@ -23,7 +25,8 @@ GimbalGeometry GimbalGeometry::FromManifest(const nlohmann::json& manifest, cons
     }
     std::vector<double> v;
     for (const auto& x : g.at(key)) {
-      if (!x.is_number()) bad(std::string("gimbal.") + key, fmt::format("value {} is not a number", x.dump()));
+      if (!x.is_number())
+        bad(std::string("gimbal.") + key, fmt::format("value {} is not a number", x.dump()));
       v.push_back(x.get<double>());
     }
     return v;
@@ -36,7 +39,8 @@ GimbalGeometry GimbalGeometry::FromManifest(const nlohmann::json& manifest, cons
   if (!(geo.j2_S3.norm() > 0.5)) bad("gimbal.j2_S3", "is not a unit vector");
   geo.j2_S3.normalize();
   for (const char* key : {"proximal_imu", "distal_imu", "joint"}) {
-    if (!g.contains(key) || !g.at(key).is_string()) bad(std::string("gimbal.") + key, "missing or not a string");
+    if (!g.contains(key) || !g.at(key).is_string())
+      bad(std::string("gimbal.") + key, "missing or not a string");
   }
   geo.proximal_imu = g.at("proximal_imu").get<std::string>();
   geo.distal_imu = g.at("distal_imu").get<std::string>();
@@ -48,20 +52,24 @@ rfu::Quat GimbalGeometry::q_S2S3(double theta_rad) const {
   return q_S3S2_null.conjugate() * rfu::QuatFromAxisAngle(j2_S3, theta_rad);
 }
 
-DeviationSeries GimbalDeviation(const std::vector<double>& t_s, const std::vector<rfu::Quat>& q_E2S2,
-                                const std::vector<rfu::Quat>& q_E3S3, const std::vector<double>& theta_rad,
+DeviationSeries GimbalDeviation(const std::vector<double>& t_s,
+                                const std::vector<rfu::Quat>& q_E2S2,
+                                const std::vector<rfu::Quat>& q_E3S3,
+                                const std::vector<double>& theta_rad,
                                 const GimbalGeometry& geometry) {
   const std::size_t n = t_s.size();
   if (q_E2S2.size() != n || q_E3S3.size() != n || theta_rad.size() != n) {
-    throw std::invalid_argument(fmt::format("GimbalDeviation: lengths differ (t {}, q_E2S2 {}, q_E3S3 {}, theta {})",
-                                            n, q_E2S2.size(), q_E3S3.size(), theta_rad.size()));
+    throw std::invalid_argument(
+        fmt::format("GimbalDeviation: lengths differ (t {}, q_E2S2 {}, q_E3S3 {}, theta {})", n,
+                    q_E2S2.size(), q_E3S3.size(), theta_rad.size()));
   }
   DeviationSeries s;
   s.t_s = t_s;
   for (auto& d : s.delta_rad) d.reserve(n);
   s.angle_rad.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const rfu::Quat q_E2S3 = q_E2S2[i] * geometry.q_S2S3(theta_rad[i]);  // IMU3's frame via IMU2 and j2
+    const rfu::Quat q_E2S3 =
+        q_E2S2[i] * geometry.q_S2S3(theta_rad[i]);  // IMU3's frame via IMU2 and j2
     const rfu::Cardan via2 = rfu::CardanXYZ(q_E2S3);
     const rfu::Cardan own3 = rfu::CardanXYZ(q_E3S3[i]);
     s.delta_rad[0].push_back(rfu::WrapPi(via2.a1_rad - own3.a1_rad));
@@ -72,8 +80,8 @@ DeviationSeries GimbalDeviation(const std::vector<double>& t_s, const std::vecto
   return s;
 }
 
-TrialDeviation SummariseDeviation(const std::string& trial, const DeviationSeries& s, double subset_s,
-                                  double duration_s) {
+TrialDeviation SummariseDeviation(const std::string& trial, const DeviationSeries& s,
+                                  double subset_s, double duration_s) {
   TrialDeviation out;
   out.trial = trial;
   const int subsets = std::max(1, static_cast<int>(std::floor(duration_s / subset_s + 1e-9)));
@@ -91,7 +99,8 @@ TrialDeviation SummariseDeviation(const std::string& trial, const DeviationSerie
   for (std::size_t i = 0; i < s.t_s.size(); ++i) {
     const double t = s.t_s[i];
     if (t > end + 1e-9) continue;
-    const auto k = static_cast<std::size_t>(std::min(subsets - 1, static_cast<int>(std::floor(t / subset_s))));
+    const auto k =
+        static_cast<std::size_t>(std::min(subsets - 1, static_cast<int>(std::floor(t / subset_s))));
     for (std::size_t a = 0; a < 3; ++a) per_subset[a][k].push_back(s.delta_rad[a][i]);
     angle[k].push_back(s.angle_rad[i]);
     out.angle_max_rad = std::max(out.angle_max_rad, s.angle_rad[i]);

@@ -14,38 +14,43 @@ std::vector<rfu::Quat> EstimateOrientation(const dataset::TrialData& trial, cons
                                            const FilterConfig& filter) {
   const auto it = trial.imu.find(imu);
   if (it == trial.imu.end()) {
-    throw dataset::FormatError(fmt::format("{}: trial has no IMU '{}'", trial.info.dir.string(), imu));
+    throw dataset::FormatError(
+        fmt::format("{}: trial has no IMU '{}'", trial.info.dir.string(), imu));
   }
   if (filter.name == kTruthFilter) {
     const auto tt = trial.truth.find(imu);
     if (tt == trial.truth.end()) {
-      throw dataset::FormatError(fmt::format("{}: no truth_{}.csv: the 'truth' filter needs simulated data",
-                                             trial.info.dir.string(), imu));
+      throw dataset::FormatError(
+          fmt::format("{}: no truth_{}.csv: the 'truth' filter needs simulated data",
+                      trial.info.dir.string(), imu));
     }
     const dataset::Table& t = tt->second;
     const auto cols = dataset::QuatColumns("q_WS");
     const auto &w = t.Col(cols[0]), &x = t.Col(cols[1]), &y = t.Col(cols[2]), &z = t.Col(cols[3]);
     if (t.rows() != it->second.imu.size()) {
-      throw dataset::FormatError(fmt::format("{}: {} rows but {} IMU samples", t.path.string(), t.rows(),
-                                             it->second.imu.size()));
+      throw dataset::FormatError(fmt::format("{}: {} rows but {} IMU samples", t.path.string(),
+                                             t.rows(), it->second.imu.size()));
     }
     std::vector<rfu::Quat> out;
     out.reserve(t.rows());
-    for (std::size_t i = 0; i < t.rows(); ++i) out.push_back(rfu::QuatFromWxyz(w[i], x[i], y[i], z[i]));
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      out.push_back(rfu::QuatFromWxyz(w[i], x[i], y[i], z[i]));
     return out;
   }
   // The complementary filter with the configured parameters, in 9D or 6D; any other by name.
   std::unique_ptr<rfu::OrientationFilter> f;
   if (rfu::NineDName(filter.name) == "complementary") {
     f = std::make_unique<rfu::ComplementaryFilter>(filter.complementary);
-    if (rfu::IsMagnetometerFree(filter.name)) f = std::make_unique<rfu::MagnetometerFreeFilter>(std::move(f));
+    if (rfu::IsMagnetometerFree(filter.name))
+      f = std::make_unique<rfu::MagnetometerFreeFilter>(std::move(f));
   } else {
     f = rfu::MakeFilter(filter.name);  // throws for unknown names
   }
   return rfu::EstimateBatch(*f, it->second.imu);
 }
 
-std::vector<double> InterpolateLinear(const std::vector<double>& t_src, const std::vector<double>& v_src,
+std::vector<double> InterpolateLinear(const std::vector<double>& t_src,
+                                      const std::vector<double>& v_src,
                                       const std::vector<double>& t_query) {
   std::vector<double> out;
   out.reserve(t_query.size());
@@ -65,7 +70,10 @@ std::vector<double> InterpolateLinear(const std::vector<double>& t_src, const st
     }
     while (j + 1 < t_src.size() && t_src[j + 1] < t) ++j;
     // Monotone queries make this linear; restart the search if a query goes back in time.
-    if (t_src[j] > t) j = static_cast<std::size_t>(std::upper_bound(t_src.begin(), t_src.end(), t) - t_src.begin()) - 1;
+    if (t_src[j] > t)
+      j = static_cast<std::size_t>(std::upper_bound(t_src.begin(), t_src.end(), t) -
+                                   t_src.begin()) -
+          1;
     const double u = (t - t_src[j]) / (t_src[j + 1] - t_src[j]);
     out.push_back(v_src[j] + u * (v_src[j + 1] - v_src[j]));
   }

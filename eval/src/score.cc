@@ -5,13 +5,13 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
-#include <mutex>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <nlohmann/json.hpp>
 
 #include "dataset/csv.h"
 #include "dataset/dataset.h"
@@ -42,8 +42,10 @@ rfu::Quat MarkleyMean(const std::vector<Quat>& q) {
 
 const char* ToString(DispersionStatus status) {
   switch (status) {
-    case DispersionStatus::kOk: return "ok";
-    case DispersionStatus::kFewerThanTwoCorrections: return "fewer_than_two_corrections";
+    case DispersionStatus::kOk:
+      return "ok";
+    case DispersionStatus::kFewerThanTwoCorrections:
+      return "fewer_than_two_corrections";
   }
   return "unknown";
 }
@@ -72,8 +74,8 @@ namespace {
 
 struct PairInfo {
   std::string joint, proximal, distal;
-  std::vector<std::string> axes;   // angle column stems: <joint>_<axis>_deg
-  std::set<std::string> skipped;   // methods the estimates did not run on this joint (not_hinge)
+  std::vector<std::string> axes;  // angle column stems: <joint>_<axis>_deg
+  std::set<std::string> skipped;  // methods the estimates did not run on this joint (not_hinge)
 };
 
 struct ScoredSpan {
@@ -83,7 +85,8 @@ struct ScoredSpan {
     if (whole_trial) return "the whole trial";
     std::string s;
     for (const auto& p : phases) s += (s.empty() ? "" : ", ") + p;
-    return phases.size() == 1 && phases[0] == "walking" ? "the walking phases" : "the scored phases (" + s + ")";
+    return phases.size() == 1 && phases[0] == "walking" ? "the walking phases"
+                                                        : "the scored phases (" + s + ")";
   }
 };
 
@@ -91,24 +94,26 @@ struct TrialScore {
   std::string subject, trial;
   std::vector<RmseRow> rmse;
   std::vector<CorrectionErrorRow> correction_error;
-  // per pair index, per method index (methods + "ideal" last): the trial's mean correction (none where the
-  // method was not run on the pair)
+  // per pair index, per method index (methods + "ideal" last): the trial's mean correction (none
+  // where the method was not run on the pair)
   std::vector<std::vector<std::optional<Quat>>> mean_correction;
   std::set<std::string> left_out;  // metrics the estimates do not allow, in words
   std::vector<OrientationRow> orientation;
 };
 
-const dataset::Table& Checked(const dataset::Table& t, const std::vector<double>& t_ref, const std::string& ref_file) {
+const dataset::Table& Checked(const dataset::Table& t, const std::vector<double>& t_ref,
+                              const std::string& ref_file) {
   const auto& ts = t.Col("t_s");
   if (ts.size() != t_ref.size()) {
-    throw dataset::FormatError(fmt::format("{}: {} rows, but {} has {} (estimates of another dataset?)", t.path.string(),
-                                           ts.size(), ref_file, t_ref.size()));
+    throw dataset::FormatError(
+        fmt::format("{}: {} rows, but {} has {} (estimates of another dataset?)", t.path.string(),
+                    ts.size(), ref_file, t_ref.size()));
   }
   for (std::size_t i = 0; i < ts.size(); ++i) {
     if (std::abs(ts[i] - t_ref[i]) > 1e-9) {
-      throw dataset::FormatError(fmt::format("{}: line {}: column 't_s': value {} differs from {}'s {}",
-                                             t.path.string(), i + 2, dataset::FormatNumber(ts[i]), ref_file,
-                                             dataset::FormatNumber(t_ref[i])));
+      throw dataset::FormatError(fmt::format(
+          "{}: line {}: column 't_s': value {} differs from {}'s {}", t.path.string(), i + 2,
+          dataset::FormatNumber(ts[i]), ref_file, dataset::FormatNumber(t_ref[i])));
     }
   }
   return t;
@@ -130,9 +135,10 @@ namespace {
 
 double WrapDeg(double d) { return std::remainder(d, 360.0); }
 
-TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, const std::string& subject,
-                      const std::vector<PairInfo>& pairs, const std::vector<std::string>& methods,
-                      const ScoredSpan& span, const fs::path& dir) {
+TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info,
+                      const std::string& subject, const std::vector<PairInfo>& pairs,
+                      const std::vector<std::string>& methods, const ScoredSpan& span,
+                      const fs::path& dir) {
   const dataset::TrialData td = dataset::ReadTrial(m, info);
   const std::string angles_file = (info.dir / "angles.csv").string();
   const auto& t = td.angles.Col("t_s");
@@ -142,21 +148,24 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
   }
   for (std::size_t i = 0; i < t.size() && !span.whole_trial; ++i) {
     const bool in = std::any_of(td.phases.begin(), td.phases.end(), [&](const dataset::Phase& ph) {
-      return std::find(span.phases.begin(), span.phases.end(), ph.label) != span.phases.end() && t[i] >= ph.t_start_s &&
-             t[i] <= ph.t_end_s;
+      return std::find(span.phases.begin(), span.phases.end(), ph.label) != span.phases.end() &&
+             t[i] >= ph.t_start_s && t[i] <= ph.t_end_s;
     });
     if (in) walk.push_back(i);
   }
   if (walk.empty()) {
-    throw dataset::FormatError(fmt::format("{}: no samples in the scored phases ({})", (info.dir / "phases.csv").string(),
-                                           span.Text()));
+    throw dataset::FormatError(fmt::format("{}: no samples in the scored phases ({})",
+                                           (info.dir / "phases.csv").string(), span.Text()));
   }
   TrialScore out;
   out.subject = subject;
   out.trial = info.id;
   std::map<std::string, std::vector<Quat>> q_ES, q_WS;
-  // The estimates' orientations, where they have them (another program's estimates may carry joint angles alone).
-  auto has_orientation = [&](const std::string& imu) { return fs::exists(dir / ("orientation_" + imu + ".csv")); };
+  // The estimates' orientations, where they have them (another program's estimates may carry joint
+  // angles alone).
+  auto has_orientation = [&](const std::string& imu) {
+    return fs::exists(dir / ("orientation_" + imu + ".csv"));
+  };
   auto orientation = [&](const std::string& imu) -> const std::vector<Quat>& {
     if (!q_ES.count(imu)) {
       dataset::TableRules rules;
@@ -164,14 +173,15 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
       const dataset::Table e = dataset::ReadTable(dir / ("orientation_" + imu + ".csv"), rules);
       q_ES[imu] = QuatSeries(Checked(e, t, angles_file), "q_ES");
       if (!td.truth.count(imu)) {
-        throw dataset::FormatError(
-            fmt::format("{}: missing (scoring needs the simulated truth)", (info.dir / ("truth_" + imu + ".csv")).string()));
+        throw dataset::FormatError(fmt::format("{}: missing (scoring needs the simulated truth)",
+                                               (info.dir / ("truth_" + imu + ".csv")).string()));
       }
       q_WS[imu] = QuatSeries(Checked(td.truth.at(imu), t, angles_file), "q_WS");
     }
     return q_ES[imu];
   };
-  // Each IMU's orientation estimate against the simulated q_WS (BROAD's metric) over the scored samples.
+  // Each IMU's orientation estimate against the simulated q_WS (BROAD's metric) over the scored
+  // samples.
   std::vector<bool> scored(t.size(), false);
   for (const std::size_t i : walk) scored[i] = true;
   for (const auto& imu : m.imus) {
@@ -189,11 +199,13 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
       const auto& q_WS1 = q_WS.at(p.proximal);
       const auto& q_WS2 = q_WS.at(p.distal);
       ideal.resize(t.size());
-      for (std::size_t i = 0; i < t.size(); ++i) ideal[i] = rfu::IdealCorrection(q_E1S1[i], q_WS1[i], q_WS2[i], q_E2S2[i]);
+      for (std::size_t i = 0; i < t.size(); ++i)
+        ideal[i] = rfu::IdealCorrection(q_E1S1[i], q_WS1[i], q_WS2[i], q_E2S2[i]);
     } else {
-      out.left_out.insert(fmt::format("{}: no orientation_{}.csv / orientation_{}.csv: no ideal correction, so no "
-                                      "correction error and no dispersion of the ideal",
-                                      p.joint, p.proximal, p.distal));
+      out.left_out.insert(
+          fmt::format("{}: no orientation_{}.csv / orientation_{}.csv: no ideal correction, so no "
+                      "correction error and no dispersion of the ideal",
+                      p.joint, p.proximal, p.distal));
     }
     std::vector<std::optional<Quat>> means;
     for (const auto& method : methods) {
@@ -207,10 +219,12 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
       const dataset::Table e = dataset::ReadTable(dir / (p.joint + "_" + method + ".csv"), rules);
       Checked(e, t, angles_file);
       // The correction columns are optional: all four or none.
-      const int quat_cols = e.Has("q_E1E2_qw") + e.Has("q_E1E2_qx") + e.Has("q_E1E2_qy") + e.Has("q_E1E2_qz");
+      const int quat_cols =
+          e.Has("q_E1E2_qw") + e.Has("q_E1E2_qx") + e.Has("q_E1E2_qy") + e.Has("q_E1E2_qz");
       if (quat_cols != 0 && quat_cols != 4) {
-        throw dataset::FormatError(fmt::format("{}: columns q_E1E2_qw..qz: {} of the 4 present (all or none)",
-                                               e.path.string(), quat_cols));
+        throw dataset::FormatError(
+            fmt::format("{}: columns q_E1E2_qw..qz: {} of the 4 present (all or none)",
+                        e.path.string(), quat_cols));
       }
       for (const auto& a : p.axes) {
         const std::string col = fmt::format("{}_{}_deg", p.joint, a);
@@ -218,10 +232,12 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
         const auto& truth = td.angles.Col(col);
         double ss = 0.0;
         for (const std::size_t i : walk) ss += std::pow(WrapDeg(est[i] - truth[i]), 2);
-        out.rmse.push_back({subject, info.id, p.joint, a, method, std::sqrt(ss / static_cast<double>(walk.size()))});
+        out.rmse.push_back({subject, info.id, p.joint, a, method,
+                            std::sqrt(ss / static_cast<double>(walk.size()))});
       }
       if (quat_cols == 0) {
-        out.left_out.insert(fmt::format("{} {}: no q_E1E2 columns: no correction error and no dispersion", p.joint, method));
+        out.left_out.insert(fmt::format(
+            "{} {}: no q_E1E2 columns: no correction error and no dispersion", p.joint, method));
         means.push_back(std::nullopt);
         continue;
       }
@@ -238,7 +254,8 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
         ss += d * d;
       }
       const double n = static_cast<double>(walk.size());
-      out.correction_error.push_back({subject, info.id, p.joint, method, sum / n, std::sqrt(ss / n)});
+      out.correction_error.push_back(
+          {subject, info.id, p.joint, method, sum / n, std::sqrt(ss / n)});
     }
     if (with_ideal) {
       std::vector<Quat> walking_ideal;
@@ -257,65 +274,81 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
 json ReadEstimatesManifest(const fs::path& dir) {
   const fs::path file = dir / "manifest.json";
   std::ifstream in(file);
-  if (!in) throw dataset::FormatError(fmt::format("{}: cannot open (not an estimates directory?)", file.string()));
+  if (!in)
+    throw dataset::FormatError(
+        fmt::format("{}: cannot open (not an estimates directory?)", file.string()));
   const json j = dataset::ParseJson(in, file);
   auto field = [&](const char* name) -> const json& {
-    if (!j.is_object() || !j.contains(name)) throw dataset::FormatError(fmt::format("{}: field '{}': missing", file.string(), name));
+    if (!j.is_object() || !j.contains(name))
+      throw dataset::FormatError(fmt::format("{}: field '{}': missing", file.string(), name));
     return j.at(name);
   };
   if (field("format") != "rfulab-estimates") {
-    throw dataset::FormatError(fmt::format("{}: field 'format': value {}: expected \"rfulab-estimates\"", file.string(),
-                                           field("format").dump()));
+    throw dataset::FormatError(
+        fmt::format("{}: field 'format': value {}: expected \"rfulab-estimates\"", file.string(),
+                    field("format").dump()));
   }
   if (field("format_version") != 1) {
-    throw dataset::FormatError(fmt::format("{}: field 'format_version': value {}: this version reads 1", file.string(),
-                                           field("format_version").dump()));
+    throw dataset::FormatError(
+        fmt::format("{}: field 'format_version': value {}: this version reads 1", file.string(),
+                    field("format_version").dump()));
   }
-  // Another program's estimates need not say "complete"; rfulab's own always do (true once committed).
+  // Another program's estimates need not say "complete"; rfulab's own always do (true once
+  // committed).
   if (j.contains("complete") && j.at("complete") != true) {
-    throw dataset::FormatError(fmt::format("{}: field 'complete': value {}: the estimates are incomplete", file.string(),
-                                           field("complete").dump()));
+    throw dataset::FormatError(
+        fmt::format("{}: field 'complete': value {}: the estimates are incomplete", file.string(),
+                    field("complete").dump()));
   }
   if (!field("methods").is_array() || field("methods").empty()) {
-    throw dataset::FormatError(fmt::format("{}: field 'methods': value {}: expected a list of method names",
-                                           file.string(), field("methods").dump()));
+    throw dataset::FormatError(
+        fmt::format("{}: field 'methods': value {}: expected a list of method names", file.string(),
+                    field("methods").dump()));
   }
   for (const auto& mth : field("methods")) {
     if (!mth.is_string()) {
-      throw dataset::FormatError(fmt::format("{}: field 'methods': value {}: not a name", file.string(), mth.dump()));
+      throw dataset::FormatError(
+          fmt::format("{}: field 'methods': value {}: not a name", file.string(), mth.dump()));
     }
   }
   if (!field("trials").is_array()) {
-    throw dataset::FormatError(fmt::format("{}: field 'trials': value {}: expected a list of trials", file.string(),
-                                           dataset::JsonValueText(field("trials"))));
+    throw dataset::FormatError(
+        fmt::format("{}: field 'trials': value {}: expected a list of trials", file.string(),
+                    dataset::JsonValueText(field("trials"))));
   }
   for (std::size_t i = 0; i < j.at("trials").size(); ++i) {
     const json& t = j.at("trials")[i];
     if (!t.is_object() || !t.contains("id") || !t.at("id").is_string()) {
-      throw dataset::FormatError(fmt::format("{}: field 'trials[{}]': value {}: expected an object with a string 'id'",
-                                             file.string(), i, dataset::JsonValueText(t)));
+      throw dataset::FormatError(
+          fmt::format("{}: field 'trials[{}]': value {}: expected an object with a string 'id'",
+                      file.string(), i, dataset::JsonValueText(t)));
     }
   }
   return j;
 }
 
-ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimates_dir, const ScoreOptions& o) {
+ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimates_dir,
+                           const ScoreOptions& o) {
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
   const std::string dfile = (m.dir / "manifest.json").string();
   if (!m.json.contains("pairs")) {
-    throw dataset::FormatError(fmt::format("{}: field 'pairs': missing: score needs a walking or rig dataset with "
-                                           "joint angles (model '{}'; for the gimbal use 'rfulab study')",
-                                           dfile, m.model));
+    throw dataset::FormatError(
+        fmt::format("{}: field 'pairs': missing: score needs a walking or rig dataset with "
+                    "joint angles (model '{}'; for the gimbal use 'rfulab study')",
+                    dfile, m.model));
   }
-  // What is scored: a rig's score_phases (its whole trial if it lists none), else the walking phase.
+  // What is scored: a rig's score_phases (its whole trial if it lists none), else the walking
+  // phase.
   ScoredSpan span;
-  const bool rig = m.json.contains("model") && m.json.at("model").is_object() && m.json.at("model").value("kind", "") == "rig";
+  const bool rig = m.json.contains("model") && m.json.at("model").is_object() &&
+                   m.json.at("model").value("kind", "") == "rig";
   if (rig) {
     const json& sp = m.json.value("score_phases", json::array());
     for (const auto& ph : sp) {
       if (!ph.is_string()) {
-        throw dataset::FormatError(fmt::format("{}: field 'score_phases': value {}: not a phase label", dfile,
-                                               dataset::JsonValueText(ph)));
+        throw dataset::FormatError(
+            fmt::format("{}: field 'score_phases': value {}: not a phase label", dfile,
+                        dataset::JsonValueText(ph)));
       }
       span.phases.push_back(ph.get<std::string>());
     }
@@ -333,20 +366,28 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   std::map<std::string, std::set<std::string>> skipped;  // by joint, from the estimates
   if (em.contains("pairs") && em.at("pairs").is_array()) {
     for (const auto& p : em.at("pairs")) {
-      if (!p.is_object() || !p.contains("joint") || !p.at("joint").is_string() || !p.contains("skipped")) continue;
-      for (const auto& [method, status] : p.at("skipped").items()) skipped[p.at("joint").get<std::string>()].insert(method);
+      if (!p.is_object() || !p.contains("joint") || !p.at("joint").is_string() ||
+          !p.contains("skipped"))
+        continue;
+      for (const auto& [method, status] : p.at("skipped").items())
+        skipped[p.at("joint").get<std::string>()].insert(method);
     }
   }
   std::vector<PairInfo> pairs;
   for (const auto& p : m.json.at("pairs")) {
-    PairInfo info{p.at("joint").get<std::string>(), p.at("proximal").get<std::string>(),
-                  p.at("distal").get<std::string>(), {kAxes[0], kAxes[1], kAxes[2]}, {}};
-    if (p.contains("axis_names") && p.at("axis_names").is_array() && p.at("axis_names").size() == 3) {
+    PairInfo info{p.at("joint").get<std::string>(),
+                  p.at("proximal").get<std::string>(),
+                  p.at("distal").get<std::string>(),
+                  {kAxes[0], kAxes[1], kAxes[2]},
+                  {}};
+    if (p.contains("axis_names") && p.at("axis_names").is_array() &&
+        p.at("axis_names").size() == 3) {
       info.axes.clear();
       for (const auto& a : p.at("axis_names")) {
         if (!a.is_string()) {
-          throw dataset::FormatError(fmt::format("{}: field 'pairs[].axis_names': value {}: not a name", dfile,
-                                                 dataset::JsonValueText(a)));
+          throw dataset::FormatError(
+              fmt::format("{}: field 'pairs[].axis_names': value {}: not a name", dfile,
+                          dataset::JsonValueText(a)));
         }
         info.axes.push_back(a.get<std::string>());
       }
@@ -359,10 +400,12 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   }
   std::map<std::string, std::string> subject_of;
   for (const auto& tj : m.json.at("trials")) {
-    subject_of[tj.at("id").get<std::string>()] = tj.contains("subject") ? tj.at("subject").get<std::string>() : "s";
+    subject_of[tj.at("id").get<std::string>()] =
+        tj.contains("subject") ? tj.at("subject").get<std::string>() : "s";
   }
   std::vector<std::string> est_trials;
-  std::map<std::string, fs::path> trial_dir;  // the trial's folder: "dir" (relative) where given, else the id
+  std::map<std::string, fs::path>
+      trial_dir;  // the trial's folder: "dir" (relative) where given, else the id
   for (std::size_t i = 0; i < em.at("trials").size(); ++i) {
     const json& tj = em.at("trials")[i];
     const std::string id = tj.at("id").get<std::string>();
@@ -371,11 +414,13 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
     if (tj.contains("dir")) {
       const json& dj = tj.at("dir");
       const fs::path rel = dj.is_string() ? fs::path(dj.get<std::string>()) : fs::path();
-      const bool escapes = std::any_of(rel.begin(), rel.end(), [](const fs::path& c) { return c == ".."; });
+      const bool escapes =
+          std::any_of(rel.begin(), rel.end(), [](const fs::path& c) { return c == ".."; });
       if (!dj.is_string() || rel.empty() || rel.is_absolute() || escapes) {
-        throw dataset::FormatError(fmt::format("{}: field 'trials[{}].dir': value {}: expected a relative folder inside "
-                                               "the estimates directory",
-                                               efile, i, dataset::JsonValueText(dj)));
+        throw dataset::FormatError(
+            fmt::format("{}: field 'trials[{}].dir': value {}: expected a relative folder inside "
+                        "the estimates directory",
+                        efile, i, dataset::JsonValueText(dj)));
       }
       d = rel;
     }
@@ -383,8 +428,10 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   }
   for (const auto& info : m.trials) {
     if (std::find(est_trials.begin(), est_trials.end(), info.id) == est_trials.end()) {
-      throw dataset::FormatError(fmt::format("{}: field 'trials': trial '{}' of {} is missing (estimates of another "
-                                             "dataset?)", efile, info.id, dfile));
+      throw dataset::FormatError(
+          fmt::format("{}: field 'trials': trial '{}' of {} is missing (estimates of another "
+                      "dataset?)",
+                      efile, info.id, dfile));
     }
   }
   std::vector<TrialScore> scores(m.trials.size());
@@ -403,12 +450,15 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   // Subjects in first-appearance order.
   std::vector<std::string> subjects;
   for (const auto& s : scores) {
-    if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end()) subjects.push_back(s.subject);
+    if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end())
+      subjects.push_back(s.subject);
     r.rmse.insert(r.rmse.end(), s.rmse.begin(), s.rmse.end());
-    r.correction_error.insert(r.correction_error.end(), s.correction_error.begin(), s.correction_error.end());
+    r.correction_error.insert(r.correction_error.end(), s.correction_error.begin(),
+                              s.correction_error.end());
     r.orientation.insert(r.orientation.end(), s.orientation.begin(), s.orientation.end());
     for (const auto& note : s.left_out) {
-      if (std::find(r.left_out.begin(), r.left_out.end(), note) == r.left_out.end()) r.left_out.push_back(note);
+      if (std::find(r.left_out.begin(), r.left_out.end(), note) == r.left_out.end())
+        r.left_out.push_back(note);
     }
   }
   r.subjects = static_cast<int>(subjects.size());
@@ -428,7 +478,8 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
         for (const auto& s : subjects) {
           std::vector<double> v;
           for (const auto& row : r.rmse) {
-            if (row.subject == s && row.joint == joint && row.axis == axis && row.method == method) {
+            if (row.subject == s && row.joint == joint && row.axis == axis &&
+                row.method == method) {
               v.push_back(row.rmse_deg);
             }
           }
@@ -453,7 +504,8 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
       for (const auto& s : subjects) {
         std::vector<Quat> q;
         for (const auto& ts : scores) {
-          if (ts.subject == s && ts.mean_correction[pi][mi]) q.push_back(*ts.mean_correction[pi][mi]);
+          if (ts.subject == s && ts.mean_correction[pi][mi])
+            q.push_back(*ts.mean_correction[pi][mi]);
         }
         by_subject.push_back(q);
         pooled.push_back(q);
@@ -467,20 +519,25 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
 
 void WriteScore(const ScoreResult& r, const fs::path& out) {
   TidyCsv rmse({"subject", "trial", "joint", "axis", "method", "rmse_deg"});
-  for (const auto& x : r.rmse) rmse.Row({x.subject, x.trial, x.joint, x.axis, x.method, Num(x.rmse_deg)});
+  for (const auto& x : r.rmse)
+    rmse.Row({x.subject, x.trial, x.joint, x.axis, x.method, Num(x.rmse_deg)});
   rmse.Write(out / "rmse.csv");
   TidyCsv t1({"joint", "axis", "method", "mean_deg", "sd_deg", "subjects"});
-  for (const auto& x : r.table1) t1.Row({x.joint, x.axis, x.method, Num(x.mean_deg), Num(x.sd_deg), std::to_string(x.subjects)});
+  for (const auto& x : r.table1)
+    t1.Row({x.joint, x.axis, x.method, Num(x.mean_deg), Num(x.sd_deg), std::to_string(x.subjects)});
   t1.Write(out / "table1.csv");
   TidyCsv an({"joint", "axis", "f", "df_between", "df_within", "p", "status", "posthoc"});
-  TidyCsv ph({"joint", "axis", "method_a", "method_b", "mean_diff_deg", "t", "p_raw", "p_bonferroni"});
+  TidyCsv ph(
+      {"joint", "axis", "method_a", "method_b", "mean_diff_deg", "t", "p_raw", "p_bonferroni"});
   for (const auto& a : r.anova) {
-    an.Row({a.joint, a.axis, a.anova.defined() ? Num(a.anova.f) : "", std::to_string(a.anova.df_between),
-            std::to_string(a.anova.df_within), a.anova.defined() ? Num(a.anova.p) : "", ToString(a.anova.status),
+    an.Row({a.joint, a.axis, a.anova.defined() ? Num(a.anova.f) : "",
+            std::to_string(a.anova.df_between), std::to_string(a.anova.df_within),
+            a.anova.defined() ? Num(a.anova.p) : "", ToString(a.anova.status),
             "pairwise t-tests on the pooled ANOVA variance; Bonferroni-corrected"});
     for (const auto& p : a.posthoc) {
-      ph.Row({a.joint, a.axis, a.methods[static_cast<std::size_t>(p.a)], a.methods[static_cast<std::size_t>(p.b)],
-              Num(p.mean_diff), Num(p.t), Num(p.p_raw), Num(p.p_adjusted)});
+      ph.Row({a.joint, a.axis, a.methods[static_cast<std::size_t>(p.a)],
+              a.methods[static_cast<std::size_t>(p.b)], Num(p.mean_diff), Num(p.t), Num(p.p_raw),
+              Num(p.p_adjusted)});
     }
   }
   an.Write(out / "anova.csv");
@@ -489,8 +546,8 @@ void WriteScore(const ScoreResult& r, const fs::path& out) {
   TidyCsv disp_pair({"pair", "method", "dispersion_deg", "corrections", "status"});
   for (const auto& d : r.dispersion) {
     const Dispersion& x = d.dispersion;
-    const std::vector<std::string> cells = {x.defined() ? Num(x.deg) : "", std::to_string(x.corrections),
-                                            ToString(x.status)};
+    const std::vector<std::string> cells = {x.defined() ? Num(x.deg) : "",
+                                            std::to_string(x.corrections), ToString(x.status)};
     std::vector<std::string> row = d.pair == "all" ? std::vector<std::string>{d.method}
                                                    : std::vector<std::string>{d.pair, d.method};
     row.insert(row.end(), cells.begin(), cells.end());
@@ -499,22 +556,26 @@ void WriteScore(const ScoreResult& r, const fs::path& out) {
   disp.Write(out / "dispersion.csv");
   disp_pair.Write(out / "dispersion_pair.csv");
   // A 6D estimate has no heading to score (docs/filters.md): its total and heading cells are empty.
-  TidyCsv oe({"subject", "trial", "imu", "total_rmse_deg", "heading_rmse_deg", "inclination_rmse_deg"});
+  TidyCsv oe(
+      {"subject", "trial", "imu", "total_rmse_deg", "heading_rmse_deg", "inclination_rmse_deg"});
   for (const auto& x : r.orientation) {
     oe.Row({x.subject, x.trial, x.imu, r.heading_scored ? Num(x.error.total_rmse_deg) : "",
-            r.heading_scored ? Num(x.error.heading_rmse_deg) : "", Num(x.error.inclination_rmse_deg)});
+            r.heading_scored ? Num(x.error.heading_rmse_deg) : "",
+            Num(x.error.inclination_rmse_deg)});
   }
   oe.Write(out / "orientation_error.csv");
   TidyCsv ce({"subject", "trial", "pair", "method", "mean_deg", "rmse_deg"});
-  for (const auto& x : r.correction_error) ce.Row({x.subject, x.trial, x.pair, x.method, Num(x.mean_deg), Num(x.rmse_deg)});
+  for (const auto& x : r.correction_error)
+    ce.Row({x.subject, x.trial, x.pair, x.method, Num(x.mean_deg), Num(x.rmse_deg)});
   ce.Write(out / "correction_error.csv");
-  dataset::WriteTextFile(out / "table1.md", "# Joint angle RMSE over " + r.scored + " [deg]\n\n" + Table1Markdown(r, false) +
-                                                "\n# Dispersion of the correction quaternions [deg]\n\n" +
-                                                Table2Markdown(r, false));
+  dataset::WriteTextFile(
+      out / "table1.md",
+      "# Joint angle RMSE over " + r.scored + " [deg]\n\n" + Table1Markdown(r, false) +
+          "\n# Dispersion of the correction quaternions [deg]\n\n" + Table2Markdown(r, false));
 }
 
-ScoreResult RunScore(const fs::path& dataset_dir, const fs::path& estimates_dir, const fs::path& out_dir,
-                     bool overwrite, const ScoreOptions& options) {
+ScoreResult RunScore(const fs::path& dataset_dir, const fs::path& estimates_dir,
+                     const fs::path& out_dir, bool overwrite, const ScoreOptions& options) {
   ScoreResult r = ScoreEstimates(dataset_dir, estimates_dir, options);
   dataset::StagedDir staged(out_dir, overwrite);
   WriteScore(r, staged.path());
@@ -536,12 +597,17 @@ const paper::Table1Row* PaperRow(const std::string& joint, const std::string& ax
   return nullptr;
 }
 std::string AxisLabel(const std::string& axis) {
-  return axis == "flexion" ? "flex/ext" : axis == "adduction" ? "ab/add" : axis == "rotation" ? "int/ext" : axis;
+  return axis == "flexion"     ? "flex/ext"
+         : axis == "adduction" ? "ab/add"
+         : axis == "rotation"  ? "int/ext"
+                               : axis;
 }
 }  // namespace
 
 std::string Table1Markdown(const ScoreResult& r, bool with_paper) {
-  std::string s = fmt::format("Mean ± SD over {} subjects of the per-subject mean over trials ({} trials in all).", r.subjects, r.trials);
+  std::string s = fmt::format(
+      "Mean ± SD over {} subjects of the per-subject mean over trials ({} trials in all).",
+      r.subjects, r.trials);
   if (with_paper) s += " Each cell: simulated (paper).";
   s += "\n\n| joint / axis |";
   for (const auto& m : r.methods) s += " " + m + " |";
@@ -557,7 +623,8 @@ std::string Table1Markdown(const ScoreResult& r, bool with_paper) {
     if (std::find(order.begin(), order.end(), j) == order.end()) order.push_back(j);
   }
   for (const auto& joint : order) {
-    const auto ji = static_cast<std::size_t>(std::find(r.joints.begin(), r.joints.end(), joint) - r.joints.begin());
+    const auto ji = static_cast<std::size_t>(std::find(r.joints.begin(), r.joints.end(), joint) -
+                                             r.joints.begin());
     for (const auto& axis : r.joint_axes[ji]) {
       s += fmt::format("| {} {} |", joint, AxisLabel(axis));
       const paper::Table1Row* pr = PaperRow(joint, axis);
@@ -591,7 +658,9 @@ std::string Table2Markdown(const ScoreResult& r, bool with_paper) {
   if (with_paper) s += "---|";
   for (std::size_t i = 0; i < r.joints.size(); ++i) s += "---|";
   s += "\n";
-  auto cell = [](const Dispersion& d) { return d.defined() ? fmt::format(" {:.2f} |", d.deg) : std::string(" n/a |"); };
+  auto cell = [](const Dispersion& d) {
+    return d.defined() ? fmt::format(" {:.2f} |", d.deg) : std::string(" n/a |");
+  };
   std::vector<std::string> methods = r.methods;
   methods.push_back("ideal");
   for (const auto& m : methods) {
@@ -601,7 +670,8 @@ std::string Table2Markdown(const ScoreResult& r, bool with_paper) {
     }
     if (with_paper) {
       const int k = PaperIndex(m);
-      s += k >= 0 ? fmt::format(" {:.2f} |", paper::kTable2Deg[static_cast<std::size_t>(k)]) : std::string(" — |");
+      s += k >= 0 ? fmt::format(" {:.2f} |", paper::kTable2Deg[static_cast<std::size_t>(k)])
+                  : std::string(" — |");
     }
     for (const auto& j : r.joints) {
       for (const auto& d : r.dispersion) {
@@ -617,14 +687,18 @@ std::string Table2Markdown(const ScoreResult& r, bool with_paper) {
     s.back() = '.';
     s += "\n";
   }
-  s += "\n`ideal` is the true correction q_E1E2 (simulation only): its dispersion is how much the frames' real "
-       "misalignment differs between a subject's trials, so a method can only reach it by being right.\n";
+  s += "\n`ideal` is the true correction q_E1E2 (simulation only): its dispersion is how much the "
+       "frames' real "
+       "misalignment differs between a subject's trials, so a method can only reach it by being "
+       "right.\n";
   return s;
 }
 
 std::string AnovaMarkdown(const ScoreResult& r) {
-  std::string s = "One-way ANOVA across methods of the per-subject mean RMSE; post-hoc: " + std::string(kPostHocName) +
-                  " (posthoc.csv).\n\n| joint / axis | F | df | p | significantly different pairs (p < 0.05) |\n"
+  std::string s = "One-way ANOVA across methods of the per-subject mean RMSE; post-hoc: " +
+                  std::string(kPostHocName) +
+                  " (posthoc.csv).\n\n| joint / axis | F | df | p | significantly different pairs "
+                  "(p < 0.05) |\n"
                   "|---|---|---|---|---|\n";
   for (const auto& a : r.anova) {
     if (!a.anova.defined()) {
@@ -633,10 +707,11 @@ std::string AnovaMarkdown(const ScoreResult& r) {
     }
     int sig = 0;
     for (const auto& p : a.posthoc) sig += p.p_adjusted < 0.05;
-    s += fmt::format("| {} {} | {:.2f} | {}, {} | {} | {} of {} |\n", a.joint, AxisLabel(a.axis), a.anova.f,
-                     a.anova.df_between, a.anova.df_within,
-                     a.anova.p < 1e-4 ? fmt::format("{:.1e}", a.anova.p) : fmt::format("{:.4f}", a.anova.p), sig,
-                     a.posthoc.size());
+    s += fmt::format(
+        "| {} {} | {:.2f} | {}, {} | {} | {} of {} |\n", a.joint, AxisLabel(a.axis), a.anova.f,
+        a.anova.df_between, a.anova.df_within,
+        a.anova.p < 1e-4 ? fmt::format("{:.1e}", a.anova.p) : fmt::format("{:.4f}", a.anova.p), sig,
+        a.posthoc.size());
   }
   return s;
 }

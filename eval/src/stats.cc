@@ -1,9 +1,8 @@
 #include "eval/stats.h"
 
+#include <algorithm>
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/students_t.hpp>
-
-#include <algorithm>
 #include <cmath>
 
 namespace eval {
@@ -32,10 +31,14 @@ double Rms(const std::vector<double>& x) {
 
 const char* ToString(AnovaStatus status) {
   switch (status) {
-    case AnovaStatus::kOk: return "ok";
-    case AnovaStatus::kFewerThanTwoGroups: return "fewer_than_two_groups";
-    case AnovaStatus::kNoWithinGroupFreedom: return "no_within_group_freedom";
-    case AnovaStatus::kZeroWithinVariance: return "zero_within_variance";
+    case AnovaStatus::kOk:
+      return "ok";
+    case AnovaStatus::kFewerThanTwoGroups:
+      return "fewer_than_two_groups";
+    case AnovaStatus::kNoWithinGroupFreedom:
+      return "no_within_group_freedom";
+    case AnovaStatus::kZeroWithinVariance:
+      return "zero_within_variance";
   }
   return "unknown";
 }

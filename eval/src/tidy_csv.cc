@@ -38,7 +38,8 @@ TidyCsv::TidyCsv(std::vector<std::string> columns) : columns_(std::move(columns)
 
 void TidyCsv::Row(std::vector<std::string> cells) {
   if (cells.size() != columns_.size()) {
-    throw std::invalid_argument(fmt::format("table row has {} cells, expected {}", cells.size(), columns_.size()));
+    throw std::invalid_argument(
+        fmt::format("table row has {} cells, expected {}", cells.size(), columns_.size()));
   }
   for (const auto& c : cells) CheckCell(c);
   rows_.push_back(std::move(cells));
@@ -58,7 +59,9 @@ std::string TidyCsv::Text() const {
   return out;
 }
 
-void TidyCsv::Write(const std::filesystem::path& path) const { dataset::WriteTextFile(path, Text()); }
+void TidyCsv::Write(const std::filesystem::path& path) const {
+  dataset::WriteTextFile(path, Text());
+}
 
 std::string Num(double v) { return dataset::FormatNumber(v); }
 
@@ -75,8 +78,8 @@ TidyCsv ReadTidyCsv(const std::filesystem::path& path) {
     ++n;
     std::vector<std::string> cells = Split(line);
     if (cells.size() != t.columns().size()) {
-      throw dataset::FormatError(fmt::format("{}: line {}: {} cells, expected {} (truncated row?)", path.string(), n,
-                                             cells.size(), t.columns().size()));
+      throw dataset::FormatError(fmt::format("{}: line {}: {} cells, expected {} (truncated row?)",
+                                             path.string(), n, cells.size(), t.columns().size()));
     }
     t.Row(std::move(cells));
   }

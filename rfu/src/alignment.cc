@@ -1,14 +1,14 @@
 #include "rfu/alignment.h"
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 
 namespace rfu {
 
-AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static, const std::vector<Vec3>& gyr_functional,
-                             const Vec3& z_hint, double min_rms_rate) {
+AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static,
+                             const std::vector<Vec3>& gyr_functional, const Vec3& z_hint,
+                             double min_rms_rate) {
   AlignmentResult out;
   Vec3 mean = Vec3::Zero();
   std::size_t n = 0;
@@ -37,8 +37,9 @@ AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static, const std::vec
   out.axis_share = eig.eigenvalues()(2) / energy;
   if (z.dot(z_hint) < 0) z = -z;
   const Vec3 x_raw = y.cross(z);
-  out.y_z_angle_rad = std::atan2(x_raw.norm(), std::abs(y.dot(z)));  // acos(|y.z|) loses all below 2e-8 rad
-  if (!(x_raw.norm() > 1e-3)) {  // within ~0.06 deg of parallel
+  out.y_z_angle_rad =
+      std::atan2(x_raw.norm(), std::abs(y.dot(z)));  // acos(|y.z|) loses all below 2e-8 rad
+  if (!(x_raw.norm() > 1e-3)) {                      // within ~0.06 deg of parallel
     out.status = AlignmentStatus::kDegenerate;
     return out;
   }
@@ -53,8 +54,8 @@ AlignmentResult AlignSegment(const std::vector<Vec3>& acc_static, const std::vec
   return out;
 }
 
-JointAngles JointAnglesFromEstimates(Joint joint, const Quat& q_EpSp, const Quat& q_SpBp, const Quat& q_EpEd,
-                                     const Quat& q_EdSd, const Quat& q_SdBd) {
+JointAngles JointAnglesFromEstimates(Joint joint, const Quat& q_EpSp, const Quat& q_SpBp,
+                                     const Quat& q_EpEd, const Quat& q_EdSd, const Quat& q_SdBd) {
   const Quat q_EpBp = q_EpSp * q_SpBp;
   const Quat q_EdBd = q_EdSd * q_SdBd;
   const Quat q_BpBd = q_EpBp.conjugate() * q_EpEd * q_EdBd;

@@ -17,8 +17,10 @@ void RequirePositive(const char* field, double value) {
   }
 }
 
-// The field references (norm, dip) from a field in E: the parameters where given, else this field's.
-void FieldReferences(const ComplementaryParams& p, const Vec3& m_E, double* norm_uT, double* dip_rad) {
+// The field references (norm, dip) from a field in E: the parameters where given, else this
+// field's.
+void FieldReferences(const ComplementaryParams& p, const Vec3& m_E, double* norm_uT,
+                     double* dip_rad) {
   *norm_uT = std::isnan(p.mag_ref_norm_uT) ? m_E.norm() : p.mag_ref_norm_uT;
   *dip_rad = std::isnan(p.mag_ref_dip_deg) ? DipAngle(m_E) : DegToRad(p.mag_ref_dip_deg);
 }
@@ -58,11 +60,13 @@ void ComplementaryFilter::Reset() {
   mag_elapsed_s_ = 0.0;
 }
 
-void ComplementaryFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, double dt_s) {
+void ComplementaryFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT,
+                                 double dt_s) {
   if (!initialized_) {
     TriadStatus triad = TriadStatus::kOk;
     q_ES_ = TriadInit(acc, mag_uT, &triad);
-    if (triad == TriadStatus::kNoGravity) return;  // no usable gravity: wait for one (docs/filters.md, "Edge cases")
+    if (triad == TriadStatus::kNoGravity)
+      return;  // no usable gravity: wait for one (docs/filters.md, "Edge cases")
     FieldReferences(params_, q_ES_ * mag_uT, &mag_ref_norm_uT_, &mag_ref_dip_rad_);
     initialized_ = true;
     return;
@@ -85,9 +89,10 @@ void ComplementaryFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& m
     last_acc_weight_ = w;
   }
 
-  // 2. Heading: rotate about E's vertical so that the horizontal field points North (+y_E). The correction spans
-  // the time since the previous field sample (a magnetometer slower than the gyroscope gives NaN in between), so
-  // the heading time constant is the same at any magnetometer rate.
+  // 2. Heading: rotate about E's vertical so that the horizontal field points North (+y_E). The
+  // correction spans the time since the previous field sample (a magnetometer slower than the
+  // gyroscope gives NaN in between), so the heading time constant is the same at any magnetometer
+  // rate.
   mag_elapsed_s_ += dt_s;
   const double mag_dt_s = mag_elapsed_s_;
   if (mag_uT.allFinite()) mag_elapsed_s_ = 0.0;
@@ -96,7 +101,8 @@ void ComplementaryFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& m
   last_mag_weight_ = 0.0;
   const bool field_usable = nm > 1e-9 && std::isfinite(nm);
   if (field_usable && !(mag_ref_norm_uT_ > 0.0 && std::isfinite(mag_ref_dip_rad_))) {
-    // The initialising sample had no usable field (zero or non-finite): the first usable one sets the references.
+    // The initialising sample had no usable field (zero or non-finite): the first usable one sets
+    // the references.
     FieldReferences(params_, m_E, &mag_ref_norm_uT_, &mag_ref_dip_rad_);
   }
   if (field_usable && m_E.head<2>().norm() > 1e-9 && mag_ref_norm_uT_ > 0.0) {

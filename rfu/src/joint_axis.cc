@@ -24,11 +24,14 @@ struct HingeResidual {
     T j1[3], j2[3];
     AxisFromAngles(p[0], p[1], j1);
     AxisFromAngles(p[2], p[3], j2);
-    const T c1[3] = {T(g1_.y()) * j1[2] - T(g1_.z()) * j1[1], T(g1_.z()) * j1[0] - T(g1_.x()) * j1[2],
+    const T c1[3] = {T(g1_.y()) * j1[2] - T(g1_.z()) * j1[1],
+                     T(g1_.z()) * j1[0] - T(g1_.x()) * j1[2],
                      T(g1_.x()) * j1[1] - T(g1_.y()) * j1[0]};
-    const T c2[3] = {T(g2_.y()) * j2[2] - T(g2_.z()) * j2[1], T(g2_.z()) * j2[0] - T(g2_.x()) * j2[2],
+    const T c2[3] = {T(g2_.y()) * j2[2] - T(g2_.z()) * j2[1],
+                     T(g2_.z()) * j2[0] - T(g2_.x()) * j2[2],
                      T(g2_.x()) * j2[1] - T(g2_.y()) * j2[0]};
-    // sqrt has an infinite derivative at 0: a tiny floor keeps the Jacobian finite for a rate along the axis.
+    // sqrt has an infinite derivative at 0: a tiny floor keeps the Jacobian finite for a rate along
+    // the axis.
     const T n1 = sqrt(c1[0] * c1[0] + c1[1] * c1[1] + c1[2] * c1[2] + T(1e-12));
     const T n2 = sqrt(c2[0] * c2[0] + c2[1] * c2[1] + c2[2] * c2[2] + T(1e-12));
     residual[0] = n1 - n2;
@@ -37,31 +40,42 @@ struct HingeResidual {
   Vec3 g1_, g2_;
 };
 
-Vec3 Axis(double phi, double theta) { return {std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta), std::sin(phi)}; }
+Vec3 Axis(double phi, double theta) {
+  return {std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta), std::sin(phi)};
+}
 
 }  // namespace
 
 void JointAxisParams::Validate() const {
   if (!(min_rate_rad_s >= 0.0) || !std::isfinite(min_rate_rad_s)) {
-    throw std::invalid_argument("JointAxisParams.min_rate_rad_s = " + std::to_string(min_rate_rad_s) + ": must be >= 0");
+    throw std::invalid_argument(
+        "JointAxisParams.min_rate_rad_s = " + std::to_string(min_rate_rad_s) + ": must be >= 0");
   }
-  if (max_samples < 20) throw std::invalid_argument("JointAxisParams.max_samples = " + std::to_string(max_samples) + ": must be >= 20");
-  if (starts < 1) throw std::invalid_argument("JointAxisParams.starts = " + std::to_string(starts) + ": must be >= 1");
+  if (max_samples < 20)
+    throw std::invalid_argument("JointAxisParams.max_samples = " + std::to_string(max_samples) +
+                                ": must be >= 20");
+  if (starts < 1)
+    throw std::invalid_argument("JointAxisParams.starts = " + std::to_string(starts) +
+                                ": must be >= 1");
   if (max_iterations < 1) {
-    throw std::invalid_argument("JointAxisParams.max_iterations = " + std::to_string(max_iterations) + ": must be >= 1");
+    throw std::invalid_argument(
+        "JointAxisParams.max_iterations = " + std::to_string(max_iterations) + ": must be >= 1");
   }
 }
 
-JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2, const JointAxisParams& p,
-                                  const std::optional<Vec3>& hint1, const std::optional<Vec3>& hint2) {
+JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
+                                  const JointAxisParams& p, const std::optional<Vec3>& hint1,
+                                  const std::optional<Vec3>& hint2) {
   p.Validate();
   if (g1.size() != g2.size()) {
-    throw std::invalid_argument("IdentifyJointAxis: " + std::to_string(g1.size()) + " and " + std::to_string(g2.size()) +
+    throw std::invalid_argument("IdentifyJointAxis: " + std::to_string(g1.size()) + " and " +
+                                std::to_string(g2.size()) +
                                 " samples: the two rate series must be sampled together");
   }
   std::vector<std::size_t> moving;
   for (std::size_t i = 0; i < g1.size(); ++i) {
-    if (g1[i].allFinite() && g2[i].allFinite() && g1[i].norm() >= p.min_rate_rad_s && g2[i].norm() >= p.min_rate_rad_s) {
+    if (g1[i].allFinite() && g2[i].allFinite() && g1[i].norm() >= p.min_rate_rad_s &&
+        g2[i].norm() >= p.min_rate_rad_s) {
       moving.push_back(i);
     }
   }
@@ -70,7 +84,8 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector
   if (hint2 && hint2->norm() > 0) out.j2_S2 = hint2->normalized();
   if (moving.size() < 20) return out;
   std::vector<std::size_t> used;
-  const std::size_t n = std::min<std::size_t>(moving.size(), static_cast<std::size_t>(p.max_samples));
+  const std::size_t n =
+      std::min<std::size_t>(moving.size(), static_cast<std::size_t>(p.max_samples));
   for (std::size_t k = 0; k < n; ++k) used.push_back(moving[k * moving.size() / n]);
   out.samples_used = static_cast<int>(used.size());
 
@@ -85,8 +100,9 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector
     std::array<double, 4> x = {std::asin(z1), golden * s, std::asin(z2), golden * s + 1.0};
     ceres::Problem problem;
     for (const std::size_t i : used) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<HingeResidual, 1, 4>(new HingeResidual(g1[i], g2[i])),
-                               nullptr, x.data());
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<HingeResidual, 1, 4>(new HingeResidual(g1[i], g2[i])),
+          nullptr, x.data());
     }
     ceres::Solver::Options opts;
     opts.linear_solver_type = ceres::DENSE_QR;
@@ -111,8 +127,8 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector
   }
   const bool has1 = hint1 && hint1->norm() > 0, has2 = hint2 && hint2->norm() > 0;
   if (has1 && has2) {
-    // Both placements known: each axis takes its own hint's sign (the rate correlation is unreliable when one
-    // segment barely rotates about the axis, e.g. the pelvis at the hip).
+    // Both placements known: each axis takes its own hint's sign (the rate correlation is
+    // unreliable when one segment barely rotates about the axis, e.g. the pelvis at the hip).
     out.j1_S1 = j1.dot(*hint1) < 0 ? -j1 : j1;
     out.j2_S2 = j2.dot(*hint2) < 0 ? -j2 : j2;
   } else {

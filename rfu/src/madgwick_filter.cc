@@ -8,7 +8,8 @@ namespace rfu {
 
 void MadgwickParams::Validate() const {
   if (!(beta >= 0.0) || !std::isfinite(beta)) {
-    throw std::invalid_argument("MadgwickParams.beta = " + std::to_string(beta) + ": must be finite and >= 0");
+    throw std::invalid_argument("MadgwickParams.beta = " + std::to_string(beta) +
+                                ": must be finite and >= 0");
   }
 }
 
@@ -20,8 +21,8 @@ Eigen::Matrix<double, 3, 4> RotateInverseJacobian(const Quat& q, const Vec3& v) 
   J.col(0) = 2.0 * w * v - 2.0 * u.cross(v);
   Mat3 skew_v;
   skew_v << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  const Mat3 Ju = -2.0 * v * u.transpose() + 2.0 * u.dot(v) * Mat3::Identity() + 2.0 * u * v.transpose() +
-                  2.0 * w * skew_v;
+  const Mat3 Ju = -2.0 * v * u.transpose() + 2.0 * u.dot(v) * Mat3::Identity() +
+                  2.0 * u * v.transpose() + 2.0 * w * skew_v;
   J.rightCols<3>() = Ju;
   return J;
 }
@@ -41,9 +42,9 @@ void MadgwickFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT
     return;
   }
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
-  // Predict with the gyroscope (exact for a constant rate over dt), then take the gradient step at the
-  // predicted orientation: the discrete form of dq/dt = 1/2 q (x) (0, w) - beta grad/|grad| without a
-  // one-sample lag between the gyro and the vector measurements.
+  // Predict with the gyroscope (exact for a constant rate over dt), then take the gradient step at
+  // the predicted orientation: the discrete form of dq/dt = 1/2 q (x) (0, w) - beta grad/|grad|
+  // without a one-sample lag between the gyro and the vector measurements.
   q_ES_ = IntegrateBodyRate(q_ES_, gyr, dt_s);
   Eigen::Vector4d qdot = Eigen::Vector4d::Zero();  // Eigen order: x, y, z, w
   Eigen::Vector4d grad_wxyz = Eigen::Vector4d::Zero();
@@ -59,7 +60,8 @@ void MadgwickFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT
     if (nm > 1e-9 && std::isfinite(nm)) {
       const Vec3 m = mag_uT / nm;
       const Vec3 h = q_ES_ * m;
-      const Vec3 b_E(0.0, h.head<2>().norm(), h.z());  // corrected reference: bx, bz (not 2 bx, 2 bz)
+      const Vec3 b_E(0.0, h.head<2>().norm(),
+                     h.z());  // corrected reference: bx, bz (not 2 bx, 2 bz)
       const Vec3 fb = q_ES_.conjugate() * b_E - m;
       J_mag = RotateInverseJacobian(q_ES_, b_E);
       grad_wxyz += J_mag.transpose() * fb;
@@ -67,9 +69,10 @@ void MadgwickFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT
     const double gn = grad_wxyz.norm();
     if (gn > 1e-12) {
       grad_wxyz /= gn;
-      // The step beta dt along the normalised gradient, but never past the minimum of the linearised cost along
-      // it (gn / |J g|^2): the plain step overshoots whenever the error is below beta dt, which on exact data
-      // chatters by up to 2 beta dt (0.1 deg at 100 Hz) and after a long dt throws the estimate anywhere.
+      // The step beta dt along the normalised gradient, but never past the minimum of the
+      // linearised cost along it (gn / |J g|^2): the plain step overshoots whenever the error is
+      // below beta dt, which on exact data chatters by up to 2 beta dt (0.1 deg at 100 Hz) and
+      // after a long dt throws the estimate anywhere.
       const double jg2 = (J_acc * grad_wxyz).squaredNorm() + (J_mag * grad_wxyz).squaredNorm();
       const double rate = gn < params_.beta * dt_s * jg2 ? gn / (jg2 * dt_s) : params_.beta;
       // Convert w, x, y, z to Eigen's x, y, z, w coefficient order.

@@ -40,11 +40,12 @@ void MahonyFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
     return;
   }
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
-  // Predict with the bias-corrected gyro, then correct toward this sample's measured directions (so exact data
-  // leave no one-sample lag).
+  // Predict with the bias-corrected gyro, then correct toward this sample's measured directions (so
+  // exact data leave no one-sample lag).
   q_ES_ = IntegrateBodyRate(q_ES_, gyr - bias_, dt_s);
-  // A field sample stands for the time since the previous one (NaN in between: a magnetometer slower than the
-  // gyroscope): its error term is weighted by that time over dt, so the heading gain is the same at any rate.
+  // A field sample stands for the time since the previous one (NaN in between: a magnetometer
+  // slower than the gyroscope): its error term is weighted by that time over dt, so the heading
+  // gain is the same at any rate.
   mag_elapsed_s_ += dt_s;
   const double mag_span = mag_elapsed_s_ / dt_s;
   if (mag_uT.allFinite()) mag_elapsed_s_ = 0.0;
@@ -60,13 +61,15 @@ void MahonyFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
     const Vec3 h_E = q_ES_ * m;
     const double hxy = h_E.head<2>().norm();
     if (hxy > 1e-6) {
-      // Heading only: compare the measured horizontal direction with North, both projected off the vertical.
+      // Heading only: compare the measured horizontal direction with North, both projected off the
+      // vertical.
       const Vec3 north_S = q_ES_.conjugate() * Vec3(0, hxy, h_E.z());
       e += params_.k_mag * mag_span * m.cross(north_S);
     }
   }
-  // A step longer than the correction's time constant corrects at most the whole error (gain * dt capped at 1):
-  // explicit Euler would overshoot by gain * dt (after an 11-day gap, by 1e6 times the error).
+  // A step longer than the correction's time constant corrects at most the whole error (gain * dt
+  // capped at 1): explicit Euler would overshoot by gain * dt (after an 11-day gap, by 1e6 times
+  // the error).
   const double gain = params_.kp * std::max(params_.k_acc, params_.k_mag * mag_span);
   const double dt_c = gain * dt_s > 1.0 ? 1.0 / gain : dt_s;
   // Integral term (sign: the bias estimate moves against the correction).

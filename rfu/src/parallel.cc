@@ -18,7 +18,8 @@ void ParallelFor(int n, int jobs, const std::function<void(int)>& task) {
   }
   std::atomic<int> next{0};
   std::exception_ptr error;
-  int error_index = n;  // the lowest failing index wins, so the error does not depend on the thread count
+  int error_index =
+      n;  // the lowest failing index wins, so the error does not depend on the thread count
   std::mutex error_mutex;
   std::vector<std::thread> pool;
   for (int w = 0; w < jobs; ++w) {

@@ -19,7 +19,8 @@ Quat QuatFromWxyz(double w, double x, double y, double z) {
   if (!q.coeffs().allFinite()) return Quat::Identity();
   double n = q.norm();
   if (!(n > 1e-150 && n < 1e150)) {
-    // The squares of tiny (denormal) components underflow and those of huge ones overflow: rescale first.
+    // The squares of tiny (denormal) components underflow and those of huge ones overflow: rescale
+    // first.
     const double m = q.coeffs().cwiseAbs().maxCoeff();
     if (!(m > 0.0)) return Quat::Identity();
     q.coeffs() /= m;
@@ -43,7 +44,8 @@ Quat Canonical(const Quat& q) {
 double RotationAngle(const Quat& q) {
   // NaN, not 0: a non-finite quaternion must never compare as "the same rotation" as anything.
   if (!q.coeffs().allFinite()) return std::numeric_limits<double>::quiet_NaN();
-  // atan2 form: accurate for small angles where acos(|w|) loses half the digits (and all below 2e-8 rad).
+  // atan2 form: accurate for small angles where acos(|w|) loses half the digits (and all below 2e-8
+  // rad).
   double s = q.vec().norm();
   if (s < 1e-150) s = q.vec().stableNorm();  // squares of components below ~1e-154 underflow
   return 2.0 * std::atan2(s, std::abs(q.w()));
@@ -59,7 +61,8 @@ Quat QuatFromAxisAngle(const Vec3& axis, double angle_rad) {
 
 Quat QuatFromRotationVector(const Vec3& rotvec) {
   const double angle = rotvec.norm();
-  // NaN: no rotation known. A norm that overflows (> 1e154 rad) has no digit left modulo 2 pi either.
+  // NaN: no rotation known. A norm that overflows (> 1e154 rad) has no digit left modulo 2 pi
+  // either.
   if (!std::isfinite(angle)) return Quat::Identity();
   const double half = 0.5 * angle;
   // sin(half)/angle with its Taylor series near zero.
@@ -88,13 +91,15 @@ Quat ShortestArc(const Vec3& from, const Vec3& to, ArcStatus* status) {
   const Vec3 f = from / nf;
   const Vec3 t = to / nt;
   const double c = f.dot(t);
-  // The part of t orthogonal to f, projected twice: when t is nearly +-f the first projection leaves a
-  // component along f of ~1e-16, large next to the remainder (f x t / |f x t| would be off by 1e-16 / |f x t|,
-  // 5e-8 at 1e-9 rad from antiparallel). The arc then takes f onto t to an ulp at any angle.
+  // The part of t orthogonal to f, projected twice: when t is nearly +-f the first projection
+  // leaves a component along f of ~1e-16, large next to the remainder (f x t / |f x t| would be off
+  // by 1e-16 / |f x t|, 5e-8 at 1e-9 rad from antiparallel). The arc then takes f onto t to an ulp
+  // at any angle.
   Vec3 p = t - c * f;
   p -= f.dot(p) * f;
   const double s = p.norm();
-  // Within 1e-9 of opposite the axis is ill-conditioned (a change of t by d turns it by d / s): flagged.
+  // Within 1e-9 of opposite the axis is ill-conditioned (a change of t by d turns it by d / s):
+  // flagged.
   if (status) *status = c < 0.0 && s < 1e-9 ? ArcStatus::kAntiparallel : ArcStatus::kOk;
   if (s < 1e-15) {  // (anti)parallel to rounding: no direction left in p
     if (c > 0.0) return Quat::Identity();
@@ -108,7 +113,8 @@ Quat ShortestArc(const Vec3& from, const Vec3& to, ArcStatus* status) {
 
 Quat IntegrateBodyRate(const Quat& q_ES, const Vec3& w_ES_S, double dt_s) {
   const Vec3 rotvec = w_ES_S * dt_s;
-  if (!rotvec.allFinite()) return q_ES;  // a missing (NaN) rate or step: hold (docs/filters.md, "Edge cases")
+  if (!rotvec.allFinite())
+    return q_ES;  // a missing (NaN) rate or step: hold (docs/filters.md, "Edge cases")
   Quat q = q_ES * QuatFromRotationVector(rotvec);
   q.normalize();
   return q;

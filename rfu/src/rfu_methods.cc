@@ -39,14 +39,15 @@ std::vector<std::size_t> IndicesIn(const std::vector<double>& t, const Interval&
   return out;
 }
 
-// static (Favre et al. 2008): while both segments rotate together their angular rates agree, and (a slow
-// movement) both accelerometers measure gravity. A single-axis movement fixes only two of the three degrees of
-// freedom through the rates; gravity fixes the rotation about the movement's axis. Directions are compared as
-// unit vectors. Rate pairs are used only where the premise holds: both segments rotate (above kTogetherMinRate)
-// at rates of similar size (within kTogetherRateRatio), weighted by the smaller rate relative to the largest such
-// (slow samples are noisy). A segment that stays still during the movement (the pelvis while the hip abducts)
-// gives no rate pairs: the heading about gravity is then unobservable, the result is the gravity-only
-// shortest arc (no rotation about the vertical) and *ok is false.
+// static (Favre et al. 2008): while both segments rotate together their angular rates agree, and (a
+// slow movement) both accelerometers measure gravity. A single-axis movement fixes only two of the
+// three degrees of freedom through the rates; gravity fixes the rotation about the movement's axis.
+// Directions are compared as unit vectors. Rate pairs are used only where the premise holds: both
+// segments rotate (above kTogetherMinRate) at rates of similar size (within kTogetherRateRatio),
+// weighted by the smaller rate relative to the largest such (slow samples are noisy). A segment
+// that stays still during the movement (the pelvis while the hip abducts) gives no rate pairs: the
+// heading about gravity is then unobservable, the result is the gravity-only shortest arc (no
+// rotation about the vertical) and *ok is false.
 constexpr double kTogetherMinRate = 0.3;    // [rad/s]
 constexpr double kTogetherRateRatio = 0.7;  // min(|w1|, |w2|) / max(|w1|, |w2|) at least this
 constexpr std::size_t kTogetherMinSamples = 10;
@@ -93,10 +94,10 @@ Quat RateWahba(const PairData& d, const Interval& iv, bool* ok) {
   return WahbaSolve(a, b, w, ok);
 }
 
-// Heading (about E1's vertical) that turns b onto a in the horizontal plane, weighted least squares: the sums
-// over the window of each pair's terms s = (b x a)_z, c = b . a, w = |a| |b| (horizontal parts), computed once
-// per sample when it enters the window; delta = atan2(S, C), rating in [0, 1] = hypot(S, C) / W, the resultant
-// length of the weighted unit angle vectors.
+// Heading (about E1's vertical) that turns b onto a in the horizontal plane, weighted least
+// squares: the sums over the window of each pair's terms s = (b x a)_z, c = b . a, w = |a| |b|
+// (horizontal parts), computed once per sample when it enters the window; delta = atan2(S, C),
+// rating in [0, 1] = hypot(S, C) / W, the resultant length of the weighted unit angle vectors.
 void HeadingTerms(const Vec3& a, const Vec3& b, double* s, double* c, double* w) {
   const Eigen::Vector2d ah = a.head<2>(), bh = b.head<2>();
   *w = ah.norm() * bh.norm();
@@ -143,8 +144,8 @@ void PairData::Validate() const {
   const std::size_t n = t_s.size();
   auto check = [n](const char* name, std::size_t m) {
     if (m != n) {
-      throw std::invalid_argument(std::string("PairData.") + name + ": " + std::to_string(m) + " samples, t_s has " +
-                                  std::to_string(n));
+      throw std::invalid_argument(std::string("PairData.") + name + ": " + std::to_string(m) +
+                                  " samples, t_s has " + std::to_string(n));
     }
   };
   check("q_E1S1", q_E1S1.size());
@@ -159,31 +160,49 @@ void PairData::Validate() const {
 
 void RfuParams::Validate() const {
   auto positive = [](const char* f, double v) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("RfuParams.") + f + " = " + std::to_string(v) + ": must be > 0");
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("RfuParams.") + f + " = " + std::to_string(v) +
+                                  ": must be > 0");
   };
   positive("smoothing_time_s", smoothing_time_s);
   positive("joint_axis_min_rate_rad_s", joint_axis_min_rate_rad_s);
   positive("heading_window_s", heading_window_s);
   positive("heading_time_constant_s", heading_time_constant_s);
-  if (!(fixed_weight >= 0.0 && fixed_weight <= 1.0)) throw std::invalid_argument("RfuParams.fixed_weight = " + std::to_string(fixed_weight) + ": must be in [0, 1]");
-  if (!(yi_initial_weight >= 0.0 && yi_initial_weight <= 1.0)) throw std::invalid_argument("RfuParams.yi_initial_weight = " + std::to_string(yi_initial_weight) + ": must be in [0, 1]");
-  if (!(yi_smoothing_time_s >= 0.0) || !std::isfinite(yi_smoothing_time_s)) throw std::invalid_argument("RfuParams.yi_smoothing_time_s = " + std::to_string(yi_smoothing_time_s) + ": must be >= 0");
-  if (yi_window < 2) throw std::invalid_argument("RfuParams.yi_window = " + std::to_string(yi_window) + ": must be >= 2");
-  if (yi_interval < 1) throw std::invalid_argument("RfuParams.yi_interval = " + std::to_string(yi_interval) + ": must be >= 1");
+  if (!(fixed_weight >= 0.0 && fixed_weight <= 1.0))
+    throw std::invalid_argument("RfuParams.fixed_weight = " + std::to_string(fixed_weight) +
+                                ": must be in [0, 1]");
+  if (!(yi_initial_weight >= 0.0 && yi_initial_weight <= 1.0))
+    throw std::invalid_argument("RfuParams.yi_initial_weight = " +
+                                std::to_string(yi_initial_weight) + ": must be in [0, 1]");
+  if (!(yi_smoothing_time_s >= 0.0) || !std::isfinite(yi_smoothing_time_s))
+    throw std::invalid_argument("RfuParams.yi_smoothing_time_s = " +
+                                std::to_string(yi_smoothing_time_s) + ": must be >= 0");
+  if (yi_window < 2)
+    throw std::invalid_argument("RfuParams.yi_window = " + std::to_string(yi_window) +
+                                ": must be >= 2");
+  if (yi_interval < 1)
+    throw std::invalid_argument("RfuParams.yi_interval = " + std::to_string(yi_interval) +
+                                ": must be >= 1");
 }
 
 RfuStream::RfuStream(std::string method, const Vec3& j1_S1, const Vec3& j2_S2, RfuParams params,
                      std::vector<Interval> together)
-    : method_(std::move(method)), j1_(j1_S1.normalized()), j2_(j2_S2.normalized()), p_(params),
-      together_(std::move(together)), lambda_(params.yi_initial_weight) {
+    : method_(std::move(method)),
+      j1_(j1_S1.normalized()),
+      j2_(j2_S2.normalized()),
+      p_(params),
+      together_(std::move(together)),
+      lambda_(params.yi_initial_weight) {
   p_.Validate();
   const auto names = RfuMethodNames();
   if (std::find(names.begin(), names.end(), method_) == names.end()) {
     throw std::invalid_argument("unknown RFU method '" + method_ + "'");
   }
-  if ((method_ == "static" || method_ == "linear") && together_.empty()) status_ = RfuStatus::kNoCalibration;
+  if ((method_ == "static" || method_ == "linear") && together_.empty())
+    status_ = RfuStatus::kNoCalibration;
   if (method_ == "linear" && together_.size() == 1) status_ = RfuStatus::kOneCalibration;
-  // 6D orientations: the methods that fuse the field use gravity alone (q_acc, weight 0) and say so.
+  // 6D orientations: the methods that fuse the field use gravity alone (q_acc, weight 0) and say
+  // so.
   if (!p_.use_magnetometer && (method_ == "fixed_fusion" || method_ == "yi2021")) {
     status_ = RfuStatus::kNoMagnetometer;
     lambda_ = 0.0;
@@ -197,10 +216,10 @@ Quat RfuStream::Update(const PairSample& s) {
   t_prev_ = s.t_s;
   if (method_ == "none") return q_;
   const Vec3 a1 = s.q_E1S1 * j1_, a2 = s.q_E2S2 * j2_;
-  // Pointwise arcs; a zero, non-finite or antiparallel pair is unobservable: the last good arc is held (identity
-  // before the first good one). A magnetometer without a new sample (NaN: one sampled at a lower rate) is not
-  // unobservable, only not yet updated: its last arc is held without marking the result degenerate; without the
-  // magnetometer (6D) it is never used.
+  // Pointwise arcs; a zero, non-finite or antiparallel pair is unobservable: the last good arc is
+  // held (identity before the first good one). A magnetometer without a new sample (NaN: one
+  // sampled at a lower rate) is not unobservable, only not yet updated: its last arc is held
+  // without marking the result degenerate; without the magnetometer (6D) it is never used.
   ArcStatus st_acc, st_mag = ArcStatus::kOk;
   const Quat arc_acc = ShortestArc(s.q_E2S2 * s.acc2, s.q_E1S1 * s.acc1, &st_acc);
   if (st_acc == ArcStatus::kOk) last_acc_ = arc_acc;
@@ -212,7 +231,9 @@ Quat RfuStream::Update(const PairSample& s) {
   const bool vec_degenerate = st_acc != ArcStatus::kOk || st_mag != ArcStatus::kOk;
   if (method_ == "gravity") {
     if (st_acc != ArcStatus::kOk) MarkDegenerate();
-    q_ = was_first ? q_acc : q_.slerp(1.0 - std::exp(-dt / p_.smoothing_time_s), SameHemisphere(q_acc, q_)).normalized();
+    q_ = was_first ? q_acc
+                   : q_.slerp(1.0 - std::exp(-dt / p_.smoothing_time_s), SameHemisphere(q_acc, q_))
+                         .normalized();
     return q_;
   }
   if (method_ == "fixed_fusion") {
@@ -238,7 +259,8 @@ Quat RfuStream::Update(const PairSample& s) {
         delta_f_ = delta;
         have_delta_ = true;
       } else {
-        delta_f_ += rating * (1.0 - std::exp(-dt / p_.heading_time_constant_s)) * WrapPi(delta - delta_f_);
+        delta_f_ +=
+            rating * (1.0 - std::exp(-dt / p_.heading_time_constant_s)) * WrapPi(delta - delta_f_);
       }
     } else {
       MarkDegenerate();  // a (nearly) vertical joint axis: the heading offset is held
@@ -248,15 +270,18 @@ Quat RfuStream::Update(const PairSample& s) {
   }
   if (method_ == "yi2021") {
     if (vec_degenerate) MarkDegenerate();
-    // Coefficients fitted on the last N samples are used for the following interval I_n (Fig. 9); in 6D the
-    // weight stays 0 (gravity alone).
-    const auto N = static_cast<std::size_t>(p_.yi_window), I = static_cast<std::size_t>(p_.yi_interval);
+    // Coefficients fitted on the last N samples are used for the following interval I_n (Fig. 9);
+    // in 6D the weight stays 0 (gravity alone).
+    const auto N = static_cast<std::size_t>(p_.yi_window),
+               I = static_cast<std::size_t>(p_.yi_interval);
     if (p_.use_magnetometer && count_ >= N && (count_ - N) % I == 0 && !window_.empty()) {
       double x = lambda_;
       ceres::Problem problem;
-      auto* window_cost = new YiWindowCost;  // one residual block for the window: Ceres's per-block overhead once
+      auto* window_cost =
+          new YiWindowCost;  // one residual block for the window: Ceres's per-block overhead once
       window_cost->terms.reserve(window_.size());
-      for (const auto& w : window_) window_cost->terms.emplace_back(w.q_acc, SameHemisphere(w.q_mag, w.q_acc), w.a1, w.a2);
+      for (const auto& w : window_)
+        window_cost->terms.emplace_back(w.q_acc, SameHemisphere(w.q_mag, w.q_acc), w.a1, w.a2);
       auto* cost = new ceres::DynamicAutoDiffCostFunction<YiWindowCost, 4>(window_cost);
       cost->AddParameterBlock(1);
       cost->SetNumResiduals(static_cast<int>(3 * window_.size()));
@@ -280,15 +305,20 @@ Quat RfuStream::Update(const PairSample& s) {
     const Quat q_corr = FuseCorrections(q_acc, q_mag, lambda_);
     q_ = was_first || p_.yi_smoothing_time_s == 0.0
              ? q_corr
-             : q_.slerp(1.0 - std::exp(-dt / p_.yi_smoothing_time_s), SameHemisphere(q_corr, q_)).normalized();
+             : q_.slerp(1.0 - std::exp(-dt / p_.yi_smoothing_time_s), SameHemisphere(q_corr, q_))
+                   .normalized();
     return q_;
   }
   if (method_ == "joint_axis") {
     const double hinge_rate = s.gyr2.dot(j2_) - s.gyr1.dot(j1_);
     ArcStatus st;
     const Quat arc = ShortestArc(a2, a1, &st);
-    if (std::isfinite(hinge_rate) && std::abs(hinge_rate) >= p_.joint_axis_min_rate_rad_s && st == ArcStatus::kOk) {
-      q_ = was_first || !have_delta_ ? arc : q_.slerp(1.0 - std::exp(-dt / p_.smoothing_time_s), SameHemisphere(arc, q_)).normalized();
+    if (std::isfinite(hinge_rate) && std::abs(hinge_rate) >= p_.joint_axis_min_rate_rad_s &&
+        st == ArcStatus::kOk) {
+      q_ = was_first || !have_delta_
+               ? arc
+               : q_.slerp(1.0 - std::exp(-dt / p_.smoothing_time_s), SameHemisphere(arc, q_))
+                     .normalized();
       have_delta_ = true;
     }
     return q_;
@@ -328,7 +358,8 @@ std::vector<std::string> RfuMethodNames() {
   return {"none", "static", "linear", "joint_axis", "gravity", "fixed_fusion", "heading", "yi2021"};
 }
 
-Quat WahbaSolve(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<double>& w, bool* rank_ok) {
+Quat WahbaSolve(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                const std::vector<double>& w, bool* rank_ok) {
   Mat3 B = Mat3::Zero();
   for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
     const double wi = i < w.size() ? w[i] : 1.0;
@@ -348,7 +379,8 @@ Quat FuseCorrections(const Quat& q_acc, const Quat& q_mag, double lambda) {
   Quat q;
   q.coeffs() = lambda * m.coeffs() + (1.0 - lambda) * q_acc.coeffs();
   const double n = q.norm();
-  return n > 1e-12 ? Quat(q.coeffs() / n) : q_acc;  // |q| >= 1/sqrt(2) after the hemisphere alignment; a guard only
+  return n > 1e-12 ? Quat(q.coeffs() / n)
+                   : q_acc;  // |q| >= 1/sqrt(2) after the hemisphere alignment; a guard only
 }
 
 Quat IdealCorrection(const Quat& q_E1S1, const Quat& q_WS1, const Quat& q_WS2, const Quat& q_E2S2) {
@@ -362,7 +394,8 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
   if (std::find(names.begin(), names.end(), method) == names.end()) {
     std::string known;
     for (const auto& m : names) known += (known.empty() ? "" : ", ") + m;
-    throw std::invalid_argument("unknown RFU method '" + std::string(method) + "' (known: " + known + ")");
+    throw std::invalid_argument("unknown RFU method '" + std::string(method) +
+                                "' (known: " + known + ")");
   }
   const std::size_t n = d.t_s.size();
   RfuResult r;
@@ -379,16 +412,18 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
     const Quat q1 = RateWahba(d, d.together.front(), &ok1);
     if (method == "static" || d.together.size() < 2) {
       r.q_E1E2.assign(n, q1);
-      r.status = !ok1 ? RfuStatus::kDegenerate : (method == "linear" ? RfuStatus::kOneCalibration : RfuStatus::kOk);
+      r.status = !ok1 ? RfuStatus::kDegenerate
+                      : (method == "linear" ? RfuStatus::kOneCalibration : RfuStatus::kOk);
       return r;
     }
     Quat q2 = SameHemisphere(RateWahba(d, d.together.back(), &ok2), q1);
-    // A failed calibration (no samples, no rotation) must not pull the interpolation: use the other one.
+    // A failed calibration (no samples, no rotation) must not pull the interpolation: use the other
+    // one.
     if (!ok2 && ok1) q2 = q1;
     Quat q1_used = q1;
     if (!ok1 && ok2) q1_used = q2;
-    // Each calibration's correction holds at its movement; between the end of the first and the start of the
-    // last the correction is interpolated (slerp, linear in time), outside it is held.
+    // Each calibration's correction holds at its movement; between the end of the first and the
+    // start of the last the correction is interpolated (slerp, linear in time), outside it is held.
     const double m1 = d.together.front().t_end_s, m2 = d.together.back().t_start_s;
     for (std::size_t i = 0; i < n; ++i) {
       const double u = m2 > m1 ? std::clamp((d.t_s[i] - m1) / (m2 - m1), 0.0, 1.0) : 0.0;
@@ -406,15 +441,19 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
   }
 
   if (method == "joint_axis") {
-    // After Vitali et al. 2017: the joint axis seen from both estimates must coincide, j1_E1 = q_E1E2 j2_E2.
-    // Pointwise shortest arc where the hinge assumption holds (the joint rotates: the hinge rate above
-    // joint_axis_min_rate_rad_s), slerp-interpolated (held at the ends) elsewhere, then low-passed like gravity.
+    // After Vitali et al. 2017: the joint axis seen from both estimates must coincide, j1_E1 =
+    // q_E1E2 j2_E2. Pointwise shortest arc where the hinge assumption holds (the joint rotates: the
+    // hinge rate above joint_axis_min_rate_rad_s), slerp-interpolated (held at the ends) elsewhere,
+    // then low-passed like gravity.
     std::vector<std::size_t> good;
     std::vector<Quat> arc;
     for (std::size_t i = 0; i < n; ++i) {
-      // The hinge rate, frame-free: the difference of the two rates' components along each sensor's axis.
-      const double hinge_rate = d.gyr2[i].dot(d.j2_S2.normalized()) - d.gyr1[i].dot(d.j1_S1.normalized());
-      if (!std::isfinite(hinge_rate) || !(std::abs(hinge_rate) >= p.joint_axis_min_rate_rad_s)) continue;
+      // The hinge rate, frame-free: the difference of the two rates' components along each sensor's
+      // axis.
+      const double hinge_rate =
+          d.gyr2[i].dot(d.j2_S2.normalized()) - d.gyr1[i].dot(d.j1_S1.normalized());
+      if (!std::isfinite(hinge_rate) || !(std::abs(hinge_rate) >= p.joint_axis_min_rate_rad_s))
+        continue;
       ArcStatus st;
       const Quat q = ShortestArc(ax2[i], ax1[i], &st);
       if (st != ArcStatus::kOk) continue;
@@ -429,8 +468,10 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
     std::size_t k = 0;
     for (std::size_t i = 0; i < n; ++i) {
       while (k + 1 < good.size() && good[k + 1] <= i) ++k;
-      if (i <= good.front()) filled[i] = arc.front();
-      else if (k + 1 >= good.size()) filled[i] = arc.back();
+      if (i <= good.front())
+        filled[i] = arc.front();
+      else if (k + 1 >= good.size())
+        filled[i] = arc.back();
       else {
         const double u = (d.t_s[i] - d.t_s[good[k]]) / (d.t_s[good[k + 1]] - d.t_s[good[k]]);
         filled[i] = arc[k].slerp(u, arc[k + 1]).normalized();
@@ -440,12 +481,13 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
     return r;
   }
 
-  if (method == "gravity" || method == "fixed_fusion" || method == "heading" || method == "yi2021") {
+  if (method == "gravity" || method == "fixed_fusion" || method == "heading" ||
+      method == "yi2021") {
     RfuStream stream(std::string(method), d.j1_S1, d.j2_S2, p, d.together);
     if (method == "yi2021") r.weight.assign(n, p.yi_initial_weight);
     for (std::size_t i = 0; i < n; ++i) {
-      r.q_E1E2[i] = stream.Update({d.t_s[i], d.q_E1S1[i], d.q_E2S2[i], d.gyr1[i], d.gyr2[i], d.acc1[i], d.acc2[i],
-                                   d.mag1_uT[i], d.mag2_uT[i]});
+      r.q_E1E2[i] = stream.Update({d.t_s[i], d.q_E1S1[i], d.q_E2S2[i], d.gyr1[i], d.gyr2[i],
+                                   d.acc1[i], d.acc2[i], d.mag1_uT[i], d.mag2_uT[i]});
       if (method == "yi2021") r.weight[i] = stream.weight();
     }
     if (stream.status() != RfuStatus::kOk) r.status = stream.status();
@@ -453,7 +495,8 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
   }
   std::string known;
   for (const auto& m : RfuMethodNames()) known += (known.empty() ? "" : ", ") + m;
-  throw std::invalid_argument("unknown RFU method '" + std::string(method) + "' (known: " + known + ")");
+  throw std::invalid_argument("unknown RFU method '" + std::string(method) + "' (known: " + known +
+                              ")");
 }
 
 }  // namespace rfu

@@ -21,7 +21,9 @@ GaitHarmonics::GaitHarmonics(double phase) {
   }
 }
 
-CurveValue EvalCurve(const GaitCurve& curve, double phase) { return EvalCurve(curve, GaitHarmonics(phase)); }
+CurveValue EvalCurve(const GaitCurve& curve, double phase) {
+  return EvalCurve(curve, GaitHarmonics(phase));
+}
 
 CurveValue EvalCurve(const GaitCurve& curve, const GaitHarmonics& h) {
   CurveValue v;

@@ -7,7 +7,8 @@
 
 namespace simgen {
 
-void GenerateDataset(const Scenario& scenario, const std::filesystem::path& out_dir, const GenerateOptions& options) {
+void GenerateDataset(const Scenario& scenario, const std::filesystem::path& out_dir,
+                     const GenerateOptions& options) {
   if (scenario.kind == "walking") {
     GenerateWalkingDataset(scenario, out_dir, options);
   } else if (scenario.kind == "rig") {
@@ -15,7 +16,8 @@ void GenerateDataset(const Scenario& scenario, const std::filesystem::path& out_
   } else if (scenario.kind == "gimbal") {
     GenerateGimbalDataset(scenario, out_dir, options);
   } else {
-    throw ScenarioError(scenario.file.string() + ": field 'kind': value '" + scenario.kind + "': unknown kind");
+    throw ScenarioError(scenario.file.string() + ": field 'kind': value '" + scenario.kind +
+                        "': unknown kind");
   }
 }
 

@@ -34,20 +34,21 @@ nlohmann::json GimbalGeometry(const mjModel* m, const fs::path& file, KinematicS
   const Vec3 axis_W(d->xaxis[3 * j2], d->xaxis[3 * j2 + 1], d->xaxis[3 * j2 + 2]);
   const Quat q_S3S2 = s3.q_WS.conjugate() * s2.q_WS;
   const Vec3 j2_S3 = s3.q_WS.conjugate() * axis_W;
-  return {{"proximal_imu", "imu2"},
-          {"distal_imu", "imu3"},
-          {"joint", "j2"},
-          {"q_S3S2_null", QuatJson(q_S3S2)},
-          {"j2_S3", Vec3Json(j2_S3)},
-          {"note", "q_S2S3(theta) = q_S3S2_null* (x) exp(theta/2 j2_S3); theta = j2 encoder angle"}};
+  return {
+      {"proximal_imu", "imu2"},
+      {"distal_imu", "imu3"},
+      {"joint", "j2"},
+      {"q_S3S2_null", QuatJson(q_S3S2)},
+      {"j2_S3", Vec3Json(j2_S3)},
+      {"note", "q_S2S3(theta) = q_S3S2_null* (x) exp(theta/2 j2_S3); theta = j2 encoder angle"}};
 }
 
 struct TrialResult {
   nlohmann::json json;
 };
 
-TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& trial_dir, int index,
-                          std::uint64_t trial_seed, TableOutput& tables) {
+TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& trial_dir,
+                          int index, std::uint64_t trial_seed, TableOutput& tables) {
   std::array<int, 3> qadr{};
   for (int j = 0; j < 3; ++j) {
     const int jid = RequireId(m, sc.model, mjOBJ_JOINT, kGimbalJoints[j]);
@@ -86,7 +87,8 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
   };
   spec.angle_columns = {"j1_deg", "j2_deg", "j3_deg"};
   spec.angles = [&](const double* q, double* out) {
-    for (std::size_t j = 0; j < 3; ++j) out[j] = rfu::RadToDeg(q[static_cast<std::size_t>(qadr[j])]);
+    for (std::size_t j = 0; j < 3; ++j)
+      out[j] = rfu::RadToDeg(q[static_cast<std::size_t>(qadr[j])]);
   };
   const TrialOutput written = WriteTrial(spec, trial_dir, tables);
   const std::size_t n_samples = written.imu_samples;
@@ -95,7 +97,8 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
 
   // Virtual Hall encoders: the hinge angles sampled at their own rate, with noise and quantisation.
   {
-    const std::unique_ptr<TableSink> enc = tables.Open(trial_dir / "encoders.csv", {"t_s", "j1_deg", "j2_deg", "j3_deg"});
+    const std::unique_ptr<TableSink> enc =
+        tables.Open(trial_dir / "encoders.csv", {"t_s", "j1_deg", "j2_deg", "j3_deg"});
     Rng noise(DeriveSeed(trial_seed, "encoder_noise"));
     const double lsb_deg = 360.0 / std::ldexp(1.0, sc.encoders.resolution_bits);
     const double enc_period = 1.0 / sc.encoders.rate_hz;
@@ -104,7 +107,8 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
       const double t = static_cast<double>(n) * enc_period;
       std::array<double, 3> reading{};
       for (std::size_t j = 0; j < 3; ++j) {
-        const double noisy_deg = rfu::RadToDeg(motion[j].Position(t)) + sc.encoders.noise_deg * noise.Normal();
+        const double noisy_deg =
+            rfu::RadToDeg(motion[j].Position(t)) + sc.encoders.noise_deg * noise.Normal();
         reading[j] = std::round(noisy_deg / lsb_deg) * lsb_deg;
       }
       enc->Row({t, reading[0], reading[1], reading[2]});
@@ -113,8 +117,8 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
   }
 
   // Protocol phases: the initial rest, then the manual motion.
-  const double rest = std::min({sc.motion.j1.rest_start_s, sc.motion.j2.rest_start_s, sc.motion.j3.rest_start_s,
-                                sc.duration_s});
+  const double rest = std::min({sc.motion.j1.rest_start_s, sc.motion.j2.rest_start_s,
+                                sc.motion.j3.rest_start_s, sc.duration_s});
   std::vector<dataset::Phase> phases;
   if (rest > 0.0) phases.push_back({"rest", 0.0, rest});
   if (rest < sc.duration_s) phases.push_back({"manual_motion", rest, sc.duration_s});
@@ -133,11 +137,13 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
 
 }  // namespace
 
-void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir, const GenerateOptions& options) {
+void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir,
+                           const GenerateOptions& options) {
   for (const auto& a : sc.imu.attached) {
     if (std::find(std::begin(kGimbalImus), std::end(kGimbalImus), a.imu) == std::end(kGimbalImus)) {
-      throw ScenarioError(fmt::format("{}: field 'imu.attached.{}': no such IMU (the gimbal has imu1..imu4)",
-                                      sc.file.string(), a.imu));
+      throw ScenarioError(
+          fmt::format("{}: field 'imu.attached.{}': no such IMU (the gimbal has imu1..imu4)",
+                      sc.file.string(), a.imu));
     }
   }
   const MjModelPtr model = LoadModel(sc.model);
@@ -149,7 +155,8 @@ void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir, const Ge
   nlohmann::json imus = nlohmann::json::array();
   for (const char* name : kGimbalImus) {
     const int sid = RequireId(m, sc.model, mjOBJ_SITE, name);
-    imus.push_back({{"name", name}, {"site", name}, {"body", mj_id2name(m, mjOBJ_BODY, m->site_bodyid[sid])}});
+    imus.push_back(
+        {{"name", name}, {"site", name}, {"body", mj_id2name(m, mjOBJ_BODY, m->site_bodyid[sid])}});
   }
 
   nlohmann::json trials = nlohmann::json::array();
@@ -159,17 +166,19 @@ void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir, const Ge
   ParallelFor(sc.trials, options.jobs, [&](int k) {
     const std::string id = fmt::format("trial{:02d}", k + 1);
     const std::uint64_t trial_seed = DeriveSeed(sc.seed, id);
-    per_trial[static_cast<std::size_t>(k)] = SimulateTrial(sc, m, staged.path() / "trials" / id, k, trial_seed, tables).json;
+    per_trial[static_cast<std::size_t>(k)] =
+        SimulateTrial(sc, m, staged.path() / "trials" / id, k, trial_seed, tables).json;
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;
     if (options.progress) options.progress(done, sc.trials);
   });
   for (auto& t : per_trial) trials.push_back(std::move(t));
 
-  nlohmann::json manifest = ManifestHeader(sc.ToJson(), sc.seed,
-                                           "trial seed = DeriveSeed(scenario seed, trial id); device seed = "
-                                           "DeriveSeed(scenario seed, device/<imu>); streams = DeriveSeed(trial "
-                                           "seed, stream name)");
+  nlohmann::json manifest =
+      ManifestHeader(sc.ToJson(), sc.seed,
+                     "trial seed = DeriveSeed(scenario seed, trial id); device seed = "
+                     "DeriveSeed(scenario seed, device/<imu>); streams = DeriveSeed(trial "
+                     "seed, stream name)");
   manifest["model"] = {{"name", "gimbal"}, {"file", sc.model.filename().string()}};
   manifest["imus"] = imus;
   manifest["gimbal"] = GimbalGeometry(m, sc.model, geometry_probe);

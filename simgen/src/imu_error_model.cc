@@ -49,7 +49,7 @@ rfu::Mat3 DrawMatrix(Rng& rng, double scale_sigma, double cross_sigma, bool symm
   return M;
 }
 
-constexpr double kDps = rfu::kRadPerDeg;            // 1 deg/s in rad/s
+constexpr double kDps = rfu::kRadPerDeg;             // 1 deg/s in rad/s
 constexpr double kMilliG = 1e-3 * kStandardGravity;  // 1 mg in m/s^2
 constexpr double kMicroG = 1e-6 * kStandardGravity;
 
@@ -64,17 +64,19 @@ void TriadErrorParams::Validate(const std::string& where) const {
   }
   RequireFiniteNonNegative(where + ".bias_instability", bias_instability);
   if (!(bias_correlation_time_s > 0.0) || !std::isfinite(bias_correlation_time_s)) {
-    throw std::invalid_argument(fmt::format("{}.bias_correlation_time_s = {}: must be finite and > 0", where,
-                                            bias_correlation_time_s));
+    throw std::invalid_argument(fmt::format(
+        "{}.bias_correlation_time_s = {}: must be finite and > 0", where, bias_correlation_time_s));
   }
   RequireFiniteNonNegative(where + ".bias_random_walk", bias_random_walk);
   RequireFiniteNonNegative(where + ".scale_sigma", scale_sigma);
   RequireFiniteNonNegative(where + ".cross_axis_sigma", cross_axis_sigma);
   RequireFiniteNonNegative(where + ".lsb", lsb);
   RequireNonNegative(where + ".range", range);
-  if (!(range > 0.0)) throw std::invalid_argument(fmt::format("{}.range = {}: must be > 0", where, range));
+  if (!(range > 0.0))
+    throw std::invalid_argument(fmt::format("{}.range = {}: must be > 0", where, range));
   if (lsb > 0.0 && range < lsb) {
-    throw std::invalid_argument(fmt::format("{}.range = {}: must be at least one lsb ({})", where, range, lsb));
+    throw std::invalid_argument(
+        fmt::format("{}.range = {}: must be at least one lsb ({})", where, range, lsb));
   }
 }
 
@@ -90,12 +92,13 @@ void ImuErrorParams::Validate() const {
 ImuErrorParams ImuErrorParams::Ideal() { return {}; }
 
 ImuErrorParams ImuErrorParams::Mpu9250() {
-  // InvenSense PS-MPU-9250A-01 rev 1.1: gyro 0.01 dps/sqrt(Hz), ZRO +-5 dps, sensitivity tolerance +-3 %,
-  // cross-axis +-2 %, linear-acceleration sensitivity 0.1 dps/g, +-2000 dps 16-bit; accelerometer
-  // 300 ug/sqrt(Hz), zero-g +-60 mg (x, y) +-80 mg (z), +-3 %, +-2 %, +-16 g 16-bit; AK8963 magnetometer
-  // 0.15 uT/LSB, +-4800 uT. Datasheet tolerances are taken as 3 sigma. Not in the datasheet (recall, see
-  // docs): bias instability 0.005 dps with 100 s correlation, magnetometer noise 0.3 uT RMS, residual hard
-  // iron 1 uT and soft iron 1 % after a user calibration, 50 ppm clock.
+  // InvenSense PS-MPU-9250A-01 rev 1.1: gyro 0.01 dps/sqrt(Hz), ZRO +-5 dps, sensitivity tolerance
+  // +-3 %, cross-axis +-2 %, linear-acceleration sensitivity 0.1 dps/g, +-2000 dps 16-bit;
+  // accelerometer 300 ug/sqrt(Hz), zero-g +-60 mg (x, y) +-80 mg (z), +-3 %, +-2 %, +-16 g 16-bit;
+  // AK8963 magnetometer 0.15 uT/LSB, +-4800 uT. Datasheet tolerances are taken as 3 sigma. Not in
+  // the datasheet (recall, see docs): bias instability 0.005 dps with 100 s correlation,
+  // magnetometer noise 0.3 uT RMS, residual hard iron 1 uT and soft iron 1 % after a user
+  // calibration, 50 ppm clock.
   ImuErrorParams p;
   p.gyr.noise_density = 0.01 * kDps;
   p.gyr.bias_sigma = rfu::Vec3::Constant(5.0 / 3.0 * kDps);
@@ -123,10 +126,10 @@ ImuErrorParams ImuErrorParams::Mpu9250() {
 }
 
 ImuErrorParams ImuErrorParams::XsensMtw() {
-  // Xsens MTw Awinda class (factory calibrated; figures partly from the MTi-1/MTi-300 datasheets, recall):
-  // gyro 0.01 dps/sqrt(Hz), in-run bias stability 10 deg/h, residual turn-on bias 0.2 dps, +-2000 dps;
-  // accelerometer 200 ug/sqrt(Hz), +-160 m/s^2, residual bias 5 mg; calibrated scale/cross-axis 0.1 %;
-  // magnetometer 0.1 uT RMS, +-190 uT; 10 ppm clock.
+  // Xsens MTw Awinda class (factory calibrated; figures partly from the MTi-1/MTi-300 datasheets,
+  // recall): gyro 0.01 dps/sqrt(Hz), in-run bias stability 10 deg/h, residual turn-on bias 0.2 dps,
+  // +-2000 dps; accelerometer 200 ug/sqrt(Hz), +-160 m/s^2, residual bias 5 mg; calibrated
+  // scale/cross-axis 0.1 %; magnetometer 0.1 uT RMS, +-190 uT; 10 ppm clock.
   ImuErrorParams p;
   p.gyr.noise_density = 0.01 * kDps;
   p.gyr.bias_sigma = rfu::Vec3::Constant(0.2 * kDps);
@@ -156,10 +159,10 @@ ImuErrorParams ImuErrorParams::XsensMtw() {
 }
 
 ImuErrorParams ImuErrorParams::TrignoAvanti() {
-  // Delsys Trigno Avanti (the paper's IMU): +-2000 dps, +-16 g, 16-bit, sampled every 13.5 ms (the sample
-  // period is a scenario field). Delsys publishes no noise figures: an MPU-9250-class part, factory
-  // calibrated, is the proxy; the bias and stability figures are the calibration of docs/calibration.md
-  // (the paper's gimbal deviations), not datasheet values.
+  // Delsys Trigno Avanti (the paper's IMU): +-2000 dps, +-16 g, 16-bit, sampled every 13.5 ms (the
+  // sample period is a scenario field). Delsys publishes no noise figures: an MPU-9250-class part,
+  // factory calibrated, is the proxy; the bias and stability figures are the calibration of
+  // docs/calibration.md (the paper's gimbal deviations), not datasheet values.
   ImuErrorParams p = Mpu9250();
   p.gyr.bias_sigma = rfu::Vec3::Constant(0.1 * kDps);
   p.gyr.bias_instability = 0.01 * kDps;
@@ -170,13 +173,15 @@ ImuErrorParams ImuErrorParams::TrignoAvanti() {
   p.mag.bias_sigma = rfu::Vec3::Constant(0.3);
   p.acc.scale_sigma = 0.005;
   p.acc.cross_axis_sigma = 0.005;
-  // The paper synchronised its IMUs and reference systems by trigger and time stamps (Section 3.2): no
-  // clock error relative to the encoders by default (mpu9250 and xsens_mtw keep theirs).
+  // The paper synchronised its IMUs and reference systems by trigger and time stamps (Section 3.2):
+  // no clock error relative to the encoders by default (mpu9250 and xsens_mtw keep theirs).
   p.clock_ppm_sigma = 0.0;
   return p;
 }
 
-std::vector<std::string> ImuErrorParams::PresetNames() { return {"ideal", "mpu9250", "xsens_mtw", "trigno_avanti"}; }
+std::vector<std::string> ImuErrorParams::PresetNames() {
+  return {"ideal", "mpu9250", "xsens_mtw", "trigno_avanti"};
+}
 
 ImuErrorParams ImuErrorParams::Preset(const std::string& name) {
   if (name == "ideal") return Ideal();
@@ -188,8 +193,8 @@ ImuErrorParams ImuErrorParams::Preset(const std::string& name) {
   throw std::invalid_argument("unknown IMU preset '" + name + "' (known: " + known + ")");
 }
 
-ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_s, std::uint64_t device_seed,
-                             std::uint64_t seed)
+ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_s,
+                             std::uint64_t device_seed, std::uint64_t seed)
     : params_(params),
       period_s_(sample_period_s),
       gyr_noise_(DeriveSeed(seed, "gyr_noise")),
@@ -202,7 +207,8 @@ ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_
       jitter_(DeriveSeed(seed, "timing_jitter")) {
   params_.Validate();
   if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s)) {
-    throw std::invalid_argument(fmt::format("sample period {} s: must be finite and > 0", sample_period_s));
+    throw std::invalid_argument(
+        fmt::format("sample period {} s: must be finite and > 0", sample_period_s));
   }
   const double sqrt_fs = std::sqrt(1.0 / sample_period_s);
   gyr_sigma_d_ = params_.gyr.noise_density * sqrt_fs;
@@ -225,12 +231,16 @@ ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_
   Rng gyr_m(DeriveSeed(device_seed, "gyr_scale_cross_axis"));
   Rng acc_m(DeriveSeed(device_seed, "acc_scale_cross_axis"));
   Rng mag_m(DeriveSeed(device_seed, "mag_soft_iron"));
-  device_.gyr_matrix = DrawMatrix(gyr_m, params_.gyr.scale_sigma, params_.gyr.cross_axis_sigma, false);
-  device_.acc_matrix = DrawMatrix(acc_m, params_.acc.scale_sigma, params_.acc.cross_axis_sigma, false);
-  device_.mag_matrix = DrawMatrix(mag_m, params_.mag.scale_sigma, params_.mag.cross_axis_sigma, true);
+  device_.gyr_matrix =
+      DrawMatrix(gyr_m, params_.gyr.scale_sigma, params_.gyr.cross_axis_sigma, false);
+  device_.acc_matrix =
+      DrawMatrix(acc_m, params_.acc.scale_sigma, params_.acc.cross_axis_sigma, false);
+  device_.mag_matrix =
+      DrawMatrix(mag_m, params_.mag.scale_sigma, params_.mag.cross_axis_sigma, true);
   Rng gsens(DeriveSeed(device_seed, "gyr_g_sensitivity"));
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) device_.g_sensitivity(i, j) = params_.g_sensitivity_sigma * gsens.Normal();
+    for (int j = 0; j < 3; ++j)
+      device_.g_sensitivity(i, j) = params_.g_sensitivity_sigma * gsens.Normal();
   }
   Rng clock(DeriveSeed(device_seed, "clock"));
   device_.clock_ppm = params_.clock_ppm_sigma * clock.Normal();
@@ -240,19 +250,23 @@ ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_
 }
 
 double ImuErrorModel::SampleInstant(std::uint64_t k) {
-  // Without jitter the draw is skipped (its stream feeds nothing else): 0 * N is a zero, and adding a zero of
-  // either sign to the instant changes no bit of it (k = 0 gives +0 either way).
-  const double jitter = params_.jitter_sigma_s > 0.0 ? params_.jitter_sigma_s * jitter_.Normal() : 0.0;
+  // Without jitter the draw is skipped (its stream feeds nothing else): 0 * N is a zero, and adding
+  // a zero of either sign to the instant changes no bit of it (k = 0 gives +0 either way).
+  const double jitter =
+      params_.jitter_sigma_s > 0.0 ? params_.jitter_sigma_s * jitter_.Normal() : 0.0;
   return static_cast<double>(k) * period_s_ * (1.0 + device_.clock_ppm * 1e-6) + jitter;
 }
 
-double ImuErrorModel::Quantise(double v, double lsb) { return lsb > 0.0 ? std::round(v / lsb) * lsb : v; }
+double ImuErrorModel::Quantise(double v, double lsb) {
+  return lsb > 0.0 ? std::round(v / lsb) * lsb : v;
+}
 
 double ImuErrorModel::Saturate(double v, double range) { return std::clamp(v, -range, range); }
 
 double ImuErrorModel::Digitise(double v, double lsb, double range) {
   if (!(lsb > 0.0)) return Saturate(v, range);
-  // Codes per sign; 1e-9 keeps a range that is a whole number of LSBs whole despite the division's rounding.
+  // Codes per sign; 1e-9 keeps a range that is a whole number of LSBs whole despite the division's
+  // rounding.
   const double n = std::floor(range / lsb + 1e-9);
   return std::clamp(std::round(v / lsb), -n, n - 1.0) * lsb;
 }
@@ -264,10 +278,11 @@ rfu::Vec3 ImuErrorModel::Finish(const rfu::Vec3& v, const TriadErrorParams& p) c
 }
 
 void ImuErrorModel::StepBias(BiasProcess& b, const TriadErrorParams& p, Rng& gm, Rng& rw) const {
-  // A process whose sigma is zero stays exactly zero, so its draws are skipped (each process has its own
-  // stream). The random walk stays +0 either way; a zero Gauss-Markov state may differ from the full update
-  // only in the sign of its zeros, which no output can see: the bias in effect is (b0 + gm) + rw, and a zero
-  // gm leaves a nonzero b0 unchanged, while (+-0) + rw is rw (+0 when the walk is off too).
+  // A process whose sigma is zero stays exactly zero, so its draws are skipped (each process has
+  // its own stream). The random walk stays +0 either way; a zero Gauss-Markov state may differ from
+  // the full update only in the sign of its zeros, which no output can see: the bias in effect is
+  // (b0 + gm) + rw, and a zero gm leaves a nonzero b0 unchanged, while (+-0) + rw is rw (+0 when
+  // the walk is off too).
   const double dt = period_s_;
   if (p.bias_instability != 0.0) {
     const double phi = std::exp(-dt / p.bias_correlation_time_s);
@@ -293,7 +308,8 @@ ImuReading ImuErrorModel::Apply(const ImuTruth& t) {
   const rfu::Vec3 ng = gyr_sigma_d_ * Normal3(gyr_noise_);
   const rfu::Vec3 na = acc_sigma_d_ * Normal3(acc_noise_);
   const rfu::Vec3 nm = mag_sigma_d_ * Normal3(mag_noise_);
-  r.gyr = Finish(device_.gyr_matrix * t.gyr + device_.g_sensitivity * t.acc + r.gyr_bias + ng, params_.gyr);
+  r.gyr = Finish(device_.gyr_matrix * t.gyr + device_.g_sensitivity * t.acc + r.gyr_bias + ng,
+                 params_.gyr);
   r.acc = Finish(device_.acc_matrix * t.acc + r.acc_bias + na, params_.acc);
   r.mag_uT = Finish(device_.mag_matrix * t.mag_uT + r.mag_bias_uT + nm, params_.mag);
   return r;

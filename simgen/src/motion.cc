@@ -21,9 +21,11 @@ ActivityEnvelope::ActivityEnvelope(std::vector<Knot> knots, double ramp_s)
 Kin1 ActivityEnvelope::Eval(double t) const {
   const double level = knots_.empty() ? 0.0 : knots_.front().from;
   if (!ordered_ || knots_.size() < 2) return EvalFrom(0, level, t);
-  // The knots before the last one that has started have finished their transitions (ordered_), so the walk
-  // below would only have set the level to each one's `to` in turn: start it at that last knot.
-  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t, [](double v, const Knot& k) { return v < k.t_s; });
+  // The knots before the last one that has started have finished their transitions (ordered_), so
+  // the walk below would only have set the level to each one's `to` in turn: start it at that last
+  // knot.
+  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t,
+                                   [](double v, const Knot& k) { return v < k.t_s; });
   if (it == knots_.begin()) return {level, 0.0, 0.0};
   const auto last = static_cast<std::size_t>(it - knots_.begin()) - 1;
   return EvalFrom(last, last == 0 ? level : knots_[last - 1].to, t);
@@ -37,7 +39,8 @@ Kin1 ActivityEnvelope::EvalFrom(std::size_t first, double level, double t) const
       level = k.to;
       continue;
     }
-    // Quintic smootherstep s(u) = 6u^5 - 15u^4 + 10u^3: s, s', s'' vanish appropriately at u = 0, 1.
+    // Quintic smootherstep s(u) = 6u^5 - 15u^4 + 10u^3: s, s', s'' vanish appropriately at u =
+    // 0, 1.
     const double u = (t - k.t_s) / ramp_s_;
     const double s = u * u * u * (u * (6.0 * u - 15.0) + 10.0);
     const double ds = 30.0 * u * u * (u - 1.0) * (u - 1.0);
@@ -50,11 +53,14 @@ Kin1 ActivityEnvelope::EvalFrom(std::size_t first, double level, double t) const
 
 void ManualMotionParams::Validate(const char* where) const {
   auto bad = [where](const char* field, double v, const char* what) {
-    throw std::invalid_argument(std::string(where) + "." + field + " = " + std::to_string(v) + ": " + what);
+    throw std::invalid_argument(std::string(where) + "." + field + " = " + std::to_string(v) +
+                                ": " + what);
   };
-  if (!(amplitude_deg >= 0.0 && amplitude_deg <= 170.0)) bad("amplitude_deg", amplitude_deg, "must be in [0, 170]");
+  if (!(amplitude_deg >= 0.0 && amplitude_deg <= 170.0))
+    bad("amplitude_deg", amplitude_deg, "must be in [0, 170]");
   if (!(f_min_hz > 0.0)) bad("f_min_hz", f_min_hz, "must be > 0");
-  if (!(f_max_hz >= f_min_hz && f_max_hz <= 20.0)) bad("f_max_hz", f_max_hz, "must be in [f_min_hz, 20]");
+  if (!(f_max_hz >= f_min_hz && f_max_hz <= 20.0))
+    bad("f_max_hz", f_max_hz, "must be in [f_min_hz, 20]");
   if (components < 1 || components > 100) bad("components", components, "must be in [1, 100]");
   if (!(rest_start_s >= 0.0)) bad("rest_start_s", rest_start_s, "must be >= 0");
   if (!(active_min_s > 0.0)) bad("active_min_s", active_min_s, "must be > 0");
@@ -68,8 +74,8 @@ ManualMotion::ManualMotion(const ManualMotionParams& p, double duration_s, std::
     : envelope_({}, p.ramp_s) {
   p.Validate("motion");
   Rng rng(seed);
-  // Component amplitudes: random positive weights normalised so that sum(a_i^2) = A^2, which gives the
-  // signal an RMS of A / sqrt(2), like a sinusoid of amplitude A.
+  // Component amplitudes: random positive weights normalised so that sum(a_i^2) = A^2, which gives
+  // the signal an RMS of A / sqrt(2), like a sinusoid of amplitude A.
   std::vector<double> w(static_cast<std::size_t>(p.components));
   double sum2 = 0.0;
   for (auto& wi : w) {
@@ -79,7 +85,8 @@ ManualMotion::ManualMotion(const ManualMotionParams& p, double duration_s, std::
   const double amp = rfu::DegToRad(p.amplitude_deg);
   for (const double wi : w) {
     const double f = rng.Uniform(p.f_min_hz, p.f_max_hz);
-    components_.push_back({amp * wi / std::sqrt(sum2), 2.0 * rfu::kPi * f, rng.Uniform(0.0, 2.0 * rfu::kPi)});
+    components_.push_back(
+        {amp * wi / std::sqrt(sum2), 2.0 * rfu::kPi * f, rng.Uniform(0.0, 2.0 * rfu::kPi)});
   }
   // Envelope: rest, then alternating activity and pauses until the end of the trial.
   std::vector<ActivityEnvelope::Knot> knots;
@@ -108,7 +115,8 @@ Kin1 ManualMotion::Eval(double t) const {
 
 double ManualMotion::Position(double t) const {
   double s = 0.0;
-  for (const auto& c : components_) s += c.amplitude_rad * std::sin(c.omega_rad_s * t + c.phase_rad);
+  for (const auto& c : components_)
+    s += c.amplitude_rad * std::sin(c.omega_rad_s * t + c.phase_rad);
   return envelope_.Eval(t).q * s;
 }
 

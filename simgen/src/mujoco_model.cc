@@ -13,7 +13,8 @@ MjModelPtr LoadModel(const std::filesystem::path& mjcf) {
     throw ModelError(fmt::format("{}: model file does not exist", mjcf.string()));
   }
   std::array<char, 1024> error{};
-  mjModel* m = mj_loadXML(mjcf.string().c_str(), nullptr, error.data(), static_cast<int>(error.size()));
+  mjModel* m =
+      mj_loadXML(mjcf.string().c_str(), nullptr, error.data(), static_cast<int>(error.size()));
   if (!m) {
     std::string msg(error.data());
     for (auto& c : msg) {
@@ -47,7 +48,8 @@ MjModelPtr LoadModelFromXml(const std::string& xml, const std::string& name) {
   return MjModelPtr(m);
 }
 
-int RequireId(const mjModel* m, const std::filesystem::path& file, mjtObj type, const std::string& name) {
+int RequireId(const mjModel* m, const std::filesystem::path& file, mjtObj type,
+              const std::string& name) {
   const int id = mj_name2id(m, type, name.c_str());
   if (id < 0) {
     throw ModelError(fmt::format("{}: no {} named '{}'", file.string(), mju_type2Str(type), name));
@@ -55,11 +57,12 @@ int RequireId(const mjModel* m, const std::filesystem::path& file, mjtObj type, 
   return id;
 }
 
-// The shipped models use a few mjtNums of scratch stack in these stages (tests/simgen/streaming_test.cc checks
-// the margin), contacts and constraint rows none.
+// The shipped models use a few mjtNums of scratch stack in these stages
+// (tests/simgen/streaming_test.cc checks the margin), contacts and constraint rows none.
 MjModelPtr KinematicsOnlyModel(const mjModel* m) {
   MjModelPtr copy(mj_copyModel(nullptr, m));
-  const int stack = KinematicSensors::kStackBase + KinematicSensors::kStackPerElement * (m->nv + m->nbody + m->nsensordata);
+  const int stack = KinematicSensors::kStackBase +
+                    KinematicSensors::kStackPerElement * (m->nv + m->nbody + m->nsensordata);
   copy->nstack = std::min(m->nstack, stack);
   copy->njmax = 1;
   copy->nconmax = 1;
@@ -77,8 +80,9 @@ KinematicSensors::KinematicSensors(const mjModel* model, const std::filesystem::
       if (model->sensor_type[s] == mjSENS_GYRO) gyro = model->sensor_adr[s];
       if (model->sensor_type[s] == mjSENS_ACCELEROMETER) acc = model->sensor_adr[s];
     }
-    // A site without both sensors gets its signals from MuJoCo's object velocity and acceleration, the
-    // functions its gyro and accelerometer sensors evaluate (tests/simgen/rig_test.cc compares the two).
+    // A site without both sensors gets its signals from MuJoCo's object velocity and acceleration,
+    // the functions its gyro and accelerometer sensors evaluate (tests/simgen/rig_test.cc compares
+    // the two).
     if (gyro < 0 || acc < 0) {
       gyro = acc = -1;
       derive_signals_ = true;
@@ -102,8 +106,8 @@ void KinematicSensors::Evaluate(const double* qpos, const double* qvel, const do
   mj_comVel(m, d);
   mj_sensorVel(m, d);
   mj_sensorAcc(m, d);
-  // cacc (body accelerations, gravity included) for the sites without sensors; mj_sensorAcc computes it only
-  // for a model that has acceleration sensors.
+  // cacc (body accelerations, gravity included) for the sites without sensors; mj_sensorAcc
+  // computes it only for a model that has acceleration sensors.
   if (derive_signals_) mj_rnePostConstraint(m, d);
 }
 
@@ -118,7 +122,8 @@ SiteState KinematicSensors::Site(std::size_t i) const {
   }
   s.q_WS = rfu::QuatFromMatrix(R_WS);
   if (gyro_adr_[i] < 0) {
-    // [angular; linear] in the site frame; the linear acceleration is the specific force (cacc carries -g).
+    // [angular; linear] in the site frame; the linear acceleration is the specific force (cacc
+    // carries -g).
     mjtNum vel[6], acc[6];
     mj_objectVelocity(model_.get(), d, mjOBJ_SITE, sid, vel, 1);
     mj_objectAcceleration(model_.get(), d, mjOBJ_SITE, sid, acc, 1);

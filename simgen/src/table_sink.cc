@@ -8,8 +8,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "dataset/error.h"
@@ -17,13 +17,15 @@
 namespace simgen {
 namespace {
 
-// Recently written numbers by their bits, per thread (direct-mapped): a trial writes each time stamp to nine
-// files and has constant columns (biases, a fixed segment's pose) and repeated quantised readings, which then
-// cost a copy instead of a conversion. The text depends on the bits alone, so a hit gives the same bytes.
+// Recently written numbers by their bits, per thread (direct-mapped): a trial writes each time
+// stamp to nine files and has constant columns (biases, a fixed segment's pose) and repeated
+// quantised readings, which then cost a copy instead of a conversion. The text depends on the bits
+// alone, so a hit gives the same bytes.
 struct NumberCache {
   static constexpr std::size_t kSlots = 256;
   struct Slot {
-    std::uint64_t bits = 0;  // +0.0, which never reaches the cache (zeros are written directly): empty
+    std::uint64_t bits =
+        0;  // +0.0, which never reaches the cache (zeros are written directly): empty
     std::size_t size = 0;
     std::array<char, 32> text{};
   };
@@ -35,9 +37,9 @@ thread_local NumberCache number_cache;
 // ("-2.2250738585072014e-308"); a cache hit copies a whole slot.
 constexpr std::size_t kNumberRoom = 32;
 
-// The bytes of dataset::FormatNumber (shortest round trip through fmt's "{}"; "nan", "inf", "-inf"; both
-// zeros as "0") at `out`, which has kNumberRoom bytes of room; returns the end. tests/simgen/table_sink_test.cc
-// checks that the two agree.
+// The bytes of dataset::FormatNumber (shortest round trip through fmt's "{}"; "nan", "inf", "-inf";
+// both zeros as "0") at `out`, which has kNumberRoom bytes of room; returns the end.
+// tests/simgen/table_sink_test.cc checks that the two agree.
 char* WriteNumber(char* out, double v) {
   if (std::isnan(v)) return std::copy_n("nan", 3, out);
   if (std::isinf(v)) return v > 0 ? std::copy_n("inf", 3, out) : std::copy_n("-inf", 4, out);
@@ -58,8 +60,8 @@ char* WriteNumber(char* out, double v) {
   return end;
 }
 
-// A CSV file written through one large buffer (dataset::CsvWriter writes each row through std::ofstream and
-// formats each number into its own std::string).
+// A CSV file written through one large buffer (dataset::CsvWriter writes each row through
+// std::ofstream and formats each number into its own std::string).
 class CsvFileSink final : public TableSink {
  public:
   CsvFileSink(const std::filesystem::path& path, const std::vector<std::string>& columns)
@@ -94,7 +96,8 @@ class CsvFileSink final : public TableSink {
 
   void Write(std::span<const double> values) override {
     if (values.size() != ncols_) {
-      throw std::logic_error(fmt::format("{}: row with {} values for {} columns", path_.string(), values.size(), ncols_));
+      throw std::logic_error(fmt::format("{}: row with {} values for {} columns", path_.string(),
+                                         values.size(), ncols_));
     }
     if (static_cast<std::size_t>(buffer_.data() + buffer_.size() - end_) < row_room_) Flush();
     char* p = end_;
@@ -117,14 +120,15 @@ class CsvFileSink final : public TableSink {
   std::size_t ncols_;
   std::FILE* file_;
   std::vector<char> buffer_;
-  char* end_ = nullptr;      // end of the buffered bytes
+  char* end_ = nullptr;       // end of the buffered bytes
   std::size_t row_room_ = 0;  // the most one row can take
   bool failed_ = false;
 };
 
 class CsvFileOutput final : public TableOutput {
  public:
-  std::unique_ptr<TableSink> Open(const std::filesystem::path& path, const std::vector<std::string>& columns) override {
+  std::unique_ptr<TableSink> Open(const std::filesystem::path& path,
+                                  const std::vector<std::string>& columns) override {
     return std::make_unique<CsvFileSink>(path, columns);
   }
 };
@@ -161,7 +165,8 @@ class DiscardTables::Sink final : public TableSink {
   double sum_ = 0.0;
 };
 
-std::unique_ptr<TableSink> DiscardTables::Open(const std::filesystem::path&, const std::vector<std::string>&) {
+std::unique_ptr<TableSink> DiscardTables::Open(const std::filesystem::path&,
+                                               const std::vector<std::string>&) {
   return std::make_unique<Sink>(this);
 }
 

@@ -25,11 +25,13 @@ nlohmann::json QuatJson(const rfu::Quat& q) {
   return {w[0], w[1], w[2], w[3]};
 }
 
-nlohmann::json ManifestHeader(const nlohmann::json& scenario, std::uint64_t seed, const std::string& seed_derivation) {
+nlohmann::json ManifestHeader(const nlohmann::json& scenario, std::uint64_t seed,
+                              const std::string& seed_derivation) {
   return {{"format", dataset::kFormatName},
           {"format_version", dataset::kFormatVersion},
           {"complete", true},
-          {"software", {{"name", "rfulab"}, {"version", rfulab::kVersion}, {"mujoco", mj_versionString()}}},
+          {"software",
+           {{"name", "rfulab"}, {"version", rfulab::kVersion}, {"mujoco", mj_versionString()}}},
           {"conventions", dataset::ConventionsJson()},
           {"units", dataset::UnitsJson()},
           {"scenario", scenario},
@@ -43,7 +45,8 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir, TableOu
   for (const auto& imu : spec.imus) sites.push_back(imu.site);
   KinematicSensors ks(m, spec.model_file, sites);
   const std::size_t n_imu = spec.imus.size();
-  const auto n_samples = static_cast<std::size_t>(std::floor(spec.duration_s / spec.period_s + 1e-9)) + 1;
+  const auto n_samples =
+      static_cast<std::size_t>(std::floor(spec.duration_s / spec.period_s + 1e-9)) + 1;
 
   std::vector<std::unique_ptr<ImuErrorModel>> errors;
   std::vector<std::unique_ptr<TableSink>> imu_out, truth_out;
@@ -53,7 +56,8 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir, TableOu
   out.imu_samples = n_samples;
   out.devices = nlohmann::json::object();
   for (const auto& imu : spec.imus) {
-    errors.push_back(std::make_unique<ImuErrorModel>(spec.errors, spec.period_s, imu.device_seed, imu.trial_seed));
+    errors.push_back(std::make_unique<ImuErrorModel>(spec.errors, spec.period_s, imu.device_seed,
+                                                     imu.trial_seed));
     errors.back()->SetBodyFixedField(imu.attached_uT);
     imu_out.push_back(tables.Open(trial_dir / (imu.name + ".csv"), imu_cols));
     truth_out.push_back(tables.Open(trial_dir / ("truth_" + imu.name + ".csv"), truth_cols));
@@ -75,9 +79,10 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir, TableOu
   const auto nq = static_cast<std::size_t>(m->nq), nv = static_cast<std::size_t>(m->nv);
   std::vector<double> q(nq, 0.0), qd(nv, 0.0), qdd(nv, 0.0);
   std::vector<double> angle_row(angle_cols.size(), 0.0);
-  // The state and MuJoCo's stages are pure functions of the instant: IMUs that sample at the same instant (no
-  // clock error or jitter) share one evaluation, and so does the angles row at the nominal time. The instant is
-  // compared bit for bit, so the values are exactly those of a fresh evaluation.
+  // The state and MuJoCo's stages are pure functions of the instant: IMUs that sample at the same
+  // instant (no clock error or jitter) share one evaluation, and so does the angles row at the
+  // nominal time. The instant is compared bit for bit, so the values are exactly those of a fresh
+  // evaluation.
   bool have_state = false;
   std::uint64_t state_bits = 0;  // the instant q, qd, qdd (and, if evaluated, ks) hold
   bool have_kinematics = false;
@@ -91,9 +96,13 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir, TableOu
     return true;
   };
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  const double mag_per_row = spec.mag_period_s > spec.period_s ? spec.period_s / spec.mag_period_s : 1.0;
-  // 1e-9: a ratio that is a whole fraction (1/4) starts its periods exactly on its rows despite rounding.
-  const auto mag_index = [&](std::size_t n) { return std::floor(static_cast<double>(n) * mag_per_row + 1e-9); };
+  const double mag_per_row =
+      spec.mag_period_s > spec.period_s ? spec.period_s / spec.mag_period_s : 1.0;
+  // 1e-9: a ratio that is a whole fraction (1/4) starts its periods exactly on its rows despite
+  // rounding.
+  const auto mag_index = [&](std::size_t n) {
+    return std::floor(static_cast<double>(n) * mag_per_row + 1e-9);
+  };
   for (std::size_t n = 0; n < n_samples; ++n) {
     const bool mag_row = mag_per_row >= 1.0 || n == 0 || mag_index(n) > mag_index(n - 1);
     for (std::size_t i = 0; i < n_imu; ++i) {
@@ -109,14 +118,36 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir, TableOu
       const ImuTruth truth{s.gyr, s.acc, s.q_WS.conjugate() * spec.field->Eval(s.p_WS_W)};
       const ImuReading r = errors[i]->Apply(truth);
       const rfu::Vec3 mag = mag_row ? r.mag_uT : rfu::Vec3::Constant(kNaN);
-      imu_out[i]->Row({t_stamp, r.gyr.x(), r.gyr.y(), r.gyr.z(), r.acc.x(), r.acc.y(), r.acc.z(), mag.x(), mag.y(),
-                       mag.z()});
+      imu_out[i]->Row({t_stamp, r.gyr.x(), r.gyr.y(), r.gyr.z(), r.acc.x(), r.acc.y(), r.acc.z(),
+                       mag.x(), mag.y(), mag.z()});
       const auto qw = rfu::QuatToWxyz(rfu::Canonical(s.q_WS));
-      truth_out[i]->Row({t_stamp, t_true, qw[0], qw[1], qw[2], qw[3], s.p_WS_W.x(), s.p_WS_W.y(), s.p_WS_W.z(),
-                         truth.gyr.x(), truth.gyr.y(), truth.gyr.z(), truth.acc.x(), truth.acc.y(), truth.acc.z(),
-                         truth.mag_uT.x(), truth.mag_uT.y(), truth.mag_uT.z(), r.gyr_bias.x(), r.gyr_bias.y(),
-                         r.gyr_bias.z(), r.acc_bias.x(), r.acc_bias.y(), r.acc_bias.z(), r.mag_bias_uT.x(),
-                         r.mag_bias_uT.y(), r.mag_bias_uT.z()});
+      truth_out[i]->Row({t_stamp,
+                         t_true,
+                         qw[0],
+                         qw[1],
+                         qw[2],
+                         qw[3],
+                         s.p_WS_W.x(),
+                         s.p_WS_W.y(),
+                         s.p_WS_W.z(),
+                         truth.gyr.x(),
+                         truth.gyr.y(),
+                         truth.gyr.z(),
+                         truth.acc.x(),
+                         truth.acc.y(),
+                         truth.acc.z(),
+                         truth.mag_uT.x(),
+                         truth.mag_uT.y(),
+                         truth.mag_uT.z(),
+                         r.gyr_bias.x(),
+                         r.gyr_bias.y(),
+                         r.gyr_bias.z(),
+                         r.acc_bias.x(),
+                         r.acc_bias.y(),
+                         r.acc_bias.z(),
+                         r.mag_bias_uT.x(),
+                         r.mag_bias_uT.y(),
+                         r.mag_bias_uT.z()});
     }
     const double t = static_cast<double>(n) * spec.period_s;
     state_at(t);

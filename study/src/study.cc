@@ -36,14 +36,16 @@ std::string Gimbal(const simgen::Scenario& sc, const fs::path& out, const StudyO
   so.filter = FilterFor(sc, o);
   so.subset_s = sc.analysis.subset_s;
   so.make_figures = o.figures;
-  const eval::DeviationStudy result = eval::RunGimbalStudy(staged.path() / "dataset", staged.path(), so);
+  const eval::DeviationStudy result =
+      eval::RunGimbalStudy(staged.path() / "dataset", staged.path(), so);
   staged.Commit();
   return eval::GimbalSummaryText(result, so.filter.name);
 }
 
 // generate -> estimate -> score into <dir>/dataset, <dir>/estimates and the score files in <dir>.
-eval::ScoreResult GenerateEstimateScore(const simgen::Scenario& sc, const StudyOptions& o, eval::Alignment alignment,
-                                        const fs::path& dir, eval::EstimateOptions* eo) {
+eval::ScoreResult GenerateEstimateScore(const simgen::Scenario& sc, const StudyOptions& o,
+                                        eval::Alignment alignment, const fs::path& dir,
+                                        eval::EstimateOptions* eo) {
   const fs::path data = dir / "dataset", est = dir / "estimates";
   simgen::GenerateDataset(sc, data, GenerateOptionsFor(o));
   eo->filter = FilterFor(sc, o);
@@ -63,7 +65,8 @@ std::string Walking(const simgen::Scenario& sc, const fs::path& out, const Study
   dataset::StagedDir staged(out, o.overwrite);
   const fs::path data = staged.path() / "dataset", est = staged.path() / "estimates";
   eval::EstimateOptions eo;
-  const eval::ScoreResult r = GenerateEstimateScore(sc, o, eval::Alignment::kAuto, staged.path(), &eo);
+  const eval::ScoreResult r =
+      GenerateEstimateScore(sc, o, eval::Alignment::kAuto, staged.path(), &eo);
   const std::string example = dataset::ReadManifest(data).trials.front().id;
   eval::WriteExampleCurves(data, est, example, staged.path());
   eval::WriteAlignmentSummary(data, est, staged.path());
@@ -87,23 +90,27 @@ std::string Walking(const simgen::Scenario& sc, const fs::path& out, const Study
   return eval::WalkingSummaryText(r);
 }
 
-// A rig: generate, estimate with the true mountings (a rig has no calibration protocol), score over its
-// score_phases, report Table 1 over its pairs, Table 2 and the ANOVA.
+// A rig: generate, estimate with the true mountings (a rig has no calibration protocol), score over
+// its score_phases, report Table 1 over its pairs, Table 2 and the ANOVA.
 std::string Rig(const simgen::Scenario& sc, const fs::path& out, const StudyOptions& o) {
   dataset::StagedDir staged(out, o.overwrite);
   const fs::path data = staged.path() / "dataset", est = staged.path() / "estimates";
   eval::EstimateOptions eo;
-  const eval::ScoreResult r = GenerateEstimateScore(sc, o, eval::Alignment::kTruth, staged.path(), &eo);
-  const std::string tables = fmt::format("## Joint angle RMSE over {} [deg]\n\n{}\n## Dispersion of the correction "
-                                         "quaternions [deg]\n\n{}\n## ANOVA\n\n{}",
-                                         r.scored, eval::Table1Markdown(r, false), eval::Table2Markdown(r, false),
-                                         eval::AnovaMarkdown(r));
+  const eval::ScoreResult r =
+      GenerateEstimateScore(sc, o, eval::Alignment::kTruth, staged.path(), &eo);
+  const std::string tables = fmt::format(
+      "## Joint angle RMSE over {} [deg]\n\n{}\n## Dispersion of the correction "
+      "quaternions [deg]\n\n{}\n## ANOVA\n\n{}",
+      r.scored, eval::Table1Markdown(r, false), eval::Table2Markdown(r, false),
+      eval::AnovaMarkdown(r));
   const std::string report = fmt::format(
-      "# Study: {} (rig)\n\nFilter `{}`, alignment `truth` (the model's true mountings), seed {}, {} trials.\n\n{}\n"
-      "## Reproduce\n\n```\nrfulab study {} --seed {} --filter {} --out R\nrfulab generate {} --seed {} --out D\n"
+      "# Study: {} (rig)\n\nFilter `{}`, alignment `truth` (the model's true mountings), seed {}, "
+      "{} trials.\n\n{}\n"
+      "## Reproduce\n\n```\nrfulab study {} --seed {} --filter {} --out R\nrfulab generate {} "
+      "--seed {} --out D\n"
       "rfulab estimate D --filter {} --alignment truth --out E\nrfulab score D E --out S\n```\n",
-      sc.name, eo.filter.name, sc.seed, r.trials, tables, sc.file.string(), sc.seed, eo.filter.name, sc.file.string(),
-      sc.seed, eo.filter.name);
+      sc.name, eo.filter.name, sc.seed, r.trials, tables, sc.file.string(), sc.seed, eo.filter.name,
+      sc.file.string(), sc.seed, eo.filter.name);
   dataset::WriteTextFile(staged.path() / "report.md", report);
   if (!o.keep_data) {
     fs::remove_all(data);
@@ -119,8 +126,9 @@ std::string RunStudy(const simgen::Scenario& sc, const fs::path& out, const Stud
   if (sc.kind == "gimbal") return Gimbal(sc, out, o);
   if (sc.kind == "walking") return Walking(sc, out, o);
   if (sc.kind == "rig") return Rig(sc, out, o);
-  throw simgen::ScenarioError(fmt::format("{}: field 'kind': value '{}': study runs gimbal, walking and rig scenarios",
-                                          sc.file.string(), sc.kind));
+  throw simgen::ScenarioError(
+      fmt::format("{}: field 'kind': value '{}': study runs gimbal, walking and rig scenarios",
+                  sc.file.string(), sc.kind));
 }
 
 }  // namespace study

@@ -1,15 +1,15 @@
-// The rfulab executable: exit status 2 and a one-line message naming file/field/value for bad input, nothing
-// left behind that looks complete; the commands of the README work.
+// The rfulab executable: exit status 2 and a one-line message naming file/field/value for bad
+// input, nothing left behind that looks complete; the commands of the README work.
 
+#include <sys/wait.h>
+
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
-#include <sys/wait.h>
-
-#include <Eigen/Geometry>
 
 #include "dataset/csv.h"
 #include "dataset/dataset.h"
@@ -37,7 +37,9 @@ Run Rfulab(const std::string& args) {
   return r;
 }
 
-std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+std::size_t Lines(const std::string& s) {
+  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+}
 
 const std::string kTiny =
     "name: cli\nseed: 2\ntrials: 1\nduration_s: 4\nanalysis: {subset_s: 2}\n"
@@ -57,7 +59,8 @@ TEST(Cli, UnknownOptionAndMissingArgumentsExitWith2) {
 
 TEST(Cli, MissingScenarioFileNamesIt) {
   rfutest::TempDir dir;
-  const auto r = Rfulab("generate " + (dir / "nope.yaml").string() + " --out " + (dir / "o").string());
+  const auto r =
+      Rfulab("generate " + (dir / "nope.yaml").string() + " --out " + (dir / "o").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("nope.yaml"));
   EXPECT_EQ(Lines(r.output), 1u) << r.output;
@@ -101,7 +104,8 @@ TEST(Cli, GenerateWritesAReadableDatasetAndRefusesToOverwriteSilently) {
   r = Rfulab("generate " + (dir / "s.yaml").string() + " --out " + out);
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("--overwrite"));
-  EXPECT_EQ(Rfulab("generate " + (dir / "s.yaml").string() + " --out " + out + " --overwrite").status, 0);
+  EXPECT_EQ(
+      Rfulab("generate " + (dir / "s.yaml").string() + " --out " + out + " --overwrite").status, 0);
 }
 
 TEST(Cli, StudyWritesTheDocumentedFiles) {
@@ -111,8 +115,8 @@ TEST(Cli, StudyWritesTheDocumentedFiles) {
                         " --filter truth --no-figures");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("dalpha"));
-  for (const char* f : {"deviation.csv", "deviation_range.csv", "anova.csv", "report.md", "summary.txt",
-                        "dataset/manifest.json"}) {
+  for (const char* f : {"deviation.csv", "deviation_range.csv", "anova.csv", "report.md",
+                        "summary.txt", "dataset/manifest.json"}) {
     EXPECT_TRUE(fs::exists(dir / "r" / f)) << f;
   }
 }
@@ -125,12 +129,14 @@ TEST(Cli, EstimateRunsAllMethodsOnAWalkingDatasetAndRefusesUnknownMethods) {
   rfutest::TempDir dir;
   std::ofstream(dir / "w.yaml") << "kind: walking\nseed: 1\nsubjects: 1\ntrials: 1\nduration_s: 8\n"
                                    "walking: {static_s: 2, functional_s: 5, hip_abduction_s: 4}\n";
-  ASSERT_EQ(Rfulab("generate " + (dir / "w.yaml").string() + " --out " + (dir / "d").string()).status, 0);
+  ASSERT_EQ(
+      Rfulab("generate " + (dir / "w.yaml").string() + " --out " + (dir / "d").string()).status, 0);
   auto r = Rfulab("estimate " + (dir / "d").string() + " --out " + (dir / "e").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir / "e/manifest.json"));
   EXPECT_TRUE(fs::exists(dir / "e/s01_t1/knee_yi2021.csv"));
-  r = Rfulab("estimate " + (dir / "d").string() + " --out " + (dir / "x").string() + " --methods static,nope");
+  r = Rfulab("estimate " + (dir / "d").string() + " --out " + (dir / "x").string() +
+             " --methods static,nope");
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("nope"));
   EXPECT_EQ(Lines(r.output), 1u) << r.output;
@@ -146,12 +152,14 @@ namespace {
 
 TEST(Cli, ScoreStudyAndSweepOnAWalkingScenarioAndQuietWhenNotOnATerminal) {
   rfutest::TempDir dir;
-  const std::string tiny = "kind: walking\nseed: 4\nsubjects: 1\ntrials: 1\nduration_s: 3\n"
-                           "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
+  const std::string tiny =
+      "kind: walking\nseed: 4\nsubjects: 1\ntrials: 1\nduration_s: 3\n"
+      "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
   rfutest::WriteFile(dir / "w.yaml", tiny);
   const std::string d = (dir / "d").string(), e = (dir / "e").string();
   ASSERT_EQ(Rfulab("generate " + (dir / "w.yaml").string() + " --out " + d).status, 0);
-  ASSERT_EQ(Rfulab("estimate " + d + " --out " + e + " --methods none,gravity --filter truth").status, 0);
+  ASSERT_EQ(
+      Rfulab("estimate " + d + " --out " + e + " --methods none,gravity --filter truth").status, 0);
   auto r = Rfulab("score " + d + " " + e + " --out " + (dir / "s").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("| knee flex/ext |"));
@@ -159,31 +167,41 @@ TEST(Cli, ScoreStudyAndSweepOnAWalkingScenarioAndQuietWhenNotOnATerminal) {
   EXPECT_TRUE(fs::exists(dir / "s" / "correction_error.csv"));
   // Scoring a gimbal dataset is refused with the reason.
   rfutest::WriteFile(dir / "g.yaml", kTiny);
-  ASSERT_EQ(Rfulab("generate " + (dir / "g.yaml").string() + " --out " + (dir / "gd").string()).status, 0);
+  ASSERT_EQ(
+      Rfulab("generate " + (dir / "g.yaml").string() + " --out " + (dir / "gd").string()).status,
+      0);
   r = Rfulab("score " + (dir / "gd").string() + " " + e + " --out " + (dir / "gs").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("field 'pairs'"));
   EXPECT_EQ(Lines(r.output), 1u) << r.output;
   EXPECT_FALSE(fs::exists(dir / "gs"));
   // The walking study.
-  r = Rfulab("study " + (dir / "w.yaml").string() + " --out " + (dir / "r").string() + " --no-figures --jobs 1");
+  r = Rfulab("study " + (dir / "w.yaml").string() + " --out " + (dir / "r").string() +
+             " --no-figures --jobs 1");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("Table 2"));
   EXPECT_EQ(r.output.find('\r'), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "r" / "report.md"));
   // A sweep, then a bad shard and a directory of another sweep.
-  rfutest::WriteFile(dir / "s.yaml", "base: w.yaml\nmethods: [none]\naxes:\n  - key: imu.preset\n    values: [ideal, mpu9250]\n");
-  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string() + " --no-figures");
+  rfutest::WriteFile(
+      dir / "s.yaml",
+      "base: w.yaml\nmethods: [none]\naxes:\n  - key: imu.preset\n    values: [ideal, mpu9250]\n");
+  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string() +
+             " --no-figures");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("2 jobs; ran 2"));
   EXPECT_TRUE(fs::exists(dir / "sw" / "results.csv"));
-  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string() + " --no-figures");
+  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string() +
+             " --no-figures");
   EXPECT_THAT(r.output, HasSubstr("ran 0, already done 2"));
-  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw2").string() + " --shard 3/2");
+  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw2").string() +
+             " --shard 3/2");
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("--shard: value '3/2'"));
   EXPECT_EQ(Lines(r.output), 1u) << r.output;
-  rfutest::WriteFile(dir / "s.yaml", "base: w.yaml\nmethods: [none]\naxes:\n  - key: imu.preset\n    values: [ideal]\n");
+  rfutest::WriteFile(
+      dir / "s.yaml",
+      "base: w.yaml\nmethods: [none]\naxes:\n  - key: imu.preset\n    values: [ideal]\n");
   r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("made by a different sweep"));
@@ -196,8 +214,10 @@ std::vector<std::string> LongOptions(const std::string& help) {
   std::istringstream in(help);
   bool options = false;
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("Options:", 0) == 0) options = true;
-    else if (!line.empty() && line[0] != ' ') options = false;
+    if (line.rfind("Options:", 0) == 0)
+      options = true;
+    else if (!line.empty() && line[0] != ' ')
+      options = false;
     const auto at = line.find("--");
     if (!options || at == std::string::npos || at > 6) continue;
     const auto end = line.find_first_of(" \t", at);
@@ -207,9 +227,9 @@ std::vector<std::string> LongOptions(const std::string& help) {
   return out;
 }
 
-// docs/cli.md and the README show every subcommand with every option the binary has: the synopsis lines
-// "build/rfulab <command> ..." (continuation lines indented) name each long option of `<command> --help`, and
-// docs/cli.md has a section "## <command>".
+// docs/cli.md and the README show every subcommand with every option the binary has: the synopsis
+// lines "build/rfulab <command> ..." (continuation lines indented) name each long option of
+// `<command> --help`, and docs/cli.md has a section "## <command>".
 TEST(Cli, DocsSynopsisListsEverySubcommandAndOption) {
   const auto help = Rfulab("--help");
   ASSERT_EQ(help.status, 0);
@@ -231,7 +251,8 @@ TEST(Cli, DocsSynopsisListsEverySubcommandAndOption) {
       const auto at = text.find(head);
       ASSERT_NE(at, std::string::npos) << doc << ": no synopsis for " << c;
       std::string synopsis = text.substr(at, text.find('\n', at) - at);
-      for (auto next = text.find('\n', at) + 1; text.compare(next, 4, "    ") == 0; next = text.find('\n', next) + 1) {
+      for (auto next = text.find('\n', at) + 1; text.compare(next, 4, "    ") == 0;
+           next = text.find('\n', next) + 1) {
         synopsis += text.substr(next, text.find('\n', next) - next);
       }
       for (const auto& opt : LongOptions(Rfulab(c + " --help").output)) {
@@ -243,22 +264,24 @@ TEST(Cli, DocsSynopsisListsEverySubcommandAndOption) {
   for (const auto& c : commands) EXPECT_THAT(cli_md, HasSubstr("\n## " + c + "\n")) << c;
 }
 
-// rfulab export: NED and scalar-last, checked against the definitions (NED = (North, East, Down): an ENU vector
-// (e, n, u) is (n, e, -u); q_NED_S = R q_ENU_S with R the pi turn about (1, 1, 0)/sqrt(2), built here with Eigen),
-// sensor-frame files byte for byte, the manifest recording it, rfulab's readers refusing the copy, and the way
-// back giving the original numbers to 1e-12.
+// rfulab export: NED and scalar-last, checked against the definitions (NED = (North, East, Down):
+// an ENU vector (e, n, u) is (n, e, -u); q_NED_S = R q_ENU_S with R the pi turn about (1, 1,
+// 0)/sqrt(2), built here with Eigen), sensor-frame files byte for byte, the manifest recording it,
+// rfulab's readers refusing the copy, and the way back giving the original numbers to 1e-12.
 TEST(Cli, ExportToNedScalarLastAndBackGivesTheOriginalNumbers) {
   rfutest::TempDir dir;
   rfutest::WriteFile(dir / "s.yaml", kTiny);
-  ASSERT_EQ(Rfulab("generate " + (dir / "s.yaml").string() + " --out " + (dir / "d").string()).status, 0);
+  ASSERT_EQ(
+      Rfulab("generate " + (dir / "s.yaml").string() + " --out " + (dir / "d").string()).status, 0);
   const auto r = Rfulab("export " + (dir / "d").string() + " --out " + (dir / "ned").string() +
-                       " --frame ned --quat-order xyzw");
+                        " --frame ned --quat-order xyzw");
   ASSERT_EQ(r.status, 0) << r.output;
   const dataset::Manifest m = dataset::ReadManifest(dir / "d");
   const fs::path rel = fs::relative(m.trials.front().dir, dir / "d");
   const std::string imu = m.imus.front();
   // Sensor-frame signals are untouched.
-  EXPECT_EQ(rfutest::ReadFile(dir / "d" / rel / (imu + ".csv")), rfutest::ReadFile(dir / "ned" / rel / (imu + ".csv")));
+  EXPECT_EQ(rfutest::ReadFile(dir / "d" / rel / (imu + ".csv")),
+            rfutest::ReadFile(dir / "ned" / rel / (imu + ".csv")));
   // The truth: the columns name their order; orientations and positions converted.
   dataset::TableRules any;
   any.allow_nan_everywhere_else = true;
@@ -268,8 +291,10 @@ TEST(Cli, ExportToNedScalarLastAndBackGivesTheOriginalNumbers) {
   EXPECT_EQ(b.columns[5], "q_WS_qw");
   const Eigen::Quaterniond R(Eigen::AngleAxisd(M_PI, Eigen::Vector3d(1, 1, 0).normalized()));
   for (std::size_t i = 0; i < a.rows(); i += 37) {
-    const Eigen::Quaterniond q_ENU_S(a.Col("q_WS_qw")[i], a.Col("q_WS_qx")[i], a.Col("q_WS_qy")[i], a.Col("q_WS_qz")[i]);
-    const Eigen::Quaterniond q_NED_S(b.Col("q_WS_qw")[i], b.Col("q_WS_qx")[i], b.Col("q_WS_qy")[i], b.Col("q_WS_qz")[i]);
+    const Eigen::Quaterniond q_ENU_S(a.Col("q_WS_qw")[i], a.Col("q_WS_qx")[i], a.Col("q_WS_qy")[i],
+                                     a.Col("q_WS_qz")[i]);
+    const Eigen::Quaterniond q_NED_S(b.Col("q_WS_qw")[i], b.Col("q_WS_qx")[i], b.Col("q_WS_qy")[i],
+                                     b.Col("q_WS_qz")[i]);
     EXPECT_LT(q_NED_S.angularDistance(R * q_ENU_S), 1e-12) << i;
     EXPECT_EQ(b.Col("p_WS_W_x_m")[i], a.Col("p_WS_W_y_m")[i]);
     EXPECT_EQ(b.Col("p_WS_W_y_m")[i], a.Col("p_WS_W_x_m")[i]);
@@ -288,7 +313,9 @@ TEST(Cli, ExportToNedScalarLastAndBackGivesTheOriginalNumbers) {
   EXPECT_EQ(Lines(est.output), 1u);
   // And back: the original numbers to 1e-12, the same column names and manifest.
   ASSERT_EQ(Rfulab("export " + (dir / "ned").string() + " --out " + (dir / "back").string() +
-                   " --frame enu --quat-order wxyz").status, 0);
+                   " --frame enu --quat-order wxyz")
+                .status,
+            0);
   for (const auto& e : fs::recursive_directory_iterator(dir / "d")) {
     if (!e.is_regular_file() || e.path().extension() != ".csv") continue;
     const fs::path f = fs::relative(e.path(), dir / "d");
@@ -296,15 +323,18 @@ TEST(Cli, ExportToNedScalarLastAndBackGivesTheOriginalNumbers) {
       EXPECT_EQ(rfutest::ReadFile(dir / "d" / f), rfutest::ReadFile(dir / "back" / f));
       continue;
     }
-    const dataset::Table x = dataset::ReadTable(dir / "d" / f, any), y = dataset::ReadTable(dir / "back" / f, any);
+    const dataset::Table x = dataset::ReadTable(dir / "d" / f, any),
+                         y = dataset::ReadTable(dir / "back" / f, any);
     ASSERT_EQ(x.columns, y.columns) << f;
     for (std::size_t c = 0; c < x.columns.size(); ++c) {
       for (std::size_t i = 0; i < x.rows(); ++i) {
-        ASSERT_NEAR(x.values[c][i], y.values[c][i], 1e-12) << f << " " << x.columns[c] << " row " << i;
+        ASSERT_NEAR(x.values[c][i], y.values[c][i], 1e-12)
+            << f << " " << x.columns[c] << " row " << i;
       }
     }
   }
-  EXPECT_EQ(rfutest::ReadFile(dir / "d" / "manifest.json"), rfutest::ReadFile(dir / "back" / "manifest.json"));
+  EXPECT_EQ(rfutest::ReadFile(dir / "d" / "manifest.json"),
+            rfutest::ReadFile(dir / "back" / "manifest.json"));
   EXPECT_NO_THROW(dataset::ReadManifest(dir / "back"));
 }
 

@@ -1,5 +1,5 @@
-// Tests of dataset/csv.h: bit-exact round trips, deterministic bytes, and the one-line errors of ReadTable
-// (file, line, column and value).
+// Tests of dataset/csv.h: bit-exact round trips, deterministic bytes, and the one-line errors of
+// ReadTable (file, line, column and value).
 
 #include "dataset/csv.h"
 
@@ -15,22 +15,22 @@
 #include <string>
 #include <vector>
 
-#include "test_util.h"
 #include "dataset/test_format_error.h"
+#include "test_util.h"
 
 namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
+using rfutest::FormatErrorOf;
 using rfutest::Listing;
 using rfutest::ReadFile;
 using rfutest::WriteFile;
-using rfutest::FormatErrorOf;
 
 // Writes `content` to <tmp>/<name> and returns the ReadTable error message.
-std::string ReadError(const rfutest::TempDir& tmp, const std::string& name, const std::string& content,
-                      const dataset::TableRules& rules = {}) {
+std::string ReadError(const rfutest::TempDir& tmp, const std::string& name,
+                      const std::string& content, const dataset::TableRules& rules = {}) {
   const fs::path p = tmp / name;
   WriteFile(p, content);
   const std::string msg = FormatErrorOf([&] { dataset::ReadTable(p, rules); });
@@ -113,7 +113,8 @@ TEST(CsvRoundTrip, AwkwardDoublesAreBitExact) {
   ASSERT_EQ(t.values.size(), 3u);
   for (std::size_t i = 0; i < values.size(); ++i) {
     EXPECT_EQ(Bits(t.Col("t_s")[i]), Bits(static_cast<double>(i) * 0.0035)) << "row " << i;
-    EXPECT_EQ(Bits(t.Col("v")[i]), Bits(values[i])) << "row " << i << ": " << dataset::FormatNumber(values[i]);
+    EXPECT_EQ(Bits(t.Col("v")[i]), Bits(values[i]))
+        << "row " << i << ": " << dataset::FormatNumber(values[i]);
     EXPECT_EQ(Bits(t.Col("neg")[i]), Bits(-values[i])) << "row " << i;
   }
 }
@@ -516,7 +517,8 @@ TEST(ReadTableError, OutOfRangeLiteralIsNamedAsSuch) {
   EXPECT_THAT(msg, HasSubstr("value '-1e-400' is out of the range of a double"));
   // The smallest denormal still reads (FormatNumber writes it).
   WriteFile(tmp / "denorm.csv", "t_s,a\n0,5e-324\n");
-  EXPECT_EQ(dataset::ReadTable(tmp / "denorm.csv").Col("a")[0], std::numeric_limits<double>::denorm_min());
+  EXPECT_EQ(dataset::ReadTable(tmp / "denorm.csv").Col("a")[0],
+            std::numeric_limits<double>::denorm_min());
 }
 
 TEST(ReadTableError, ControlCharactersAreEscapedSoTheMessageStaysOneLine) {
@@ -528,7 +530,9 @@ TEST(ReadTableError, ControlCharactersAreEscapedSoTheMessageStaysOneLine) {
   EXPECT_THAT(msg, HasSubstr("value '1\\x002'"));
   msg = ReadError(tmp, "cr.csv", "t_s,a\n0,1\r2\n");
   EXPECT_THAT(msg, HasSubstr("value '1\\r2'"));
-  msg = ReadError(tmp, "col.csv", "t_s,a\x01" "b\n0,x\n");
+  msg = ReadError(tmp, "col.csv",
+                  "t_s,a\x01"
+                  "b\n0,x\n");
   EXPECT_THAT(msg, HasSubstr("column 'a\\x01b'"));
 }
 
@@ -570,10 +574,12 @@ TEST(OneLine, EscapesControlCharactersOnly) {
   EXPECT_EQ(dataset::Shown("abc", 3), "abc");
   EXPECT_EQ(std::string(dataset::FormatError("x\ny").what()), "x\\ny");
   // Bytes that are not UTF-8 are escaped too: a message is always valid text.
-  EXPECT_EQ(dataset::OneLine("a\xd6" "b\xff\xe2\x82"), "a\\xd6b\\xff\\xe2\\x82");
+  EXPECT_EQ(dataset::OneLine("a\xd6"
+                             "b\xff\xe2\x82"),
+            "a\\xd6b\\xff\\xe2\\x82");
   EXPECT_EQ(dataset::OneLine("\xed\xa0\x80"), "\\xed\\xa0\\x80");  // a surrogate
   EXPECT_TRUE(dataset::ValidUtf8("µT \xf0\x9f\x98\x80"));
-  EXPECT_FALSE(dataset::ValidUtf8("\xc0\xaf"));  // overlong '/'
+  EXPECT_FALSE(dataset::ValidUtf8("\xc0\xaf"));          // overlong '/'
   EXPECT_FALSE(dataset::ValidUtf8("\xf4\x90\x80\x80"));  // above U+10FFFF
   EXPECT_EQ(std::string(dataset::IoError("x\ny").what()), "x\\ny");
 }

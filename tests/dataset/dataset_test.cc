@@ -1,6 +1,6 @@
 // Tests of dataset/dataset.h: the manifest reader (accepts a hand-written v1 dataset, rejects each
-// defect with a message naming manifest.json, the field and the value), phases, StagedDir and the atomic
-// file writers.
+// defect with a message naming manifest.json, the field and the value), phases, StagedDir and the
+// atomic file writers.
 
 #include "dataset/dataset.h"
 
@@ -19,9 +19,9 @@
 
 namespace {
 
+using nlohmann::json;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using nlohmann::json;
 namespace fs = std::filesystem;
 using rfutest::Listing;
 using rfutest::ReadFile;
@@ -42,7 +42,8 @@ std::string ErrorOf(const std::function<void()>& f) {
 }
 
 constexpr const char* kImuCsv =
-    "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT\n"
+    "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,"
+    "mag_z_uT\n"
     "0,0.1,0.2,0.3,0,0,9.81,20,0,-40\n"
     "0.005,0.1,0.2,0.3,0,0,9.81,20,0,-40\n";
 
@@ -56,7 +57,8 @@ json MinimalManifest() {
               {"trials", json::array({{{"id", "trial_001"}, {"duration_s", 2.5}}})}};
 }
 
-// A minimal valid dataset, written by hand (not by the simulator), with `manifest` as manifest.json.
+// A minimal valid dataset, written by hand (not by the simulator), with `manifest` as
+// manifest.json.
 class DatasetDir {
  public:
   DatasetDir() : dir_(tmp_ / "ds") {
@@ -109,7 +111,8 @@ TEST(ReadManifest, KeepsOrderOfImusAndTrials) {
   j["trials"].push_back({{"id", "trial_000"}, {"duration_s", 1}});
   for (const char* t : {"trial_001", "trial_000"}) {
     fs::create_directories(ds.dir() / "trials" / t);
-    for (const char* imu : {"imu_outer", "imu_inner"}) WriteFile(ds.dir() / "trials" / t / (std::string(imu) + ".csv"), kImuCsv);
+    for (const char* imu : {"imu_outer", "imu_inner"})
+      WriteFile(ds.dir() / "trials" / t / (std::string(imu) + ".csv"), kImuCsv);
   }
   ds.WriteManifest(j);
   const dataset::Manifest m = dataset::ReadManifest(ds.dir());
@@ -276,7 +279,8 @@ TEST(ReadManifestError, MissingImuFile) {
   fs::remove(imu);
   const std::string msg = ds.Error();
   EXPECT_THAT(msg, HasSubstr("'trials[0]'"));
-  EXPECT_THAT(msg, HasSubstr((fs::absolute(ds.dir()) / "trials" / "trial_001" / "imu_outer.csv").string()));
+  EXPECT_THAT(
+      msg, HasSubstr((fs::absolute(ds.dir()) / "trials" / "trial_001" / "imu_outer.csv").string()));
   EXPECT_THAT(msg, HasSubstr("missing"));
 }
 
@@ -299,7 +303,8 @@ TEST(ReadManifestError, NoManifest) {
 
 TEST(ReadManifestError, NotADirectory) {
   rfutest::TempDir tmp;
-  const std::string msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadManifest(tmp / "nowhere"); });
+  const std::string msg =
+      ErrorOf<dataset::FormatError>([&] { dataset::ReadManifest(tmp / "nowhere"); });
   EXPECT_THAT(msg, HasSubstr((tmp / "nowhere").string()));
 }
 
@@ -316,8 +321,10 @@ TEST(UnitsJson, Values) {
 
 TEST(Phases, RoundTrip) {
   rfutest::TempDir tmp;
-  const std::vector<dataset::Phase> phases = {
-      {"still", 0.0, 1.5}, {"rotate_z", 1.5, 10.0 / 3.0}, {"instant", 4.0, 4.0}, {"tap", 0.1, 0.30000000000000004}};
+  const std::vector<dataset::Phase> phases = {{"still", 0.0, 1.5},
+                                              {"rotate_z", 1.5, 10.0 / 3.0},
+                                              {"instant", 4.0, 4.0},
+                                              {"tap", 0.1, 0.30000000000000004}};
   dataset::WritePhases(tmp / "phases.csv", phases);
   EXPECT_EQ(Listing(tmp.path()), std::vector<std::string>{"phases.csv"});
   const std::vector<dataset::Phase> back = dataset::ReadPhases(tmp / "phases.csv");
@@ -327,7 +334,8 @@ TEST(Phases, RoundTrip) {
     EXPECT_EQ(back[i].t_start_s, phases[i].t_start_s) << phases[i].label;
     EXPECT_EQ(back[i].t_end_s, phases[i].t_end_s) << phases[i].label;
   }
-  EXPECT_EQ(ReadFile(tmp / "phases.csv").substr(0, 39), "phase,t_start_s,t_end_s\nstill,0,1.5\nrot");
+  EXPECT_EQ(ReadFile(tmp / "phases.csv").substr(0, 39),
+            "phase,t_start_s,t_end_s\nstill,0,1.5\nrot");
 }
 
 TEST(Phases, EmptyListRoundTrips) {
@@ -376,8 +384,8 @@ TEST(PhasesError, BadHeaderAndCells) {
   EXPECT_THAT(msg, HasSubstr((tmp / "absent.csv").string()));
 }
 
-// What WritePhases writes, ReadPhases reads back: a label the format cannot hold must be refused when
-// writing, not produce a file the reader rejects (or misreads).
+// What WritePhases writes, ReadPhases reads back: a label the format cannot hold must be refused
+// when writing, not produce a file the reader rejects (or misreads).
 TEST(Phases, LabelWithCommaOrLineBreakIsRefused) {
   rfutest::TempDir tmp;
   const fs::path p = tmp / "phases.csv";
@@ -460,7 +468,8 @@ TEST(StagedDir, ExistingFinalWithoutOverwriteThrows) {
   const fs::path final_dir = tmp / "out";
   fs::create_directories(final_dir);
   WriteFile(final_dir / "keep.txt", "old");
-  const std::string msg = ErrorOf<dataset::IoError>([&] { dataset::StagedDir s(final_dir, false); });
+  const std::string msg =
+      ErrorOf<dataset::IoError>([&] { dataset::StagedDir s(final_dir, false); });
   EXPECT_THAT(msg, HasSubstr(final_dir.string()));
   EXPECT_THAT(msg, HasSubstr("--overwrite"));
   EXPECT_EQ(ReadFile(final_dir / "keep.txt"), "old");
@@ -512,8 +521,8 @@ TEST(StagedDir, LeftoverPartialIsCleared) {
   EXPECT_TRUE(Listing(tmp / "out").empty());
 }
 
-// One writer per output (dataset/output_lock.h). flock(2) locks belong to open files, so a second lock in
-// this same process conflicts exactly as another process's would.
+// One writer per output (dataset/output_lock.h). flock(2) locks belong to open files, so a second
+// lock in this same process conflicts exactly as another process's would.
 TEST(OutputLock, SecondWriterIsRefusedNamingTheOutputTheLockAndTheHolder) {
   rfutest::TempDir tmp;
   const fs::path out = tmp / "out";
@@ -521,10 +530,12 @@ TEST(OutputLock, SecondWriterIsRefusedNamingTheOutputTheLockAndTheHolder) {
     const dataset::OutputLock first(out);
     EXPECT_EQ(first.path(), tmp / "out.lock");
     EXPECT_EQ(ReadFile(tmp / "out.lock"), fmt::format("{}\n", static_cast<long>(::getpid())));
-    const std::string msg = ErrorOf<dataset::IoError>([&] { dataset::OutputLock second(out / ""); });
-    EXPECT_THAT(msg, ::testing::HasSubstr(out.string() + ": another rfulab process (pid " +
-                                          std::to_string(::getpid()) + ") is writing this output (lock " +
-                                          (tmp / "out.lock").string() + ")"));
+    const std::string msg =
+        ErrorOf<dataset::IoError>([&] { dataset::OutputLock second(out / ""); });
+    EXPECT_THAT(
+        msg, ::testing::HasSubstr(out.string() + ": another rfulab process (pid " +
+                                  std::to_string(::getpid()) + ") is writing this output (lock " +
+                                  (tmp / "out.lock").string() + ")"));
     // A StagedDir for the same output is refused before it touches the holder's staging directory.
     fs::create_directories(tmp / "out.partial");
     WriteFile(tmp / "out.partial" / "work.csv", "t_s\n0\n");
@@ -566,7 +577,8 @@ TEST(WriteTextFile, CannotCreateIsIoError) {
   EXPECT_TRUE(Listing(tmp.path()).empty());
 }
 
-// When the final rename fails (here: the target is a non-empty directory) the temporary is removed too.
+// When the final rename fails (here: the target is a non-empty directory) the temporary is removed
+// too.
 TEST(WriteTextFile, FailedRenameLeavesNoTemporary) {
   rfutest::TempDir tmp;
   fs::create_directories(tmp / "target" / "inside");
@@ -588,9 +600,11 @@ TEST(WriteJsonFile, TwoSpaceIndentAndNewline) {
 // Robustness (docs/robustness.md): what the bad-input catalogue and the fuzzers found
 
 TEST(ReadManifestError, NumberBeyondTheRangeOfADouble) {
-  // nlohmann::json reports it as out_of_range, not parse_error: it used to escape as an internal error.
+  // nlohmann::json reports it as out_of_range, not parse_error: it used to escape as an internal
+  // error.
   DatasetDir d;
-  WriteFile(d.manifest(), MinimalManifest().dump().replace(MinimalManifest().dump().find("2.5"), 3, "1e400"));
+  WriteFile(d.manifest(),
+            MinimalManifest().dump().replace(MinimalManifest().dump().find("2.5"), 3, "1e400"));
   const std::string msg = d.Error();
   EXPECT_THAT(msg, HasSubstr("malformed JSON"));
   EXPECT_THAT(msg, HasSubstr("1e400"));
@@ -619,7 +633,8 @@ TEST(ReadManifestError, ArraysAndObjectsAreNotPrintedInMessages) {
   EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'format': value [...] (an array of 3)"));
   j = MinimalManifest();
   j["format_version"] = {{"major", 1}};
-  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'format_version': value {...} (an object of 1 fields)"));
+  EXPECT_THAT(d.ManifestError(j),
+              HasSubstr("field 'format_version': value {...} (an object of 1 fields)"));
   j = MinimalManifest();
   j["format"] = std::string(1000, 'f');
   EXPECT_LT(d.ManifestError(j).size(), 400u);
@@ -639,7 +654,8 @@ TEST(ReadManifestError, ImuNamesArePlainUniqueFileNames) {
   }
   j = MinimalManifest();
   j["imus"].push_back({{"name", "imu_outer"}});
-  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'imus[1].name': value \"imu_outer\" appears twice"));
+  EXPECT_THAT(d.ManifestError(j),
+              HasSubstr("field 'imus[1].name': value \"imu_outer\" appears twice"));
   j = MinimalManifest();
   j["imus"][0] = "imu_outer";
   EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'imus[0].name': missing"));
@@ -650,7 +666,8 @@ TEST(ReadManifestError, TrialIdsWithControlCharacters) {
   json j = MinimalManifest();
   j["trials"][0]["id"] = std::string("trial\0_001", 10);
   const std::string msg = d.ManifestError(j);
-  EXPECT_THAT(msg, HasSubstr("field 'trials[0].id': value \"trial\\x00_001\" is not a plain folder name"));
+  EXPECT_THAT(
+      msg, HasSubstr("field 'trials[0].id': value \"trial\\x00_001\" is not a plain folder name"));
   j["trials"][0] = "trial_001";
   EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'trials[0].id'"));
 }
@@ -660,12 +677,15 @@ TEST(ReadManifestError, SampleCountAndPeriodMustBePositive) {
   json j = MinimalManifest();
   for (const json& bad : {json(0), json(-3), json(2.5), json("2")}) {
     j["trials"][0]["imu_samples"] = bad;
-    EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'trials[0].imu_samples': value " + bad.dump())) << bad;
+    EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'trials[0].imu_samples': value " + bad.dump()))
+        << bad;
   }
   j = MinimalManifest();
   for (const json& bad : {json(0), json(-0.01), json("0.005"), json(nullptr)}) {
     j["trials"][0]["imu_sample_period_s"] = bad;
-    EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'trials[0].imu_sample_period_s': value " + bad.dump())) << bad;
+    EXPECT_THAT(d.ManifestError(j),
+                HasSubstr("field 'trials[0].imu_sample_period_s': value " + bad.dump()))
+        << bad;
   }
   j = MinimalManifest();
   j["trials"][0]["imu_samples"] = 2;
@@ -682,7 +702,8 @@ TEST(ReadManifestError, AStagingDirectoryIsNeverADataset) {
   const fs::path staging = tmp / "ds.partial";
   fs::create_directories(staging / "trials" / "trial_001");
   WriteFile(staging / "trials" / "trial_001" / "imu_outer.csv", kImuCsv);
-  WriteFile(staging / "manifest.json", MinimalManifest().dump());  // complete, but never moved into place
+  WriteFile(staging / "manifest.json",
+            MinimalManifest().dump());  // complete, but never moved into place
   for (const fs::path& p : {staging, staging / ""}) {
     const std::string msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadManifest(p); });
     EXPECT_THAT(msg, HasSubstr("staging directory")) << p;
@@ -700,14 +721,16 @@ std::string TrialError(const std::string& imu_csv) {
   d.WriteManifest(j);
   WriteFile(d.dir() / "trials" / "trial_001" / "imu_outer.csv", imu_csv);
   const auto m = dataset::ReadManifest(d.dir());
-  const std::string msg = ErrorOf<dataset::FormatError>([&] { dataset::ReadTrial(m, m.trials[0]); });
+  const std::string msg =
+      ErrorOf<dataset::FormatError>([&] { dataset::ReadTrial(m, m.trials[0]); });
   EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
   EXPECT_THAT(msg, HasSubstr("imu_outer.csv"));
   return msg;
 }
 
 constexpr const char* kImuHeader =
-    "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT\n";
+    "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,"
+    "mag_z_uT\n";
 constexpr const char* kImuCells = ",0.1,0.2,0.3,0,0,9.81,20,0,-40\n";
 
 std::string ImuRows(const std::vector<double>& t) {
@@ -743,36 +766,46 @@ TEST(ReadTrial, StepsUpToOneAndAHalfPeriodsAreNoGap) {
 }
 
 TEST(ReadManifestError, OptionalBlocksThatReadersRelyOn) {
-  // rfulab estimate read these unchecked: a quaternion given as a string or a pair naming an IMU that is not
-  // listed ended as a json type_error or std::map::at (exit status 1).
+  // rfulab estimate read these unchecked: a quaternion given as a string or a pair naming an IMU
+  // that is not listed ended as a json type_error or std::map::at (exit status 1).
   DatasetDir d;
-  const json gimbal = {{"joint", "j2"}, {"proximal_imu", "imu_outer"}, {"distal_imu", "imu_outer"},
-                       {"q_S3S2_null", {0.5, -0.5, -0.5, -0.5}}, {"j2_S3", {0, 1, 0}}};
+  const json gimbal = {{"joint", "j2"},
+                       {"proximal_imu", "imu_outer"},
+                       {"distal_imu", "imu_outer"},
+                       {"q_S3S2_null", {0.5, -0.5, -0.5, -0.5}},
+                       {"j2_S3", {0, 1, 0}}};
   json j = MinimalManifest();
   j["gimbal"] = gimbal;
   d.WriteManifest(j);
   EXPECT_NO_THROW(dataset::ReadManifest(d.dir()));
   j["gimbal"]["q_S3S2_null"] = "x";
-  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'gimbal.q_S3S2_null': value \"x\" is not a list of 4 numbers"));
+  EXPECT_THAT(d.ManifestError(j),
+              HasSubstr("field 'gimbal.q_S3S2_null': value \"x\" is not a list of 4 numbers"));
   j["gimbal"] = gimbal;
   j["gimbal"]["j2_S3"] = {0, nullptr, 0};
-  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'gimbal.j2_S3[1]': value null is not a finite number"));
+  EXPECT_THAT(d.ManifestError(j),
+              HasSubstr("field 'gimbal.j2_S3[1]': value null is not a finite number"));
   j["gimbal"] = gimbal;
   j["gimbal"]["distal_imu"] = "imu3";
-  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'gimbal.distal_imu': value \"imu3\" is not one of the manifest's imus"));
+  EXPECT_THAT(
+      d.ManifestError(j),
+      HasSubstr("field 'gimbal.distal_imu': value \"imu3\" is not one of the manifest's imus"));
   j["gimbal"] = gimbal;
   j["gimbal"].erase("joint");
   EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'gimbal.joint': missing"));
   j = MinimalManifest();
   j["pairs"] = json::array({{{"joint", "knee"}, {"proximal", "imu_outer"}, {"distal", "shank"}}});
-  EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'pairs[0].distal': value \"shank\" is not one of the manifest's imus"));
+  EXPECT_THAT(
+      d.ManifestError(j),
+      HasSubstr("field 'pairs[0].distal': value \"shank\" is not one of the manifest's imus"));
   j["pairs"] = json::array();
   EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'pairs': must be a non-empty array"));
   j = MinimalManifest();
   j["imus"][0]["lateral_hint_S"] = {1, 2};
   EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'imus[0].lateral_hint_S'"));
   j = MinimalManifest();
-  j["subjects"] = json::array({{{"id", "s01"}, {"mountings", {{"imu_outer", {{"q_SB", {1, 0, 0}}}}}}}});
+  j["subjects"] =
+      json::array({{{"id", "s01"}, {"mountings", {{"imu_outer", {{"q_SB", {1, 0, 0}}}}}}}});
   EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'subjects[0].mountings.imu_outer.q_SB'"));
   j = MinimalManifest();
   j["trials"][0]["subject"] = 1;

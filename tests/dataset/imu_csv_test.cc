@@ -1,12 +1,13 @@
-// Tests of dataset/imu_csv.h: BROAD-style files are read as they are, values land in the right vector
-// components, round trips are exact, and bad IMU files get one-line errors naming file, line, column, value.
+// Tests of dataset/imu_csv.h: BROAD-style files are read as they are, values land in the right
+// vector components, round trips are exact, and bad IMU files get one-line errors naming file,
+// line, column, value.
 
 #include "dataset/imu_csv.h"
 
 #include <bit>
 #include <cmath>
-#include <cstdlib>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -15,21 +16,22 @@
 #include <string>
 #include <vector>
 
-#include "test_util.h"
 #include "dataset/test_format_error.h"
+#include "test_util.h"
 
 namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
+using rfutest::FormatErrorOf;
 using rfutest::Listing;
 using rfutest::ReadFile;
 using rfutest::WriteFile;
-using rfutest::FormatErrorOf;
 
 constexpr const char* kBroadHeader =
-    "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT,"
+    "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,"
+    "mag_z_uT,"
     "ref_qw,ref_qx,ref_qy,ref_qz,movement";
 
 std::string ImuReadError(const fs::path& p, const std::string& content) {
@@ -42,14 +44,16 @@ std::string ImuReadError(const fs::path& p, const std::string& content) {
 std::uint64_t Bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
 // A BROAD-like recording: row i has t = i * 0.0035 written as BROAD writes it, distinct values per
-// component (gyr 0.1i+{1,2,3}e-3 ..., acc, mag), the reference quaternion lost (nan) in rows 2 and 3.
+// component (gyr 0.1i+{1,2,3}e-3 ..., acc, mag), the reference quaternion lost (nan) in rows 2
+// and 3.
 struct BroadRow {
   const char* t;
   double t_value;
 };
 const std::vector<BroadRow>& BroadTimes() {
-  static const std::vector<BroadRow> rows = {
-      {"0", 0.0}, {"0.0035", 0.0035}, {"0.007", 0.007}, {"0.0105", 0.0105}, {"0.014", 0.014}, {"0.0175", 0.0175}};
+  static const std::vector<BroadRow> rows = {{"0", 0.0},       {"0.0035", 0.0035},
+                                             {"0.007", 0.007}, {"0.0105", 0.0105},
+                                             {"0.014", 0.014}, {"0.0175", 0.0175}};
   return rows;
 }
 
@@ -59,8 +63,8 @@ std::string BroadCsv() {
   const auto& rows = BroadTimes();
   for (std::size_t i = 0; i < rows.size(); ++i) {
     s << rows[i].t << ',' << "-0.00" << i + 1 << ",0.02" << i << ",0.3" << i  // gyr x, y, z
-      << ",-0.236187" << i << ",-0.3631649,9.91931" << i                    // acc x, y, z
-      << ",0.222606" << i << ",15.82182,-38.3378" << i;                     // mag x, y, z
+      << ",-0.236187" << i << ",-0.3631649,9.91931" << i                      // acc x, y, z
+      << ",0.222606" << i << ",15.82182,-38.3378" << i;                       // mag x, y, z
     if (i == 2 || i == 3) {
       s << ",nan,nan,nan,nan";
     } else {
@@ -102,7 +106,8 @@ TEST(ReadImuCsv, BroadLayoutWithExtraColumns) {
     extra_names.push_back(name);
     EXPECT_EQ(values.size(), n) << name;
   }
-  EXPECT_THAT(extra_names, ::testing::UnorderedElementsAre("ref_qw", "ref_qx", "ref_qy", "ref_qz", "movement"));
+  EXPECT_THAT(extra_names,
+              ::testing::UnorderedElementsAre("ref_qw", "ref_qx", "ref_qy", "ref_qz", "movement"));
   for (const char* q : {"ref_qw", "ref_qx", "ref_qy", "ref_qz"}) {
     const auto& v = rec.extra.at(q);
     for (std::size_t i = 0; i < n; ++i) {
@@ -130,8 +135,9 @@ TEST(ReadImuCsv, BroadLayoutWithCrlfAndBom) {
   EXPECT_DOUBLE_EQ(rec.imu.mag_uT[5].z(), -38.33785);
 }
 
-// A real BROAD recording (converted to CSV, docs/filters.md) where the environment names a folder of them:
-// RFULAB_BROAD_DIR. The project ships none (BROAD is CC BY 4.0 but not ours to redistribute in the tests).
+// A real BROAD recording (converted to CSV, docs/filters.md) where the environment names a folder
+// of them: RFULAB_BROAD_DIR. The project ships none (BROAD is CC BY 4.0 but not ours to
+// redistribute in the tests).
 TEST(ReadImuCsv, RealBroadFileIfPresent) {
   const char* env = std::getenv("RFULAB_BROAD_DIR");
   if (env == nullptr || *env == '\0') GTEST_SKIP() << "RFULAB_BROAD_DIR not set";
@@ -153,7 +159,8 @@ rfu::ImuSeries AwkwardSeries() {
   rfu::ImuSeries s;
   const double d = std::numeric_limits<double>::denorm_min();
   const double big = std::numeric_limits<double>::max();
-  const std::vector<double> vals = {0.1, 1.0 / 3.0, 1e-300, -2.5e17, big, d, -d, 9.81, -38.33789, 1e-7};
+  const std::vector<double> vals = {0.1, 1.0 / 3.0, 1e-300, -2.5e17,   big,
+                                    d,   -d,        9.81,   -38.33789, 1e-7};
   for (std::size_t i = 0; i < 7; ++i) {
     s.t_s.push_back(0.0035 * static_cast<double>(i) + 12.5);
     auto v = [&](std::size_t k) { return vals[(i + k) % vals.size()]; };
@@ -191,7 +198,8 @@ TEST(WriteImuCsv, HeaderAndComponentOrder) {
   s.mag_uT = {rfu::Vec3(7, 8, 9), rfu::Vec3(10, 20, 30)};
   dataset::WriteImuCsv(tmp / "imu.csv", s);
   EXPECT_EQ(ReadFile(tmp / "imu.csv"),
-            "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_y_uT,mag_z_uT\n"
+            "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,mag_x_uT,mag_"
+            "y_uT,mag_z_uT\n"
             "0,1,2,3,4,5,6,7,8,9\n"
             "0.0035,-1,-2,-3,0.1,0.2,0.3,10,20,30\n");
   // Same series, same bytes.
@@ -202,7 +210,8 @@ TEST(WriteImuCsv, HeaderAndComponentOrder) {
 TEST(ReadImuCsv, ColumnsInAnyOrder) {
   rfutest::TempDir tmp;
   WriteFile(tmp / "shuffled.csv",
-            "mag_z_uT,mag_y_uT,mag_x_uT,acc_z_m_s2,acc_y_m_s2,acc_x_m_s2,gyr_z_rad_s,gyr_y_rad_s,gyr_x_rad_s,t_s\n"
+            "mag_z_uT,mag_y_uT,mag_x_uT,acc_z_m_s2,acc_y_m_s2,acc_x_m_s2,gyr_z_rad_s,gyr_y_rad_s,"
+            "gyr_x_rad_s,t_s\n"
             "9,8,7,6,5,4,3,2,1,0.5\n");
   const dataset::ImuRecording rec = dataset::ReadImuCsv(tmp / "shuffled.csv");
   ASSERT_EQ(rec.imu.size(), 1u);
@@ -264,9 +273,10 @@ TEST(ReadImuCsvError, WrongGyroUnit) {
 TEST(ReadImuCsvError, MissingMagnetometerColumn) {
   rfutest::TempDir tmp;
   const fs::path p = tmp / "nomag.csv";
-  const std::string msg = ImuReadError(p,
-                                       "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,"
-                                       "mag_x_uT,mag_y_uT\n0,1,2,3,4,5,6,7,8\n");
+  const std::string msg =
+      ImuReadError(p,
+                   "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,"
+                   "mag_x_uT,mag_y_uT\n0,1,2,3,4,5,6,7,8\n");
   EXPECT_THAT(msg, HasSubstr(p.string() + ":1:"));
   EXPECT_THAT(msg, HasSubstr("'mag_z_uT'"));
 }
@@ -299,18 +309,22 @@ TEST(ReadImuCsvError, NonNumericExtraColumn) {
 // Column names
 
 TEST(ImuColumns, QuatAndVecColumns) {
-  EXPECT_THAT(dataset::QuatColumns("q_WS"), ElementsAre("q_WS_qw", "q_WS_qx", "q_WS_qy", "q_WS_qz"));
+  EXPECT_THAT(dataset::QuatColumns("q_WS"),
+              ElementsAre("q_WS_qw", "q_WS_qx", "q_WS_qy", "q_WS_qz"));
   EXPECT_THAT(dataset::QuatColumns("ref"), ElementsAre("ref_qw", "ref_qx", "ref_qy", "ref_qz"));
-  EXPECT_THAT(dataset::VecColumns("gyr", "rad_s"), ElementsAre("gyr_x_rad_s", "gyr_y_rad_s", "gyr_z_rad_s"));
-  EXPECT_THAT(dataset::VecColumns("acc", "m_s2"), ElementsAre("acc_x_m_s2", "acc_y_m_s2", "acc_z_m_s2"));
+  EXPECT_THAT(dataset::VecColumns("gyr", "rad_s"),
+              ElementsAre("gyr_x_rad_s", "gyr_y_rad_s", "gyr_z_rad_s"));
+  EXPECT_THAT(dataset::VecColumns("acc", "m_s2"),
+              ElementsAre("acc_x_m_s2", "acc_y_m_s2", "acc_z_m_s2"));
   EXPECT_THAT(dataset::VecColumns("mag", "uT"), ElementsAre("mag_x_uT", "mag_y_uT", "mag_z_uT"));
-  EXPECT_THAT(dataset::VecColumns("p_WS_W", "m"), ElementsAre("p_WS_W_x_m", "p_WS_W_y_m", "p_WS_W_z_m"));
+  EXPECT_THAT(dataset::VecColumns("p_WS_W", "m"),
+              ElementsAre("p_WS_W_x_m", "p_WS_W_y_m", "p_WS_W_z_m"));
 }
 
 TEST(ImuColumns, TheTenConventionColumns) {
   std::vector<std::string> cols(dataset::kImuColumns.begin(), dataset::kImuColumns.end());
-  EXPECT_THAT(cols, ElementsAre("t_s", "gyr_x_rad_s", "gyr_y_rad_s", "gyr_z_rad_s", "acc_x_m_s2", "acc_y_m_s2",
-                                "acc_z_m_s2", "mag_x_uT", "mag_y_uT", "mag_z_uT"));
+  EXPECT_THAT(cols, ElementsAre("t_s", "gyr_x_rad_s", "gyr_y_rad_s", "gyr_z_rad_s", "acc_x_m_s2",
+                                "acc_y_m_s2", "acc_z_m_s2", "mag_x_uT", "mag_y_uT", "mag_z_uT"));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// Tests of dataset/interrupt.h: SIGINT and SIGTERM remove the staging directories of live StagedDirs and end
-// the process by the same signal; a committed directory stays. Each case runs in a child process (death test).
+// Tests of dataset/interrupt.h: SIGINT and SIGTERM remove the staging directories of live
+// StagedDirs and end the process by the same signal; a committed directory stays. Each case runs in
+// a child process (death test).
 
 #include "dataset/interrupt.h"
 

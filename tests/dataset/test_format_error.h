@@ -1,11 +1,11 @@
 #pragma once
-// The message of the dataset::FormatError a callable throws; a test failure if it throws nothing or something
-// else.
+// The message of the dataset::FormatError a callable throws; a test failure if it throws nothing or
+// something else.
+
+#include <gtest/gtest.h>
 
 #include <functional>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "dataset/error.h"
 

@@ -1,10 +1,11 @@
-// Noise statistics of the simulated IMU recover the configured continuous-time parameters: Allan deviation
-// gives the white-noise density and the rate random walk; the autocorrelation of the Gauss-Markov bias
-// gives its correlation time.
+// Noise statistics of the simulated IMU recover the configured continuous-time parameters: Allan
+// deviation gives the white-noise density and the rate random walk; the autocorrelation of the
+// Gauss-Markov bias gives its correlation time.
+
+#include "eval/allan.h"
 
 #include <cmath>
 
-#include "eval/allan.h"
 #include "simgen/imu_error_model.h"
 #include "test_util.h"
 
@@ -13,8 +14,8 @@ namespace {
 using simgen::ImuErrorModel;
 using simgen::ImuErrorParams;
 
-std::vector<double> StaticGyroX(const ImuErrorParams& p, double dt, std::size_t n, std::uint64_t seed,
-                                std::vector<double>* bias = nullptr) {
+std::vector<double> StaticGyroX(const ImuErrorParams& p, double dt, std::size_t n,
+                                std::uint64_t seed, std::vector<double>* bias = nullptr) {
   ImuErrorModel m(p, dt, seed);
   std::vector<double> out;
   out.reserve(n);
@@ -39,20 +40,24 @@ TEST(Allan, ExactOnAKnownSequence) {
 
 TEST(Allan, RecoversWhiteNoiseDensityAndRateRandomWalk) {
   ImuErrorParams p;
-  p.gyr.noise_density = rfu::DegToRad(0.01);              // 0.01 dps/sqrt(Hz)
-  p.gyr.bias_random_walk = rfu::DegToRad(0.003);          // 0.003 dps/sqrt(s): crossover at sqrt(3) N/K = 6 s
+  p.gyr.noise_density = rfu::DegToRad(0.01);  // 0.01 dps/sqrt(Hz)
+  p.gyr.bias_random_walk =
+      rfu::DegToRad(0.003);  // 0.003 dps/sqrt(s): crossover at sqrt(3) N/K = 6 s
   const double dt = 0.01;
-  const std::size_t n = 2'000'000;                        // 20000 s at 100 Hz
+  const std::size_t n = 2'000'000;  // 20000 s at 100 Hz
   const auto x = StaticGyroX(p, dt, n, 3);
   const auto points = eval::AllanDeviation(x, dt, eval::LogTaus(0.05, 1000, 5));
-  // At tau = 0.1 s white noise dominates: sigma = N / sqrt(tau) (the RW adds K^2 tau / 3 = 1e-4 of it).
+  // At tau = 0.1 s white noise dominates: sigma = N / sqrt(tau) (the RW adds K^2 tau / 3 = 1e-4 of
+  // it).
   const auto at = eval::AllanDeviation(x, dt, {0.1});
   ASSERT_EQ(at.size(), 1u);
-  // Statistical tolerance: ~200000 independent clusters -> 0.2 % (1 sigma); 3 % covers it with margin.
+  // Statistical tolerance: ~200000 independent clusters -> 0.2 % (1 sigma); 3 % covers it with
+  // margin.
   EXPECT_NEAR(at[0].adev * std::sqrt(0.1), p.gyr.noise_density, 0.03 * p.gyr.noise_density);
   const auto fit = eval::FitWhiteAndRandomWalk(points);
   EXPECT_NEAR(fit.white_density, p.gyr.noise_density, 0.03 * p.gyr.noise_density);
-  // K comes from the long taus (hundreds of independent clusters at 30-100 s, tens at 1000 s): 15 %.
+  // K comes from the long taus (hundreds of independent clusters at 30-100 s, tens at 1000 s): 15
+  // %.
   EXPECT_NEAR(fit.random_walk, p.gyr.bias_random_walk, 0.15 * p.gyr.bias_random_walk);
 }
 
@@ -69,12 +74,15 @@ TEST(Allan, GaussMarkovCorrelationTimeFromTheAutocorrelation) {
   std::size_t lag = 0;
   while (lag < acf.size() && acf[lag] > std::exp(-1.0)) ++lag;
   const double tau_est = static_cast<double>(lag) * dt;
-  // The ACF estimate at lag tau_c from 4000 correlation times has SD ~ 0.015 -> ~4 % in tau; 12 % bound.
+  // The ACF estimate at lag tau_c from 4000 correlation times has SD ~ 0.015 -> ~4 % in tau; 12 %
+  // bound.
   EXPECT_NEAR(tau_est, 5.0, 0.6);
-  // The process is stationary with the configured SD (relative SE ~ sqrt(tau_c / T) = 1.6 %; 6 % bound).
+  // The process is stationary with the configured SD (relative SE ~ sqrt(tau_c / T) = 1.6 %; 6 %
+  // bound).
   double s2 = 0;
   for (const double b : bias) s2 += b * b;
-  EXPECT_NEAR(std::sqrt(s2 / static_cast<double>(n)), p.gyr.bias_instability, 0.06 * p.gyr.bias_instability);
+  EXPECT_NEAR(std::sqrt(s2 / static_cast<double>(n)), p.gyr.bias_instability,
+              0.06 * p.gyr.bias_instability);
 }
 
 }  // namespace

@@ -1,14 +1,16 @@
-// The estimation pipeline over simulated datasets: all eight methods on a walking and a gimbal dataset; with
-// the truth pseudo-filter and no correction the joint angles are the simulated ones up to the alignment error.
+// The estimation pipeline over simulated datasets: all eight methods on a walking and a gimbal
+// dataset; with the truth pseudo-filter and no correction the joint angles are the simulated ones
+// up to the alignment error.
+
+#include "eval/estimate.h"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 
-#include <fmt/format.h>
-
 #include "dataset/dataset.h"
-#include "eval/estimate.h"
 #include "simgen/generate.h"
 #include "simgen/scenario.h"
 #include "test_util.h"
@@ -17,8 +19,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-double RmseInWalking(const dataset::TrialData& truth, const dataset::Table& est, const std::string& col) {
-  const auto& walk = *std::find_if(truth.phases.begin(), truth.phases.end(), [](const auto& p) { return p.label == "walking"; });
+double RmseInWalking(const dataset::TrialData& truth, const dataset::Table& est,
+                     const std::string& col) {
+  const auto& walk = *std::find_if(truth.phases.begin(), truth.phases.end(),
+                                   [](const auto& p) { return p.label == "walking"; });
   double s = 0;
   int n = 0;
   for (std::size_t i = 0; i < est.rows(); ++i) {
@@ -33,8 +37,9 @@ double RmseInWalking(const dataset::TrialData& truth, const dataset::Table& est,
 
 TEST(Estimate, WalkingDatasetEveryMethodEveryPairAndExactAnglesFromTheTruth) {
   rfutest::TempDir dir;
-  std::ofstream(dir / "w.yaml") << "kind: walking\nseed: 3\nsubjects: 1\ntrials: 1\nduration_s: 15\n"
-                                   "walking: {static_s: 3, functional_s: 8, hip_abduction_s: 6}\n";
+  std::ofstream(dir / "w.yaml")
+      << "kind: walking\nseed: 3\nsubjects: 1\ntrials: 1\nduration_s: 15\n"
+         "walking: {static_s: 3, functional_s: 8, hip_abduction_s: 6}\n";
   simgen::GenerateDataset(simgen::LoadScenario(dir / "w.yaml"), dir / "d");
   eval::EstimateOptions o;
   o.filter.name = "truth";
@@ -44,19 +49,22 @@ TEST(Estimate, WalkingDatasetEveryMethodEveryPairAndExactAnglesFromTheTruth) {
   const fs::path t = dir / "e" / m.trials[0].id;
   for (const char* joint : {"hip", "knee", "ankle"}) {
     for (const auto& method : rfu::RfuMethodNames()) {
-      ASSERT_TRUE(fs::exists(t / (std::string(joint) + "_" + method + ".csv"))) << joint << " " << method;
+      ASSERT_TRUE(fs::exists(t / (std::string(joint) + "_" + method + ".csv")))
+          << joint << " " << method;
     }
   }
-  // E1 = E2 = W: "none" is the ideal correction, so the angles differ from the truth only through the
-  // estimated alignments (thigh, shank, foot within ~1 deg of their true mountings).
+  // E1 = E2 = W: "none" is the ideal correction, so the angles differ from the truth only through
+  // the estimated alignments (thigh, shank, foot within ~1 deg of their true mountings).
   for (const char* joint : {"knee", "ankle"}) {
     const auto est = dataset::ReadTable(t / (std::string(joint) + "_none.csv"));
     for (const char* axis : {"flexion", "adduction", "rotation"}) {
-      EXPECT_LT(RmseInWalking(trial, est, fmt::format("{}_{}_deg", joint, axis)), 2.0) << joint << " " << axis;
+      EXPECT_LT(RmseInWalking(trial, est, fmt::format("{}_{}_deg", joint, axis)), 2.0)
+          << joint << " " << axis;
     }
   }
-  // static: the knee and ankle segments rotate together in the hip ab/adduction with the knee locked, and the
-  // truth frames agree, so the correction is ~identity and the angles as good as with none.
+  // static: the knee and ankle segments rotate together in the hip ab/adduction with the knee
+  // locked, and the truth frames agree, so the correction is ~identity and the angles as good as
+  // with none.
   const auto knee_static = dataset::ReadTable(t / "knee_static.csv");
   EXPECT_LT(RmseInWalking(trial, knee_static, "knee_flexion_deg"), 2.0);
   // The summary reports the alignment errors against the true mountings and each method's status.
@@ -89,13 +97,15 @@ TEST(Estimate, TheSameBytesForAnyNumberOfJobs) {
 
 TEST(Estimate, GimbalDatasetGivesCorrectionsForTheJ2PairWithStatuses) {
   rfutest::TempDir dir;
-  std::ofstream(dir / "g.yaml") << "seed: 2\ntrials: 1\nduration_s: 20\nanalysis: {subset_s: 10}\n"
-                                   "motion:\n  j2: {rest_start_s: 1, active_min_s: 4, active_max_s: 6}\n";
+  std::ofstream(dir / "g.yaml")
+      << "seed: 2\ntrials: 1\nduration_s: 20\nanalysis: {subset_s: 10}\n"
+         "motion:\n  j2: {rest_start_s: 1, active_min_s: 4, active_max_s: 6}\n";
   simgen::GenerateDataset(simgen::LoadScenario(dir / "g.yaml"), dir / "d");
   eval::EstimateOptions o;
   eval::RunEstimate(dir / "d", dir / "e", o);
   const fs::path t = dir / "e" / "trial01";
-  for (const auto& method : rfu::RfuMethodNames()) EXPECT_TRUE(fs::exists(t / ("j2_" + method + ".csv"))) << method;
+  for (const auto& method : rfu::RfuMethodNames())
+    EXPECT_TRUE(fs::exists(t / ("j2_" + method + ".csv"))) << method;
   std::ifstream in(t / "summary.json");
   const auto summary = nlohmann::json::parse(in);
   // No calibration movement on the gimbal: static and linear say so.

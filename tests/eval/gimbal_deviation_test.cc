@@ -1,8 +1,9 @@
 // The gimbal deviation analysis on planted orientations whose deviations are known exactly.
 
+#include "eval/gimbal_deviation.h"
+
 #include <cmath>
 
-#include "eval/gimbal_deviation.h"
 #include "eval/orientation.h"
 #include "rfu/euler.h"
 #include "test_util.h"
@@ -29,7 +30,8 @@ rfu::Mat3 PaperR(double theta) {
   return R;
 }
 
-// Exact orientations of a gimbal pose: IMU3 arbitrary, IMU2 from Eq. 3-4: R_S3S2(theta) = R(theta) T.
+// Exact orientations of a gimbal pose: IMU3 arbitrary, IMU2 from Eq. 3-4: R_S3S2(theta) = R(theta)
+// T.
 void Pose(const Quat& q_WS3, double theta, Quat* q_WS2) {
   rfu::Mat3 T;
   T << 0, 1, 0, 0, 0, 1, 1, 0, 0;
@@ -45,7 +47,8 @@ TEST(GimbalDeviation, PerfectEstimatesGiveZeroDeviation) {
   for (int i = 0; i < 200; ++i) {
     t.push_back(0.01 * i);
     theta.push_back(std::sin(0.1 * i));
-    Quat a = rfu::QuatFromCardanXYZ(0.3 * std::sin(0.05 * i), 0.4 * std::cos(0.07 * i), 2.0 * std::sin(0.02 * i));
+    Quat a = rfu::QuatFromCardanXYZ(0.3 * std::sin(0.05 * i), 0.4 * std::cos(0.07 * i),
+                                    2.0 * std::sin(0.02 * i));
     Quat b;
     Pose(a, theta.back(), &b);
     q3.push_back(a);
@@ -59,7 +62,8 @@ TEST(GimbalDeviation, PerfectEstimatesGiveZeroDeviation) {
 }
 
 TEST(GimbalDeviation, APlantedHeadingOffsetOfE2ShowsAsGammaAndAsTheRotationAngle) {
-  // IMU3 level with its axes on W's (q_WS3 = identity), so a heading error of E2 is purely a Z rotation.
+  // IMU3 level with its axes on W's (q_WS3 = identity), so a heading error of E2 is purely a Z
+  // rotation.
   const double offset = rfu::DegToRad(5.0);
   const Quat q_E2W = rfu::QuatFromAxisAngle(Vec3::UnitZ(), offset);
   std::vector<double> t = {0, 1, 2}, theta = {0.0, 0.3, -0.6};
@@ -103,10 +107,12 @@ TEST(GimbalDeviation, SubsetRmsesAndRangesOfAPiecewiseConstantSeries) {
   ASSERT_EQ(r.subset_rmse_rad[0].size(), 3u);
   EXPECT_DOUBLE_EQ(r.subset_rmse_rad[1][0], 1.0);
   EXPECT_DOUBLE_EQ(r.subset_rmse_rad[1][1], 2.0);
-  EXPECT_DOUBLE_EQ(r.subset_rmse_rad[1][2], 3.0);  // the sample at t = 120 belongs to the last subset
+  EXPECT_DOUBLE_EQ(r.subset_rmse_rad[1][2],
+                   3.0);  // the sample at t = 120 belongs to the last subset
   EXPECT_DOUBLE_EQ(r.range_rad[2], 5.0);
   EXPECT_DOUBLE_EQ(r.angle_max_rad, 3.0);
-  // Three trials with the same pattern plus small trial-to-trial spread: subsets differ significantly.
+  // Three trials with the same pattern plus small trial-to-trial spread: subsets differ
+  // significantly.
   std::vector<eval::TrialDeviation> trials;
   for (int k = 0; k < 3; ++k) {
     auto tr = r;

@@ -1,10 +1,12 @@
-// The gimbal study end to end on a small simulated dataset: the pipeline adds no error of its own (truth
-// pseudo-filter), and a real filter on noisy, biased sensors shows deviations that vary over time.
+// The gimbal study end to end on a small simulated dataset: the pipeline adds no error of its own
+// (truth pseudo-filter), and a real filter on noisy, biased sensors shows deviations that vary over
+// time.
+
+#include "eval/gimbal_study.h"
 
 #include <fstream>
 
 #include "dataset/dataset.h"
-#include "eval/gimbal_study.h"
 #include "simgen/gimbal.h"
 #include "simgen/scenario.h"
 #include "test_util.h"
@@ -18,8 +20,10 @@ class GimbalStudy : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new rfutest::TempDir;
     std::ofstream(*dir_ / "s.yaml")
-        << "name: study_test\nseed: 5\ntrials: 3\nduration_s: 30\nimu: {preset: mpu9250, clock_ppm_sigma: 0}\n"
-           "analysis: {subset_s: 10}\nmotion:\n  j1: {rest_start_s: 2, active_min_s: 4, active_max_s: 8}\n"
+        << "name: study_test\nseed: 5\ntrials: 3\nduration_s: 30\nimu: {preset: mpu9250, "
+           "clock_ppm_sigma: 0}\n"
+           "analysis: {subset_s: 10}\nmotion:\n  j1: {rest_start_s: 2, active_min_s: 4, "
+           "active_max_s: 8}\n"
            "  j2: {rest_start_s: 2, active_min_s: 4, active_max_s: 8}\n"
            "  j3: {rest_start_s: 2, active_min_s: 4, active_max_s: 8}\n";
     simgen::GenerateGimbalDataset(simgen::LoadScenario(*dir_ / "s.yaml"), *dir_ / "data");
@@ -38,8 +42,9 @@ TEST_F(GimbalStudy, TruthPseudoFilterGivesDeviationsBelowFiveHundredthsOfADegree
   o.make_figures = false;
   const auto study = eval::RunGimbalStudy(*dir_ / "data", out, o);
   ASSERT_EQ(study.trials.size(), 3u);
-  // The only error left is the 14-bit encoder's quantisation (+-0.011 deg) in theta. (The scenario turns the
-  // clock error off: a drifting IMU clock is a real timing error between IMU and encoder, not the pipeline's.)
+  // The only error left is the 14-bit encoder's quantisation (+-0.011 deg) in theta. (The scenario
+  // turns the clock error off: a drifting IMU clock is a real timing error between IMU and encoder,
+  // not the pipeline's.)
   constexpr double kPipelineTolDeg = 0.05;
   dataset::TableRules all_trials;  // t_s restarts with every trial
   all_trials.time_column = "";
@@ -64,7 +69,8 @@ TEST_F(GimbalStudy, ComplementaryFilterOnNoisyBiasedSensorsGivesTimeVaryingDevia
   for (const auto& t : study.trials) {
     for (std::size_t a = 0; a < 3; ++a) {
       max_range = std::max(max_range, rfu::RadToDeg(t.range_rad[a]));
-      const auto [mn, mx] = std::minmax_element(t.subset_rmse_rad[a].begin(), t.subset_rmse_rad[a].end());
+      const auto [mn, mx] =
+          std::minmax_element(t.subset_rmse_rad[a].begin(), t.subset_rmse_rad[a].end());
       max_ratio = std::max(max_ratio, *mx / *mn);
     }
   }
@@ -105,14 +111,15 @@ TEST_F(GimbalStudy, TheTruthFilterOnARecordingWithoutTruthIsAnError) {
 
 namespace {
 
-// The realism calibration of issue "virtual IMUs" (docs/calibration.md): the shipped paper scenario with the
-// trigno_avanti preset gives deviation ranges within a factor of 1.5 of the paper's (2.071, 6.836, 7.082 deg)
-// and subset RMSEs that differ significantly on at least one axis. This is the acceptance criterion itself,
-// so its tolerance is the criterion's; a change of the error model or the filter that breaks it must
-// recalibrate and update docs/calibration.md.
+// The realism calibration of issue "virtual IMUs" (docs/calibration.md): the shipped paper scenario
+// with the trigno_avanti preset gives deviation ranges within a factor of 1.5 of the paper's
+// (2.071, 6.836, 7.082 deg) and subset RMSEs that differ significantly on at least one axis. This
+// is the acceptance criterion itself, so its tolerance is the criterion's; a change of the error
+// model or the filter that breaks it must recalibrate and update docs/calibration.md.
 TEST(GimbalStudyCalibration, PaperScenarioMatchesThePapersDeviationSizes) {
   rfutest::TempDir dir;
-  const auto sc = simgen::LoadScenario(fs::path(RFULAB_SOURCE_DIR) / "simgen/scenarios/paper_gimbal.yaml");
+  const auto sc =
+      simgen::LoadScenario(fs::path(RFULAB_SOURCE_DIR) / "simgen/scenarios/paper_gimbal.yaml");
   simgen::GenerateGimbalDataset(sc, dir / "data");
   fs::create_directories(dir / "r");
   eval::GimbalStudyOptions o;

@@ -1,17 +1,19 @@
-// Scoring against exact truth: planted estimates whose errors are known by construction (constant joint-angle
-// offsets, a correction a fixed angle from the ideal), Markley's mean and the dispersion in closed form.
+// Scoring against exact truth: planted estimates whose errors are known by construction (constant
+// joint-angle offsets, a correction a fixed angle from the ideal), Markley's mean and the
+// dispersion in closed form.
+
+#include "eval/score.h"
+
+#include <fmt/format.h>
 
 #include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "dataset/dataset.h"
 #include "eval/estimate.h"
-#include "eval/score.h"
 #include "eval/tidy_csv.h"
 #include "eval/walking_report.h"
 #include "rfu/rfu_methods.h"
@@ -53,21 +55,24 @@ TEST(Dispersion, ClosedFormForPairsOfTrialsAtPlusMinusDelta) {
   EXPECT_NEAR(d.deg, std::sqrt(4.0 * 4.0 / 3.0), 1e-9);
   EXPECT_EQ(d.corrections, 4);
   // One correction (S*T - 1 = 0) or none: no figure, a status instead of NaN.
-  for (const auto& few : {std::vector<std::vector<Quat>>{{Quat::Identity()}}, std::vector<std::vector<Quat>>{{}}}) {
+  for (const auto& few :
+       {std::vector<std::vector<Quat>>{{Quat::Identity()}}, std::vector<std::vector<Quat>>{{}}}) {
     const eval::Dispersion none = eval::DispersionOf(few);
     EXPECT_EQ(none.status, eval::DispersionStatus::kFewerThanTwoCorrections);
     EXPECT_FALSE(std::isnan(none.deg));
   }
 }
 
-// Writes estimates for `methods` with the truth joint angles plus per-subject offsets and a correction that is
-// the ideal one turned by `corr_deg` about E1's z.
+// Writes estimates for `methods` with the truth joint angles plus per-subject offsets and a
+// correction that is the ideal one turned by `corr_deg` about E1's z.
 struct Planted {
-  std::map<std::string, double> offset_deg;  // by subject: added to flexion; adduction gets -offset/2
+  std::map<std::string, double>
+      offset_deg;  // by subject: added to flexion; adduction gets -offset/2
   double corr_deg = 3.0;
 };
 
-void PlantEstimates(const fs::path& data, const fs::path& est, const std::vector<std::string>& methods,
+void PlantEstimates(const fs::path& data, const fs::path& est,
+                    const std::vector<std::string>& methods,
                     const std::map<std::string, Planted>& plant) {
   const dataset::Manifest m = dataset::ReadManifest(data);
   nlohmann::json trials = nlohmann::json::array();
@@ -80,12 +85,14 @@ void PlantEstimates(const fs::path& data, const fs::path& est, const std::vector
     const fs::path dir = est / info.id;
     fs::create_directories(dir);
     const auto& t = td.angles.Col("t_s");
-    // Orientation estimates: the truth turned by a per-IMU heading (so the ideal correction is not identity).
+    // Orientation estimates: the truth turned by a per-IMU heading (so the ideal correction is not
+    // identity).
     std::map<std::string, std::vector<Quat>> q_ES, q_WS;
     double h = 0.1;
     for (const auto& imu : m.imus) {
       q_WS[imu] = eval::QuatSeries(td.truth.at(imu), "q_WS");
-      dataset::CsvWriter w(dir / ("orientation_" + imu + ".csv"), {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
+      dataset::CsvWriter w(dir / ("orientation_" + imu + ".csv"),
+                           {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
       const Quat q_EW = rfu::QuatFromAxisAngle(Vec3::UnitZ(), h);
       h += 0.2;
       for (std::size_t i = 0; i < t.size(); ++i) {
@@ -100,15 +107,18 @@ void PlantEstimates(const fs::path& data, const fs::path& est, const std::vector
       for (const auto& method : methods) {
         const Planted& pl = plant.at(method);
         const double off = pl.offset_deg.at(subject);
-        dataset::CsvWriter w(dir / (joint + "_" + method + ".csv"),
-                             {"t_s", "q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz", joint + "_flexion_deg",
-                              joint + "_adduction_deg", joint + "_rotation_deg"});
+        dataset::CsvWriter w(
+            dir / (joint + "_" + method + ".csv"),
+            {"t_s", "q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz", joint + "_flexion_deg",
+             joint + "_adduction_deg", joint + "_rotation_deg"});
         const Quat turn = rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(pl.corr_deg));
         for (std::size_t i = 0; i < t.size(); ++i) {
-          const Quat ideal = rfu::IdealCorrection(q_ES[prox][i], q_WS[prox][i], q_WS[dist][i], q_ES[dist][i]);
+          const Quat ideal =
+              rfu::IdealCorrection(q_ES[prox][i], q_WS[prox][i], q_WS[dist][i], q_ES[dist][i]);
           const auto c = rfu::QuatToWxyz(turn * ideal);
           w.Row({t[i], c[0], c[1], c[2], c[3], td.angles.Col(joint + "_flexion_deg")[i] + off,
-                 td.angles.Col(joint + "_adduction_deg")[i] - off / 2, td.angles.Col(joint + "_rotation_deg")[i]});
+                 td.angles.Col(joint + "_adduction_deg")[i] - off / 2,
+                 td.angles.Col(joint + "_rotation_deg")[i]});
         }
         w.Close();
       }
@@ -126,8 +136,9 @@ class ScoreTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new rfutest::TempDir;
-    std::ofstream(*dir_ / "w.yaml") << "kind: walking\nseed: 9\nsubjects: 2\ntrials: 2\nduration_s: 4\n"
-                                       "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
+    std::ofstream(*dir_ / "w.yaml")
+        << "kind: walking\nseed: 9\nsubjects: 2\ntrials: 2\nduration_s: 4\n"
+           "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
     simgen::GenerateDataset(simgen::LoadScenario(*dir_ / "w.yaml"), *dir_ / "d");
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -148,7 +159,8 @@ TEST_F(ScoreTest, PlantedOffsetsGiveExactRmseTableAnovaAndCorrectionError) {
   for (const auto& row : r.rmse) {
     const double off = plant.at(row.method).offset_deg.at(row.subject);
     const double want = row.axis == "flexion" ? off : row.axis == "adduction" ? off / 2 : 0.0;
-    EXPECT_NEAR(row.rmse_deg, want, 1e-9) << row.trial << " " << row.joint << " " << row.axis << " " << row.method;
+    EXPECT_NEAR(row.rmse_deg, want, 1e-9)
+        << row.trial << " " << row.joint << " " << row.axis << " " << row.method;
   }
   for (const auto& c : r.correction_error) {
     const double want = plant.at(c.method).corr_deg;
@@ -158,7 +170,8 @@ TEST_F(ScoreTest, PlantedOffsetsGiveExactRmseTableAnovaAndCorrectionError) {
   // Table 1: mean and SD over the two subjects' means.
   for (const auto& cell : r.table1) {
     if (cell.axis != "flexion") continue;
-    const double a = plant.at(cell.method).offset_deg.at("s01"), b = plant.at(cell.method).offset_deg.at("s02");
+    const double a = plant.at(cell.method).offset_deg.at("s01"),
+                 b = plant.at(cell.method).offset_deg.at("s02");
     EXPECT_NEAR(cell.mean_deg, (a + b) / 2, 1e-9);
     EXPECT_NEAR(cell.sd_deg, std::abs(a - b) / std::sqrt(2.0), 1e-9);
     EXPECT_EQ(cell.subjects, 2);
@@ -174,19 +187,21 @@ TEST_F(ScoreTest, PlantedOffsetsGiveExactRmseTableAnovaAndCorrectionError) {
     EXPECT_EQ(a.anova.df_within, 2);
     ASSERT_EQ(a.posthoc.size(), 1u);
   }
-  // Dispersion: each trial's correction is the ideal one turned by a constant: the dispersion is the ideal's.
+  // Dispersion: each trial's correction is the ideal one turned by a constant: the dispersion is
+  // the ideal's.
   std::map<std::string, double> disp;
   for (const auto& d : r.dispersion) {
     if (d.pair == "all") disp[d.method] = d.dispersion.deg;
   }
   EXPECT_NEAR(disp.at("static"), disp.at("ideal"), 1e-6);
   // The files.
-  for (const char* f : {"rmse.csv", "table1.csv", "table1.md", "anova.csv", "posthoc.csv", "dispersion.csv",
-                        "dispersion_pair.csv", "correction_error.csv"}) {
+  for (const char* f : {"rmse.csv", "table1.csv", "table1.md", "anova.csv", "posthoc.csv",
+                        "dispersion.csv", "dispersion_pair.csv", "correction_error.csv"}) {
     EXPECT_TRUE(fs::exists(*dir_ / "s1" / f)) << f;
   }
   const eval::TidyCsv rmse = eval::ReadTidyCsv(*dir_ / "s1" / "rmse.csv");
-  EXPECT_EQ(rmse.columns(), (std::vector<std::string>{"subject", "trial", "joint", "axis", "method", "rmse_deg"}));
+  EXPECT_EQ(rmse.columns(),
+            (std::vector<std::string>{"subject", "trial", "joint", "axis", "method", "rmse_deg"}));
   EXPECT_EQ(rmse.rows(), r.rmse.size());
   EXPECT_EQ(eval::ReadTidyCsv(*dir_ / "s1" / "dispersion.csv").columns(),
             (std::vector<std::string>{"method", "dispersion_deg", "corrections", "status"}));
@@ -197,7 +212,8 @@ TEST_F(ScoreTest, PlantedOffsetsGiveExactRmseTableAnovaAndCorrectionError) {
   eval::ScoreOptions one;
   one.jobs = 1;
   eval::RunScore(*dir_ / "d", est, *dir_ / "s1j1", false, one);
-  for (const char* f : {"rmse.csv", "table1.csv", "anova.csv", "dispersion.csv", "correction_error.csv"}) {
+  for (const char* f :
+       {"rmse.csv", "table1.csv", "anova.csv", "dispersion.csv", "correction_error.csv"}) {
     EXPECT_EQ(rfutest::ReadFile(*dir_ / "s1" / f), rfutest::ReadFile(*dir_ / "s1j1" / f)) << f;
   }
 }
@@ -243,8 +259,9 @@ TEST_F(ScoreTest, AlignmentSummaryReadsSummaryJsonAndRefusesBadFieldsByName) {
       dataset::WriteJsonFile(est / t.id / "summary.json", summary);
     }
   };
-  write_all({{"alignments", {{"thigh", {{"method", "functional, gravity"}, {"error_deg", 1.25}}},
-                             {"shank", {{"method", "none"}}}}}});
+  write_all({{"alignments",
+              {{"thigh", {{"method", "functional, gravity"}, {"error_deg", 1.25}}},
+               {"shank", {{"method", "none"}}}}}});
   const fs::path out = *dir_ / "align_out";
   fs::create_directories(out);
   eval::WriteAlignmentSummary(*dir_ / "d", est, out);
@@ -252,11 +269,14 @@ TEST_F(ScoreTest, AlignmentSummaryReadsSummaryJsonAndRefusesBadFieldsByName) {
   EXPECT_THAT(csv, ::testing::HasSubstr("s01,s01_t1,thigh,functional; gravity,1.25\n"));
   EXPECT_THAT(csv, ::testing::Not(::testing::HasSubstr("shank")));  // no error_deg: not listed
   const std::vector<std::pair<nlohmann::json, std::string>> bad = {
-      {nlohmann::json::array({1}), "field '(top level)': value [...] (an array of 1): expected an object"},
+      {nlohmann::json::array({1}),
+       "field '(top level)': value [...] (an array of 1): expected an object"},
       {{{"alignments", 3}}, "field 'alignments': value 3"},
       {{{"alignments", {{"thigh", "x"}}}}, "field 'alignments.thigh': value \"x\""},
-      {{{"alignments", {{"thigh", {{"error_deg", "1"}}}}}}, "field 'alignments.thigh.error_deg': value \"1\": expected a number"},
-      {{{"alignments", {{"thigh", {{"error_deg", 1.0}, {"method", 2}}}}}}, "field 'alignments.thigh.method': value 2"},
+      {{{"alignments", {{"thigh", {{"error_deg", "1"}}}}}},
+       "field 'alignments.thigh.error_deg': value \"1\": expected a number"},
+      {{{"alignments", {{"thigh", {{"error_deg", 1.0}, {"method", 2}}}}}},
+       "field 'alignments.thigh.method': value 2"},
   };
   for (const auto& [summary, want] : bad) {
     write_all(summary);
@@ -270,8 +290,9 @@ TEST_F(ScoreTest, AlignmentSummaryReadsSummaryJsonAndRefusesBadFieldsByName) {
 }
 
 TEST_F(ScoreTest, RealEstimatesOfTheTruthFilterHaveNoCorrectionErrorWithoutCorrection) {
-  // Estimated by the pipeline with the truth pseudo-filter: E = W for every IMU, the ideal correction is the
-  // identity, so `none` is exactly right and every other method's error is its own.
+  // Estimated by the pipeline with the truth pseudo-filter: E = W for every IMU, the ideal
+  // correction is the identity, so `none` is exactly right and every other method's error is its
+  // own.
   eval::EstimateOptions o;
   o.filter.name = "truth";
   o.methods = {"none", "gravity"};
@@ -279,18 +300,21 @@ TEST_F(ScoreTest, RealEstimatesOfTheTruthFilterHaveNoCorrectionErrorWithoutCorre
   eval::RunEstimate(*dir_ / "d", est, o);
   const eval::ScoreResult r = eval::ScoreEstimates(*dir_ / "d", est);
   for (const auto& c : r.correction_error) {
-    if (c.method == "none") EXPECT_LT(c.rmse_deg, 1e-5) << c.trial << " " << c.pair;
-    else EXPECT_GT(c.rmse_deg, 0.0);
+    if (c.method == "none")
+      EXPECT_LT(c.rmse_deg, 1e-5) << c.trial << " " << c.pair;
+    else
+      EXPECT_GT(c.rmse_deg, 0.0);
   }
 }
 
-// One subject with one trial: the ANOVA has no within-group freedom (n = k) and a per-joint dispersion has one
-// correction (S*T - 1 = 0). No file may hold "nan": the cells are empty and a status says why
-// (docs/cli.md "Undefined figures", docs/evaluation.md).
+// One subject with one trial: the ANOVA has no within-group freedom (n = k) and a per-joint
+// dispersion has one correction (S*T - 1 = 0). No file may hold "nan": the cells are empty and a
+// status says why (docs/cli.md "Undefined figures", docs/evaluation.md).
 TEST(ScoreUndefined, OneSubjectOneTrialGivesStatusesNotNan) {
   rfutest::TempDir dir;
-  std::ofstream(dir / "w.yaml") << "kind: walking\nseed: 2\nsubjects: 1\ntrials: 1\nduration_s: 3\n"
-                                  "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
+  std::ofstream(dir / "w.yaml")
+      << "kind: walking\nseed: 2\nsubjects: 1\ntrials: 1\nduration_s: 3\n"
+         "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
   simgen::GenerateDataset(simgen::LoadScenario(dir / "w.yaml"), dir / "d");
   std::map<std::string, Planted> plant;
   plant["none"] = {{{"s01", 1.0}}, 1.0};
@@ -300,14 +324,15 @@ TEST(ScoreUndefined, OneSubjectOneTrialGivesStatusesNotNan) {
   ASSERT_FALSE(r.anova.empty());
   for (const auto& a : r.anova) EXPECT_EQ(a.anova.status, eval::AnovaStatus::kNoWithinGroupFreedom);
   for (const auto& d : r.dispersion) {
-    // Per joint one correction: undefined. Pooled over the three joints: three corrections, each its own
-    // subject mean, so chi = 0 (defined, and documented as saying nothing).
+    // Per joint one correction: undefined. Pooled over the three joints: three corrections, each
+    // its own subject mean, so chi = 0 (defined, and documented as saying nothing).
     if (d.pair == "all") {
       EXPECT_EQ(d.dispersion.status, eval::DispersionStatus::kOk) << d.method;
       EXPECT_EQ(d.dispersion.corrections, 3);
       EXPECT_NEAR(d.dispersion.deg, 0.0, 1e-6);
     } else {
-      EXPECT_EQ(d.dispersion.status, eval::DispersionStatus::kFewerThanTwoCorrections) << d.pair << d.method;
+      EXPECT_EQ(d.dispersion.status, eval::DispersionStatus::kFewerThanTwoCorrections)
+          << d.pair << d.method;
     }
   }
   for (const auto& e : fs::recursive_directory_iterator(dir / "s")) {
@@ -315,9 +340,12 @@ TEST(ScoreUndefined, OneSubjectOneTrialGivesStatusesNotNan) {
     // "nan" as a word, any case (not inside a longer word).
     std::string text = rfutest::ReadFile(e.path());
     for (auto& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; };
+    const auto word = [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+    };
     for (auto at = text.find("nan"); at != std::string::npos; at = text.find("nan", at + 1)) {
-      const bool alone = (at == 0 || !word(text[at - 1])) && (at + 3 == text.size() || !word(text[at + 3]));
+      const bool alone =
+          (at == 0 || !word(text[at - 1])) && (at + 3 == text.size() || !word(text[at + 3]));
       EXPECT_FALSE(alone) << e.path() << " at byte " << at;
     }
   }

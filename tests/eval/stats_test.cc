@@ -1,8 +1,9 @@
 // Statistics against closed forms: F(2, d2) and t(2) have elementary survival functions.
 
+#include "eval/stats.h"
+
 #include <cmath>
 
-#include "eval/stats.h"
 #include "test_util.h"
 
 namespace {
@@ -32,10 +33,12 @@ TEST(Stats, AnovaOfIdenticalGroupsIsNotSignificantAndDegenerateCasesAreFlagged) 
   EXPECT_EQ(same.f, 0.0);
   EXPECT_NEAR(same.p, 1.0, 1e-12);
   using eval::AnovaStatus;
-  EXPECT_EQ(eval::OneWayAnova({{1, 2, 3}}).status, AnovaStatus::kFewerThanTwoGroups);        // one group
-  EXPECT_EQ(eval::OneWayAnova({{1, 2}, {}}).status, AnovaStatus::kFewerThanTwoGroups);       // one non-empty
-  EXPECT_EQ(eval::OneWayAnova({{1}, {2}}).status, AnovaStatus::kNoWithinGroupFreedom);       // n = k
-  EXPECT_EQ(eval::OneWayAnova({{1, 1}, {2, 2}}).status, AnovaStatus::kZeroWithinVariance);   // F unbounded
+  EXPECT_EQ(eval::OneWayAnova({{1, 2, 3}}).status, AnovaStatus::kFewerThanTwoGroups);  // one group
+  EXPECT_EQ(eval::OneWayAnova({{1, 2}, {}}).status,
+            AnovaStatus::kFewerThanTwoGroups);  // one non-empty
+  EXPECT_EQ(eval::OneWayAnova({{1}, {2}}).status, AnovaStatus::kNoWithinGroupFreedom);  // n = k
+  EXPECT_EQ(eval::OneWayAnova({{1, 1}, {2, 2}}).status,
+            AnovaStatus::kZeroWithinVariance);  // F unbounded
   EXPECT_FALSE(eval::OneWayAnova({{1, 1}, {2, 2}}).defined());
   EXPECT_STREQ(eval::ToString(AnovaStatus::kNoWithinGroupFreedom), "no_within_group_freedom");
 }

@@ -1,10 +1,12 @@
-// Functional-calibration alignment recovers a planted mounting; joint angles from estimates reproduce the
-// simulation's exact angles when the estimates, mountings and correction are the truth.
+// Functional-calibration alignment recovers a planted mounting; joint angles from estimates
+// reproduce the simulation's exact angles when the estimates, mountings and correction are the
+// truth.
+
+#include "rfu/alignment.h"
 
 #include <fstream>
 
 #include "dataset/dataset.h"
-#include "rfu/alignment.h"
 #include "simgen/generate.h"
 #include "simgen/scenario.h"
 #include "test_util.h"
@@ -19,8 +21,9 @@ TEST(AlignSegment, RecoversAPlantedMountingFromStaticAndFlexionData) {
   for (int k = 0; k < 20; ++k) {
     const Quat q_SB = rfutest::RandomQuat(rng);
     std::vector<Vec3> acc, gyr;
-    for (int i = 0; i < 200; ++i) acc.push_back(q_SB * Vec3(0, 9.81, 0));                      // upright: B's Y is up
-    for (int i = 0; i < 400; ++i) gyr.push_back(q_SB * Vec3(0, 0, 2.0 * std::sin(0.05 * i)));  // flexion about B's Z
+    for (int i = 0; i < 200; ++i) acc.push_back(q_SB * Vec3(0, 9.81, 0));  // upright: B's Y is up
+    for (int i = 0; i < 400; ++i)
+      gyr.push_back(q_SB * Vec3(0, 0, 2.0 * std::sin(0.05 * i)));  // flexion about B's Z
     const auto r = rfu::AlignSegment(acc, gyr, q_SB * Vec3::UnitZ());
     ASSERT_EQ(r.status, rfu::AlignmentStatus::kOk);
     EXPECT_TRUE(rfutest::SameRotation(r.q_SB, q_SB, 1e-9));
@@ -31,7 +34,8 @@ TEST(AlignSegment, RecoversAPlantedMountingFromStaticAndFlexionData) {
 
 TEST(AlignSegment, TheHintFixesTheSignOfZAndDegenerateInputGivesAStatus) {
   std::vector<Vec3> acc(10, Vec3(0, 9.81, 0)), gyr(10, Vec3(0, 0, 1));
-  EXPECT_TRUE(rfutest::SameRotation(rfu::AlignSegment(acc, gyr, Vec3(0, 0, 1)).q_SB, Quat::Identity(), 1e-12));
+  EXPECT_TRUE(rfutest::SameRotation(rfu::AlignSegment(acc, gyr, Vec3(0, 0, 1)).q_SB,
+                                    Quat::Identity(), 1e-12));
   // With the opposite hint the segment's Z is -z_S: a rotation by pi about y.
   EXPECT_TRUE(rfutest::SameRotation(rfu::AlignSegment(acc, gyr, Vec3(0, 0, -1)).q_SB,
                                     rfu::QuatFromAxisAngle(Vec3::UnitY(), M_PI), 1e-12));
@@ -42,13 +46,14 @@ TEST(AlignSegment, TheHintFixesTheSignOfZAndDegenerateInputGivesAStatus) {
             rfu::AlignmentStatus::kDegenerate);
 }
 
-// Simulated walking, true orientations (E = W for both IMUs), true mountings, identity correction: the joint
-// angles computed through the whole chain equal the simulation's exact angles. Then the alignment estimated
-// from the protocol's calibration phases is compared with the true mounting.
+// Simulated walking, true orientations (E = W for both IMUs), true mountings, identity correction:
+// the joint angles computed through the whole chain equal the simulation's exact angles. Then the
+// alignment estimated from the protocol's calibration phases is compared with the true mounting.
 TEST(JointAnglesFromEstimates, TruthInputsReproduceTheSimulatedAnglesAndAlignmentIsClose) {
   rfutest::TempDir dir;
-  std::ofstream(dir / "w.yaml") << "kind: walking\nseed: 6\nsubjects: 1\ntrials: 1\nduration_s: 10\n"
-                                   "imu: {preset: ideal}\nwalking: {static_s: 2, functional_s: 8, hip_abduction_s: 3}\n";
+  std::ofstream(dir / "w.yaml")
+      << "kind: walking\nseed: 6\nsubjects: 1\ntrials: 1\nduration_s: 10\n"
+         "imu: {preset: ideal}\nwalking: {static_s: 2, functional_s: 8, hip_abduction_s: 3}\n";
   simgen::GenerateDataset(simgen::LoadScenario(dir / "w.yaml"), dir / "d");
   const auto m = dataset::ReadManifest(dir / "d");
   const auto trial = dataset::ReadTrial(m, m.trials[0]);
@@ -58,7 +63,8 @@ TEST(JointAnglesFromEstimates, TruthInputsReproduceTheSimulatedAnglesAndAlignmen
   };
   auto q_WS = [&](const std::string& imu, std::size_t i) {
     const auto& t = trial.truth.at(imu);
-    return rfu::QuatFromWxyz(t.Col("q_WS_qw")[i], t.Col("q_WS_qx")[i], t.Col("q_WS_qy")[i], t.Col("q_WS_qz")[i]);
+    return rfu::QuatFromWxyz(t.Col("q_WS_qw")[i], t.Col("q_WS_qx")[i], t.Col("q_WS_qy")[i],
+                             t.Col("q_WS_qz")[i]);
   };
   const struct {
     rfu::Joint joint;
@@ -68,15 +74,19 @@ TEST(JointAnglesFromEstimates, TruthInputsReproduceTheSimulatedAnglesAndAlignmen
                {rfu::Joint::kAnkle, "shank", "foot", "ankle"}};
   for (std::size_t i = 0; i < trial.angles.rows(); i += 7) {
     for (const auto& p : pairs) {
-      const auto a = rfu::JointAnglesFromEstimates(p.joint, q_WS(p.prox, i), q_SB(p.prox), Quat::Identity(),
-                                                   q_WS(p.dist, i), q_SB(p.dist));
+      const auto a = rfu::JointAnglesFromEstimates(p.joint, q_WS(p.prox, i), q_SB(p.prox),
+                                                   Quat::Identity(), q_WS(p.dist, i), q_SB(p.dist));
       const std::string j = p.name;
-      ASSERT_NEAR(rfu::RadToDeg(a.flexion_rad), trial.angles.Col(j + "_flexion_deg")[i], 1e-6) << j << " " << i;
-      ASSERT_NEAR(rfu::RadToDeg(a.adduction_rad), trial.angles.Col(j + "_adduction_deg")[i], 1e-6) << j;
-      ASSERT_NEAR(rfu::RadToDeg(a.rotation_rad), trial.angles.Col(j + "_rotation_deg")[i], 1e-6) << j;
+      ASSERT_NEAR(rfu::RadToDeg(a.flexion_rad), trial.angles.Col(j + "_flexion_deg")[i], 1e-6)
+          << j << " " << i;
+      ASSERT_NEAR(rfu::RadToDeg(a.adduction_rad), trial.angles.Col(j + "_adduction_deg")[i], 1e-6)
+          << j;
+      ASSERT_NEAR(rfu::RadToDeg(a.rotation_rad), trial.angles.Col(j + "_rotation_deg")[i], 1e-6)
+          << j;
     }
   }
-  // Alignment from the calibration phases: static_pre for Y, functional_pre for Z (hint: the true Z).
+  // Alignment from the calibration phases: static_pre for Y, functional_pre for Z (hint: the true
+  // Z).
   const auto& st = trial.phases[0];
   const auto& fn = trial.phases[1];
   for (const char* imu : {"thigh", "shank", "foot"}) {
@@ -88,9 +98,10 @@ TEST(JointAnglesFromEstimates, TruthInputsReproduceTheSimulatedAnglesAndAlignmen
     }
     const auto r = rfu::AlignSegment(acc, gyr, q_SB(imu) * Vec3::UnitZ());
     ASSERT_EQ(r.status, rfu::AlignmentStatus::kOk) << imu;
-    // In the functional movement hip, knee and ankle flex about parallel Z axes (ab/adduction and rotation stay
-    // 0), so every segment turns about its own Z and the static posture has Y exactly up: the alignment is
-    // exact but for the filter-free numerics of averaging; 0.5 deg leaves room for the ramps' transients.
+    // In the functional movement hip, knee and ankle flex about parallel Z axes (ab/adduction and
+    // rotation stay 0), so every segment turns about its own Z and the static posture has Y exactly
+    // up: the alignment is exact but for the filter-free numerics of averaging; 0.5 deg leaves room
+    // for the ramps' transients.
     EXPECT_LT(rfu::RadToDeg(rfu::AngleBetween(r.q_SB, q_SB(imu))), 0.5) << imu;
   }
 }

@@ -1,9 +1,10 @@
 // Tests of TriadInit, the complementary filter and the filter factory (rfu/filter.h,
 // rfu/complementary_filter.h).
 //
-// Ideal sensor data follow docs/conventions.md: at rest acc = q_WS* (0, 0, g), mag = q_WS* m_W with the default
-// field m_W = 50 (0, cos 60, -sin 60) uT. That field has no East component, so the filter's frame E
-// (x East, y magnetic North, z Up) coincides with W and every estimate can be compared with q_WS directly.
+// Ideal sensor data follow docs/conventions.md: at rest acc = q_WS* (0, 0, g), mag = q_WS* m_W with
+// the default field m_W = 50 (0, cos 60, -sin 60) uT. That field has no East component, so the
+// filter's frame E (x East, y magnetic North, z Up) coincides with W and every estimate can be
+// compared with q_WS directly.
 
 #include "rfu/complementary_filter.h"
 
@@ -34,14 +35,15 @@ using rfu::Vec3;
 using rfutest::SameRotation;
 using rfutest::VecNear;
 
-// TRIAD from exact vectors: a few cross products, normalisations and a matrix-to-quaternion conversion,
-// each a few ulps; 1e-12 rad is ~1e4 ulps and still 1e9 times below a one-degree mistake.
+// TRIAD from exact vectors: a few cross products, normalisations and a matrix-to-quaternion
+// conversion, each a few ulps; 1e-12 rad is ~1e4 ulps and still 1e9 times below a one-degree
+// mistake.
 constexpr double kTriadTol = 1e-12;
 // Perfect data for 20 s at 100 Hz: the strapdown step is exact for a constant body rate and the
 // corrections see zero error, so only rounding accumulates (~2000 steps x ~1e-16 rad).
 constexpr double kPerfectDataTol = 1e-9;
-// The documented corrections shrink an error by exactly exp(-dt/tau) per sample; the measured decay may
-// differ from the closed form only by rounding (2000 steps x ~1e-16).
+// The documented corrections shrink an error by exactly exp(-dt/tau) per sample; the measured decay
+// may differ from the closed form only by rounding (2000 steps x ~1e-16).
 constexpr double kDecayTol = 1e-9;
 // An angle that must stay untouched (only rotations about other axes are applied): rounding only.
 constexpr double kUntouchedTol = 1e-12;
@@ -75,7 +77,8 @@ Vec3 ErrorRotationVector(const Quat& q_ES, const Quat& q_WS) {
 
 // A sensor orientation that is tilted and yawed, so that no axis is special.
 Quat StaticPose() {
-  return rfu::QuatFromAxisAngle(Vec3(0.3, -0.4, 0.2), rfu::DegToRad(35.0)) * Rz(rfu::DegToRad(-70.0));
+  return rfu::QuatFromAxisAngle(Vec3(0.3, -0.4, 0.2), rfu::DegToRad(35.0)) *
+         Rz(rfu::DegToRad(-70.0));
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -96,8 +99,10 @@ TEST(TriadInit, IdealSamplesGiveTrueOrientation) {
 TEST(TriadInit, TextbookPoses) {
   // Level, x East: identity.
   EXPECT_TRUE(SameRotation(rfu::TriadInit(kUpForce, EarthField()), Quat::Identity(), kTriadTol));
-  // Level, sensor x pointing North (yawed +90 deg): the field (North, down) reads along +x_S and -z_S.
-  const Vec3 mag_S = 50.0 * Vec3(std::cos(rfu::DegToRad(60.0)), 0.0, -std::sin(rfu::DegToRad(60.0)));
+  // Level, sensor x pointing North (yawed +90 deg): the field (North, down) reads along +x_S and
+  // -z_S.
+  const Vec3 mag_S =
+      50.0 * Vec3(std::cos(rfu::DegToRad(60.0)), 0.0, -std::sin(rfu::DegToRad(60.0)));
   EXPECT_TRUE(SameRotation(rfu::TriadInit(kUpForce, mag_S), Rz(kPi / 2.0), kTriadTol));
   // Upside down (rotated 180 deg about x_W): the accelerometer reads -g on z.
   const Quat flipped = Rx(kPi);
@@ -105,9 +110,11 @@ TEST(TriadInit, TextbookPoses) {
 }
 
 TEST(TriadInit, UsesDirectionsOnly) {
-  // Scaled acc (a moving sensor's norm differs from g) and a weaker field give the same orientation.
+  // Scaled acc (a moving sensor's norm differs from g) and a weaker field give the same
+  // orientation.
   const Quat q_WS = StaticPose();
-  EXPECT_TRUE(SameRotation(rfu::TriadInit(1.7 * IdealAcc(q_WS), 0.4 * IdealMag(q_WS)), q_WS, kTriadTol));
+  EXPECT_TRUE(
+      SameRotation(rfu::TriadInit(1.7 * IdealAcc(q_WS), 0.4 * IdealMag(q_WS)), q_WS, kTriadTol));
 }
 
 TEST(TriadInit, ZeroAccGivesNoGravityIdentity) {
@@ -121,7 +128,8 @@ TEST(TriadInit, ZeroAccGivesNoGravityIdentity) {
 TEST(TriadInit, FieldParallelToGravityGivesNoHeadingButCorrectGravity) {
   const Quat q_WS = StaticPose();
   const Vec3 acc = IdealAcc(q_WS);
-  for (const Vec3& mag : {Vec3(30.0 * acc.normalized()), Vec3(-45.0 * acc.normalized()), Vec3(Vec3::Zero())}) {
+  for (const Vec3& mag :
+       {Vec3(30.0 * acc.normalized()), Vec3(-45.0 * acc.normalized()), Vec3(Vec3::Zero())}) {
     TriadStatus st = TriadStatus::kOk;
     const Quat q = rfu::TriadInit(acc, mag, &st);
     EXPECT_EQ(st, TriadStatus::kNoHeading) << mag.transpose();
@@ -149,8 +157,8 @@ TEST(ComplementaryFilter, FirstSampleInitialisesByTriad) {
 }
 
 TEST(ComplementaryFilter, PerfectDataAlongConstantRateMotionStaysExact) {
-  // Constant body rate about a tilted axis: q_WS(t) = q0 * exp(w_S t) (a fixed body axis is fixed in the
-  // world too). Ideal acc and mag are generated from the exact orientation.
+  // Constant body rate about a tilted axis: q_WS(t) = q0 * exp(w_S t) (a fixed body axis is fixed
+  // in the world too). Ideal acc and mag are generated from the exact orientation.
   const Quat q0 = StaticPose();
   const Vec3 axis = Vec3(0.3, -0.5, 0.8).normalized();
   const double rate = 1.2;  // rad/s: 24 rad over the run, several full turns
@@ -173,8 +181,8 @@ TEST(ComplementaryFilter, PerfectDataAlongConstantRateMotionStaysExact) {
 }
 
 TEST(ComplementaryFilter, PerfectDataWithGyroOnlyWhenAccAndMagAreUnusable) {
-  // Rates alone over 2 s with acc far from g (weight 0) and mag far from the reference (weight 0): the
-  // result is the pure strapdown integration, still exact for a constant body rate.
+  // Rates alone over 2 s with acc far from g (weight 0) and mag far from the reference (weight 0):
+  // the result is the pure strapdown integration, still exact for a constant body rate.
   const Quat q0 = StaticPose();
   const Vec3 axis = Vec3(-0.6, 0.2, 0.5).normalized();
   const double rate = 0.8;
@@ -200,8 +208,8 @@ TEST(ComplementaryFilter, HeadingErrorDecaysWithMagTimeConstant) {
   const double delta = rfu::DegToRad(20.0);
   const Quat q_WS = StaticPose();
   ComplementaryFilter f(params);
-  // First sample: the field is turned 20 deg in heading (about the vertical). TRIAD then believes the
-  // sensor is yawed by -20 deg: q_ES = Rz(-20 deg) q_WS.
+  // First sample: the field is turned 20 deg in heading (about the vertical). TRIAD then believes
+  // the sensor is yawed by -20 deg: q_ES = Rz(-20 deg) q_WS.
   f.Update(Vec3::Zero(), IdealAcc(q_WS), q_WS.conjugate() * (Rz(delta) * EarthField()), kDt);
   ASSERT_TRUE(VecNear(ErrorRotationVector(f.q_ES(), q_WS), Vec3(0.0, 0.0, -delta), kTriadTol));
 
@@ -210,7 +218,8 @@ TEST(ComplementaryFilter, HeadingErrorDecaysWithMagTimeConstant) {
   for (int k = 1; k <= n; ++k) {
     f.Update(Vec3::Zero(), IdealAcc(q_WS), IdealMag(q_WS), kDt);
     const Vec3 err = ErrorRotationVector(f.q_ES(), q_WS);
-    // The error stays a pure rotation about the vertical, with the same sign, shrinking every sample.
+    // The error stays a pure rotation about the vertical, with the same sign, shrinking every
+    // sample.
     EXPECT_NEAR(err.x(), 0.0, kUntouchedTol) << k;
     EXPECT_NEAR(err.y(), 0.0, kUntouchedTol) << k;
     const double e = -err.z();
@@ -230,11 +239,12 @@ TEST(ComplementaryFilter, InclinationErrorDecaysWithAccTimeConstant) {
   const double tau = params.acc_time_constant_s;
   const double delta = rfu::DegToRad(20.0);
   const Quat q_WS = StaticPose();
-  // First sample as if the world were tilted by 20 deg about East: both acc and mag turned by Rx(20 deg)
-  // in W. TRIAD then gives q_ES = Rx(-20 deg) q_WS: a pure tilt error, no heading error.
+  // First sample as if the world were tilted by 20 deg about East: both acc and mag turned by Rx(20
+  // deg) in W. TRIAD then gives q_ES = Rx(-20 deg) q_WS: a pure tilt error, no heading error.
   const Quat tilt = Rx(delta);
   ComplementaryFilter f(params);
-  f.Update(Vec3::Zero(), q_WS.conjugate() * (tilt * kUpForce), q_WS.conjugate() * (tilt * EarthField()), kDt);
+  f.Update(Vec3::Zero(), q_WS.conjugate() * (tilt * kUpForce),
+           q_WS.conjugate() * (tilt * EarthField()), kDt);
   ASSERT_TRUE(VecNear(ErrorRotationVector(f.q_ES(), q_WS), Vec3(-delta, 0.0, 0.0), kTriadTol));
   ASSERT_NEAR(InclinationError(f.q_ES(), q_WS), delta, kTriadTol);
 
@@ -279,7 +289,8 @@ TEST(ComplementaryFilter, DisturbedFieldNormGetsZeroWeightAndLeavesHeading) {
 }
 
 TEST(ComplementaryFilter, DisturbedFieldDipGetsZeroWeight) {
-  // Same norm, dip 80 deg instead of 60 deg (beyond the 10 deg tolerance) and turned 30 deg in heading.
+  // Same norm, dip 80 deg instead of 60 deg (beyond the 10 deg tolerance) and turned 30 deg in
+  // heading.
   const Quat q_WS = StaticPose();
   const double dip = rfu::DegToRad(80.0);
   const Vec3 steep_W = Rz(rfu::DegToRad(30.0)) * (50.0 * Vec3(0.0, std::cos(dip), -std::sin(dip)));
@@ -293,9 +304,10 @@ TEST(ComplementaryFilter, DisturbedFieldDipGetsZeroWeight) {
 }
 
 TEST(ComplementaryFilter, HeadingCorrectionNeverChangesInclination) {
-  // Start exact; then the accelerometer is unusable (|acc| = 2 g: weight 0) and the field is wrong: turned
-  // 40 deg in heading and 5 deg less steep (within the dip tolerance, so it is used). Only the heading
-  // correction acts; whatever it does, the estimated up direction must stay the true one.
+  // Start exact; then the accelerometer is unusable (|acc| = 2 g: weight 0) and the field is wrong:
+  // turned 40 deg in heading and 5 deg less steep (within the dip tolerance, so it is used). Only
+  // the heading correction acts; whatever it does, the estimated up direction must stay the true
+  // one.
   const Quat q_WS = StaticPose();
   const Vec3 wrong_W = Rz(rfu::DegToRad(40.0)) * (Rx(rfu::DegToRad(5.0)) * EarthField());
   ComplementaryFilter f;
@@ -306,7 +318,8 @@ TEST(ComplementaryFilter, HeadingCorrectionNeverChangesInclination) {
     ASSERT_GT(f.last_mag_weight(), 0.0) << k;
     EXPECT_NEAR(InclinationError(f.q_ES(), q_WS), 0.0, kUntouchedTol) << k;
   }
-  // The heading did move (by most of the 40 deg after 20 s = 5 time constants), about the vertical only.
+  // The heading did move (by most of the 40 deg after 20 s = 5 time constants), about the vertical
+  // only.
   const Vec3 err = ErrorRotationVector(f.q_ES(), q_WS);
   EXPECT_GT(std::abs(err.z()), rfu::DegToRad(30.0));
   EXPECT_NEAR(err.head<2>().norm(), 0.0, kUntouchedTol);
@@ -349,7 +362,8 @@ TEST(ComplementaryFilter, StreamingEqualsBatchBitForBit) {
   }
   // A filter that has already run on other data: EstimateBatch resets it first.
   const auto batch_filter = rfu::MakeFilter("complementary");
-  for (int k = 0; k < 50; ++k) batch_filter->Update(Vec3(1.0, 0.0, 0.0), kUpForce, EarthField(), kDt);
+  for (int k = 0; k < 50; ++k)
+    batch_filter->Update(Vec3(1.0, 0.0, 0.0), kUpForce, EarthField(), kDt);
   const std::vector<Quat> batch = rfu::EstimateBatch(*batch_filter, imu);
   ASSERT_EQ(batch.size(), stream.size());
   for (std::size_t i = 0; i < batch.size(); ++i) {
@@ -360,7 +374,8 @@ TEST(ComplementaryFilter, StreamingEqualsBatchBitForBit) {
   }
   // And a second batch run over the same filter repeats itself.
   const std::vector<Quat> again = rfu::EstimateBatch(*batch_filter, imu);
-  for (std::size_t i = 0; i < batch.size(); ++i) ASSERT_EQ(again[i].coeffs(), batch[i].coeffs()) << i;
+  for (std::size_t i = 0; i < batch.size(); ++i)
+    ASSERT_EQ(again[i].coeffs(), batch[i].coeffs()) << i;
 }
 
 TEST(ComplementaryFilter, ResetReinitialisesOnNextSample) {

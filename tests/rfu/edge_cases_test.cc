@@ -638,32 +638,36 @@ TEST_P(EdgeFilter, TwoHoursOfExactDataStayOnTheClosedForm) {
   EXPECT_LE(r.worst_error, 1e-8) << GetParam();
 }
 
-// A sensor starting at any heading (0, 90, 180, -90, 37 deg about the vertical; the 90/180-deg offsets users of
-// other tools report): a 9D filter finds it from the first sample's field and stays on the truth.
+// A sensor starting at any heading (0, 90, 180, -90, 37 deg about the vertical; the 90/180-deg
+// offsets users of other tools report): a 9D filter finds it from the first sample's field and
+// stays on the truth.
 const double kHeadingsDeg[] = {0.0, 90.0, 180.0, -90.0, 37.0};
 
 TEST_P(EdgeFilter, AnyInitialHeadingIsFoundFromTheFieldAndTracked) {
   for (const double psi : kHeadingsDeg) {
-    const ConstantRate start{AxisAngle(Vec3::UnitZ(), rfu::DegToRad(psi)) * kTurning.q0, kTurning.w_S};
+    const ConstantRate start{AxisAngle(Vec3::UnitZ(), rfu::DegToRad(psi)) * kTurning.q0,
+                             kTurning.w_S};
     const auto r = RunFilter(GetParam(), start, 3000, nullptr);
     ASSERT_TRUE(r.finite);
     EXPECT_LE(r.worst_error, kTrackTol) << GetParam() << " heading " << psi;
   }
 }
 
-// A magnetometer at a quarter of the rate (NaN between its samples, as a logger writes it) in a constant field:
-// the same motion from a 30-deg heading error. Every filter takes the field only where it is finite; complementary,
-// mahony and robust let each field sample stand for the time since the previous one, so the heading converges at
-// the same rate and the two runs stay within kQuarterRateTol of each other throughout (measured: 0.10 deg robust,
-// 0.22 complementary, 0.32 mahony: the interleaving of one correction per 4 samples instead of four); madgwick's
-// gradient step (beta per step) turns the heading 4x slower at a quarter of the rate (measured 26 deg apart while
-// converging). At 60 s the runs agree within 1e-4 rad.
+// A magnetometer at a quarter of the rate (NaN between its samples, as a logger writes it) in a
+// constant field: the same motion from a 30-deg heading error. Every filter takes the field only
+// where it is finite; complementary, mahony and robust let each field sample stand for the time
+// since the previous one, so the heading converges at the same rate and the two runs stay within
+// kQuarterRateTol of each other throughout (measured: 0.10 deg robust, 0.22 complementary, 0.32
+// mahony: the interleaving of one correction per 4 samples instead of four); madgwick's gradient
+// step (beta per step) turns the heading 4x slower at a quarter of the rate (measured 26 deg apart
+// while converging). At 60 s the runs agree within 1e-4 rad.
 const double kQuarterRateTol = rfu::DegToRad(0.5);
 
 TEST_P(EdgeFilter, AMagnetometerAtAQuarterOfTheRateGivesTheSameOrientation) {
   const Quat turn = AxisAngle(Vec3::UnitZ(), rfu::DegToRad(30));
   const auto first_field_off = [&](int i, Sample* s) {
-    if (i == 0) s->mag = s->mag.norm() > 0 ? (kTurning.q0.conjugate() * (turn * kM_E)).eval() : s->mag;
+    if (i == 0)
+      s->mag = s->mag.norm() > 0 ? (kTurning.q0.conjugate() * (turn * kM_E)).eval() : s->mag;
   };
   std::vector<std::vector<Quat>> runs;
   for (const int every : {1, 4}) {
@@ -671,7 +675,8 @@ TEST_P(EdgeFilter, AMagnetometerAtAQuarterOfTheRateGivesTheSameOrientation) {
     std::vector<Quat> out;
     for (int i = 0; i < 6000; ++i) {
       const Quat truth = kTurning.At(i * kDt);
-      Sample smp{kTurning.w_S, truth.conjugate() * kG_E, truth.conjugate() * kM_E, i == 0 ? 0.0 : kDt};
+      Sample smp{kTurning.w_S, truth.conjugate() * kG_E, truth.conjugate() * kM_E,
+                 i == 0 ? 0.0 : kDt};
       first_field_off(i, &smp);
       if (i % every != 0) smp.mag = Vec3::Constant(kNaN);
       f->Update(smp.gyr, smp.acc, smp.mag, smp.dt);
@@ -680,15 +685,19 @@ TEST_P(EdgeFilter, AMagnetometerAtAQuarterOfTheRateGivesTheSameOrientation) {
     runs.push_back(out);
   }
   double worst = 0.0;
-  for (std::size_t i = 0; i < runs[0].size(); ++i) worst = std::max(worst, rfu::AngleBetween(runs[0][i], runs[1][i]));
+  for (std::size_t i = 0; i < runs[0].size(); ++i)
+    worst = std::max(worst, rfu::AngleBetween(runs[0][i], runs[1][i]));
   if (GetParam() != "madgwick") {
     EXPECT_LE(worst, kQuarterRateTol) << GetParam();
   }
-  // At 60 s the two runs agree (all four filters; each has then corrected all but a trace of the error).
+  // At 60 s the two runs agree (all four filters; each has then corrected all but a trace of the
+  // error).
   EXPECT_LE(rfu::AngleBetween(runs[0].back(), runs[1].back()), 1e-4) << GetParam();
-  EXPECT_LE(rfu::AngleBetween(runs[1].back(), kTurning.At(5999 * kDt)), rfu::DegToRad(0.5)) << GetParam();
+  EXPECT_LE(rfu::AngleBetween(runs[1].back(), kTurning.At(5999 * kDt)), rfu::DegToRad(0.5))
+      << GetParam();
   // The heading error was real: at 1 s the full-rate run is still off the truth.
-  EXPECT_GT(rfu::AngleBetween(runs[0][100], kTurning.At(100 * kDt)), rfu::DegToRad(1.0)) << GetParam();
+  EXPECT_GT(rfu::AngleBetween(runs[0][100], kTurning.At(100 * kDt)), rfu::DegToRad(1.0))
+      << GetParam();
 }
 
 std::vector<std::string> NineDFilterNames() {
@@ -708,15 +717,18 @@ std::vector<std::string> SixDFilterNames() {
 
 INSTANTIATE_TEST_SUITE_P(Filters, EdgeFilter, ::testing::ValuesIn(NineDFilterNames()));
 
-// 6D mode (rfu/magnetometer_free_filter.h): without the field the heading is unobservable. From any initial
-// heading the estimate is the truth turned about the vertical by a constant (the first sample's heading
-// offset, TRIAD by gravity alone), i.e. the inclination is exact and the heading is the exact gyro integral.
+// 6D mode (rfu/magnetometer_free_filter.h): without the field the heading is unobservable. From any
+// initial heading the estimate is the truth turned about the vertical by a constant (the first
+// sample's heading offset, TRIAD by gravity alone), i.e. the inclination is exact and the heading
+// is the exact gyro integral.
 class SixDFilter : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SixDFilter, FromAnyHeadingTheInclinationIsExactAndTheHeadingOffsetConstant) {
   for (const double psi : kHeadingsDeg) {
-    const ConstantRate start{AxisAngle(Vec3::UnitZ(), rfu::DegToRad(psi)) * kTurning.q0, kTurning.w_S};
-    const auto r = RunFilter(GetParam(), start, 3000, nullptr, 0, kM_E, /*heading_from_first=*/true);
+    const ConstantRate start{AxisAngle(Vec3::UnitZ(), rfu::DegToRad(psi)) * kTurning.q0,
+                             kTurning.w_S};
+    const auto r =
+        RunFilter(GetParam(), start, 3000, nullptr, 0, kM_E, /*heading_from_first=*/true);
     ASSERT_TRUE(r.finite);
     EXPECT_LE(r.worst_error, kTrackTol) << GetParam() << " heading " << psi;
     // The offset turns about the vertical only.
@@ -727,8 +739,7 @@ TEST_P(SixDFilter, FromAnyHeadingTheInclinationIsExactAndTheHeadingOffsetConstan
 TEST_P(SixDFilter, TheFieldIsNeverRead) {
   // The same run with the true field, a wildly disturbed one, none (NaN) and zero: the same bits.
   const std::vector<std::function<void(int, Sample*)>> fields = {
-      nullptr,
-      [](int i, Sample* s) { s->mag = Vec3(400.0 * std::sin(0.3 * i), -90.0, 17.0); },
+      nullptr, [](int i, Sample* s) { s->mag = Vec3(400.0 * std::sin(0.3 * i), -90.0, 17.0); },
       [](int, Sample* s) { s->mag = Vec3::Constant(kNaN); },
       [](int, Sample* s) { s->mag = Vec3::Zero(); }};
   std::vector<std::vector<Quat>> runs;
@@ -737,7 +748,8 @@ TEST_P(SixDFilter, TheFieldIsNeverRead) {
     std::vector<Quat> out;
     for (int i = 0; i < 2000; ++i) {
       const Quat truth = kTurning.At(i * kDt);
-      Sample s{kTurning.w_S, truth.conjugate() * kG_E, truth.conjugate() * kM_E, i == 0 ? 0.0 : kDt};
+      Sample s{kTurning.w_S, truth.conjugate() * kG_E, truth.conjugate() * kM_E,
+               i == 0 ? 0.0 : kDt};
       if (spoil) spoil(i, &s);
       f->Update(s.gyr, s.acc, s.mag, s.dt);
       out.push_back(f->q_ES());
@@ -746,7 +758,8 @@ TEST_P(SixDFilter, TheFieldIsNeverRead) {
   }
   for (std::size_t k = 1; k < runs.size(); ++k) {
     for (std::size_t i = 0; i < runs[0].size(); ++i) {
-      ASSERT_EQ(runs[k][i].coeffs(), runs[0][i].coeffs()) << GetParam() << " field " << k << " sample " << i;
+      ASSERT_EQ(runs[k][i].coeffs(), runs[0][i].coeffs())
+          << GetParam() << " field " << k << " sample " << i;
     }
   }
 }
@@ -975,8 +988,8 @@ TEST(EdgeRfuMethods, EmptyTrialGivesAnEmptyResult) {
   }
 }
 
-// EstimateCorrection checks the method name before anything else, so a misspelt method never passes silently
-// on empty data.
+// EstimateCorrection checks the method name before anything else, so a misspelt method never passes
+// silently on empty data.
 TEST(EdgeRfuMethods, AnUnknownMethodIsRejectedEvenOnAnEmptyTrial) {
   EXPECT_THROW(rfu::EstimateCorrection("no_such_method", StillPair(0)), std::invalid_argument);
 }

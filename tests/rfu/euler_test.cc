@@ -1,8 +1,9 @@
 // Tests of rfu/euler.h: intrinsic Cardan sequences and ISB joint angles of the right leg.
 //
-// Segment frames (docs/conventions.md, right side): X anterior, Y superior (proximal), Z right (lateral).
-// Joint angle = q_BpBd decomposed Z, X', Y''. Clinical signs: hip flexion +, knee flexion +, ankle
-// dorsiflexion +, adduction +, internal rotation +. The knee's flexion is the negated Z angle.
+// Segment frames (docs/conventions.md, right side): X anterior, Y superior (proximal), Z right
+// (lateral). Joint angle = q_BpBd decomposed Z, X', Y''. Clinical signs: hip flexion +, knee
+// flexion +, ankle dorsiflexion +, adduction +, internal rotation +. The knee's flexion is the
+// negated Z angle.
 
 #include "rfu/euler.h"
 
@@ -27,9 +28,9 @@ using rfu::Vec3;
 using rfutest::SameRotation;
 using rfutest::VecNear;
 
-// Angles recovered by atan2/asin from a rotation matrix built in double precision. asin loses precision
-// only near +-90 deg (excluded here: middle angles within +-85 deg); 1e-9 rad is far below any error a wrong
-// axis, order or sign would produce (those are O(angle)).
+// Angles recovered by atan2/asin from a rotation matrix built in double precision. asin loses
+// precision only near +-90 deg (excluded here: middle angles within +-85 deg); 1e-9 rad is far
+// below any error a wrong axis, order or sign would produce (those are O(angle)).
 constexpr double kAngleTol = 1e-9;
 // Matrix entries built from a handful of sin/cos products: a few ulps each.
 constexpr double kMatrixTol = 1e-12;
@@ -53,16 +54,16 @@ Mat3 Rx(double a) {
 Mat3 Ry(double a) {
   const double c = std::cos(a), s = std::sin(a);
   Mat3 R;
-  R << c, 0.0, s,      //
-      0.0, 1.0, 0.0,   //
+  R << c, 0.0, s,     //
+      0.0, 1.0, 0.0,  //
       -s, 0.0, c;
   return R;
 }
 Mat3 Rz(double a) {
   const double c = std::cos(a), s = std::sin(a);
   Mat3 R;
-  R << c, -s, 0.0,     //
-      s, c, 0.0,       //
+  R << c, -s, 0.0,  //
+      s, c, 0.0,    //
       0.0, 0.0, 1.0;
   return R;
 }
@@ -70,11 +71,14 @@ Mat3 Rz(double a) {
 ::testing::AssertionResult MatNear(const Mat3& a, const Mat3& b, double tol) {
   const double d = (a - b).cwiseAbs().maxCoeff();
   if (d <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "max |diff| = " << d << " > " << tol << "\n" << a << "\nvs\n" << b;
+  return ::testing::AssertionFailure() << "max |diff| = " << d << " > " << tol << "\n"
+                                       << a << "\nvs\n"
+                                       << b;
 }
 
-// The rotation that takes `from` onto `to` about their common normal: builds a posture from a geometric
-// description ("the distal end moves from -Y toward +X"), independently of the Cardan code.
+// The rotation that takes `from` onto `to` about their common normal: builds a posture from a
+// geometric description ("the distal end moves from -Y toward +X"), independently of the Cardan
+// code.
 Quat Posture(const Vec3& from, const Vec3& to) {
   const Vec3 f = from.normalized(), t = to.normalized();
   const Vec3 axis = f.cross(t);
@@ -93,8 +97,8 @@ TEST(CardanXYZ, QuatEqualsProductOfExplicitMatrices) {
     const Mat3 expected = Rx(a) * Ry(b) * Rz(c);
     EXPECT_TRUE(MatNear(rfu::QuatFromCardanXYZ(a, b, c).toRotationMatrix(), expected, kMatrixTol));
   }
-  // A hand-checkable case: Ry(90) takes x to -z and Rx(90) takes -z to +y; Ry(90) takes z to x, which
-  // Rx(90) keeps.
+  // A hand-checkable case: Ry(90) takes x to -z and Rx(90) takes -z to +y; Ry(90) takes z to x,
+  // which Rx(90) keeps.
   const Quat q = rfu::QuatFromCardanXYZ(Deg(90), Deg(90), 0.0);
   EXPECT_TRUE(VecNear(q * Vec3::UnitX(), Vec3::UnitY(), kMatrixTol));
   EXPECT_TRUE(VecNear(q * Vec3::UnitZ(), Vec3::UnitX(), kMatrixTol));
@@ -150,8 +154,8 @@ TEST(CardanXYZ, RoundTripRandomAngles) {
 }
 
 TEST(CardanZXY, RandomRotationRecomposes) {
-  // Any rotation (including w < 0 quaternions) decomposes into angles that rebuild it, with the middle
-  // angle in [-pi/2, pi/2].
+  // Any rotation (including w < 0 quaternions) decomposes into angles that rebuild it, with the
+  // middle angle in [-pi/2, pi/2].
   std::mt19937_64 rng(25);
   for (int i = 0; i < 500; ++i) {
     const Quat q = rfutest::RandomQuat(rng);
@@ -180,13 +184,15 @@ TEST(CardanZXY, GimbalLockReproducesRotation) {
       EXPECT_NEAR(got.a2_rad, sign * kPi / 2.0, 1e-6);  // asin near 1 has precision ~sqrt(eps)
       EXPECT_EQ(got.a3_rad, 0.0);
       EXPECT_NEAR(AngleDiff(got.a1_rad, a + sign * c), 0.0, kAngleTol);
-      EXPECT_TRUE(SameRotation(rfu::QuatFromCardanZXY(got.a1_rad, got.a2_rad, got.a3_rad), q, 1e-6));
+      EXPECT_TRUE(
+          SameRotation(rfu::QuatFromCardanZXY(got.a1_rad, got.a2_rad, got.a3_rad), q, 1e-6));
     }
   }
 }
 
 TEST(CardanXYZ, GimbalLockReproducesRotation) {
-  // At b = +90: Ry(90) Rz(c) = Rx(c) Ry(90) (Ry(90) takes z to x), so R = Rx(a + c) Ry(90); at -90, a - c.
+  // At b = +90: Ry(90) Rz(c) = Rx(c) Ry(90) (Ry(90) takes z to x), so R = Rx(a + c) Ry(90); at -90,
+  // a - c.
   for (const double sign : {1.0, -1.0}) {
     for (const auto& [a, c] : {std::pair{Deg(30), Deg(20)}, std::pair{Deg(-100), Deg(50)},
                                std::pair{Deg(10), Deg(-160)}}) {
@@ -196,7 +202,8 @@ TEST(CardanXYZ, GimbalLockReproducesRotation) {
       EXPECT_NEAR(got.a2_rad, sign * kPi / 2.0, 1e-6);
       EXPECT_EQ(got.a3_rad, 0.0);
       EXPECT_NEAR(AngleDiff(got.a1_rad, a + sign * c), 0.0, kAngleTol);
-      EXPECT_TRUE(SameRotation(rfu::QuatFromCardanXYZ(got.a1_rad, got.a2_rad, got.a3_rad), q, 1e-6));
+      EXPECT_TRUE(
+          SameRotation(rfu::QuatFromCardanXYZ(got.a1_rad, got.a2_rad, got.a3_rad), q, 1e-6));
     }
   }
 }
@@ -214,7 +221,7 @@ TEST(CardanZXY, NearButNotAtGimbalLockIsNotFlagged) {
 const Vec3 kDistalLong = -Vec3::UnitY();  // a thigh/shank's distal end, in its own frame
 const Vec3 kAnterior = Vec3::UnitX();
 const Vec3 kSuperior = Vec3::UnitY();
-const Vec3 kLateral = Vec3::UnitZ();      // right leg: +Z is lateral, -Z medial
+const Vec3 kLateral = Vec3::UnitZ();  // right leg: +Z is lateral, -Z medial
 
 void ExpectJoint(const JointAngles& got, double flex, double add, double rot) {
   EXPECT_NEAR(got.flexion_rad, flex, kAngleTol);
@@ -292,13 +299,14 @@ TEST(JointAngles, InternalRotationTurnsAnteriorMedially) {
 }
 
 TEST(JointAngles, SittingHipFromWorldOrientations) {
-  // The pelvis stands facing North: X_p (anterior) = +y_W, Y_p (superior) = +z_W, Z_p (right) = +x_W.
+  // The pelvis stands facing North: X_p (anterior) = +y_W, Y_p (superior) = +z_W, Z_p (right) =
+  // +x_W.
   Mat3 R_WBp;
   R_WBp.col(0) = Vec3(0, 1, 0);
   R_WBp.col(1) = Vec3(0, 0, 1);
   R_WBp.col(2) = Vec3(1, 0, 0);
-  // Sitting: the thigh points forward. Its distal end (-Y_d) is North, so Y_d = -y_W; its anterior face
-  // looks up, X_d = +z_W; Z_d = X_d x Y_d = +x_W (still to the right).
+  // Sitting: the thigh points forward. Its distal end (-Y_d) is North, so Y_d = -y_W; its anterior
+  // face looks up, X_d = +z_W; Z_d = X_d x Y_d = +x_W (still to the right).
   Mat3 R_WBd;
   R_WBd.col(0) = Vec3(0, 0, 1);
   R_WBd.col(1) = Vec3(0, -1, 0);
@@ -332,7 +340,8 @@ TEST(JointAngles, CombinedPostureLongAxisIndependentOfRotation) {
   kn.adduction_rad = b;
   kn.rotation_rad = Deg(5);
   const Quat qk = rfu::QuatFromJointAngles(Joint::kKnee, kn);
-  EXPECT_TRUE(VecNear(qk * kDistalLong, Vec3(-std::sin(a) * std::cos(b), -std::cos(a) * std::cos(b), -std::sin(b)),
+  EXPECT_TRUE(VecNear(qk * kDistalLong,
+                      Vec3(-std::sin(a) * std::cos(b), -std::cos(a) * std::cos(b), -std::sin(b)),
                       kMatrixTol));
 }
 
@@ -353,7 +362,8 @@ TEST(JointAngles, QuatFromJointAnglesIsInverse) {
       EXPECT_NEAR(AngleDiff(out.rotation_rad, in.rotation_rad), 0.0, kAngleTol);
       // And the other way round: angles of any rotation rebuild it.
       const Quat r = rfutest::RandomQuat(rng);
-      EXPECT_TRUE(SameRotation(rfu::QuatFromJointAngles(j, rfu::JointAnglesFromQuat(j, r)), r, kRotTol));
+      EXPECT_TRUE(
+          SameRotation(rfu::QuatFromJointAngles(j, rfu::JointAnglesFromQuat(j, r)), r, kRotTol));
     }
   }
   // The knee's Z angle is the negated flexion: +30 deg knee flexion is Rz(-30 deg).
@@ -403,7 +413,8 @@ TEST(CardanSequence, EveryOrderMatchesTextbookMatricesAndRoundTrips) {
     ASSERT_TRUE(rfu::ParseCardanSequence(name, &s));
     for (int i = 0; i < 200; ++i) {
       const double a = u(rng), b = mid(rng), c = u(rng);
-      const Mat3 expected = Elementary(s.axes[0], a) * Elementary(s.axes[1], b) * Elementary(s.axes[2], c);
+      const Mat3 expected =
+          Elementary(s.axes[0], a) * Elementary(s.axes[1], b) * Elementary(s.axes[2], c);
       const Quat q = rfu::QuatFromCardan(s, a, b, c);
       ASSERT_TRUE(MatNear(q.toRotationMatrix(), expected, kMatrixTol)) << name;
       const Cardan got = rfu::CardanDecompose(s, q);
@@ -441,7 +452,9 @@ TEST(CardanSequence, GimbalLockOfEveryOrderRebuildsTheRotation) {
       const Cardan got = rfu::CardanDecompose(s, q);
       EXPECT_TRUE(got.gimbal_lock) << name;
       EXPECT_EQ(got.a3_rad, 0.0);
-      EXPECT_TRUE(SameRotation(rfu::QuatFromCardan(s, got.a1_rad, got.a2_rad, got.a3_rad), q, kRotTol)) << name;
+      EXPECT_TRUE(
+          SameRotation(rfu::QuatFromCardan(s, got.a1_rad, got.a2_rad, got.a3_rad), q, kRotTol))
+          << name;
     }
   }
 }

@@ -1,5 +1,5 @@
-// Madgwick, Mahony and the disturbance-rejecting filter: exactness on perfect data, convergence and the sign of
-// every correction, bias estimation, disturbance rejection, and streaming = batch.
+// Madgwick, Mahony and the disturbance-rejecting filter: exactness on perfect data, convergence and
+// the sign of every correction, bias estimation, disturbance rejection, and streaming = batch.
 
 #include <cmath>
 #include <functional>
@@ -65,9 +65,11 @@ TEST_P(EveryFilter, PerfectDataOfAClosedFormRotationStaysOnTheTruth) {
     Ideal(q, &acc, &mag);
     f->Update(w_S, acc, mag, i == 0 ? 0.0 : dt);
     worst = std::max(worst, rfu::AngleBetween(f->q_ES(), q));
-    q = rfu::IntegrateBodyRate(q, w_S, dt);  // the next sample's truth: exact for a constant body rate
+    q = rfu::IntegrateBodyRate(q, w_S,
+                               dt);  // the next sample's truth: exact for a constant body rate
   }
-  // Filters integrate the gyro with the same exponential map, and every correction vanishes on exact data.
+  // Filters integrate the gyro with the same exponential map, and every correction vanishes on
+  // exact data.
   EXPECT_LT(rfu::RadToDeg(worst), 1e-6) << GetParam();
 }
 
@@ -113,7 +115,8 @@ TEST_P(EveryFilter, StreamingEqualsBatch) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Filters, EveryFilter, ::testing::Values("complementary", "madgwick", "mahony", "robust"));
+INSTANTIATE_TEST_SUITE_P(Filters, EveryFilter,
+                         ::testing::Values("complementary", "madgwick", "mahony", "robust"));
 
 TEST(MahonyFilter, EstimatesAConstantGyroBias) {
   rfu::MahonyParams p;
@@ -128,11 +131,12 @@ TEST(MahonyFilter, EstimatesAConstantGyroBias) {
   EXPECT_LT(rfu::RadToDeg(rfu::AngleBetween(f.q_ES(), q)), 0.05);
 }
 
-// Mahony's parameterisation (Mahony et al. 2008; the C code BROAD tuned): w = gyr - b + kP e, db/dt = -kI e with
-// e = a x v, the raw direction error. One step from the truth with the accelerometer tilted by theta about S's x
-// axis: e = sin(theta) x_S (sign: the correction turns the estimate toward the measurement), so the bias moves by
-// -kI sin(theta) dt and the estimate turns by kP sin(theta) dt, each independently of the other gain. This is
-// what lets published (kP, kI) pairs be used unchanged.
+// Mahony's parameterisation (Mahony et al. 2008; the C code BROAD tuned): w = gyr - b + kP e, db/dt
+// = -kI e with e = a x v, the raw direction error. One step from the truth with the accelerometer
+// tilted by theta about S's x axis: e = sin(theta) x_S (sign: the correction turns the estimate
+// toward the measurement), so the bias moves by -kI sin(theta) dt and the estimate turns by kP
+// sin(theta) dt, each independently of the other gain. This is what lets published (kP, kI) pairs
+// be used unchanged.
 TEST(MahonyFilter, GainsActAsInMahonysEquationsSoPublishedValuesCarryOver) {
   const double theta = rfu::DegToRad(2.0), dt = 0.01;
   for (const auto& [kp, ki] : {std::pair{0.74, 0.0012}, std::pair{2.0, 0.3}}) {
@@ -152,10 +156,12 @@ TEST(MahonyFilter, GainsActAsInMahonysEquationsSoPublishedValuesCarryOver) {
     EXPECT_TRUE(rfutest::VecNear(f.gyr_bias(), -ki * dt * e, 1e-15)) << kp << " " << ki;
     const Quat expected = rfu::IntegrateBodyRate(q, kp * e, dt);
     EXPECT_LT(rfu::AngleBetween(f.q_ES(), expected), 1e-15) << kp << " " << ki;
-    // Toward the measurement: the estimated up direction in S moved by kP sin(theta) dt toward `tilted`.
+    // Toward the measurement: the estimated up direction in S moved by kP sin(theta) dt toward
+    // `tilted`.
     const Vec3 up_S = f.q_ES().conjugate() * Vec3::UnitZ();
     const double before = std::acos(tilted.normalized().dot(Vec3::UnitZ()));
-    EXPECT_NEAR(before - std::acos(tilted.normalized().dot(up_S)), kp * std::sin(theta) * dt, 1e-12);
+    EXPECT_NEAR(before - std::acos(tilted.normalized().dot(up_S)), kp * std::sin(theta) * dt,
+                1e-12);
   }
   // The defaults are BROAD's tuned gains (docs/filters.md).
   EXPECT_EQ(rfu::MahonyParams{}.kp, 0.74);
@@ -168,7 +174,8 @@ TEST(RobustFilter, EstimatesTheGyroBiasAtRest) {
   Vec3 acc, mag;
   Ideal(q, &acc, &mag);
   const Vec3 bias = rfu::DegToRad(1.0) * Vec3(1, -0.5, 0.3);  // below the 2 dps rest threshold
-  // 60 s: rest is detected after 1.5 s, then the estimate converges with a 3-s time constant (e^-19).
+  // 60 s: rest is detected after 1.5 s, then the estimate converges with a 3-s time constant
+  // (e^-19).
   for (int i = 0; i < 6000; ++i) f.Update(bias, acc, mag, i ? 0.01 : 0.0);
   EXPECT_TRUE(f.at_rest());
   EXPECT_TRUE(rfutest::VecNear(f.gyr_bias(), bias, 1e-6));
@@ -182,19 +189,27 @@ TEST(RobustFilter, RejectsADisturbedFieldAndAcceptsASteadyNewOne) {
   Ideal(q, &acc, &mag);
   for (int i = 0; i < 500; ++i) f.Update(Vec3::Zero(), acc, mag, i ? 0.01 : 0.0);
   const double ref = f.mag_ref_norm_uT();
-  // A disturbance that turns the field by 30 deg and makes it 30 % stronger: rejected, heading unchanged.
-  const Vec3 disturbed = 1.3 * (rfu::QuatFromAxisAngle(q.conjugate() * Vec3::UnitZ(), rfu::DegToRad(30)) * mag);
-  for (int i = 0; i < 1000; ++i) f.Update(Vec3::Zero(), acc, disturbed, 0.01);  // 10 s < acceptance time
+  // A disturbance that turns the field by 30 deg and makes it 30 % stronger: rejected, heading
+  // unchanged.
+  const Vec3 disturbed =
+      1.3 * (rfu::QuatFromAxisAngle(q.conjugate() * Vec3::UnitZ(), rfu::DegToRad(30)) * mag);
+  for (int i = 0; i < 1000; ++i)
+    f.Update(Vec3::Zero(), acc, disturbed, 0.01);  // 10 s < acceptance time
   EXPECT_TRUE(f.mag_disturbed());
   EXPECT_LT(rfu::RadToDeg(rfu::AngleBetween(f.q_ES(), q)), 1e-6);
-  // Steady for longer than mag_accept_time_s: accepted as the new reference, then it corrects the heading.
+  // Steady for longer than mag_accept_time_s: accepted as the new reference, then it corrects the
+  // heading.
   for (int i = 0; i < 1500; ++i) f.Update(Vec3::Zero(), acc, disturbed, 0.01);
   EXPECT_FALSE(f.mag_disturbed());
   EXPECT_NEAR(f.mag_ref_norm_uT(), 1.3 * ref, 0.01 * ref);
   // A complementary filter without rejection follows the disturbance at once.
   auto plain = rfu::MakeFilter("complementary");
   for (int i = 0; i < 500; ++i) plain->Update(Vec3::Zero(), acc, mag, i ? 0.01 : 0.0);
-  for (int i = 0; i < 1000; ++i) plain->Update(Vec3::Zero(), acc, 1.05 * (rfu::QuatFromAxisAngle(q.conjugate() * Vec3::UnitZ(), rfu::DegToRad(30)) * mag), 0.01);
+  for (int i = 0; i < 1000; ++i)
+    plain->Update(
+        Vec3::Zero(), acc,
+        1.05 * (rfu::QuatFromAxisAngle(q.conjugate() * Vec3::UnitZ(), rfu::DegToRad(30)) * mag),
+        0.01);
   EXPECT_GT(rfu::RadToDeg(rfu::AngleBetween(plain->q_ES(), q)), 20.0);
 }
 
@@ -215,8 +230,9 @@ TEST(Filters, ParamsValidateAndTheFactoryKnowsThemAll) {
 
 namespace {
 
-// Movement accelerations: a still sensor shaken horizontally (+-3 m/s^2 at 1 Hz). Low-passing the specific
-// force in E averages the shaking out; correcting toward the raw specific force tilts the estimate.
+// Movement accelerations: a still sensor shaken horizontally (+-3 m/s^2 at 1 Hz). Low-passing the
+// specific force in E averages the shaking out; correcting toward the raw specific force tilts the
+// estimate.
 TEST(RobustFilter, TheLowPassInEAveragesMovementAccelerationsOut) {
   const Quat q = rfu::QuatFromCardanZXY(0.4, 0.0, 0.0);
   auto run = [&](double lowpass_s) {

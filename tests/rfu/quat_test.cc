@@ -23,11 +23,13 @@ using rfu::Vec3;
 using rfutest::SameRotation;
 using rfutest::VecNear;
 
-// Closed-form results evaluated in double precision: a few ulps of 1 are ~1e-16; 1e-12 leaves room for
-// the handful of multiply-adds in each rotation without hiding any real error (a wrong axis or sign is O(1)).
+// Closed-form results evaluated in double precision: a few ulps of 1 are ~1e-16; 1e-12 leaves room
+// for the handful of multiply-adds in each rotation without hiding any real error (a wrong axis or
+// sign is O(1)).
 constexpr double kExactTol = 1e-12;
-// Angles obtained from atan2/acos of computed quantities: atan2 keeps full precision, 1e-9 rad is still
-// five orders of magnitude below the smallest error a wrong formula would produce in these tests.
+// Angles obtained from atan2/acos of computed quantities: atan2 keeps full precision, 1e-9 rad is
+// still five orders of magnitude below the smallest error a wrong formula would produce in these
+// tests.
 constexpr double kAngleTol = 1e-9;
 
 const double kC45 = std::cos(kPi / 4.0);
@@ -150,8 +152,8 @@ TEST(QuatAngle, KnownAngles) {
   const Quat a = rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(170.0));
   const Quat b = rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(-170.0));
   EXPECT_NEAR(rfu::AngleBetween(a, b), rfu::DegToRad(20.0), kAngleTol);
-  // Rx(90) vs Rz(90): q1* q2 = Rx(-90) Rz(90) has scalar part cos45*cos45 - (sin45 x).(sin45 z) = 1/2,
-  // i.e. cos(angle/2) = 1/2, angle = 120 deg (the classic 90-90 composition).
+  // Rx(90) vs Rz(90): q1* q2 = Rx(-90) Rz(90) has scalar part cos45*cos45 - (sin45 x).(sin45 z) =
+  // 1/2, i.e. cos(angle/2) = 1/2, angle = 120 deg (the classic 90-90 composition).
   const Quat rx90 = rfu::QuatFromAxisAngle(Vec3::UnitX(), kPi / 2.0);
   EXPECT_NEAR(rfu::AngleBetween(rx90, rz90), rfu::DegToRad(120.0), kAngleTol);
   // Small angle, where acos(|w|) would lose half its digits: 1e-8 rad about y.
@@ -214,8 +216,9 @@ TEST(QuatRotationVector, RoundTripRandom) {
 }
 
 TEST(QuatRotationVector, RoundTripTinyAngles) {
-  // Around and below the series switch-over of the implementation (1e-6), and far below it. The relative
-  // error of a correct exp/log is a few ulps; 1e-9 relative catches a dropped factor 1/2 or a wrong series.
+  // Around and below the series switch-over of the implementation (1e-6), and far below it. The
+  // relative error of a correct exp/log is a few ulps; 1e-9 relative catches a dropped factor 1/2
+  // or a wrong series.
   constexpr double kRelTol = 1e-9;
   const Vec3 axis = Vec3(1.0, -2.0, 0.5).normalized();
   for (const double angle : {1e-3, 1e-5, 2e-6, 1e-6, 5e-7, 1e-9, 1e-12, 1e-15}) {
@@ -269,8 +272,8 @@ TEST(QuatShortestArc, ParallelGivesIdentity) {
 }
 
 TEST(QuatShortestArc, AntiparallelRotatesByPiAboutAnOrthogonalAxis) {
-  for (const Vec3& from : {Vec3(1.0, 2.0, 3.0), Vec3(1.0, 0.0, 0.0), Vec3(0.0, -1.0, 0.0), Vec3(0.0, 0.0, 5.0),
-                           Vec3(-1e-3, 7.0, 1e-3)}) {
+  for (const Vec3& from : {Vec3(1.0, 2.0, 3.0), Vec3(1.0, 0.0, 0.0), Vec3(0.0, -1.0, 0.0),
+                           Vec3(0.0, 0.0, 5.0), Vec3(-1e-3, 7.0, 1e-3)}) {
     rfu::ArcStatus st = rfu::ArcStatus::kOk;
     const Quat q = rfu::ShortestArc(from, -2.0 * from, &st);
     EXPECT_EQ(st, rfu::ArcStatus::kAntiparallel) << from.transpose();
@@ -315,15 +318,15 @@ TEST(QuatShortestArc, NearlyAntiparallelStaysFinite) {
 // ---------------------------------------------------------------------------------------------------------
 
 TEST(QuatIntegrateBodyRate, ConstantRateManyStepsEqualsClosedForm) {
-  // A constant body rate w about a fixed body axis: q(T) = q0 * exp(w T) exactly (the axis is fixed in
-  // the body and hence in the world too). 2000 steps accumulate ~2000 roundings of ~1e-16.
+  // A constant body rate w about a fixed body axis: q(T) = q0 * exp(w T) exactly (the axis is fixed
+  // in the body and hence in the world too). 2000 steps accumulate ~2000 roundings of ~1e-16.
   constexpr double kIntegrationTol = 1e-10;
   std::mt19937_64 rng(15);
   const Quat q0 = rfutest::RandomQuat(rng);
   const Vec3 axis = Vec3(1.0, 2.0, -1.0).normalized();
   const double rate = 0.7;  // rad/s
   const double dt = 0.005;
-  const int n = 2000;       // 10 s: 7 rad, more than one full turn
+  const int n = 2000;  // 10 s: 7 rad, more than one full turn
   Quat q = q0;
   for (int i = 0; i < n; ++i) q = rfu::IntegrateBodyRate(q, rate * axis, dt);
   const Quat expected = q0 * Quat(Eigen::AngleAxisd(rate * dt * n, axis));
@@ -332,8 +335,8 @@ TEST(QuatIntegrateBodyRate, ConstantRateManyStepsEqualsClosedForm) {
 }
 
 TEST(QuatIntegrateBodyRate, RateIsInBodyFrame) {
-  // Yaw 90 deg first: the body's x axis now points along world y. A body-x rate then rotates about world
-  // y: 90 deg about world y takes the body's z axis (still world up) to world +x.
+  // Yaw 90 deg first: the body's x axis now points along world y. A body-x rate then rotates about
+  // world y: 90 deg about world y takes the body's z axis (still world up) to world +x.
   const Quat q_WS0 = rfu::QuatFromAxisAngle(Vec3::UnitZ(), kPi / 2.0);
   ASSERT_TRUE(VecNear(q_WS0 * Vec3::UnitX(), Vec3::UnitY(), kExactTol));
   const int n = 1000;
@@ -366,7 +369,8 @@ TEST(QuatFromMatrix, ColumnsAreTheRotatedAxes) {
   R << 0.0, -1.0, 0.0,  //
       1.0, 0.0, 0.0,    //
       0.0, 0.0, 1.0;
-  EXPECT_TRUE(SameRotation(rfu::QuatFromMatrix(R), rfu::QuatFromWxyz(kC45, 0.0, 0.0, kS45), kAngleTol));
+  EXPECT_TRUE(
+      SameRotation(rfu::QuatFromMatrix(R), rfu::QuatFromWxyz(kC45, 0.0, 0.0, kS45), kAngleTol));
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -375,8 +379,8 @@ TEST(QuatFromMatrix, ColumnsAreTheRotatedAxes) {
 
 TEST(WrapPi, EdgeCases) {
   EXPECT_EQ(rfu::WrapPi(0.0), 0.0);
-  EXPECT_EQ(rfu::WrapPi(kPi), kPi);    // the range is (-pi, pi]: +pi stays
-  EXPECT_EQ(rfu::WrapPi(-kPi), kPi);   // and -pi maps to +pi
+  EXPECT_EQ(rfu::WrapPi(kPi), kPi);   // the range is (-pi, pi]: +pi stays
+  EXPECT_EQ(rfu::WrapPi(-kPi), kPi);  // and -pi maps to +pi
   EXPECT_NEAR(rfu::WrapPi(1.0), 1.0, 0.0);
   EXPECT_NEAR(rfu::WrapPi(-1.0), -1.0, 0.0);
   EXPECT_NEAR(rfu::WrapPi(1.5 * kPi), -0.5 * kPi, kExactTol);
@@ -392,7 +396,8 @@ TEST(WrapPi, EdgeCases) {
 TEST(WrapPi, AlwaysInHalfOpenRangeAndCongruent) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(-1000.0, 1000.0);
-  // Congruence is checked through sin/cos, which are periodic; 1e-9 covers the rounding of |x| <= 1000.
+  // Congruence is checked through sin/cos, which are periodic; 1e-9 covers the rounding of |x| <=
+  // 1000.
   constexpr double kPeriodicTol = 1e-9;
   for (int i = 0; i < 1000; ++i) {
     const double x = u(rng);

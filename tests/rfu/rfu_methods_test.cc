@@ -1,6 +1,9 @@
-// Every RFU method against a correction planted where its assumption holds exactly: a hinge chain moving in
-// the world, IMU 1's estimate exact (E1 = W), IMU 2's estimate off by a planted q_E2W, accelerations without
-// lever arms and a uniform field. The ideal correction is then q_E1E2 = q_E2W*.
+// Every RFU method against a correction planted where its assumption holds exactly: a hinge chain
+// moving in the world, IMU 1's estimate exact (E1 = W), IMU 2's estimate off by a planted q_E2W,
+// accelerations without lever arms and a uniform field. The ideal correction is then q_E1E2 =
+// q_E2W*.
+
+#include "rfu/rfu_methods.h"
 
 #include <cmath>
 #include <functional>
@@ -8,7 +11,6 @@
 #include "rfu/alignment.h"
 #include "rfu/euler.h"
 #include "rfu/joint_axis.h"
-#include "rfu/rfu_methods.h"
 #include "test_util.h"
 
 namespace {
@@ -24,19 +26,21 @@ const rfu::Interval kPre{2.0, 6.0}, kPost{34.0, 38.0};
 
 struct Synthetic {
   rfu::PairData d;
-  std::vector<Quat> ideal;          // q_E1E2 at each sample
+  std::vector<Quat> ideal;  // q_E1E2 at each sample
   std::vector<Quat> q_WS1, q_WS2;
   Vec3 axis_W_at0;
 };
 
 Quat Seg1(double t) {
-  return rfu::QuatFromCardanZXY(1.2 * std::sin(0.31 * t), 0.5 * std::sin(0.53 * t + 0.3), 0.4 * std::sin(0.71 * t + 1.1));
+  return rfu::QuatFromCardanZXY(1.2 * std::sin(0.31 * t), 0.5 * std::sin(0.53 * t + 0.3),
+                                0.4 * std::sin(0.71 * t + 1.1));
 }
 
 // While rotating together (inside the calibration windows, padded) the hinge angle is frozen.
 double Hinge(double t) {
   auto inside = [](double x, const rfu::Interval& iv) {
-    const double a = iv.t_start_s - 0.5, b = iv.t_end_s + 0.5;  // frozen on [a, b], linear ramps of 0.5 s
+    const double a = iv.t_start_s - 0.5,
+                 b = iv.t_end_s + 0.5;  // frozen on [a, b], linear ramps of 0.5 s
     if (x <= a - 0.5 || x >= b + 0.5) return 0.0;
     if (x < a) return (x - (a - 0.5)) / 0.5;
     if (x > b) return ((b + 0.5) - x) / 0.5;
@@ -46,8 +50,9 @@ double Hinge(double t) {
   return 0.7 * std::sin(1.3 * t) * (1.0 - w) + 0.3;
 }
 
-// q_E2W(t): the planted error of IMU 2's reference frame. `facing_rad`: the whole chain turned about the vertical
-// (the subject facing another direction; gravity and the field stay where they are in W).
+// q_E2W(t): the planted error of IMU 2's reference frame. `facing_rad`: the whole chain turned
+// about the vertical (the subject facing another direction; gravity and the field stay where they
+// are in W).
 Synthetic Make(const std::function<Quat(double)>& q_E2W, double facing_rad = 0.0,
                const Vec3& j2_S2 = Vec3(0.2, 0.3, 0.93)) {
   const Quat facing = rfu::QuatFromAxisAngle(Vec3::UnitZ(), facing_rad);
@@ -81,7 +86,8 @@ Synthetic Make(const std::function<Quat(double)>& q_E2W, double facing_rad = 0.0
   return s;
 }
 
-double MaxErrorDeg(const std::vector<Quat>& a, const std::vector<Quat>& b, double from_s = 0.0, double to_s = kT) {
+double MaxErrorDeg(const std::vector<Quat>& a, const std::vector<Quat>& b, double from_s = 0.0,
+                   double to_s = kT) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const double t = static_cast<double>(i) * kDt;
@@ -104,14 +110,17 @@ TEST(RfuMethods, NoneIsIdentity) {
   for (const auto& q : r.q_E1E2) ASSERT_TRUE(rfutest::SameRotation(q, Quat::Identity(), 0.0));
 }
 
-// The planted-correction tests below run with the chain facing five directions (0, 90, 180, -90 and 37 deg
-// about the vertical): a method's answer must not depend on where the subject faces (the 90/180-deg offsets
-// users of other tools report come from such dependences).
+// The planted-correction tests below run with the chain facing five directions (0, 90, 180, -90 and
+// 37 deg about the vertical): a method's answer must not depend on where the subject faces (the
+// 90/180-deg offsets users of other tools report come from such dependences).
 class RfuMethodsFacing : public ::testing::TestWithParam<double> {
  protected:
-  Synthetic MakeFacing(const std::function<Quat(double)>& q_E2W) { return Make(q_E2W, rfu::DegToRad(GetParam())); }
+  Synthetic MakeFacing(const std::function<Quat(double)>& q_E2W) {
+    return Make(q_E2W, rfu::DegToRad(GetParam()));
+  }
 };
-INSTANTIATE_TEST_SUITE_P(FacingDeg, RfuMethodsFacing, ::testing::Values(0.0, 90.0, 180.0, -90.0, 37.0));
+INSTANTIATE_TEST_SUITE_P(FacingDeg, RfuMethodsFacing,
+                         ::testing::Values(0.0, 90.0, 180.0, -90.0, 37.0));
 
 TEST_P(RfuMethodsFacing, StaticRecoversAConstantCorrectionFromTheCalibrationMovement) {
   const auto s = MakeFacing([](double) { return kPlanted; });
@@ -142,14 +151,16 @@ TEST_P(RfuMethodsFacing, LinearRecoversAPlantedLinearDrift) {
 }
 
 TEST_P(RfuMethodsFacing, JointAxisRecoversACorrectionOrthogonalToTheAxisOfAPerfectHinge) {
-  // The pointwise shortest arc between the two estimates' joint axes is the correction when the correction
-  // turns about an axis orthogonal to the joint axis. Segment 1 held still, so the joint axis stays fixed in W.
+  // The pointwise shortest arc between the two estimates' joint axes is the correction when the
+  // correction turns about an axis orthogonal to the joint axis. Segment 1 held still, so the joint
+  // axis stays fixed in W.
   auto s = MakeFacing([](double) { return Quat::Identity(); });
   const Vec3 axis_W = s.q_WS1[0] * s.d.j1_S1;
   const Vec3 u = axis_W.cross(Vec3(0.3, -0.2, 0.9)).normalized();  // orthogonal to the joint axis
   const Quat planted = rfu::QuatFromAxisAngle(u, rfu::DegToRad(9));
   for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
-    s.q_WS2[i] = s.q_WS1[0] * s.q_WS1[i].conjugate() * s.q_WS2[i];  // the same hinge angle, segment 1 still
+    s.q_WS2[i] =
+        s.q_WS1[0] * s.q_WS1[i].conjugate() * s.q_WS2[i];  // the same hinge angle, segment 1 still
     s.q_WS1[i] = s.q_WS1[0];
     s.d.q_E1S1[i] = s.q_WS1[i];
     s.d.q_E2S2[i] = planted.conjugate() * s.q_WS2[i];
@@ -171,33 +182,38 @@ TEST_P(RfuMethodsFacing, JointAxisRecoversACorrectionOrthogonalToTheAxisOfAPerfe
 }
 
 TEST_P(RfuMethodsFacing, GravityRecoversATiltWithoutLeverArms) {
-  const Quat tilt = rfu::QuatFromAxisAngle(Vec3(1, 0.4, 0), rfu::DegToRad(6));  // a rotation about a horizontal axis
+  const Quat tilt = rfu::QuatFromAxisAngle(Vec3(1, 0.4, 0),
+                                           rfu::DegToRad(6));  // a rotation about a horizontal axis
   const auto s = MakeFacing([&](double) { return tilt; });
   const auto r = rfu::EstimateCorrection("gravity", s.d);
   EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal), 1e-7);
   // A heading error is invisible to gravity: it stays uncorrected.
-  const auto h = MakeFacing([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(10)); });
+  const auto h =
+      MakeFacing([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(10)); });
   EXPECT_NEAR(MaxErrorDeg(rfu::EstimateCorrection("gravity", h.d).q_E1E2, h.ideal), 10.0, 1e-6);
 }
 
 TEST_P(RfuMethodsFacing, FixedFusionRecoversARotationSeenAlikeByGravityAndField) {
-  // About East (x), the axis orthogonal to both gravity and the field: both shortest arcs are the correction.
+  // About East (x), the axis orthogonal to both gravity and the field: both shortest arcs are the
+  // correction.
   const Quat q = rfu::QuatFromAxisAngle(Vec3::UnitX(), rfu::DegToRad(7));
   const auto s = MakeFacing([&](double) { return q; });
   EXPECT_LT(MaxErrorDeg(rfu::EstimateCorrection("fixed_fusion", s.d).q_E1E2, s.ideal), 1e-7);
 }
 
 TEST_P(RfuMethodsFacing, HeadingRecoversAPlantedHeadingOffsetOfAPerfectHinge) {
-  const auto s = MakeFacing([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(12)); });
+  const auto s =
+      MakeFacing([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(12)); });
   const auto r = rfu::EstimateCorrection("heading", s.d);
-  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal, 0.5, kT), 1e-6);  // exact as soon as the first window has data
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal, 0.5, kT),
+            1e-6);  // exact as soon as the first window has data
 }
 
 TEST_P(RfuMethodsFacing, Yi2021RecoversAPlantedCorrectionAndFusionWeight) {
-  // Planted correction: a rotation gamma about East. The accelerometer of IMU 2 is corrupted so that its
-  // shortest arc is gamma + alpha, the magnetometer so that its arc is gamma - beta (both about East). The
-  // fused normalize(l q_mag + (1 - l) q_acc) equals the correction for l* = sin(a/2) / (sin(a/2) + sin(b/2)),
-  // and only there do the joint axes agree.
+  // Planted correction: a rotation gamma about East. The accelerometer of IMU 2 is corrupted so
+  // that its shortest arc is gamma + alpha, the magnetometer so that its arc is gamma - beta (both
+  // about East). The fused normalize(l q_mag + (1 - l) q_acc) equals the correction for l* =
+  // sin(a/2) / (sin(a/2) + sin(b/2)), and only there do the joint axes agree.
   const double gamma = rfu::DegToRad(8), alpha = rfu::DegToRad(10), beta = rfu::DegToRad(20);
   const Quat planted = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma);
   auto s = MakeFacing([&](double) { return planted.conjugate(); });
@@ -210,15 +226,18 @@ TEST_P(RfuMethodsFacing, Yi2021RecoversAPlantedCorrectionAndFusionWeight) {
   const double l_star = std::sin(alpha / 2) / (std::sin(alpha / 2) + std::sin(beta / 2));
   const auto r = rfu::EstimateCorrection("yi2021", s.d);
   ASSERT_EQ(r.weight.size(), s.d.t_s.size());
-  EXPECT_DOUBLE_EQ(r.weight[50], 0.5);                         // the initial weight, before the first window
-  EXPECT_NEAR(r.weight.back(), l_star, 1e-6);                  // the planted weight (0.334)
-  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal, 3.0, kT), 1e-4);    // after the first fit (N = 200 samples)
+  EXPECT_DOUBLE_EQ(r.weight[50], 0.5);         // the initial weight, before the first window
+  EXPECT_NEAR(r.weight.back(), l_star, 1e-6);  // the planted weight (0.334)
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal, 3.0, kT),
+            1e-4);  // after the first fit (N = 200 samples)
   // A fixed weight of 0.5 misses it by |(1/2)(alpha - beta)| / 2 ~ 2.5 deg.
-  EXPECT_GT(MaxErrorDeg(rfu::EstimateCorrection("fixed_fusion", s.d).q_E1E2, s.ideal, 3.0, kT), 2.0);
+  EXPECT_GT(MaxErrorDeg(rfu::EstimateCorrection("fixed_fusion", s.d).q_E1E2, s.ideal, 3.0, kT),
+            2.0);
 }
 
-// 6D orientations (RfuParams::use_magnetometer false): the field is never read. fixed_fusion and yi2021 give the
-// gravity arc alone and say so; the others are unchanged. A tilt about a horizontal axis is what gravity sees.
+// 6D orientations (RfuParams::use_magnetometer false): the field is never read. fixed_fusion and
+// yi2021 give the gravity arc alone and say so; the others are unchanged. A tilt about a horizontal
+// axis is what gravity sees.
 TEST(RfuMethods, WithoutTheMagnetometerTheFieldIsNeverReadAndTheFusingMethodsSaySo) {
   const Quat tilt = rfu::QuatFromAxisAngle(Vec3(1, 0.4, 0), rfu::DegToRad(6));
   const auto s = Make([&](double) { return tilt; });
@@ -233,7 +252,8 @@ TEST(RfuMethods, WithoutTheMagnetometerTheFieldIsNeverReadAndTheFusingMethodsSay
     const auto a = rfu::EstimateCorrection(method, s.d, six_d);
     const auto b = rfu::EstimateCorrection(method, garbage, six_d);
     for (std::size_t i = 0; i < a.q_E1E2.size(); ++i) {
-      ASSERT_EQ(a.q_E1E2[i].coeffs(), b.q_E1E2[i].coeffs()) << method << " read the field at sample " << i;
+      ASSERT_EQ(a.q_E1E2[i].coeffs(), b.q_E1E2[i].coeffs())
+          << method << " read the field at sample " << i;
     }
     if (method == "fixed_fusion" || method == "yi2021") {
       EXPECT_EQ(a.status, rfu::RfuStatus::kNoMagnetometer) << method;
@@ -245,11 +265,12 @@ TEST(RfuMethods, WithoutTheMagnetometerTheFieldIsNeverReadAndTheFusingMethodsSay
   EXPECT_EQ(rfu::EstimateCorrection("yi2021", s.d, six_d).weight.back(), 0.0);
 }
 
-// A magnetometer sampled at a quarter of the rate (NaN between its samples, as a logger writes it) is not a
-// degenerate input: the last field arc is held. With a constant planted correction the result equals the
-// full-rate one at every sample.
+// A magnetometer sampled at a quarter of the rate (NaN between its samples, as a logger writes it)
+// is not a degenerate input: the last field arc is held. With a constant planted correction the
+// result equals the full-rate one at every sample.
 TEST(RfuMethods, AMagnetometerAtAQuarterOfTheRateIsHeldNotDegenerate) {
-  const auto s = Make([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitX(), rfu::DegToRad(7)); });
+  const auto s =
+      Make([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitX(), rfu::DegToRad(7)); });
   auto quarter = s.d;
   for (std::size_t i = 0; i < quarter.t_s.size(); ++i) {
     if (i % 4 != 0) quarter.mag1_uT[i] = quarter.mag2_uT[i] = Vec3::Constant(std::nan(""));
@@ -332,8 +353,9 @@ TEST(RfuStream, CausalMethodsGiveExactlyTheBatchResult) {
     const auto batch = rfu::EstimateCorrection(method, s.d);
     rfu::RfuStream stream(method, s.d.j1_S1, s.d.j2_S2, {}, s.d.together);
     for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
-      const Quat q = stream.Update({s.d.t_s[i], s.d.q_E1S1[i], s.d.q_E2S2[i], s.d.gyr1[i], s.d.gyr2[i], s.d.acc1[i],
-                                    s.d.acc2[i], s.d.mag1_uT[i], s.d.mag2_uT[i]});
+      const Quat q =
+          stream.Update({s.d.t_s[i], s.d.q_E1S1[i], s.d.q_E2S2[i], s.d.gyr1[i], s.d.gyr2[i],
+                         s.d.acc1[i], s.d.acc2[i], s.d.mag1_uT[i], s.d.mag2_uT[i]});
       ASSERT_EQ(q.coeffs(), batch.q_E1E2[i].coeffs()) << method << " " << i;
     }
   }
@@ -344,8 +366,9 @@ TEST(RfuStream, StaticHoldsTheCalibrationResultOnceTheMovementHasEnded) {
   const auto batch = rfu::EstimateCorrection("static", s.d);
   rfu::RfuStream stream("static", s.d.j1_S1, s.d.j2_S2, {}, s.d.together);
   for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
-    const Quat q = stream.Update({s.d.t_s[i], s.d.q_E1S1[i], s.d.q_E2S2[i], s.d.gyr1[i], s.d.gyr2[i], s.d.acc1[i],
-                                  s.d.acc2[i], s.d.mag1_uT[i], s.d.mag2_uT[i]});
+    const Quat q =
+        stream.Update({s.d.t_s[i], s.d.q_E1S1[i], s.d.q_E2S2[i], s.d.gyr1[i], s.d.gyr2[i],
+                       s.d.acc1[i], s.d.acc2[i], s.d.mag1_uT[i], s.d.mag2_uT[i]});
     if (s.d.t_s[i] <= kPre.t_end_s) {
       EXPECT_TRUE(rfutest::SameRotation(q, Quat::Identity(), 0.0));  // nothing known yet
     } else {
@@ -359,9 +382,9 @@ TEST(RfuStream, StaticHoldsTheCalibrationResultOnceTheMovementHasEnded) {
 
 namespace {
 
-// A sensor mounted the other way round (turned by pi about its x axis) flips its readings and its joint axis
-// with it; its orientation estimate turns with it too, so the axis seen in its frame E2 -- and therefore every
-// correction built on the joint axis -- is unchanged.
+// A sensor mounted the other way round (turned by pi about its x axis) flips its readings and its
+// joint axis with it; its orientation estimate turns with it too, so the axis seen in its frame E2
+// -- and therefore every correction built on the joint axis -- is unchanged.
 TEST(RfuMethods, ASignFlippedSensorGivesTheSameCorrections) {
   const auto s = Make([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitZ(), 0.3); });
   const Quat flip = rfu::QuatFromAxisAngle(Vec3::UnitX(), M_PI);
@@ -372,13 +395,16 @@ TEST(RfuMethods, ASignFlippedSensorGivesTheSameCorrections) {
     f.mag2_uT[i] = flip.conjugate() * f.mag2_uT[i];
     f.q_E2S2[i] = f.q_E2S2[i] * flip;  // the same estimate of the flipped sensor
   }
-  // Joint axes from the rates, signs from each sensor's placement hint (which turns with the sensor).
+  // Joint axes from the rates, signs from each sensor's placement hint (which turns with the
+  // sensor).
   rfu::PairData a = s.d, b = f;
   const auto ra = rfu::IdentifyJointAxis(a.gyr1, a.gyr2, {}, s.d.j1_S1, s.d.j2_S2);
-  const auto rb = rfu::IdentifyJointAxis(b.gyr1, b.gyr2, {}, s.d.j1_S1, flip.conjugate() * s.d.j2_S2);
+  const auto rb =
+      rfu::IdentifyJointAxis(b.gyr1, b.gyr2, {}, s.d.j1_S1, flip.conjugate() * s.d.j2_S2);
   a.j1_S1 = ra.j1_S1, a.j2_S2 = ra.j2_S2, b.j1_S1 = rb.j1_S1, b.j2_S2 = rb.j2_S2;
   for (const char* method : {"joint_axis", "heading", "yi2021", "static", "gravity"}) {
-    const auto qa = rfu::EstimateCorrection(method, a).q_E1E2, qb = rfu::EstimateCorrection(method, b).q_E1E2;
+    const auto qa = rfu::EstimateCorrection(method, a).q_E1E2,
+               qb = rfu::EstimateCorrection(method, b).q_E1E2;
     EXPECT_LT(MaxErrorDeg(qa, qb), 1e-3) << method;
   }
 }
@@ -387,7 +413,8 @@ TEST(Accumulators, StreamingJointAxisAndAlignmentEqualTheirBatchForms) {
   const auto s = Make([](double) { return kPlanted; });
   rfu::JointAxisAccumulator acc;
   for (std::size_t i = 0; i < s.d.t_s.size(); ++i) acc.Add(s.d.gyr1[i], s.d.gyr2[i]);
-  const auto a = acc.Result(s.d.j1_S1), b = rfu::IdentifyJointAxis(s.d.gyr1, s.d.gyr2, {}, s.d.j1_S1);
+  const auto a = acc.Result(s.d.j1_S1),
+             b = rfu::IdentifyJointAxis(s.d.gyr1, s.d.gyr2, {}, s.d.j1_S1);
   EXPECT_EQ(a.j1_S1, b.j1_S1);
   EXPECT_EQ(a.j2_S2, b.j2_S2);
   rfu::AlignmentAccumulator al;
@@ -398,7 +425,8 @@ TEST(Accumulators, StreamingJointAxisAndAlignmentEqualTheirBatchForms) {
     al.AddStatic(st.back());
     al.AddFunctional(fn.back());
   }
-  EXPECT_EQ(al.Result(Vec3::UnitZ()).q_SB.coeffs(), rfu::AlignSegment(st, fn, Vec3::UnitZ()).q_SB.coeffs());
+  EXPECT_EQ(al.Result(Vec3::UnitZ()).q_SB.coeffs(),
+            rfu::AlignSegment(st, fn, Vec3::UnitZ()).q_SB.coeffs());
 }
 
 }  // namespace
@@ -406,8 +434,9 @@ TEST(Accumulators, StreamingJointAxisAndAlignmentEqualTheirBatchForms) {
 namespace {
 
 TEST(RfuMethods, UnobservableSamplesHoldTheLastGoodCorrection) {
-  // A planted rotation about East (seen alike by gravity and field); after 20 s IMU 2's accelerometer and
-  // magnetometer read zero. The corrections must stay where they were, not fall back to identity.
+  // A planted rotation about East (seen alike by gravity and field); after 20 s IMU 2's
+  // accelerometer and magnetometer read zero. The corrections must stay where they were, not fall
+  // back to identity.
   const Quat q = rfu::QuatFromAxisAngle(Vec3::UnitX(), rfu::DegToRad(7));
   auto s = Make([&](double) { return q; });
   for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {

@@ -1,19 +1,19 @@
-// The bad-input catalogue of docs/robustness.md, end to end through the rfulab binary. Every case must exit
-// with status 2 and print exactly one line on stderr that names the file, the line or field, and the
-// offending value, print nothing on stdout, and leave no output directory behind (nor a staging one).
-// Datasets are made by `rfulab generate` (the shipped quick_gimbal scenario) and then corrupted.
-
-#include <nlohmann/json.hpp>
+// The bad-input catalogue of docs/robustness.md, end to end through the rfulab binary. Every case
+// must exit with status 2 and print exactly one line on stderr that names the file, the line or
+// field, and the offending value, print nothing on stdout, and leave no output directory behind
+// (nor a staging one). Datasets are made by `rfulab generate` (the shipped quick_gimbal scenario)
+// and then corrupted.
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include "run_cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 class BadInput : public ::testing::Test {
  protected:
@@ -71,17 +71,20 @@ TEST_F(BadScenario, NotAScenarioAtAll) {
 
 TEST_F(BadScenario, UnknownKeysNameTheClosestValidKey) {
   Generate("trails: 3\n", {":1:", "unknown key 'trails'", "did you mean 'trials'"});
-  Generate("seed: 1\nmotion:\n  j2:\n    amplitude_dge: 10\n",
-           {":4:", "unknown key 'motion.j2.amplitude_dge'", "did you mean 'motion.j2.amplitude_deg'"});
+  Generate(
+      "seed: 1\nmotion:\n  j2:\n    amplitude_dge: 10\n",
+      {":4:", "unknown key 'motion.j2.amplitude_dge'", "did you mean 'motion.j2.amplitude_deg'"});
   Generate("kind: walking\nwalking:\n  speeed_m_s: 1\n",
            {":3:", "unknown key 'walking.speeed_m_s'", "did you mean 'walking.speed_m_s'"});
   Generate("field:\n  heading_zones: [{center_m: [0, 0, 0], raduis_m: 1}]\n",
-           {"unknown key 'field.heading_zones[0].raduis_m'", "did you mean 'field.heading_zones[0].radius_m'"});
+           {"unknown key 'field.heading_zones[0].raduis_m'",
+            "did you mean 'field.heading_zones[0].radius_m'"});
   Generate("seed: 1\nseed: 2\n", {":2:", "'seed' appears twice"});
 }
 
 TEST_F(BadScenario, AListOrMappingUsedAsAKey) {
-  Generate("? [a, b]\n: 1\n", {":1:", "field '(top level)'", "a key must be a plain name, not a list"});
+  Generate("? [a, b]\n: 1\n",
+           {":1:", "field '(top level)'", "a key must be a plain name, not a list"});
   Generate("imu:\n  attached:\n    ? {x: 1}\n    : {moment_Am2: 1}\n",
            {":3:", "field 'imu.attached'", "not a mapping"});
 }
@@ -92,16 +95,21 @@ TEST_F(BadScenario, OutOfRangeValues) {
   Generate("seed: -1\n", {"field 'seed'", "value '-1'"});
   Generate("imu: {sample_period_ms: 0.01}\n", {"field 'imu.sample_period_ms'", "value '0.01'"});
   Generate("encoders: {resolution_bits: 64}\n", {"field 'encoders.resolution_bits'", "value '64'"});
-  Generate("field: {earth_inclination_deg: 91}\n", {"field 'field.earth_inclination_deg'", "value '91'"});
-  Generate("motion: {j1: {f_min_hz: 3, f_max_hz: 1}}\n", {"field 'motion.j1.f_max_hz'", "value '1'", "f_min_hz"});
-  Generate("duration_s: 20\nanalysis: {subset_s: 40}\n", {"field 'analysis.subset_s'", "value '40'", "duration_s"});
+  Generate("field: {earth_inclination_deg: 91}\n",
+           {"field 'field.earth_inclination_deg'", "value '91'"});
+  Generate("motion: {j1: {f_min_hz: 3, f_max_hz: 1}}\n",
+           {"field 'motion.j1.f_max_hz'", "value '1'", "f_min_hz"});
+  Generate("duration_s: 20\nanalysis: {subset_s: 40}\n",
+           {"field 'analysis.subset_s'", "value '40'", "duration_s"});
 }
 
 TEST_F(BadScenario, NonFiniteValues) {
   Generate("duration_s: .nan\n", {"field 'duration_s'", "value '.nan'", "finite"});
   Generate("duration_s: .inf\n", {"field 'duration_s'", "value '.inf'", "finite"});
-  Generate("imu: {sample_period_ms: -.inf}\n", {"field 'imu.sample_period_ms'", "value '-.inf'", "finite"});
-  Generate("imu: {gyr: {bias_sigma_dps: [0, .nan, 0]}}\n", {"field 'imu.gyr.bias_sigma_dps[1]'", "value '.nan'"});
+  Generate("imu: {sample_period_ms: -.inf}\n",
+           {"field 'imu.sample_period_ms'", "value '-.inf'", "finite"});
+  Generate("imu: {gyr: {bias_sigma_dps: [0, .nan, 0]}}\n",
+           {"field 'imu.gyr.bias_sigma_dps[1]'", "value '.nan'"});
   Generate("field: {gradient_uT_per_m: [[0, 0, 0], [0, .inf, 0], [0, 0, 0]]}\n",
            {"field 'field.gradient_uT_per_m[1][1]'", "value '.inf'"});
   // Not YAML's spelling of NaN or infinity, and beyond the range of a double: not numbers at all.
@@ -122,7 +130,8 @@ TEST_F(BadScenario, ControlCharactersInAValueStayOnOneLine) {
 }
 
 TEST_F(BadScenario, MissingModel) {
-  Generate("model: nothere\n", {"field 'model'", "value 'nothere'", "no such shipped model", "gimbal, lower_limb"});
+  Generate("model: nothere\n",
+           {"field 'model'", "value 'nothere'", "no such shipped model", "gimbal, lower_limb"});
   rfutest::WriteFile(file_, "model: models/nothere.xml\n");
   Refused({"generate", file_.string()}, {(tmp_ / "models/nothere.xml").string(), "does not exist"});
 }
@@ -130,15 +139,18 @@ TEST_F(BadScenario, MissingModel) {
 TEST_F(BadScenario, InvalidModel) {
   const fs::path model = tmp_ / "m.xml";
   rfutest::WriteFile(file_, "model: m.xml\n");
-  rfutest::WriteFile(model, "<mujoco><worldbody><body name=\"a\" bogus=\"1\"><geom size=\"0.1\"/></body>"
-                            "</worldbody></mujoco>");
+  rfutest::WriteFile(model,
+                     "<mujoco><worldbody><body name=\"a\" bogus=\"1\"><geom size=\"0.1\"/></body>"
+                     "</worldbody></mujoco>");
   Refused({"generate", file_.string()}, {model.string(), "bogus"});
   rfutest::WriteFile(model, "this is not XML");
   Refused({"generate", file_.string()}, {model.string(), "XML"});
   rfutest::WriteFile(model, "");
   Refused({"generate", file_.string()}, {model.string(), "EMPTY"});
   // Valid MJCF, but not a gimbal: the IMU sites are missing.
-  rfutest::WriteFile(model, "<mujoco><worldbody><body name=\"a\"><geom size=\"0.1\"/></body></worldbody></mujoco>");
+  rfutest::WriteFile(
+      model,
+      "<mujoco><worldbody><body name=\"a\"><geom size=\"0.1\"/></body></worldbody></mujoco>");
   Refused({"generate", file_.string()}, {model.string(), "no site named 'imu1'"});
   // A walking scenario on the gimbal: the limb's joints are missing.
   rfutest::WriteFile(file_, "kind: walking\nmodel: gimbal\n");
@@ -146,7 +158,8 @@ TEST_F(BadScenario, InvalidModel) {
 }
 
 TEST_F(BadScenario, MissingMotionFile) {
-  Generate("kind: walking\nwalking: {motion_file: nope.mot}\n", {"field 'walking.motion_file'", "value 'nope.mot'"});
+  Generate("kind: walking\nwalking: {motion_file: nope.mot}\n",
+           {"field 'walking.motion_file'", "value 'nope.mot'"});
 }
 
 TEST_F(BadScenario, BadSeedOption) {
@@ -162,9 +175,10 @@ class BadDataset : public BadInput {
   // One generated dataset per test process, copied for each test.
   static void SetUpTestSuite() {
     source_ = new rfutest::TempDir();
-    const auto r = robust::Rfulab({"generate", std::string(RFULAB_SOURCE_DIR) + "/simgen/scenarios/quick_gimbal.yaml",
-                                   "--out", (source_->path() / "d").string()},
-                                  source_->path());
+    const auto r = robust::Rfulab(
+        {"generate", std::string(RFULAB_SOURCE_DIR) + "/simgen/scenarios/quick_gimbal.yaml",
+         "--out", (source_->path() / "d").string()},
+        source_->path());
     ASSERT_EQ(r.status, 0) << r.err;
   }
   static void TearDownTestSuite() {
@@ -180,7 +194,9 @@ class BadDataset : public BadInput {
     return Refused({"estimate", data_.string(), "--jobs", "1"}, mentions);
   }
   fs::path Trial(const std::string& file) const { return data_ / "trials/trial01" / file; }
-  json Manifest() const { return json::parse(rfutest::ReadFile(source_->path() / "d/manifest.json")); }
+  json Manifest() const {
+    return json::parse(rfutest::ReadFile(source_->path() / "d/manifest.json"));
+  }
   void SetManifest(const json& j) const { rfutest::WriteFile(data_ / "manifest.json", j.dump(2)); }
 
   static rfutest::TempDir* source_;
@@ -205,7 +221,8 @@ TEST_F(BadDataset, FileCutInTheMiddleOfTheLastRow) {
   const std::string bytes = rfutest::ReadFile(Trial("imu2.csv"));
   const std::size_t lines = static_cast<std::size_t>(std::count(bytes.begin(), bytes.end(), '\n'));
   rfutest::WriteFile(Trial("imu2.csv"), bytes.substr(0, bytes.size() - 30));
-  Estimate({Trial("imu2.csv").string() + ":" + std::to_string(lines) + ":", "cells", "truncated row"});
+  Estimate(
+      {Trial("imu2.csv").string() + ":" + std::to_string(lines) + ":", "cells", "truncated row"});
 }
 
 TEST_F(BadDataset, FileCutAtARowBoundary) {
@@ -224,9 +241,11 @@ TEST_F(BadDataset, EmptyFile) {
 
 TEST_F(BadDataset, NonNumericCells) {
   robust::SetCell(Trial("imu2.csv"), 100, kGyrX, "abc");
-  Estimate({Trial("imu2.csv").string() + ":100:", "column 'gyr_x_rad_s'", "value 'abc'", "not a number"});
+  Estimate({Trial("imu2.csv").string() + ":100:", "column 'gyr_x_rad_s'", "value 'abc'",
+            "not a number"});
   robust::SetCell(Trial("imu2.csv"), 100, kGyrX, "");
-  Estimate({Trial("imu2.csv").string() + ":100:", "column 'gyr_x_rad_s'", "value ''", "not a number"});
+  Estimate(
+      {Trial("imu2.csv").string() + ":100:", "column 'gyr_x_rad_s'", "value ''", "not a number"});
   robust::SetCell(Trial("imu2.csv"), 100, kGyrX, "0.5 0.5");
   Estimate({Trial("imu2.csv").string() + ":100:", "value '0.5 0.5'"});
 }
@@ -240,15 +259,20 @@ TEST_F(BadDataset, ControlCharactersInACellStayOnOneLine) {
 
 TEST_F(BadDataset, NanAndInfCells) {
   robust::SetCell(Trial("imu2.csv"), 100, kAccZ, "nan");
-  Estimate({Trial("imu2.csv").string() + ":100:", "column 'acc_z_m_s2'", "value 'nan'", "not finite"});
+  Estimate(
+      {Trial("imu2.csv").string() + ":100:", "column 'acc_z_m_s2'", "value 'nan'", "not finite"});
   robust::SetCell(Trial("imu2.csv"), 100, kAccZ, "0.1");
   robust::SetCell(Trial("imu2.csv"), 200, kMagY, "-inf");
-  Estimate({Trial("imu2.csv").string() + ":200:", "column 'mag_y_uT'", "value '-inf'", "not finite"});
-  // One magnetometer column nan and the others not: not a row without a field sample (all three nan).
+  Estimate(
+      {Trial("imu2.csv").string() + ":200:", "column 'mag_y_uT'", "value '-inf'", "not finite"});
+  // One magnetometer column nan and the others not: not a row without a field sample (all three
+  // nan).
   robust::SetCell(Trial("imu2.csv"), 200, kMagY, "nan");
-  Estimate({Trial("imu2.csv").string() + ":200:", "column 'mag_y_uT'", "value 'nan'", "all three nan"});
+  Estimate(
+      {Trial("imu2.csv").string() + ":200:", "column 'mag_y_uT'", "value 'nan'", "all three nan"});
   robust::SetCell(Trial("imu2.csv"), 200, kMagY, "1e999");
-  Estimate({Trial("imu2.csv").string() + ":200:", "column 'mag_y_uT'", "value '1e999'", "out of the range"});
+  Estimate({Trial("imu2.csv").string() + ":200:", "column 'mag_y_uT'", "value '1e999'",
+            "out of the range"});
   robust::SetCell(Trial("imu2.csv"), 200, kT, "inf");
   Estimate({Trial("imu2.csv").string() + ":200:", "column 't_s'", "value 'inf'", "not finite"});
 }
@@ -257,8 +281,8 @@ TEST_F(BadDataset, DuplicateTimestamps) {
   const auto lines = robust::ReadLines(Trial("imu2.csv"));
   const std::string t100 = robust::Cells(lines[99])[kT];
   robust::SetCell(Trial("imu2.csv"), 101, kT, t100);
-  Estimate({Trial("imu2.csv").string() + ":101:", "column 't_s'", "time " + t100, "does not increase",
-            "previous " + t100});
+  Estimate({Trial("imu2.csv").string() + ":101:", "column 't_s'", "time " + t100,
+            "does not increase", "previous " + t100});
 }
 
 TEST_F(BadDataset, DecreasingTimestamps) {
@@ -267,7 +291,8 @@ TEST_F(BadDataset, DecreasingTimestamps) {
 }
 
 TEST_F(BadDataset, GapInTimeFromMissingRows) {
-  // The same 100 samples missing from every IMU: the IMUs still agree, the manifest's period does not.
+  // The same 100 samples missing from every IMU: the IMUs still agree, the manifest's period does
+  // not.
   for (const char* imu : {"imu1.csv", "imu2.csv", "imu3.csv", "imu4.csv"}) {
     auto lines = robust::ReadLines(Trial(imu));
     lines.erase(lines.begin() + 499, lines.begin() + 599);
@@ -318,7 +343,8 @@ TEST_F(BadDataset, ManifestOfAnotherFormatVersion) {
   json m = Manifest();
   m["format_version"] = 2;
   SetManifest(m);
-  Estimate({(data_ / "manifest.json").string(), "field 'format_version'", "value 2", "not supported"});
+  Estimate(
+      {(data_ / "manifest.json").string(), "field 'format_version'", "value 2", "not supported"});
   m["format_version"] = "1";
   SetManifest(m);
   Estimate({"field 'format_version'", "value \"1\""});
@@ -328,7 +354,8 @@ TEST_F(BadDataset, ManifestOfAnotherFormat) {
   json m = Manifest();
   m["format"] = "rfulab-estimates";
   SetManifest(m);
-  Estimate({(data_ / "manifest.json").string(), "field 'format'", "value \"rfulab-estimates\"", "rfulab-dataset"});
+  Estimate({(data_ / "manifest.json").string(), "field 'format'", "value \"rfulab-estimates\"",
+            "rfulab-dataset"});
   m["format"] = json::array({json::array({1, 2}), 3});
   SetManifest(m);
   Estimate({"field 'format'", "value [...]"});
@@ -357,7 +384,8 @@ TEST_F(BadDataset, MalformedManifest) {
   Estimate({(data_ / "manifest.json").string(), "malformed JSON", "1e400"});
   // Nesting that would overflow the stack of a recursive printer or copier.
   std::string deep = text;
-  deep.insert(deep.find('{') + 1, "\"x\": " + std::string(100000, '[') + std::string(100000, ']') + ",");
+  deep.insert(deep.find('{') + 1,
+              "\"x\": " + std::string(100000, '[') + std::string(100000, ']') + ",");
   rfutest::WriteFile(data_ / "manifest.json", deep);
   Estimate({(data_ / "manifest.json").string(), "nested deeper than 64 levels"});
 }
@@ -413,17 +441,21 @@ TEST_F(BadDataset, NotADataset) {
 
 class BadEstimates : public BadInput {
  protected:
-  // One small walking dataset and its estimates per test process, the estimates copied for each test.
+  // One small walking dataset and its estimates per test process, the estimates copied for each
+  // test.
   static void SetUpTestSuite() {
     source_ = new rfutest::TempDir();
-    rfutest::WriteFile(source_->path() / "w.yaml",
-                       "kind: walking\nseed: 4\nsubjects: 2\ntrials: 1\nduration_s: 4\nimu: {preset: ideal}\n"
-                       "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n");
-    auto r = robust::Rfulab({"generate", (source_->path() / "w.yaml").string(), "--out", (source_->path() / "d").string()},
+    rfutest::WriteFile(
+        source_->path() / "w.yaml",
+        "kind: walking\nseed: 4\nsubjects: 2\ntrials: 1\nduration_s: 4\nimu: {preset: ideal}\n"
+        "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n");
+    auto r = robust::Rfulab({"generate", (source_->path() / "w.yaml").string(), "--out",
+                             (source_->path() / "d").string()},
                             source_->path());
     ASSERT_EQ(r.status, 0) << r.err;
-    r = robust::Rfulab({"estimate", (source_->path() / "d").string(), "--out", (source_->path() / "e").string()},
-                       source_->path());
+    r = robust::Rfulab(
+        {"estimate", (source_->path() / "d").string(), "--out", (source_->path() / "e").string()},
+        source_->path());
     ASSERT_EQ(r.status, 0) << r.err;
   }
   static void TearDownTestSuite() {
@@ -449,8 +481,9 @@ class BadEstimates : public BadInput {
 rfutest::TempDir* BadEstimates::source_ = nullptr;
 
 TEST_F(BadEstimates, TheUncorruptedEstimatesScore) {
-  const robust::Result r = robust::Rfulab({"score", (source_->path() / "d").string(), est_.string(), "--out",
-                                           out_.string()}, logs_.path());
+  const robust::Result r = robust::Rfulab(
+      {"score", (source_->path() / "d").string(), est_.string(), "--out", out_.string()},
+      logs_.path());
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(out_ / "rmse.csv"));
 }

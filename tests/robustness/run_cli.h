@@ -1,6 +1,6 @@
 #pragma once
-// Runs the real rfulab binary (RFULAB_BINARY) with stdout and stderr captured apart, and helpers to corrupt
-// the files of a dataset line by line.
+// Runs the real rfulab binary (RFULAB_BINARY) with stdout and stderr captured apart, and helpers to
+// corrupt the files of a dataset line by line.
 
 #include <fcntl.h>
 #include <signal.h>
@@ -44,8 +44,10 @@ class Process {
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, (logs_ / "stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, (logs_ / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 1, (logs_ / "stdout").c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, (logs_ / "stderr").c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&fa);
   }
@@ -63,7 +65,8 @@ class Process {
   bool Running() const {
     if (pid_ <= 0 || waited_) return false;
     siginfo_t info{};
-    return ::waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == 0;
+    return ::waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+           info.si_pid == 0;
   }
   Result Wait() {
     Result r;
@@ -118,7 +121,8 @@ inline std::string Join(const std::vector<std::string>& cells) {
 }
 
 // Replaces the cell of `column` (0-based) on `line` (1-based, the header is line 1) of a CSV.
-inline void SetCell(const fs::path& file, std::size_t line, std::size_t column, const std::string& value) {
+inline void SetCell(const fs::path& file, std::size_t line, std::size_t column,
+                    const std::string& value) {
   auto lines = ReadLines(file);
   auto cells = Cells(lines.at(line - 1));
   cells.at(column) = value;

@@ -1,5 +1,5 @@
-// models/gimbal.xml against the paper's geometry (Yi et al. 2021, Eq. 3 and 4) and MuJoCo's signals against
-// finite differences of the simulated poses.
+// models/gimbal.xml against the paper's geometry (Yi et al. 2021, Eq. 3 and 4) and MuJoCo's signals
+// against finite differences of the simulated poses.
 
 #include <array>
 #include <cmath>
@@ -40,7 +40,8 @@ class GimbalModel : public ::testing::Test {
  protected:
   GimbalModel()
       : model_(simgen::LoadModel(kModel)),
-        ks_(model_.get(), kModel, {std::begin(simgen::kGimbalImus), std::end(simgen::kGimbalImus)}) {}
+        ks_(model_.get(), kModel,
+            {std::begin(simgen::kGimbalImus), std::end(simgen::kGimbalImus)}) {}
   void Pose(double j1, double j2, double j3) {
     const std::array<double, 3> q = {j1, j2, j3}, z = {0, 0, 0};
     ks_.Evaluate(q.data(), z.data(), z.data());
@@ -69,7 +70,8 @@ TEST_F(GimbalModel, RotationAboutJ2MatchesEq4ForAnyPoseOfTheOtherAxes) {
   for (const double theta : {-1.2, -0.3, 0.0, 0.4, 1.0, 2.5}) {
     for (const auto& [j1, j3] : {std::pair{0.0, 0.0}, std::pair{0.7, -0.4}, std::pair{-1.1, 1.3}}) {
       Pose(j1, theta, j3);
-      const Mat3 R_S3S2 = ks_.Site(2).q_WS.toRotationMatrix().transpose() * ks_.Site(1).q_WS.toRotationMatrix();
+      const Mat3 R_S3S2 =
+          ks_.Site(2).q_WS.toRotationMatrix().transpose() * ks_.Site(1).q_WS.toRotationMatrix();
       EXPECT_LT((R_S3S2 - PaperR(theta) * PaperT()).cwiseAbs().maxCoeff(), kGeometryTol)
           << "theta " << theta << " j1 " << j1 << " j3 " << j3;
     }
@@ -78,15 +80,16 @@ TEST_F(GimbalModel, RotationAboutJ2MatchesEq4ForAnyPoseOfTheOtherAxes) {
 
 TEST_F(GimbalModel, StaticAccelerometerReadsPlusGravityAlongUp) {
   Pose(0, 0, 0);
-  // IMU1: y_S1 = up; IMU2: y_S2 = up; IMU3: x_S3 = up (conventions: at rest a z-up sensor reads +9.81).
+  // IMU1: y_S1 = up; IMU2: y_S2 = up; IMU3: x_S3 = up (conventions: at rest a z-up sensor reads
+  // +9.81).
   EXPECT_TRUE(VecNear(ks_.Site(0).acc, Vec3(0, 9.81, 0), 1e-12));
   EXPECT_TRUE(VecNear(ks_.Site(1).acc, Vec3(0, 9.81, 0), 1e-12));
   EXPECT_TRUE(VecNear(ks_.Site(2).acc, Vec3(9.81, 0, 0), 1e-12));
   EXPECT_TRUE(VecNear(ks_.Site(2).gyr, Vec3::Zero(), 0.0));
 }
 
-// Central differences with h = 1e-4 s: truncation ~ h^2 * (third derivative), rounding ~ eps * |p| / h^2;
-// both well below these bounds for the trajectories here (deg-scale motion at < 1 Hz).
+// Central differences with h = 1e-4 s: truncation ~ h^2 * (third derivative), rounding ~ eps * |p|
+// / h^2; both well below these bounds for the trajectories here (deg-scale motion at < 1 Hz).
 constexpr double kFdStep = 1e-4;
 constexpr double kGyroFdTol = 1e-6;  // rad/s
 constexpr double kAccFdTol = 1e-4;   // m/s^2
@@ -96,7 +99,8 @@ TEST_F(GimbalModel, GyroAndAccelerometerMatchFiniteDifferencesOfPoses) {
   p.rest_start_s = 0.5;
   p.amplitude_deg = 60;
   p.f_max_hz = 1.0;
-  const std::array<simgen::ManualMotion, 3> motion = {simgen::ManualMotion(p, 30, 1), simgen::ManualMotion(p, 30, 2),
+  const std::array<simgen::ManualMotion, 3> motion = {simgen::ManualMotion(p, 30, 1),
+                                                      simgen::ManualMotion(p, 30, 2),
                                                       simgen::ManualMotion(p, 30, 3)};
   auto eval_at = [&](double t) {
     std::array<double, 3> q{}, qd{}, qdd{};
@@ -144,7 +148,8 @@ TEST(GimbalModelLoad, MissingAndBrokenModelsNameTheFile) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("nope.xml"));
   }
   {
-    std::ofstream(dir / "broken.xml") << "<mujoco><worldbody><body><geom type='sphere'/></body></worldbod></mujoco>";
+    std::ofstream(dir / "broken.xml")
+        << "<mujoco><worldbody><body><geom type='sphere'/></body></worldbod></mujoco>";
   }
   try {
     simgen::LoadModel(dir / "broken.xml");
@@ -156,13 +161,14 @@ TEST(GimbalModelLoad, MissingAndBrokenModelsNameTheFile) {
   }
 }
 
-// A site without sensors is read through mj_objectVelocity / mj_objectAcceleration (rig models need no
-// <sensor> block; tests/simgen/rig_test.cc checks those signals against finite differences and MuJoCo's
-// sensors); a site that does not exist is still refused by name.
+// A site without sensors is read through mj_objectVelocity / mj_objectAcceleration (rig models need
+// no <sensor> block; tests/simgen/rig_test.cc checks those signals against finite differences and
+// MuJoCo's sensors); a site that does not exist is still refused by name.
 TEST(GimbalModelLoad, SiteWithoutSensorsGetsItsSignalsAndAMissingSiteIsRejected) {
   rfutest::TempDir dir;
-  std::ofstream(dir / "m.xml") << "<mujoco><worldbody><body><joint type='hinge'/><geom type='sphere' size='0.1'/>"
-                                  "<site name='imu1'/></body></worldbody></mujoco>";
+  std::ofstream(dir / "m.xml")
+      << "<mujoco><worldbody><body><joint type='hinge'/><geom type='sphere' size='0.1'/>"
+         "<site name='imu1'/></body></worldbody></mujoco>";
   const auto m = simgen::LoadModel(dir / "m.xml");
   simgen::KinematicSensors ks(m.get(), dir / "m.xml", {"imu1"});
   const double q = 0.3, qd = 0.0, qdd = 0.0;

@@ -1,4 +1,7 @@
-// Generating gimbal datasets: determinism, the format on disk, and signals equal to the truth they record.
+// Generating gimbal datasets: determinism, the format on disk, and signals equal to the truth they
+// record.
+
+#include "simgen/gimbal.h"
 
 #include <fstream>
 #include <iterator>
@@ -6,7 +9,6 @@
 
 #include "dataset/dataset.h"
 #include "rfu/euler.h"
-#include "simgen/gimbal.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/scenario.h"
 #include "test_util.h"
@@ -35,11 +37,13 @@ TEST(GimbalGenerate, SameSeedGivesByteIdenticalDatasetsForAnyJobsOtherSeedDiffer
   two.jobs = 2;
   simgen::GenerateGimbalDataset(sc, dir / "a", one);
   simgen::GenerateGimbalDataset(sc, dir / "b", two);
-  ASSERT_GE(rfutest::Tree(dir / "a").size(), 2u * 11u + 1u);  // per trial: 4 IMU + 4 truth + angles + encoders + phases
+  ASSERT_GE(rfutest::Tree(dir / "a").size(),
+            2u * 11u + 1u);  // per trial: 4 IMU + 4 truth + angles + encoders + phases
   EXPECT_TRUE(rfutest::SameTree(dir / "a", dir / "b"));
   sc.seed = 12;
   simgen::GenerateGimbalDataset(sc, dir / "c");
-  EXPECT_NE(ReadFile(dir / "a/trials/trial01/imu2.csv"), ReadFile(dir / "c/trials/trial01/imu2.csv"));
+  EXPECT_NE(ReadFile(dir / "a/trials/trial01/imu2.csv"),
+            ReadFile(dir / "c/trials/trial01/imu2.csv"));
 }
 
 TEST(GimbalGenerate, ExistingOutputNeedsOverwriteAndFailuresLeaveNothing) {
@@ -80,7 +84,8 @@ TEST(GimbalGenerate, IdealSensorsRecordExactlyTheTruthAndTheReaderAcceptsEveryth
       // The true field in S is the Earth field rotated by the recorded q_WS.
       const rfu::Quat q_WS = rfu::QuatFromWxyz(truth.Col("q_WS_qw")[i], truth.Col("q_WS_qx")[i],
                                                truth.Col("q_WS_qy")[i], truth.Col("q_WS_qz")[i]);
-      const rfu::Vec3 m_W = 50.0 * rfu::Vec3(0, std::cos(rfu::DegToRad(60)), -std::sin(rfu::DegToRad(60)));
+      const rfu::Vec3 m_W =
+          50.0 * rfu::Vec3(0, std::cos(rfu::DegToRad(60)), -std::sin(rfu::DegToRad(60)));
       EXPECT_TRUE(rfutest::VecNear(imu.mag_uT[i], q_WS.conjugate() * m_W, 1e-9));
     }
   }
@@ -100,8 +105,8 @@ TEST(GimbalGenerate, EncodersAreQuantisedHingeAnglesAt500Hz) {
   EXPECT_EQ(t.size(), 3001u);  // 6 s at 500 Hz, both ends
   EXPECT_NEAR(t[1], 0.002, 1e-15);
   const double lsb = 360.0 / 16384.0;
-  // Encoder samples coinciding with IMU samples (every 54 ms = 4 IMU periods = 27 encoder periods) read the
-  // true angle within half an LSB.
+  // Encoder samples coinciding with IMU samples (every 54 ms = 4 IMU periods = 27 encoder periods)
+  // read the true angle within half an LSB.
   const auto& ta = trial.angles.Col("t_s");
   const auto& j2_true = trial.angles.Col("j2_deg");
   const auto& j2_enc = trial.encoders.Col("j2_deg");
@@ -121,8 +126,8 @@ TEST(GimbalGenerate, ManifestRecordsGeometryUnitsConventionsAndDevices) {
   simgen::GenerateGimbalDataset(Tiny(dir), dir / "d");
   const auto m = dataset::ReadManifest(dir / "d");
   const auto& g = m.json.at("gimbal");
-  // Eq. 3 as a quaternion: R_S3S2 = [[0,1,0],[0,0,1],[1,0,0]] is a rotation by 120 deg about (-1,-1,-1)/sqrt3,
-  // i.e. q = [0.5, -0.5, -0.5, -0.5] up to sign.
+  // Eq. 3 as a quaternion: R_S3S2 = [[0,1,0],[0,0,1],[1,0,0]] is a rotation by 120 deg about
+  // (-1,-1,-1)/sqrt3, i.e. q = [0.5, -0.5, -0.5, -0.5] up to sign.
   const auto& q = g.at("q_S3S2_null");
   EXPECT_TRUE(rfutest::SameRotation(rfu::QuatFromWxyz(q[0], q[1], q[2], q[3]),
                                     rfu::QuatFromWxyz(0.5, -0.5, -0.5, -0.5), 1e-12));

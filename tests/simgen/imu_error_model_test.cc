@@ -1,5 +1,8 @@
-// The IMU error model: each effect transforms a known input exactly as specified, noise statistics match the
-// continuous-time parameters, each effect alone changes only what it should, and streams are independent.
+// The IMU error model: each effect transforms a known input exactly as specified, noise statistics
+// match the continuous-time parameters, each effect alone changes only what it should, and streams
+// are independent.
+
+#include "simgen/imu_error_model.h"
 
 #include <cmath>
 #include <cstdint>
@@ -7,7 +10,6 @@
 #include <utility>
 #include <vector>
 
-#include "simgen/imu_error_model.h"
 #include "simgen/rng.h"
 #include "test_util.h"
 
@@ -59,13 +61,14 @@ TEST(ImuErrorModel, QuantisationAndSaturationAreExact) {
   EXPECT_EQ(ImuErrorModel::Saturate(40.0, 34.9), 34.9);
   EXPECT_EQ(ImuErrorModel::Saturate(-40.0, 34.9), -34.9);
   EXPECT_EQ(ImuErrorModel::Saturate(3.0, simgen::kInf), 3.0);
-  // Through the model: a +-2000 dps gyro with a 1 dps LSB has the codes -2000..1999 (a signed ADC), so it
-  // clamps 2500 dps to 1999 dps and -2500 to -2000, and rounds 10.4 dps.
+  // Through the model: a +-2000 dps gyro with a 1 dps LSB has the codes -2000..1999 (a signed ADC),
+  // so it clamps 2500 dps to 1999 dps and -2500 to -2000, and rounds 10.4 dps.
   ImuErrorParams p;
   p.gyr.range = rfu::DegToRad(2000);
   p.gyr.lsb = rfu::DegToRad(1);
   ImuErrorModel m(p, 0.01, 1);
-  const auto r = m.Apply({Vec3(rfu::DegToRad(2500), rfu::DegToRad(10.4), rfu::DegToRad(-0.6)), Vec3::Zero(), Vec3::Zero()});
+  const auto r = m.Apply({Vec3(rfu::DegToRad(2500), rfu::DegToRad(10.4), rfu::DegToRad(-0.6)),
+                          Vec3::Zero(), Vec3::Zero()});
   EXPECT_NEAR(r.gyr.x(), rfu::DegToRad(1999), 1e-15);
   EXPECT_NEAR(r.gyr.y(), rfu::DegToRad(10), 1e-15);
   EXPECT_NEAR(r.gyr.z(), rfu::DegToRad(-1), 1e-15);
@@ -78,8 +81,8 @@ TEST(ImuErrorModel, QuantisationAndSaturationAreExact) {
   EXPECT_EQ(ImuErrorModel::Digitise(0.26, 0.1, simgen::kInf), std::round(2.6) * 0.1);
 }
 
-// The 16-bit presets' gyroscopes and accelerometers give int16 codes: anything beyond full scale reads
-// INT16_MAX or INT16_MIN LSB, never +32768 (which int16 cannot hold).
+// The 16-bit presets' gyroscopes and accelerometers give int16 codes: anything beyond full scale
+// reads INT16_MAX or INT16_MIN LSB, never +32768 (which int16 cannot hold).
 TEST(ImuErrorModel, SixteenBitPresetsSaturateAtTheInt16Codes) {
   for (const auto& [name, params] : {std::pair{"mpu9250", ImuErrorParams::Mpu9250()},
                                      std::pair{"xsens_mtw", ImuErrorParams::XsensMtw()},
@@ -140,8 +143,8 @@ TEST(ImuErrorModel, WhiteNoiseStdIsDensityTimesSqrtRateAndMeanIsTheDrawnBias) {
   std::vector<ImuReading> rs;
   rs.reserve(n);
   for (int i = 0; i < n; ++i) rs.push_back(m.Apply({Vec3::Zero(), Vec3::Zero(), Vec3::Zero()}));
-  const double expected[3] = {p.gyr.noise_density / std::sqrt(period), p.acc.noise_density / std::sqrt(period),
-                              p.mag.noise_rms};
+  const double expected[3] = {p.gyr.noise_density / std::sqrt(period),
+                              p.acc.noise_density / std::sqrt(period), p.mag.noise_rms};
   const Vec3 bias[3] = {m.device().gyr_bias0, m.device().acc_bias0, m.device().mag_bias_uT};
   for (int ch = 0; ch < 3; ++ch) {
     auto get = [ch](const ImuReading& r) { return ch == 0 ? r.gyr : ch == 1 ? r.acc : r.mag_uT; };
@@ -187,17 +190,24 @@ TEST(ImuErrorModel, EachEffectOnAloneChangesOnlyWhatItShould) {
   };
   const Effect effects[] = {
       {"gyr noise", [](ImuErrorParams& p) { p.gyr.noise_density = 1e-3; }, true, false, false},
-      {"gyr bias", [](ImuErrorParams& p) { p.gyr.bias_sigma = Vec3::Constant(1e-2); }, true, false, false},
-      {"gyr instability", [](ImuErrorParams& p) { p.gyr.bias_instability = 1e-3; }, true, false, false},
-      {"gyr random walk", [](ImuErrorParams& p) { p.gyr.bias_random_walk = 1e-3; }, true, false, false},
+      {"gyr bias", [](ImuErrorParams& p) { p.gyr.bias_sigma = Vec3::Constant(1e-2); }, true, false,
+       false},
+      {"gyr instability", [](ImuErrorParams& p) { p.gyr.bias_instability = 1e-3; }, true, false,
+       false},
+      {"gyr random walk", [](ImuErrorParams& p) { p.gyr.bias_random_walk = 1e-3; }, true, false,
+       false},
       {"gyr scale", [](ImuErrorParams& p) { p.gyr.scale_sigma = 0.01; }, true, false, false},
-      {"gyr cross-axis", [](ImuErrorParams& p) { p.gyr.cross_axis_sigma = 0.01; }, true, false, false},
-      {"g-sensitivity", [](ImuErrorParams& p) { p.g_sensitivity_sigma = 1e-4; }, true, false, false},
+      {"gyr cross-axis", [](ImuErrorParams& p) { p.gyr.cross_axis_sigma = 0.01; }, true, false,
+       false},
+      {"g-sensitivity", [](ImuErrorParams& p) { p.g_sensitivity_sigma = 1e-4; }, true, false,
+       false},
       {"acc noise", [](ImuErrorParams& p) { p.acc.noise_density = 1e-3; }, false, true, false},
-      {"acc bias", [](ImuErrorParams& p) { p.acc.bias_sigma = Vec3::Constant(0.1); }, false, true, false},
+      {"acc bias", [](ImuErrorParams& p) { p.acc.bias_sigma = Vec3::Constant(0.1); }, false, true,
+       false},
       {"acc scale", [](ImuErrorParams& p) { p.acc.scale_sigma = 0.01; }, false, true, false},
       {"mag noise", [](ImuErrorParams& p) { p.mag.noise_rms = 0.2; }, false, false, true},
-      {"hard iron", [](ImuErrorParams& p) { p.mag.bias_sigma = Vec3::Constant(2.0); }, false, false, true},
+      {"hard iron", [](ImuErrorParams& p) { p.mag.bias_sigma = Vec3::Constant(2.0); }, false, false,
+       true},
       {"soft iron", [](ImuErrorParams& p) { p.mag.cross_axis_sigma = 0.02; }, false, false, true},
   };
   for (const auto& e : effects) {
@@ -238,7 +248,8 @@ TEST(ImuErrorModel, TurningOneEffectOffLeavesTheOthersDrawsUnchanged) {
 }
 
 TEST(ImuErrorModel, PresetsAndValidation) {
-  for (const auto& name : ImuErrorParams::PresetNames()) EXPECT_NO_THROW(ImuErrorParams::Preset(name).Validate()) << name;
+  for (const auto& name : ImuErrorParams::PresetNames())
+    EXPECT_NO_THROW(ImuErrorParams::Preset(name).Validate()) << name;
   try {
     ImuErrorParams::Preset("bogus");
     FAIL();

@@ -1,9 +1,10 @@
 // The magnetic field model against the closed-form dipole field.
 
+#include "simgen/magnetic_field.h"
+
 #include <cmath>
 
 #include "rfu/units.h"
-#include "simgen/magnetic_field.h"
 #include "test_util.h"
 
 namespace {
@@ -71,36 +72,42 @@ TEST(MagneticField, HeadingZoneTurnsDirectionOnlyKeepingNormAndDip) {
   const Vec3 at_centre = field.Eval(z.center_W);
   EXPECT_NEAR(at_centre.norm(), earth.norm(), 1e-9);
   EXPECT_NEAR(at_centre.z(), earth.z(), 1e-9);  // same dip
-  const double heading_change = std::atan2(-at_centre.x(), at_centre.y()) - std::atan2(-earth.x(), earth.y());
+  const double heading_change =
+      std::atan2(-at_centre.x(), at_centre.y()) - std::atan2(-earth.x(), earth.y());
   EXPECT_NEAR(rfu::RadToDeg(heading_change), z.rotation_deg, 1e-9);
   EXPECT_TRUE(rfutest::VecNear(field.Eval(z.center_W + Vec3(10, 0, 0)), earth, 1e-6));
 }
 
 TEST(MagneticField, ASensorMovingPastADipoleSeesTheFieldInItsOwnFrame) {
   // A sensor translates along x past a dipole at the origin while yawing: its reading is
-  // q_WS* (earth + dipole(p)) and, at closest approach with its x axis turned 90 deg to W's y, the on-axis
-  // dipole field appears on the sensor's -x... computed independently here from the closed form.
+  // q_WS* (earth + dipole(p)) and, at closest approach with its x axis turned 90 deg to W's y, the
+  // on-axis dipole field appears on the sensor's -x... computed independently here from the closed
+  // form.
   FieldParams f;
   f.dipoles.push_back({Vec3::Zero(), Vec3(0, 1.0, 0)});
   const MagneticField field(f);
   const Vec3 earth = simgen::EarthFieldW(f.earth);
   for (const double x : {-1.0, -0.3, 0.0, 0.3, 1.0}) {
     const Vec3 p(x, 0.2, 0.0);  // 0.2 m from the dipole along its moment at x = 0
-    const rfu::Quat q_WS = rfu::QuatFromAxisAngle(Vec3::UnitZ(), M_PI / 2);  // x_S = +y_W, y_S = -x_W
+    const rfu::Quat q_WS =
+        rfu::QuatFromAxisAngle(Vec3::UnitZ(), M_PI / 2);  // x_S = +y_W, y_S = -x_W
     const Vec3 m_S = q_WS.conjugate() * field.Eval(p);
     const Vec3 r = p;
     const double rn = r.norm();
-    const Vec3 B = 1e-7 * (3 * Vec3(0, 1, 0).dot(r / rn) * r / rn - Vec3(0, 1, 0)) / (rn * rn * rn) * 1e6;
+    const Vec3 B =
+        1e-7 * (3 * Vec3(0, 1, 0).dot(r / rn) * r / rn - Vec3(0, 1, 0)) / (rn * rn * rn) * 1e6;
     const Vec3 m_W = earth + B;
     EXPECT_TRUE(rfutest::VecNear(m_S, Vec3(m_W.y(), -m_W.x(), m_W.z()), 1e-9)) << x;
   }
   // At x = 0 the dipole adds 2e-7 / 0.2^3 T = 25 uT along the moment (+y_W = +x_S).
-  const Vec3 at0 = rfu::QuatFromAxisAngle(Vec3::UnitZ(), M_PI / 2).conjugate() * field.Eval(Vec3(0, 0.2, 0));
+  const Vec3 at0 =
+      rfu::QuatFromAxisAngle(Vec3::UnitZ(), M_PI / 2).conjugate() * field.Eval(Vec3(0, 0.2, 0));
   EXPECT_NEAR(at0.x(), earth.y() + 25.0, 1e-9);
 }
 
 TEST(MagneticField, PresetsValidateAndUnknownNamesAreRejected) {
-  for (const auto& n : FieldParams::PresetNames()) EXPECT_NO_THROW(MagneticField(FieldParams::Preset(n, {}))) << n;
+  for (const auto& n : FieldParams::PresetNames())
+    EXPECT_NO_THROW(MagneticField(FieldParams::Preset(n, {}))) << n;
   EXPECT_THROW(FieldParams::Preset("nope", {}), std::invalid_argument);
 }
 

@@ -1,8 +1,9 @@
 // Prescribed motion: derivatives are the derivatives (finite differences), continuous, and seeded.
 
+#include "simgen/motion.h"
+
 #include <cmath>
 
-#include "simgen/motion.h"
 #include "test_util.h"
 
 namespace {
@@ -15,7 +16,8 @@ TEST(ManualMotion, VelocityAndAccelerationAreTheDerivativesOfPosition) {
   p.rest_start_s = 1.0;
   const ManualMotion m(p, 120, 42);
   constexpr double h = 1e-5;
-  // Central differences: errors ~ h^2 * |q'''| << these bounds for sub-Hz motion of tens of degrees.
+  // Central differences: errors ~ h^2 * |q'''| << these bounds for sub-Hz motion of tens of
+  // degrees.
   constexpr double kVelTol = 1e-8, kAccTol = 1e-4;
   for (double t = 0.0; t < 120.0; t += 0.37) {
     const auto a = m.Eval(t - h), b = m.Eval(t), c = m.Eval(t + h);
@@ -46,7 +48,8 @@ TEST(ManualMotion, RestsAtTheStartAndIsContinuousThroughTheEnvelopeTransitions) 
 }
 
 TEST(ManualMotion, AmplitudeIsThatOfAnEquivalentSinusoid) {
-  // Fully active signal: RMS = A / sqrt(2) exactly in expectation over long times (incommensurate tones).
+  // Fully active signal: RMS = A / sqrt(2) exactly in expectation over long times (incommensurate
+  // tones).
   ManualMotionParams p;
   p.rest_start_s = 0.0;
   p.active_min_s = p.active_max_s = 1e5;
@@ -57,7 +60,8 @@ TEST(ManualMotion, AmplitudeIsThatOfAnEquivalentSinusoid) {
   int n = 0;
   for (double t = 10; t < 2e4; t += 0.05, ++n) s2 += m.Eval(t).q * m.Eval(t).q;
   const double rms_deg = rfu::RadToDeg(std::sqrt(s2 / n));
-  EXPECT_NEAR(rms_deg, 30 / std::sqrt(2.0), 0.05 * 30 / std::sqrt(2.0));  // 5%: finite-time cross terms
+  EXPECT_NEAR(rms_deg, 30 / std::sqrt(2.0),
+              0.05 * 30 / std::sqrt(2.0));  // 5%: finite-time cross terms
 }
 
 TEST(ManualMotion, SameSeedSameProfileOtherSeedOther) {

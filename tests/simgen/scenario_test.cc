@@ -1,10 +1,11 @@
 // Scenario parsing: defaults, overrides, and one-line errors naming the file, field and value.
 
+#include "simgen/scenario.h"
+
 #include <fstream>
 
 #include "rfu/units.h"
 #include "rfulab/version.h"
-#include "simgen/scenario.h"
 #include "test_util.h"
 
 namespace {
@@ -31,12 +32,14 @@ std::string ErrorOf(const std::filesystem::path& p) {
 
 TEST(Scenario, ShippedScenariosLoad) {
   for (const char* name : {"paper_gimbal.yaml", "quick_gimbal.yaml"}) {
-    const auto s = simgen::LoadScenario(std::filesystem::path(RFULAB_SOURCE_DIR) / "simgen/scenarios" / name);
+    const auto s =
+        simgen::LoadScenario(std::filesystem::path(RFULAB_SOURCE_DIR) / "simgen/scenarios" / name);
     EXPECT_TRUE(std::filesystem::exists(s.model)) << s.model;
     EXPECT_EQ(s.kind, "gimbal");
   }
-  const auto paper = simgen::LoadScenario(std::filesystem::path(RFULAB_SOURCE_DIR) / "simgen/scenarios/paper_gimbal.yaml");
-  EXPECT_EQ(paper.trials, 5);                 // the paper: five trials of 120 s, 40-s subsets, 13.5 ms
+  const auto paper = simgen::LoadScenario(std::filesystem::path(RFULAB_SOURCE_DIR) /
+                                          "simgen/scenarios/paper_gimbal.yaml");
+  EXPECT_EQ(paper.trials, 5);  // the paper: five trials of 120 s, 40-s subsets, 13.5 ms
   EXPECT_EQ(paper.duration_s, 120.0);
   EXPECT_EQ(paper.analysis.subset_s, 40.0);
   EXPECT_EQ(paper.imu.sample_period_ms, 13.5);
@@ -44,13 +47,14 @@ TEST(Scenario, ShippedScenariosLoad) {
 
 TEST(Scenario, DefaultsAndOverridesInUserUnits) {
   rfutest::TempDir dir;
-  const auto s = simgen::LoadScenario(
-      Write(dir, "seed: 3\nimu:\n  preset: mpu9250\n  gyr: {noise_density_dps_rthz: 0.02, range_dps: .inf}\n"
-                 "  acc: {bias_sigma_mg: [1, 2, 3], scale_sigma_pct: 0.5}\n  mag: {noise_rms_uT: 0.7}\n"
-                 "  clock_ppm_sigma: 30\n  jitter_sigma_us: 5\n  g_sensitivity_sigma_dps_per_g: 0.2\n"
-                 "  attached: {imu3: {moment_Am2: [0, 0, 0.01], offset_m: [0, 0, 0.05]}}\n"
-                 "field:\n  preset: lab\n  dipoles:\n    - {p_m: [1, 0, 0], moment_Am2: [0, 0, 2]}\n"
-                 "  heading_zones: [{center_m: [0, 0, 0], radius_m: 0.4, rotation_deg: 10}]\n"));
+  const auto s = simgen::LoadScenario(Write(
+      dir,
+      "seed: 3\nimu:\n  preset: mpu9250\n  gyr: {noise_density_dps_rthz: 0.02, range_dps: .inf}\n"
+      "  acc: {bias_sigma_mg: [1, 2, 3], scale_sigma_pct: 0.5}\n  mag: {noise_rms_uT: 0.7}\n"
+      "  clock_ppm_sigma: 30\n  jitter_sigma_us: 5\n  g_sensitivity_sigma_dps_per_g: 0.2\n"
+      "  attached: {imu3: {moment_Am2: [0, 0, 0.01], offset_m: [0, 0, 0.05]}}\n"
+      "field:\n  preset: lab\n  dipoles:\n    - {p_m: [1, 0, 0], moment_Am2: [0, 0, 2]}\n"
+      "  heading_zones: [{center_m: [0, 0, 0], radius_m: 0.4, rotation_deg: 10}]\n"));
   EXPECT_EQ(s.seed, 3u);
   EXPECT_EQ(s.trials, 5);
   const auto mpu = simgen::ImuErrorParams::Mpu9250();
@@ -58,7 +62,8 @@ TEST(Scenario, DefaultsAndOverridesInUserUnits) {
   EXPECT_TRUE(std::isinf(s.imu.errors.gyr.range));
   EXPECT_NEAR(s.imu.errors.acc.bias_sigma.z(), 3e-3 * 9.80665, 1e-15);
   EXPECT_NEAR(s.imu.errors.acc.scale_sigma, 0.005, 1e-15);
-  EXPECT_EQ(s.imu.errors.acc.noise_density, mpu.acc.noise_density);  // untouched fields keep the preset's
+  EXPECT_EQ(s.imu.errors.acc.noise_density,
+            mpu.acc.noise_density);  // untouched fields keep the preset's
   EXPECT_EQ(s.imu.errors.mag.noise_rms, 0.7);
   EXPECT_EQ(s.imu.errors.clock_ppm_sigma, 30.0);
   EXPECT_NEAR(s.imu.errors.jitter_sigma_s, 5e-6, 1e-18);
@@ -128,16 +133,19 @@ TEST(Scenario, BadValuesNameFieldAndValue) {
 // analysis.filter takes the names --filter takes (docs/scenarios.md, docs/cli.md), no fewer.
 TEST(Scenario, AnalysisFilterAcceptsEveryFilterOfTheCommandLine) {
   rfutest::TempDir dir;
-  for (const char* name : {"complementary", "madgwick", "mahony", "robust", "complementary_6d", "madgwick_6d",
-                           "mahony_6d", "robust_6d", "truth"}) {
-    EXPECT_EQ(simgen::LoadScenario(Write(dir, std::string("analysis: {filter: ") + name + "}\n")).analysis.filter,
+  for (const char* name : {"complementary", "madgwick", "mahony", "robust", "complementary_6d",
+                           "madgwick_6d", "mahony_6d", "robust_6d", "truth"}) {
+    EXPECT_EQ(simgen::LoadScenario(Write(dir, std::string("analysis: {filter: ") + name + "}\n"))
+                  .analysis.filter,
               name);
   }
   const std::string msg = ErrorOf(Write(dir, "analysis: {filter: kalman}\n"));
   EXPECT_THAT(msg, HasSubstr("analysis.filter"));
   EXPECT_THAT(msg, HasSubstr("'kalman'"));
-  EXPECT_THAT(msg, HasSubstr("complementary, madgwick, mahony, robust, complementary_6d, madgwick_6d, mahony_6d, "
-                             "robust_6d, truth"));
+  EXPECT_THAT(
+      msg, HasSubstr(
+               "complementary, madgwick, mahony, robust, complementary_6d, madgwick_6d, mahony_6d, "
+               "robust_6d, truth"));
 }
 
 // A full scale below one LSB has no code to give (docs/scenarios.md, `range`).
@@ -169,7 +177,8 @@ TEST(Scenario, AListOrMappingAsAKeyIsAScenarioError) {
   // yaml-cpp's bad conversion used to escape as an internal error (exit status 1).
   rfutest::TempDir dir;
   std::string msg = ErrorOf(Write(dir, "? [a, b]\n: 1\n"));
-  EXPECT_THAT(msg, HasSubstr("s.yaml:1: field '(top level)': a key must be a plain name, not a list"));
+  EXPECT_THAT(msg,
+              HasSubstr("s.yaml:1: field '(top level)': a key must be a plain name, not a list"));
   msg = ErrorOf(Write(dir, "imu:\n  ? {x: 1}\n  : 2\n"));
   EXPECT_THAT(msg, HasSubstr("s.yaml:2: field 'imu': a key must be a plain name, not a mapping"));
   msg = ErrorOf(Write(dir, "imu:\n  attached:\n    ? [imu1]\n    : {moment_Am2: 1}\n"));
@@ -190,17 +199,24 @@ TEST(Scenario, DeepNestingIsMalformedYamlWithAMessageThatSaysSo) {
 }
 
 TEST(Scenario, AQuotedStringThatIsNeverClosedIsMalformedYaml) {
-  // yaml-cpp 0.7 loads `name: "abc` + newline + EOF as name "abc " and swallows every later line into it.
+  // yaml-cpp 0.7 loads `name: "abc` + newline + EOF as name "abc " and swallows every later line
+  // into it.
   rfutest::TempDir dir;
   std::string msg = ErrorOf(Write(dir, "name: \"abc\n"));
-  EXPECT_THAT(msg, HasSubstr("s.yaml:1: malformed YAML: the double-quoted string opened at column 7 is never closed"));
+  EXPECT_THAT(
+      msg,
+      HasSubstr(
+          "s.yaml:1: malformed YAML: the double-quoted string opened at column 7 is never closed"));
   msg = ErrorOf(Write(dir, "trials: 2\nkind: 'walking\nseed: 3\n"));
-  EXPECT_THAT(msg, HasSubstr("s.yaml:2: malformed YAML: the single-quoted string opened at column 7 is never closed"));
+  EXPECT_THAT(
+      msg,
+      HasSubstr(
+          "s.yaml:2: malformed YAML: the single-quoted string opened at column 7 is never closed"));
   msg = ErrorOf(Write(dir, "imu:\n  \"preset: ideal\n"));  // a quoted key
-  EXPECT_THAT(msg, HasSubstr("s.yaml:2: malformed YAML: the double-quoted string opened at column 3"));
+  EXPECT_THAT(msg,
+              HasSubstr("s.yaml:2: malformed YAML: the double-quoted string opened at column 3"));
   // Closed strings, with escaped quotes, quotes of the other kind and several lines, still load.
-  const auto s = simgen::LoadScenario(
-      Write(dir, "name: \"a\\\"b'c\"\nkind: 'gimbal'\n"));
+  const auto s = simgen::LoadScenario(Write(dir, "name: \"a\\\"b'c\"\nkind: 'gimbal'\n"));
   EXPECT_EQ(s.name, "a\"b'c");
   EXPECT_EQ(s.kind, "gimbal");
   const auto t = simgen::LoadScenario(Write(dir, "name: 'it''s\n  \"fine\"'\nkind: \"gimbal\"\n"));
@@ -221,14 +237,17 @@ TEST(Scenario, ControlCharactersInValuesAreEscaped) {
 }
 
 TEST(Scenario, StringsMustBeValidUtf8) {
-  // Found by fuzz_scenario: a name with a byte that is not UTF-8 loaded, and writing manifest.json then threw
-  // nlohmann's type_error 316 (exit status 1).
+  // Found by fuzz_scenario: a name with a byte that is not UTF-8 loaded, and writing manifest.json
+  // then threw nlohmann's type_error 316 (exit status 1).
   rfutest::TempDir dir;
   std::string msg = ErrorOf(Write(dir, "name: quick_wal\xd6ing\n"));
   EXPECT_THAT(msg, HasSubstr("field 'name': value 'quick_wal\\xd6ing': is not valid UTF-8 text"));
-  msg = ErrorOf(Write(dir, "name: \"\\ud800\"\n"));  // an escaped lone surrogate: yaml-cpp refuses it
+  msg =
+      ErrorOf(Write(dir, "name: \"\\ud800\"\n"));  // an escaped lone surrogate: yaml-cpp refuses it
   EXPECT_THAT(msg, HasSubstr("s.yaml:1: malformed YAML"));
-  msg = ErrorOf(Write(dir, "imu:\n  attached:\n    imu\xff" "1: {moment_Am2: 1}\n"));
+  msg = ErrorOf(Write(dir,
+                      "imu:\n  attached:\n    imu\xff"
+                      "1: {moment_Am2: 1}\n"));
   EXPECT_THAT(msg, HasSubstr("s.yaml:3: key"));
   EXPECT_THAT(msg, HasSubstr("is not valid UTF-8 text"));
   const auto s = simgen::LoadScenario(Write(dir, "name: \"Gang über µT-Feld\"\n"));

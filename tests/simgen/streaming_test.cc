@@ -1,6 +1,7 @@
-// Generation streams every row to its table as it is computed, and the faster paths of simgen (shared
-// kinematics per instant, the buffered CSV writer, the number cache, skipped zero-sigma draws, shared gait
-// harmonics, the small mjData, the envelope's binary search) give exactly the bytes the straightforward code gave.
+// Generation streams every row to its table as it is computed, and the faster paths of simgen
+// (shared kinematics per instant, the buffered CSV writer, the number cache, skipped zero-sigma
+// draws, shared gait harmonics, the small mjData, the envelope's binary search) give exactly the
+// bytes the straightforward code gave.
 
 #include <fmt/format.h>
 
@@ -32,14 +33,16 @@ namespace {
 namespace fs = std::filesystem;
 using rfutest::ReadFile;
 
-// Golden scenarios: clock error, jitter, an attached magnet and the lab field (gimbal: every IMU its own
-// instant); shared instants and the treadmill plates (walking); jitter, overground, two subjects.
+// Golden scenarios: clock error, jitter, an attached magnet and the lab field (gimbal: every IMU
+// its own instant); shared instants and the treadmill plates (walking); jitter, overground, two
+// subjects.
 constexpr const char* kGoldenGimbal =
     "name: golden_gimbal\nkind: gimbal\nseed: 5\ntrials: 2\nduration_s: 4\n"
     "imu: {preset: mpu9250, jitter_sigma_us: 50, attached: {imu3: {moment_Am2: [0.1, 0, 0.05]}}}\n"
     "field: {preset: lab}\nanalysis: {subset_s: 2}\n"
     "motion: {j1: {rest_start_s: 0.5, active_min_s: 1, active_max_s: 2}, "
-    "j2: {rest_start_s: 0.5, active_min_s: 1, active_max_s: 2}, j3: {rest_start_s: 0.5, active_min_s: 1, active_max_s: 2}}\n";
+    "j2: {rest_start_s: 0.5, active_min_s: 1, active_max_s: 2}, j3: {rest_start_s: 0.5, "
+    "active_min_s: 1, active_max_s: 2}}\n";
 constexpr const char* kGoldenWalking =
     "name: golden_walking\nkind: walking\nseed: 9\nsubjects: 1\ntrials: 1\nduration_s: 3\n"
     "imu: {preset: trigno_avanti}\nfield: {preset: plates_treadmill}\n"
@@ -47,15 +50,17 @@ constexpr const char* kGoldenWalking =
 constexpr const char* kGoldenOverground =
     "name: golden_overground\nkind: walking\nseed: 10\nsubjects: 2\ntrials: 1\nduration_s: 2\n"
     "imu: {preset: xsens_mtw, jitter_sigma_us: 100}\nfield: {preset: plates_walkway}\n"
-    "walking: {mode: overground, static_s: 0.5, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
+    "walking: {mode: overground, static_s: 0.5, functional_s: 2, hip_abduction_s: 2, transition_s: "
+    "0.5}\n";
 
-simgen::Scenario Load(const rfutest::TempDir& dir, const std::string& name, const std::string& yaml) {
+simgen::Scenario Load(const rfutest::TempDir& dir, const std::string& name,
+                      const std::string& yaml) {
   std::ofstream(dir / (name + ".yaml")) << yaml;
   return simgen::LoadScenario(dir / (name + ".yaml"));
 }
 
-// FNV-1a over every CSV file of a dataset (relative path, NUL, bytes, NUL; paths in byte order): the manifest
-// is left out, so that a new software version does not change the figure.
+// FNV-1a over every CSV file of a dataset (relative path, NUL, bytes, NUL; paths in byte order):
+// the manifest is left out, so that a new software version does not change the figure.
 struct CsvHash {
   std::uint64_t hash = 0xCBF29CE484222325ull;
   std::size_t files = 0;
@@ -63,7 +68,8 @@ struct CsvHash {
 CsvHash HashCsvFiles(const fs::path& root) {
   std::vector<std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(root)) {
-    if (e.is_regular_file() && e.path().extension() == ".csv") files.push_back(fs::relative(e.path(), root).generic_string());
+    if (e.is_regular_file() && e.path().extension() == ".csv")
+      files.push_back(fs::relative(e.path(), root).generic_string());
   }
   std::sort(files.begin(), files.end());
   CsvHash h;
@@ -81,8 +87,9 @@ CsvHash HashCsvFiles(const fs::path& root) {
   return h;
 }
 
-// The figures of the code before the performance work (commit ea5ab59, `rfulab generate --jobs 1`): the
-// datasets must stay byte for byte what they were. A change that means to alter the output updates them.
+// The figures of the code before the performance work (commit ea5ab59, `rfulab generate --jobs 1`):
+// the datasets must stay byte for byte what they were. A change that means to alter the output
+// updates them.
 TEST(SimgenEquivalence, DatasetsAreByteForByteThoseOfTheReferenceCodeForAnyJobs) {
   rfutest::TempDir dir;
   const struct {
@@ -114,7 +121,8 @@ class RecordingTables final : public simgen::TableOutput {
     std::string table;
     std::size_t row;
   };
-  std::unique_ptr<simgen::TableSink> Open(const fs::path& path, const std::vector<std::string>& cols) override {
+  std::unique_ptr<simgen::TableSink> Open(const fs::path& path,
+                                          const std::vector<std::string>& cols) override {
     return std::make_unique<Sink>(this, path.filename().string(), cols.size());
   }
   std::vector<Event> events;
@@ -123,7 +131,8 @@ class RecordingTables final : public simgen::TableOutput {
  private:
   class Sink final : public simgen::TableSink {
    public:
-    Sink(RecordingTables* owner, std::string name, std::size_t ncols) : owner_(owner), name_(std::move(name)) {
+    Sink(RecordingTables* owner, std::string name, std::size_t ncols)
+        : owner_(owner), name_(std::move(name)) {
       std::lock_guard<std::mutex> lock(owner_->mutex_);
       owner_->columns[name_] = ncols;
     }
@@ -150,8 +159,8 @@ TEST(SimgenStreaming, EveryRowReachesItsTableAsSoonAsItsSampleIsSimulated) {
   o.jobs = 1;
   o.tables = &rec;
   simgen::GenerateDataset(sc, dir / "out", o);
-  // The per-sample tables (IMU, truth, angles) advance together: no table is ever more than one row ahead of
-  // another, so nothing of the trial is held back in memory.
+  // The per-sample tables (IMU, truth, angles) advance together: no table is ever more than one row
+  // ahead of another, so nothing of the trial is held back in memory.
   std::map<std::string, std::size_t> rows;
   for (const auto& e : rec.events) {
     rows[e.table] = e.row + 1;
@@ -183,7 +192,9 @@ TEST(SimgenStreaming, DiscardTablesCountsWhatTheCsvFilesHold) {
   simgen::GenerateDataset(sc, dir / "none", o);
   std::size_t rows = 0, values = 0;
   for (const auto& e : fs::recursive_directory_iterator(dir / "csv")) {
-    if (!e.is_regular_file() || e.path().extension() != ".csv" || e.path().filename() == "phases.csv") continue;
+    if (!e.is_regular_file() || e.path().extension() != ".csv" ||
+        e.path().filename() == "phases.csv")
+      continue;
     const dataset::Table t = dataset::ReadTable(e.path());
     rows += t.rows();
     values += t.rows() * t.columns.size();
@@ -197,15 +208,42 @@ TEST(SimgenStreaming, DiscardTablesCountsWhatTheCsvFilesHold) {
 // The CSV writer of simgen and dataset::CsvWriter give the same bytes for any double.
 TEST(CsvFiles, WritesTheBytesOfDatasetCsvWriter) {
   rfutest::TempDir dir;
-  std::vector<double> v = {0.0, -0.0, 1.0, -1.0, 0.1, 1e-4, 1e-5, 9.999e-5, 1e15, 1e16, 9999999999999998.0,
-                           1234567890123456.0, 12345678901234567.0, 1e21, 1e22, 1e100, 1e-100, 5e-324, -5e-324,
-                           2.2250738585072014e-308, 1.7976931348623157e308, -1.7976931348623157e308,
-                           std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN(),
-                           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                           0.0021305288720633907, 9.81, 123.456, 100.0, 1.5e300, 3.0e-7};
+  std::vector<double> v = {0.0,
+                           -0.0,
+                           1.0,
+                           -1.0,
+                           0.1,
+                           1e-4,
+                           1e-5,
+                           9.999e-5,
+                           1e15,
+                           1e16,
+                           9999999999999998.0,
+                           1234567890123456.0,
+                           12345678901234567.0,
+                           1e21,
+                           1e22,
+                           1e100,
+                           1e-100,
+                           5e-324,
+                           -5e-324,
+                           2.2250738585072014e-308,
+                           1.7976931348623157e308,
+                           -1.7976931348623157e308,
+                           std::numeric_limits<double>::quiet_NaN(),
+                           -std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity(),
+                           0.0021305288720633907,
+                           9.81,
+                           123.456,
+                           100.0,
+                           1.5e300,
+                           3.0e-7};
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int i = 0; i < 20000; ++i) v.push_back(u(rng) * std::pow(10.0, static_cast<int>(rng() % 48) - 24));
+  for (int i = 0; i < 20000; ++i)
+    v.push_back(u(rng) * std::pow(10.0, static_cast<int>(rng() % 48) - 24));
   for (int i = 0; i < 20000; ++i) {
     const std::uint64_t bits = rng();
     v.push_back(std::bit_cast<double>(bits));  // any pattern, NaNs and subnormals included
@@ -262,7 +300,8 @@ TEST(KinematicSensors, SmallDataGivesTheValuesOfAFullMjDataWithAWideStackMargin)
     mj_comVel(m.get(), d);
     mj_sensorVel(m.get(), d);
     mj_sensorAcc(m.get(), d);
-    for (int i = 0; i < m->nsensordata; ++i) ASSERT_EQ(ks.data()->sensordata[i], d->sensordata[i]) << t;
+    for (int i = 0; i < m->nsensordata; ++i)
+      ASSERT_EQ(ks.data()->sensordata[i], d->sensordata[i]) << t;
     for (int i = 0; i < 3 * m->nsite; ++i) ASSERT_EQ(ks.data()->site_xpos[i], d->site_xpos[i]) << t;
     for (int i = 0; i < 9 * m->nsite; ++i) ASSERT_EQ(ks.data()->site_xmat[i], d->site_xmat[i]) << t;
   }
@@ -298,9 +337,11 @@ TEST(ActivityEnvelope, FindsTheKnotByBinarySearchWithExactlyTheValuesOfTheWalk) 
   const simgen::ManualMotion motion({}, 300.0, 23);
   const simgen::ActivityEnvelope& env = motion.envelope();
   ASSERT_GT(env.knots().size(), 10u);
-  // Knots that touch (a pause of exactly zero) and knots whose transitions overlap (the walk is kept for them).
+  // Knots that touch (a pause of exactly zero) and knots whose transitions overlap (the walk is
+  // kept for them).
   const simgen::ActivityEnvelope touching({{1.0, 0.0, 1.0}, {2.5, 1.0, 0.0}, {4.0, 0.0, 1.0}}, 1.5);
-  const simgen::ActivityEnvelope overlapping({{1.0, 0.0, 1.0}, {1.5, 1.0, 0.0}, {1.6, 0.0, 0.5}}, 1.5);
+  const simgen::ActivityEnvelope overlapping({{1.0, 0.0, 1.0}, {1.5, 1.0, 0.0}, {1.6, 0.0, 0.5}},
+                                             1.5);
   for (const simgen::ActivityEnvelope* e : {&env, &touching, &overlapping}) {
     for (double t = -1.0; t < 310.0; t += 0.0137) {
       const simgen::Kin1 a = e->Eval(t), b = WalkEnvelope(*e, t);
@@ -309,7 +350,8 @@ TEST(ActivityEnvelope, FindsTheKnotByBinarySearchWithExactlyTheValuesOfTheWalk) 
       ASSERT_EQ(a.qdd, b.qdd) << t;
     }
     for (const auto& k : e->knots()) {  // at the knots and the ends of their transitions
-      for (const double t : {k.t_s, k.t_s + e->ramp_s(), std::nextafter(k.t_s, -1.0), std::nextafter(k.t_s + e->ramp_s(), -1.0)}) {
+      for (const double t : {k.t_s, k.t_s + e->ramp_s(), std::nextafter(k.t_s, -1.0),
+                             std::nextafter(k.t_s + e->ramp_s(), -1.0)}) {
         ASSERT_EQ(e->Eval(t).q, WalkEnvelope(*e, t).q) << t;
       }
     }
@@ -339,13 +381,16 @@ TEST(GaitCycle, SharedHarmonicsGiveExactlyTheCurveValues) {
 }
 
 TEST(ImuErrorModel, ProcessesWithZeroSigmaStayExactlyAtTheirStart) {
-  simgen::ImuErrorParams p = simgen::ImuErrorParams::Mpu9250();  // no accelerometer instability, no random walks
+  simgen::ImuErrorParams p =
+      simgen::ImuErrorParams::Mpu9250();  // no accelerometer instability, no random walks
   p.clock_ppm_sigma = 0.0;
   simgen::ImuErrorModel model(p, 0.01, 3);
-  const simgen::ImuTruth truth{rfu::Vec3(0.1, 0.2, 0.3), rfu::Vec3(0.0, 0.5, 9.8), rfu::Vec3(20, 10, -40)};
+  const simgen::ImuTruth truth{rfu::Vec3(0.1, 0.2, 0.3), rfu::Vec3(0.0, 0.5, 9.8),
+                               rfu::Vec3(20, 10, -40)};
   const rfu::Vec3 acc_bias0 = model.device().acc_bias0;
   for (std::uint64_t k = 0; k < 1000; ++k) {
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(model.SampleInstant(k)), std::bit_cast<std::uint64_t>(model.Timestamp(k)));
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(model.SampleInstant(k)),
+              std::bit_cast<std::uint64_t>(model.Timestamp(k)));
     const simgen::ImuReading r = model.Apply(truth);
     for (int i = 0; i < 3; ++i) ASSERT_EQ(r.acc_bias[i], acc_bias0[i]);
   }

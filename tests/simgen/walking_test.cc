@@ -1,5 +1,8 @@
-// Walking: the hinge angles are exactly the ISB joint angles, the signals are the derivatives of the poses,
-// the motion looks like gait, the population and protocol are the paper's, and a user's .mot file drives it.
+// Walking: the hinge angles are exactly the ISB joint angles, the signals are the derivatives of
+// the poses, the motion looks like gait, the population and protocol are the paper's, and a user's
+// .mot file drives it.
+
+#include "simgen/walking.h"
 
 #include <fstream>
 #include <iterator>
@@ -10,7 +13,6 @@
 #include "simgen/generate.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/scenario.h"
-#include "simgen/walking.h"
 #include "test_util.h"
 
 namespace {
@@ -24,11 +26,12 @@ constexpr std::size_t kN = simgen::kLimbDofs.size();
 
 simgen::Scenario Quick(const rfutest::TempDir& dir, const std::string& extra = "",
                        const std::string& walking_extra = "") {
-  std::ofstream(dir / "w.yaml") << "kind: walking\nseed: 4\nsubjects: 2\ntrials: 1\nduration_s: 12\n"
-                                   "field: {preset: plates_treadmill}\n"
-                                   "walking: {static_s: 2, functional_s: 6, hip_abduction_s: 5, transition_s: 1"
-                                << walking_extra << "}\n"
-                                << extra;
+  std::ofstream(dir / "w.yaml")
+      << "kind: walking\nseed: 4\nsubjects: 2\ntrials: 1\nduration_s: 12\n"
+         "field: {preset: plates_treadmill}\n"
+         "walking: {static_s: 2, functional_s: 6, hip_abduction_s: 5, transition_s: 1"
+      << walking_extra << "}\n"
+      << extra;
   return simgen::LoadScenario(dir / "w.yaml");
 }
 
@@ -60,7 +63,8 @@ TEST_F(WalkingModel, NullPoseHasIsbSegmentFramesFacingPlusX) {
   EXPECT_TRUE(rfutest::VecNear(R.col(0), Vec3::UnitX(), 1e-12));
   EXPECT_TRUE(rfutest::VecNear(R.col(1), Vec3::UnitZ(), 1e-12));
   EXPECT_TRUE(rfutest::VecNear(R.col(2), -Vec3::UnitY(), 1e-12));
-  // Standing IMUs read +g along their "up" axis: thigh and shank x_S point down (-9.81), foot z_S up.
+  // Standing IMUs read +g along their "up" axis: thigh and shank x_S point down (-9.81), foot z_S
+  // up.
   EXPECT_NEAR(ks_.Site(1).acc.x(), -9.81, 1e-9);
   EXPECT_NEAR(ks_.Site(3).acc.z(), 9.81, 1e-9);
 }
@@ -77,7 +81,8 @@ TEST_F(WalkingModel, HingeAnglesAreExactlyTheIsbJointAngles) {
       rfu::Joint joint;
       const char *prox, *dist;
       std::size_t first;
-    } joints[] = {{rfu::Joint::kHip, "pelvis", "thigh", 6}, {rfu::Joint::kKnee, "thigh", "shank", 9},
+    } joints[] = {{rfu::Joint::kHip, "pelvis", "thigh", 6},
+                  {rfu::Joint::kKnee, "thigh", "shank", 9},
                   {rfu::Joint::kAnkle, "shank", "foot", 12}};
     for (const auto& j : joints) {
       const Quat q_BpBd = BodyQuat(j.prox).conjugate() * BodyQuat(j.dist);
@@ -90,7 +95,8 @@ TEST_F(WalkingModel, HingeAnglesAreExactlyTheIsbJointAngles) {
   }
 }
 
-// Central differences, h = 1e-4 s: truncation ~ h^2 |jerk| and rounding ~ eps |p| / h^2 stay below these.
+// Central differences, h = 1e-4 s: truncation ~ h^2 |jerk| and rounding ~ eps |p| / h^2 stay below
+// these.
 TEST_F(WalkingModel, GyroAndAccelerometerMatchFiniteDifferencesOfPoses) {
   simgen::WalkingParams p;
   p.mode = "overground";
@@ -114,7 +120,8 @@ TEST_F(WalkingModel, GyroAndAccelerometerMatchFiniteDifferencesOfPoses) {
       const Vec3 w = rfu::RotationVector(a.q_WS.conjugate() * b.q_WS) / (2 * h);
       EXPECT_TRUE(rfutest::VecNear(c.gyr, w, kGyroTol)) << "site " << i << " t " << t;
       const Vec3 acc_W = (b.p_WS_W - 2 * c.p_WS_W + a.p_WS_W) / (h * h);
-      EXPECT_TRUE(rfutest::VecNear(c.acc, c.q_WS.conjugate() * (acc_W - Vec3(0, 0, -9.81)), kAccTol))
+      EXPECT_TRUE(
+          rfutest::VecNear(c.acc, c.q_WS.conjugate() * (acc_W - Vec3(0, 0, -9.81)), kAccTol))
           << "site " << i << " t " << t;
     }
   }
@@ -150,8 +157,9 @@ TEST(Walking, GeneratedDatasetLooksLikeGaitAndFollowsTheProtocol) {
   const auto trial = dataset::ReadTrial(m, m.trials[0]);
   std::vector<std::string> labels;
   for (const auto& p : trial.phases) labels.push_back(p.label);
-  EXPECT_EQ(labels, (std::vector<std::string>{"static_pre", "functional_pre", "hip_abduction_pre", "walking",
-                                              "static_post", "functional_post", "hip_abduction_post"}));
+  EXPECT_EQ(labels, (std::vector<std::string>{"static_pre", "functional_pre", "hip_abduction_pre",
+                                              "walking", "static_post", "functional_post",
+                                              "hip_abduction_post"}));
   const auto& walk = trial.phases[3];
   const auto& t = trial.angles.Col("t_s");
   auto range = [&](const std::string& col, double a, double b) {
@@ -208,11 +216,12 @@ TEST(Walking, TrueMountingsAndThePlatesFieldAreRecorded) {
   ASSERT_TRUE(subj.at("mountings").contains("shank"));
   const auto& q = subj.at("mountings").at("shank").at("q_SB");
   const Quat q_SB = rfu::QuatFromWxyz(q[0], q[1], q[2], q[3]);
-  // At the static pose the segment frame is W-aligned up to the ISB turn: q_WB = Rx(90 deg). Hence the true
-  // q_WS from the truth file must equal q_WB * q_SB*.
+  // At the static pose the segment frame is W-aligned up to the ISB turn: q_WB = Rx(90 deg). Hence
+  // the true q_WS from the truth file must equal q_WB * q_SB*.
   const auto trial = dataset::ReadTrial(m, m.trials[0]);
   const auto& tr = trial.truth.at("shank");
-  const Quat q_WS = rfu::QuatFromWxyz(tr.Col("q_WS_qw")[0], tr.Col("q_WS_qx")[0], tr.Col("q_WS_qy")[0], tr.Col("q_WS_qz")[0]);
+  const Quat q_WS = rfu::QuatFromWxyz(tr.Col("q_WS_qw")[0], tr.Col("q_WS_qx")[0],
+                                      tr.Col("q_WS_qy")[0], tr.Col("q_WS_qz")[0]);
   const Quat q_WB = rfu::QuatFromAxisAngle(Vec3::UnitX(), M_PI / 2);
   EXPECT_TRUE(rfutest::SameRotation(q_WS, q_WB * q_SB.conjugate(), 1e-9));
   const double mis = subj.at("mountings").at("shank").at("misalignment_deg").get<double>();
@@ -223,7 +232,9 @@ TEST(Walking, TrueMountingsAndThePlatesFieldAreRecorded) {
   double lo = 1e9, hi = 0;
   for (std::size_t i = 0; i < tr.rows(); ++i) {
     if (tr.Col("t_s")[i] < walk.t_start_s + 2 || tr.Col("t_s")[i] > walk.t_end_s - 2) continue;
-    const double n = Vec3(tr.Col("mag_true_x_uT")[i], tr.Col("mag_true_y_uT")[i], tr.Col("mag_true_z_uT")[i]).norm();
+    const double n =
+        Vec3(tr.Col("mag_true_x_uT")[i], tr.Col("mag_true_y_uT")[i], tr.Col("mag_true_z_uT")[i])
+            .norm();
     lo = std::min(lo, n);
     hi = std::max(hi, n);
   }
@@ -249,7 +260,8 @@ TEST(Walking, AnOpenSimMotFileDrivesTheWalkingPhase) {
     mot << "time\thip_flexion_r\tknee_angle_r\n";
     for (int i = 0; i <= 300; ++i) {
       const double t = 0.01 * i;
-      mot << t << '\t' << 20 * std::sin(2 * M_PI * t) << '\t' << -30 * (1 - std::cos(2 * M_PI * t)) << '\n';
+      mot << t << '\t' << 20 * std::sin(2 * M_PI * t) << '\t' << -30 * (1 - std::cos(2 * M_PI * t))
+          << '\n';
     }
   }
   simgen::GenerateDataset(Quick(dir, "", ", motion_file: walk.mot"), dir / "d");
@@ -261,8 +273,10 @@ TEST(Walking, AnOpenSimMotFileDrivesTheWalkingPhase) {
   int checked = 0;
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double tau = t[i] - walk.t_start_s;
-    if (tau < 0.8 || tau > 2.2) continue;  // outside the start/end ramps (0.75 s each for a 3-s file)
-    // Spline interpolation of 100-Hz samples of a 1-Hz sinusoid: error ~ (2 pi f h)^4 / 384 of the amplitude.
+    if (tau < 0.8 || tau > 2.2)
+      continue;  // outside the start/end ramps (0.75 s each for a 3-s file)
+    // Spline interpolation of 100-Hz samples of a 1-Hz sinusoid: error ~ (2 pi f h)^4 / 384 of the
+    // amplitude.
     EXPECT_NEAR(trial.angles.Col("hip_flexion_deg")[i], 20 * std::sin(2 * M_PI * tau), 1e-3);
     EXPECT_NEAR(trial.angles.Col("knee_flexion_deg")[i], 30 * (1 - std::cos(2 * M_PI * tau)), 1e-3);
     ++checked;
@@ -288,9 +302,9 @@ TEST(Walking, BadMotFilesAreRejectedWithFileAndLine) {
 
 namespace {
 
-// Stance on a treadmill: with the pelvis lowest in double support and highest at mid-stance (the inverted
-// pendulum), the right ankle moves little vertically between 10 % and 40 % of the cycle (a wrongly phased
-// pelvis bob adds its 2.4 cm peak-to-peak to the ankle instead).
+// Stance on a treadmill: with the pelvis lowest in double support and highest at mid-stance (the
+// inverted pendulum), the right ankle moves little vertically between 10 % and 40 % of the cycle (a
+// wrongly phased pelvis bob adds its 2.4 cm peak-to-peak to the ankle instead).
 TEST_F(WalkingModel, TheStanceAnkleStaysLowWhenThePelvisBobsInPhase) {
   simgen::WalkingParams p;
   p.stride_variability_pct = 0;
@@ -326,8 +340,8 @@ TEST(Walking, AnOvergroundMotFileProgressesWithoutJumpingBack) {
     mot << "over\ninDegrees=yes\nendheader\ntime\tpelvis_tx\tpelvis_rotation\thip_flexion_r\n";
     for (int i = 0; i <= 1000; ++i) {
       const double t = 0.01 * i;
-      mot << t << '\t' << 2.0 + 1.3 * t + 0.01 * std::sin(2 * M_PI * t) << '\t' << 170 + 3 * std::sin(2 * M_PI * t)
-          << '\t' << 20 * std::sin(2 * M_PI * t) << '\n';
+      mot << t << '\t' << 2.0 + 1.3 * t + 0.01 * std::sin(2 * M_PI * t) << '\t'
+          << 170 + 3 * std::sin(2 * M_PI * t) << '\t' << 20 * std::sin(2 * M_PI * t) << '\n';
     }
   }
   simgen::WalkingParams p;
@@ -345,9 +359,11 @@ TEST(Walking, AnOvergroundMotFileProgressesWithoutJumpingBack) {
   }
   std::array<double, kN> q{}, qd{}, qdd{};
   motion.Eval(walk.t_end_s + 3, q.data(), qd.data(), qdd.data());
-  EXPECT_LT(max_speed, 1.5);                   // the file's 1.3 m/s, never a jump back to the start
-  EXPECT_NEAR(q[0], 1.3 * (10.0 - 2.0), 0.2);  // progression: the mean speed over the envelope's integral
-  EXPECT_LT(rfu::RadToDeg(max_rot), 4.0);      // the lab heading (170 deg) is removed; the 3-deg swing stays
+  EXPECT_LT(max_speed, 1.5);  // the file's 1.3 m/s, never a jump back to the start
+  EXPECT_NEAR(q[0], 1.3 * (10.0 - 2.0),
+              0.2);  // progression: the mean speed over the envelope's integral
+  EXPECT_LT(rfu::RadToDeg(max_rot),
+            4.0);  // the lab heading (170 deg) is removed; the 3-deg swing stays
 }
 
 }  // namespace

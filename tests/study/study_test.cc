@@ -1,5 +1,8 @@
-// The walking study end to end on a tiny scenario: every result file, Tables 1 and 2 beside the paper's, the
-// same bytes for any number of threads, and the dataset removed unless asked to keep it.
+// The walking study end to end on a tiny scenario: every result file, Tables 1 and 2 beside the
+// paper's, the same bytes for any number of threads, and the dataset removed unless asked to keep
+// it.
+
+#include "study/study.h"
 
 #include <fstream>
 
@@ -8,7 +11,6 @@
 #include "rfulab/version.h"
 #include "simgen/generate.h"
 #include "simgen/scenario.h"
-#include "study/study.h"
 #include "test_util.h"
 
 namespace {
@@ -31,9 +33,10 @@ TEST(WalkingStudy, WritesTablesReportAndFiguresAndTheSameBytesForAnyThreads) {
   EXPECT_THAT(text, HasSubstr("(4.0 ± 0.5)"));  // the paper's knee flexion, static
   EXPECT_THAT(text, HasSubstr("| yi2021 |"));
   EXPECT_THAT(text, HasSubstr("2.89"));  // the paper's Table 2, yi2021
-  for (const char* f : {"rmse.csv", "table1.csv", "table1.md", "anova.csv", "posthoc.csv", "dispersion.csv",
-                        "correction_error.csv", "curves.csv", "deviation_curves.csv", "alignment.csv", "report.md",
-                        "paper_table1.csv", "joint_angles.png", "deviation.png", "rmse_bars.png"}) {
+  for (const char* f :
+       {"rmse.csv", "table1.csv", "table1.md", "anova.csv", "posthoc.csv", "dispersion.csv",
+        "correction_error.csv", "curves.csv", "deviation_curves.csv", "alignment.csv", "report.md",
+        "paper_table1.csv", "joint_angles.png", "deviation.png", "rmse_bars.png"}) {
     EXPECT_TRUE(fs::exists(dir / "r" / f)) << f;
   }
   EXPECT_FALSE(fs::exists(dir / "r" / "dataset"));
@@ -47,8 +50,8 @@ TEST(WalkingStudy, WritesTablesReportAndFiguresAndTheSameBytesForAnyThreads) {
   o.figures = false;
   o.keep_data = true;
   study::RunStudy(sc, dir / "r1", o);
-  for (const char* f : {"rmse.csv", "table1.csv", "anova.csv", "posthoc.csv", "dispersion.csv", "correction_error.csv",
-                        "curves.csv", "deviation_curves.csv"}) {
+  for (const char* f : {"rmse.csv", "table1.csv", "anova.csv", "posthoc.csv", "dispersion.csv",
+                        "correction_error.csv", "curves.csv", "deviation_curves.csv"}) {
     EXPECT_EQ(rfutest::ReadFile(dir / "r" / f), rfutest::ReadFile(dir / "r1" / f)) << f;
   }
   EXPECT_TRUE(fs::exists(dir / "r1" / "dataset" / "manifest.json"));
@@ -57,14 +60,16 @@ TEST(WalkingStudy, WritesTablesReportAndFiguresAndTheSameBytesForAnyThreads) {
   EXPECT_THROW(study::RunStudy(sc, dir / "r1", o), std::exception);
 }
 
-// A magnetometer at a quarter of the IMU rate (imu.mag_sample_period_ms = 4 x 13.5 ms): a quarter of the rows
-// (+-1) hold a field sample and the others nan; the field samples are exactly the full-rate dataset's readings at
-// those rows (the same seeds, the same error draws) and every other column is the same bytes; estimate and the
-// study run on it, with a 9D and a 6D filter.
+// A magnetometer at a quarter of the IMU rate (imu.mag_sample_period_ms = 4 x 13.5 ms): a quarter
+// of the rows
+// (+-1) hold a field sample and the others nan; the field samples are exactly the full-rate
+// dataset's readings at those rows (the same seeds, the same error draws) and every other column is
+// the same bytes; estimate and the study run on it, with a 9D and a 6D filter.
 TEST(MagnetometerRate, AQuarterRateMagnetometerWritesNanRowsAndTheStudyRunsOnIt) {
   rfutest::TempDir dir;
   rfutest::WriteFile(dir / "full.yaml", kTiny);
-  rfutest::WriteFile(dir / "quarter.yaml", std::string(kTiny) + "imu: {mag_sample_period_ms: 54}\n");
+  rfutest::WriteFile(dir / "quarter.yaml",
+                     std::string(kTiny) + "imu: {mag_sample_period_ms: 54}\n");
   const simgen::Scenario full = simgen::LoadScenario(dir / "full.yaml");
   const simgen::Scenario quarter = simgen::LoadScenario(dir / "quarter.yaml");
   EXPECT_EQ(full.imu.mag_sample_period_ms, full.imu.sample_period_ms);  // the default
@@ -91,7 +96,8 @@ TEST(MagnetometerRate, AQuarterRateMagnetometerWritesNanRowsAndTheStudyRunsOnIt)
     const double n = static_cast<double>(q.imu.size());
     EXPECT_NEAR(static_cast<double>(with_field), n / 4.0, 1.0) << imu;
   }
-  EXPECT_THAT(rfutest::ReadFile(dir / "d_quarter" / "manifest.json"), HasSubstr("\"mag_sample_period_ms\": 54"));
+  EXPECT_THAT(rfutest::ReadFile(dir / "d_quarter" / "manifest.json"),
+              HasSubstr("\"mag_sample_period_ms\": 54"));
   for (const char* filter : {"robust", "robust_6d"}) {
     study::StudyOptions o;
     o.filter = filter;
@@ -104,7 +110,8 @@ TEST(MagnetometerRate, AQuarterRateMagnetometerWritesNanRowsAndTheStudyRunsOnIt)
 
 }  // namespace
 
-// A rig: a copy of the shipped arm scenario whose relative paths (the model, the motion) live elsewhere.
+// A rig: a copy of the shipped arm scenario whose relative paths (the model, the motion) live
+// elsewhere.
 std::string ArmRig(double duration_s) {
   const fs::path shipped = fs::path(rfulab::kModelsDir).parent_path() / "simgen" / "scenarios";
   std::string text = rfutest::ReadFile(shipped / "arm_rig.yaml");
@@ -113,10 +120,12 @@ std::string ArmRig(double duration_s) {
     ASSERT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
   };
-  replace("model: ../../models/arm.xml", "model: " + (fs::path(rfulab::kModelsDir) / "arm.xml").string());
+  replace("model: ../../models/arm.xml",
+          "model: " + (fs::path(rfulab::kModelsDir) / "arm.xml").string());
   replace("file: arm_motion.csv", "file: " + (shipped / "arm_motion.csv").string());
   replace("trials: 2", "trials: 2\nduration_s: " + std::to_string(duration_s));
-  replace("{phase: activities, t_start_s: 6, t_end_s: 30}", "{phase: activities, t_start_s: 6, t_end_s: 9}");
+  replace("{phase: activities, t_start_s: 6, t_end_s: 30}",
+          "{phase: activities, t_start_s: 6, t_end_s: 9}");
   return text;
 }
 
@@ -130,7 +139,8 @@ TEST(RigStudy, Table1OverTheRigsPairsWithTheMethodsThatNeedAHingeLeftOutOfTheOth
   EXPECT_THAT(text, HasSubstr("| wrist pronation |"));
   EXPECT_THAT(text, HasSubstr("| shoulder abduction |"));
   EXPECT_THAT(text, HasSubstr("not run"));
-  for (const char* f : {"rmse.csv", "table1.csv", "table1.md", "anova.csv", "dispersion.csv", "report.md"}) {
+  for (const char* f :
+       {"rmse.csv", "table1.csv", "table1.md", "anova.csv", "dispersion.csv", "report.md"}) {
     EXPECT_TRUE(fs::exists(dir / "r" / f)) << f;
   }
   const std::string table1 = rfutest::ReadFile(dir / "r" / "table1.csv");

@@ -1,14 +1,15 @@
-// Sweeps: expansion and seeds, sharding and merging to the same bytes as one run, resume without redoing work,
-// nothing complete-looking from a crashed job, and one-line errors for bad sweep files.
+// Sweeps: expansion and seeds, sharding and merging to the same bytes as one run, resume without
+// redoing work, nothing complete-looking from a crashed job, and one-line errors for bad sweep
+// files.
+
+#include "study/sweep.h"
 
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "dataset/dataset.h"
 #include "rfulab/version.h"
 #include "simgen/scenario.h"
-#include "study/sweep.h"
 #include "test_util.h"
 
 namespace {
@@ -23,7 +24,8 @@ const char* kBase =
 
 const char* kSweep =
     "name: t\nbase: base.yaml\nseeds: 2\nmethods: [none, gravity]\naxes:\n"
-    "  - {key: 'field.dipoles[0].moment_Am2', name: moment, values: [[0, 0, 0], [0.2, 0.8, 0.5], [0.4, 1.6, 1.0]], "
+    "  - {key: 'field.dipoles[0].moment_Am2', name: moment, values: [[0, 0, 0], [0.2, 0.8, 0.5], "
+    "[0.4, 1.6, 1.0]], "
     "labels: [0, 1, 2]}\n"
     "  - {key: rfu.smoothing_time_s, values: [0.5, 2]}\n";
 
@@ -46,7 +48,8 @@ TEST_F(SweepTest, ExpandsTheGridTimesReplicatesWithDeterministicSeeds) {
   ASSERT_EQ(s.jobs.size(), 3u * 2u * 2u);
   EXPECT_EQ(s.axes[1].name, "rfu_smoothing_time_s");
   EXPECT_EQ(s.jobs[0].id, "job00000");
-  // Last axis fastest, replicates innermost; common seeds: a replicate has the same seed at every grid point.
+  // Last axis fastest, replicates innermost; common seeds: a replicate has the same seed at every
+  // grid point.
   EXPECT_EQ(s.jobs[2].value, (std::vector<std::size_t>{0, 1}));
   EXPECT_EQ(s.jobs[4].value, (std::vector<std::size_t>{1, 0}));
   EXPECT_EQ(s.jobs[0].seed, s.jobs[4].seed);
@@ -89,8 +92,10 @@ TEST_F(SweepTest, FourShardsMergedEqualOneRunByteForByte) {
   // The tidy results: one row per subject, trial, joint, axis, method and metric, for every job.
   const std::string results = rfutest::ReadFile(dir_ / "whole" / "results.csv");
   EXPECT_EQ(results.substr(0, results.find('\n')),
-            "job,moment,rfu_smoothing_time_s,replicate,seed,subject,trial,joint,axis,method,metric,value");
-  const std::size_t rows = static_cast<std::size_t>(std::count(results.begin(), results.end(), '\n')) - 1;
+            "job,moment,rfu_smoothing_time_s,replicate,seed,subject,trial,joint,axis,method,metric,"
+            "value");
+  const std::size_t rows =
+      static_cast<std::size_t>(std::count(results.begin(), results.end(), '\n')) - 1;
   EXPECT_EQ(rows, 12u * 2u * (3u * 3u + 3u));  // (9 angle RMSEs + 3 correction errors) per method
   const auto j = nlohmann::json::parse(rfutest::ReadFile(dir_ / "whole" / "sweep.json"));
   EXPECT_EQ(j.at("complete"), true);
@@ -142,15 +147,22 @@ TEST_F(SweepTest, RefusesADirectoryOfAnotherSweep) {
 TEST_F(SweepTest, BadSweepFilesGiveOneLineErrorsNamingFieldAndValue) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"base: base.yaml\naxis: []\n", "field 'axis': unknown key (did you mean 'axes'?)"},
-      {"base: nope.yaml\naxes: [{key: imu.preset, values: [ideal]}]\n", "field 'base': value 'nope.yaml'"},
-      {"base: base.yaml\naxes: [{key: rfu.yi_windw, values: [1]}]\n", "did you mean 'rfu.yi_window'"},
+      {"base: nope.yaml\naxes: [{key: imu.preset, values: [ideal]}]\n",
+       "field 'base': value 'nope.yaml'"},
+      {"base: base.yaml\naxes: [{key: rfu.yi_windw, values: [1]}]\n",
+       "did you mean 'rfu.yi_window'"},
       {"base: base.yaml\naxes: [{key: rfu.yi_window, values: [1]}]\n", "RfuParams.yi_window = 1"},
       {"base: base.yaml\naxes: [{key: imu.preset, values: [ideal, nonsense]}]\n", "nonsense"},
-      {"base: base.yaml\naxes: [{key: 'field.dipoles[3].p_m', values: [[0, 0, 0]], labels: [a]}]\n", "no list element [3]"},
-      {"base: base.yaml\naxes: [{key: imu.gyr.bias_sigma_dps, values: [[1, 2, 3]]}]\n", "needs 'labels'"},
-      {"base: base.yaml\naxes: [{key: imu.preset, values: [ideal], labels: [a, b]}]\n", "expected a list of 1 labels"},
-      {"base: base.yaml\naxes: [{key: imu.preset, name: method, values: [ideal]}]\n", "field 'axes[0].name'"},
-      {"base: base.yaml\nseeds: 0\naxes: [{key: imu.preset, values: [ideal]}]\n", "field 'seeds': value '0'"},
+      {"base: base.yaml\naxes: [{key: 'field.dipoles[3].p_m', values: [[0, 0, 0]], labels: [a]}]\n",
+       "no list element [3]"},
+      {"base: base.yaml\naxes: [{key: imu.gyr.bias_sigma_dps, values: [[1, 2, 3]]}]\n",
+       "needs 'labels'"},
+      {"base: base.yaml\naxes: [{key: imu.preset, values: [ideal], labels: [a, b]}]\n",
+       "expected a list of 1 labels"},
+      {"base: base.yaml\naxes: [{key: imu.preset, name: method, values: [ideal]}]\n",
+       "field 'axes[0].name'"},
+      {"base: base.yaml\nseeds: 0\naxes: [{key: imu.preset, values: [ideal]}]\n",
+       "field 'seeds': value '0'"},
       {"base: base.yaml\naxes: [{key: imu.presett, values: [ideal]}]\n", "imu.presett"},
       {"base: [\n", "malformed YAML"},
       {"name: \"open\nbase: b.yaml\n", "double-quoted string opened at column 7 is never closed"},
@@ -169,22 +181,24 @@ TEST_F(SweepTest, BadSweepFilesGiveOneLineErrorsNamingFieldAndValue) {
   }
 }
 
-// A rig base scenario: its motion file is relative to it (the job's copy lives elsewhere), the hinge methods
-// run on the elbow only, and each job's rows name the rig's joints and axes.
+// A rig base scenario: its motion file is relative to it (the job's copy lives elsewhere), the
+// hinge methods run on the elbow only, and each job's rows name the rig's joints and axes.
 TEST_F(SweepTest, RunsRigScenarios) {
   const fs::path shipped = fs::path(rfulab::kModelsDir).parent_path() / "simgen" / "scenarios";
   fs::create_directories(dir_ / "rig");
   fs::copy_file(shipped / "arm_motion.csv", dir_ / "rig" / "motion.csv");
-  rfutest::WriteFile(dir_ / "rig" / "arm.yaml",
-                     "kind: rig\nmodel: " + (fs::path(rfulab::kModelsDir) / "arm.xml").string() +
-                         "\ntrials: 1\nduration_s: 6\nmotion: {file: motion.csv}\n"
-                         "imus:\n  - {name: upper, site: imu_upper}\n  - {name: fore, site: imu_fore}\n"
-                         "  - {name: hand, site: imu_hand}\n"
-                         "pairs:\n  - {joint: elbow, proximal: upper, distal: fore}\n"
-                         "  - {joint: wrist, proximal: fore, distal: hand, sequence: YZX,"
-                         " axis_names: [pronation, flexion, deviation]}\n");
-  rfutest::WriteFile(dir_ / "rig.yaml", "name: r\nbase: rig/arm.yaml\nseeds: 1\nmethods: [none, joint_axis]\n"
-                                        "axes:\n  - {key: imu.preset, values: [ideal, xsens_mtw]}\n");
+  rfutest::WriteFile(
+      dir_ / "rig" / "arm.yaml",
+      "kind: rig\nmodel: " + (fs::path(rfulab::kModelsDir) / "arm.xml").string() +
+          "\ntrials: 1\nduration_s: 6\nmotion: {file: motion.csv}\n"
+          "imus:\n  - {name: upper, site: imu_upper}\n  - {name: fore, site: imu_fore}\n"
+          "  - {name: hand, site: imu_hand}\n"
+          "pairs:\n  - {joint: elbow, proximal: upper, distal: fore}\n"
+          "  - {joint: wrist, proximal: fore, distal: hand, sequence: YZX,"
+          " axis_names: [pronation, flexion, deviation]}\n");
+  rfutest::WriteFile(dir_ / "rig.yaml",
+                     "name: r\nbase: rig/arm.yaml\nseeds: 1\nmethods: [none, joint_axis]\n"
+                     "axes:\n  - {key: imu.preset, values: [ideal, xsens_mtw]}\n");
   const study::SweepSpec s = study::LoadSweep(dir_ / "rig.yaml");
   const auto r = study::RunSweep(s, dir_ / "out", Quiet());
   EXPECT_TRUE(r.merged);

@@ -1,7 +1,7 @@
 #pragma once
-// CSV tables as rfulab writes and reads them: one header row of column names, numeric cells, '.' decimal
-// point, no quoting. Numbers are written in the shortest form that reads back to the same double, so the
-// same values always give the same bytes.
+// CSV tables as rfulab writes and reads them: one header row of column names, numeric cells, '.'
+// decimal point, no quoting. Numbers are written in the shortest form that reads back to the same
+// double, so the same values always give the same bytes.
 
 #include <cstddef>
 #include <filesystem>
@@ -28,17 +28,19 @@ struct Table {
 };
 
 struct TableRules {
-  std::vector<std::string> required;       // columns that must be present
-  std::vector<std::string> nan_allowed;    // columns where "nan" is a valid cell (e.g. lost references)
+  std::vector<std::string> required;  // columns that must be present
+  std::vector<std::string>
+      nan_allowed;  // columns where "nan" is a valid cell (e.g. lost references)
   bool allow_nan_everywhere_else = false;  // if false, NaN/Inf in any other column is an error
   std::string time_column = "t_s";         // must be strictly increasing if present ("" = no check)
   // Columns whose names end in one of these suffixes but are not in `required` are reported as
-  // "wrong unit" when the required column of the same stem is missing (e.g. gyr_x_dps vs gyr_x_rad_s).
+  // "wrong unit" when the required column of the same stem is missing (e.g. gyr_x_dps vs
+  // gyr_x_rad_s).
   bool check_units = true;
 };
 
-// Reads a numeric CSV and validates it against `rules`. Every problem is a FormatError whose message
-// names the file, the line (1-based, header = line 1), the column and the offending value.
+// Reads a numeric CSV and validates it against `rules`. Every problem is a FormatError whose
+// message names the file, the line (1-based, header = line 1), the column and the offending value.
 Table ReadTable(const std::filesystem::path& path, const TableRules& rules = {});
 
 // Streams rows to a CSV file.
@@ -46,7 +48,9 @@ class CsvWriter {
  public:
   CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns);
   void Row(std::span<const double> values);
-  void Row(std::initializer_list<double> values) { Row(std::span<const double>(values.begin(), values.size())); }
+  void Row(std::initializer_list<double> values) {
+    Row(std::span<const double>(values.begin(), values.size()));
+  }
   std::size_t rows() const { return rows_; }
   // Flushes and closes; throws IoError if anything failed.
   void Close();
@@ -60,8 +64,8 @@ class CsvWriter {
   std::string line_;
 };
 
-// Parses one numeric cell: a decimal number, "nan", "inf", "-inf" (case-insensitive), an optional single
-// leading '+'. Returns false for anything else.
+// Parses one numeric cell: a decimal number, "nan", "inf", "-inf" (case-insensitive), an optional
+// single leading '+'. Returns false for anything else.
 bool ParseNumber(std::string_view cell, double* out);
 
 // Shortest round-trip text for a double ("nan", "inf", "-inf" for non-finite values).

@@ -5,8 +5,9 @@
 
 namespace dataset {
 
-// `text` on one line: control characters (line breaks, tabs, NUL...) as C escapes (\n, \r, \t, \xNN), and so
-// are bytes that are not UTF-8, so that an error message quoting a file's bytes stays one line of valid text.
+// `text` on one line: control characters (line breaks, tabs, NUL...) as C escapes (\n, \r, \t,
+// \xNN), and so are bytes that are not UTF-8, so that an error message quoting a file's bytes stays
+// one line of valid text.
 std::string OneLine(std::string_view text);
 
 // True if `text` is valid UTF-8 (no overlong forms, surrogates or code points above U+10FFFF).

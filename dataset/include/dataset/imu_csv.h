@@ -1,6 +1,7 @@
 #pragma once
-// IMU sample files (docs/dataset_format.md): the column names of docs/conventions.md, the same as the
-// BROAD benchmark's CSVs, so the reader takes a real device's recording as it takes a simulated one.
+// IMU sample files (docs/dataset_format.md): the column names of docs/conventions.md, the same as
+// the BROAD benchmark's CSVs, so the reader takes a real device's recording as it takes a simulated
+// one.
 
 #include <array>
 #include <filesystem>
@@ -24,13 +25,15 @@ std::array<std::string, 3> VecColumns(const std::string& stem, const std::string
 
 struct ImuRecording {
   rfu::ImuSeries imu;
-  // Every other numeric column, by name (e.g. BROAD's ref_qw..ref_qz and movement). NaN is allowed here.
+  // Every other numeric column, by name (e.g. BROAD's ref_qw..ref_qz and movement). NaN is allowed
+  // here.
   std::map<std::string, std::vector<double>> extra;
 };
 
-// Reads and validates an IMU CSV: the ten columns must be present with these units, finite (but for rows whose
-// three magnetometer columns are all nan: no new field sample from a magnetometer slower than the gyroscope),
-// and t_s strictly increasing. Throws FormatError naming file, line, column and value.
+// Reads and validates an IMU CSV: the ten columns must be present with these units, finite (but for
+// rows whose three magnetometer columns are all nan: no new field sample from a magnetometer slower
+// than the gyroscope), and t_s strictly increasing. Throws FormatError naming file, line, column
+// and value.
 ImuRecording ReadImuCsv(const std::filesystem::path& path);
 
 // Writes the ten columns of docs/conventions.md.

@@ -1,6 +1,7 @@
 #pragma once
-// Orientation estimates of a dataset's IMUs: any filter of rfu by name, or "truth", the pseudo-filter that
-// returns the simulated q_WS (the pipeline's self-check: everything downstream of it must add no error).
+// Orientation estimates of a dataset's IMUs: any filter of rfu by name, or "truth", the
+// pseudo-filter that returns the simulated q_WS (the pipeline's self-check: everything downstream
+// of it must add no error).
 
 #include <string>
 #include <vector>
@@ -16,7 +17,8 @@ inline constexpr const char* kTruthFilter = rfu::kTruthFilterName;
 
 // Which filter, with which parameters.
 struct FilterConfig {
-  std::string name = "complementary";  // a name of rfu::FilterNames() (9D or "<name>_6d"), or "truth"
+  std::string name =
+      "complementary";  // a name of rfu::FilterNames() (9D or "<name>_6d"), or "truth"
   rfu::ComplementaryParams complementary;  // for "complementary" and "complementary_6d"
 };
 
@@ -25,8 +27,10 @@ struct FilterConfig {
 std::vector<rfu::Quat> EstimateOrientation(const dataset::TrialData& trial, const std::string& imu,
                                            const FilterConfig& filter);
 
-// Linear interpolation of (t_src, v_src) at t_query (clamped at the ends); t_src strictly increasing.
-std::vector<double> InterpolateLinear(const std::vector<double>& t_src, const std::vector<double>& v_src,
+// Linear interpolation of (t_src, v_src) at t_query (clamped at the ends); t_src strictly
+// increasing.
+std::vector<double> InterpolateLinear(const std::vector<double>& t_src,
+                                      const std::vector<double>& v_src,
                                       const std::vector<double>& t_query);
 
 }  // namespace eval

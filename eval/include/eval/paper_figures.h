@@ -1,6 +1,6 @@
 #pragma once
-// The seed paper's published figures (Yi et al. 2021, Sensors 21:1813, Tables 1 and 2; real subjects), for the
-// side-by-side comparison in reports only. Nothing is tuned to them.
+// The seed paper's published figures (Yi et al. 2021, Sensors 21:1813, Tables 1 and 2; real
+// subjects), for the side-by-side comparison in reports only. Nothing is tuned to them.
 
 #include <array>
 #include <string_view>
@@ -8,7 +8,8 @@
 namespace eval::paper {
 
 // Method ids of the paper's columns, in its order.
-inline constexpr std::array<std::string_view, 5> kMethods = {"static", "linear", "joint_axis", "gravity", "yi2021"};
+inline constexpr std::array<std::string_view, 5> kMethods = {"static", "linear", "joint_axis",
+                                                             "gravity", "yi2021"};
 
 struct Table1Row {
   std::string_view joint, axis;

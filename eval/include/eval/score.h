@@ -1,28 +1,32 @@
 #pragma once
 // Scoring of `rfulab estimate` output against a simulated walking or rig dataset's exact truth
 // (docs/evaluation.md, docs/cli.md "score"):
-//   rmse.csv              subject,trial,joint,axis,method,rmse_deg     over the walking phases (a rig: its
-//                                                                      score_phases, or the whole trial)
-//   table1.csv            joint,axis,method,mean_deg,sd_deg,subjects   per-subject means over trials, then mean/SD
-//   table1.md             the paper's Table 1 form (mean +- SD over subjects)
-//   anova.csv             joint,axis,f,df_between,df_within,p,status,posthoc   one-way ANOVA across methods
-//   posthoc.csv           joint,axis,method_a,method_b,mean_diff_deg,t,p_raw,p_bonferroni
-//   dispersion.csv        method,dispersion_deg,corrections,status     Eq. 10-11 as restated, pooled over joints
-//   dispersion_pair.csv   pair,method,dispersion_deg,corrections,status the same per joint pair
-//   correction_error.csv  subject,trial,pair,method,mean_deg,rmse_deg  angle to the ideal correction (simulation)
-//   orientation_error.csv subject,trial,imu,total_rmse_deg,heading_rmse_deg,inclination_rmse_deg  each IMU's
-//                         orientation estimate against the simulated q_WS (BROAD's metric; 6D: inclination only)
-// Dispersion also lists the ideal correction itself (method "ideal"): how much the true q_E1E2 varies between a
-// subject's trials, the floor below which a method's dispersion says nothing about its accuracy.
-// No cell is NaN: where a figure is undefined (an ANOVA without within-group freedom, a dispersion of fewer than
-// two corrections) the number cells are empty and the row's `status` says why (docs/evaluation.md).
+//   rmse.csv              subject,trial,joint,axis,method,rmse_deg     over the walking phases (a
+//   rig: its
+//                                                                      score_phases, or the whole
+//                                                                      trial)
+//   table1.csv            joint,axis,method,mean_deg,sd_deg,subjects   per-subject means over
+//   trials, then mean/SD table1.md             the paper's Table 1 form (mean +- SD over subjects)
+//   anova.csv             joint,axis,f,df_between,df_within,p,status,posthoc   one-way ANOVA across
+//   methods posthoc.csv           joint,axis,method_a,method_b,mean_diff_deg,t,p_raw,p_bonferroni
+//   dispersion.csv        method,dispersion_deg,corrections,status     Eq. 10-11 as restated,
+//   pooled over joints dispersion_pair.csv   pair,method,dispersion_deg,corrections,status the same
+//   per joint pair correction_error.csv  subject,trial,pair,method,mean_deg,rmse_deg  angle to the
+//   ideal correction (simulation) orientation_error.csv
+//   subject,trial,imu,total_rmse_deg,heading_rmse_deg,inclination_rmse_deg  each IMU's
+//                         orientation estimate against the simulated q_WS (BROAD's metric; 6D:
+//                         inclination only)
+// Dispersion also lists the ideal correction itself (method "ideal"): how much the true q_E1E2
+// varies between a subject's trials, the floor below which a method's dispersion says nothing about
+// its accuracy. No cell is NaN: where a figure is undefined (an ANOVA without within-group freedom,
+// a dispersion of fewer than two corrections) the number cells are empty and the row's `status`
+// says why (docs/evaluation.md).
 
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "dataset/csv.h"
 #include "eval/filter_eval.h"
@@ -64,7 +68,7 @@ enum class DispersionStatus {
 const char* ToString(DispersionStatus status);
 
 struct Dispersion {
-  double deg = 0.0;  // chi; meaningful only when defined()
+  double deg = 0.0;     // chi; meaningful only when defined()
   int corrections = 0;  // S*T terms
   DispersionStatus status = DispersionStatus::kFewerThanTwoCorrections;
   bool defined() const { return status == DispersionStatus::kOk; }
@@ -76,8 +80,8 @@ struct DispersionRow {
   Dispersion dispersion;
 };
 
-// An IMU's orientation estimate (the estimates' orientation_<imu>.csv) against the simulated q_WS, BROAD's metric
-// (eval/filter_eval.h) over the scored samples.
+// An IMU's orientation estimate (the estimates' orientation_<imu>.csv) against the simulated q_WS,
+// BROAD's metric (eval/filter_eval.h) over the scored samples.
 struct OrientationRow {
   std::string subject, trial, imu;
   OrientationError error;
@@ -90,14 +94,15 @@ struct SkippedMethod {
 struct ScoreResult {
   std::vector<std::string> methods;  // as in the estimates, in order
   std::vector<std::string> joints;   // pairs with joint angles, in dataset order
-  std::vector<std::vector<std::string>> joint_axes;  // per joint: its three axis names (walking: kAxes)
+  std::vector<std::vector<std::string>>
+      joint_axes;                             // per joint: its three axis names (walking: kAxes)
   std::string scored = "the walking phases";  // the samples scored, in words
-  std::vector<SkippedMethod> skipped;  // methods the estimates did not run on a joint
-  // Metrics the estimates do not allow (no orientation files, no q_E1E2 columns: another program's estimates),
-  // in words, in first-seen order; also under Table 2 in table1.md.
+  std::vector<SkippedMethod> skipped;         // methods the estimates did not run on a joint
+  // Metrics the estimates do not allow (no orientation files, no q_E1E2 columns: another program's
+  // estimates), in words, in first-seen order; also under Table 2 in table1.md.
   std::vector<std::string> left_out;
   std::vector<OrientationRow> orientation;  // per trial and IMU that has an orientation file
-  bool heading_scored = true;               // false for a 6D filter's estimates: total and heading mean nothing
+  bool heading_scored = true;  // false for a 6D filter's estimates: total and heading mean nothing
   std::vector<RmseRow> rmse;
   std::vector<CorrectionErrorRow> correction_error;
   std::vector<Table1Cell> table1;
@@ -107,41 +112,48 @@ struct ScoreResult {
 };
 
 struct ScoreOptions {
-  int jobs = 0;                                  // trials in parallel; the result is the same for any value
-  std::function<void(int, int)> progress;        // (trials done, total), may be empty
+  int jobs = 0;  // trials in parallel; the result is the same for any value
+  std::function<void(int, int)> progress;  // (trials done, total), may be empty
 };
 
-// Markley et al. 2007: the unit quaternion maximising sum q_i^T M q_i (the eigenvector of the largest eigenvalue
-// of sum q_i q_i^T); insensitive to the sign of each q_i. Returns identity for an empty input.
+// Markley et al. 2007: the unit quaternion maximising sum q_i^T M q_i (the eigenvector of the
+// largest eigenvalue of sum q_i q_i^T); insensitive to the sign of each q_i. Returns identity for
+// an empty input.
 rfu::Quat MarkleyMean(const std::vector<rfu::Quat>& q);
 
-// Dispersion (Yi et al. 2021 Eq. 10-11 as restated in docs/evaluation.md): corrections[s][t] is subject s's
-// trial t; q_S = Markley mean over the subject's trials, Delta_ST = 2 acos(|w(q_S* q_ST)|),
-// chi = sqrt(sum Delta^2 / (n - 1)) with n the number of corrections, in degrees;
-// status kFewerThanTwoCorrections for n < 2.
+// Dispersion (Yi et al. 2021 Eq. 10-11 as restated in docs/evaluation.md): corrections[s][t] is
+// subject s's trial t; q_S = Markley mean over the subject's trials, Delta_ST = 2 acos(|w(q_S*
+// q_ST)|), chi = sqrt(sum Delta^2 / (n - 1)) with n the number of corrections, in degrees; status
+// kFewerThanTwoCorrections for n < 2.
 Dispersion DispersionOf(const std::vector<std::vector<rfu::Quat>>& corrections);
 
 // Quaternion series from the four columns <stem>_qw.._qz of a table (e.g. "q_E1E2", "q_WS").
 std::vector<rfu::Quat> QuatSeries(const dataset::Table& t, const std::string& stem);
 
-// Reads and validates <dir>/manifest.json of estimates (format "rfulab-estimates" v1, methods, trials; "complete"
-// must be true where present): `rfulab estimate` output or any program's (docs/dataset_format.md, "Estimates of
-// other programs"). Throws dataset::FormatError naming the file, field and value.
+// Reads and validates <dir>/manifest.json of estimates (format "rfulab-estimates" v1, methods,
+// trials; "complete" must be true where present): `rfulab estimate` output or any program's
+// (docs/dataset_format.md, "Estimates of other programs"). Throws dataset::FormatError naming the
+// file, field and value.
 nlohmann::json ReadEstimatesManifest(const std::filesystem::path& dir);
 
-// Computes everything from a dataset and an estimates directory. Throws dataset::FormatError for a dataset
-// without walking joint angles, estimates of another dataset, or missing/ill-formed files.
-ScoreResult ScoreEstimates(const std::filesystem::path& dataset_dir, const std::filesystem::path& estimates_dir,
+// Computes everything from a dataset and an estimates directory. Throws dataset::FormatError for a
+// dataset without walking joint angles, estimates of another dataset, or missing/ill-formed files.
+ScoreResult ScoreEstimates(const std::filesystem::path& dataset_dir,
+                           const std::filesystem::path& estimates_dir,
                            const ScoreOptions& options = {});
 
 // Writes the files listed above into `out_dir` (which must exist).
 void WriteScore(const ScoreResult& result, const std::filesystem::path& out_dir);
 
-// `rfulab score`: ScoreEstimates + WriteScore into a staged `out_dir` (refused if it exists, unless overwrite).
-ScoreResult RunScore(const std::filesystem::path& dataset_dir, const std::filesystem::path& estimates_dir,
-                     const std::filesystem::path& out_dir, bool overwrite, const ScoreOptions& options = {});
+// `rfulab score`: ScoreEstimates + WriteScore into a staged `out_dir` (refused if it exists, unless
+// overwrite).
+ScoreResult RunScore(const std::filesystem::path& dataset_dir,
+                     const std::filesystem::path& estimates_dir,
+                     const std::filesystem::path& out_dir, bool overwrite,
+                     const ScoreOptions& options = {});
 
-// Markdown tables. With `paper`, each cell is followed by the paper's figure where the paper has the method.
+// Markdown tables. With `paper`, each cell is followed by the paper's figure where the paper has
+// the method.
 std::string Table1Markdown(const ScoreResult& r, bool paper);
 std::string Table2Markdown(const ScoreResult& r, bool paper);
 std::string AnovaMarkdown(const ScoreResult& r);

@@ -1,7 +1,8 @@
 #pragma once
-// The walking study's report (docs/cli.md, "study"): example curves from one trial, the summary of every trial's
-// estimation (alignment and joint-axis errors), report.md with Table 1 and Table 2 beside the paper's, the ANOVA,
-// and matplotlib figures drawn from the tidy CSVs (eval/plots/walking_study.py).
+// The walking study's report (docs/cli.md, "study"): example curves from one trial, the summary of
+// every trial's estimation (alignment and joint-axis errors), report.md with Table 1 and Table 2
+// beside the paper's, the ANOVA, and matplotlib figures drawn from the tidy CSVs
+// (eval/plots/walking_study.py).
 
 #include <filesystem>
 #include <string>
@@ -11,17 +12,21 @@
 namespace eval {
 
 // Writes into `out_dir`:
-//   curves.csv            t_s,joint,method,flexion_deg,adduction_deg,rotation_deg    an 8-s stretch of walking of
+//   curves.csv            t_s,joint,method,flexion_deg,adduction_deg,rotation_deg    an 8-s stretch
+//   of walking of
 //                         trial `trial_id`, every method and "truth"
-//   deviation_curves.csv  t_s,joint,method,correction_error_deg                      the whole trial at <= 10 Hz:
-//                         each method's angle to the ideal correction, and "ideal" = the ideal correction's angle
-//                         (how far apart the two filters' frames really are)
-void WriteExampleCurves(const std::filesystem::path& dataset_dir, const std::filesystem::path& estimates_dir,
-                        const std::string& trial_id, const std::filesystem::path& out_dir);
+//   deviation_curves.csv  t_s,joint,method,correction_error_deg                      the whole
+//   trial at <= 10 Hz:
+//                         each method's angle to the ideal correction, and "ideal" = the ideal
+//                         correction's angle (how far apart the two filters' frames really are)
+void WriteExampleCurves(const std::filesystem::path& dataset_dir,
+                        const std::filesystem::path& estimates_dir, const std::string& trial_id,
+                        const std::filesystem::path& out_dir);
 
-// alignment.csv: subject,trial,segment,method,error_deg from every trial's summary.json (simulation: the
-// alignment's angle to the true mounting).
-void WriteAlignmentSummary(const std::filesystem::path& dataset_dir, const std::filesystem::path& estimates_dir,
+// alignment.csv: subject,trial,segment,method,error_deg from every trial's summary.json
+// (simulation: the alignment's angle to the true mounting).
+void WriteAlignmentSummary(const std::filesystem::path& dataset_dir,
+                           const std::filesystem::path& estimates_dir,
                            const std::filesystem::path& out_dir);
 
 struct WalkingReportInfo {
@@ -32,9 +37,10 @@ struct WalkingReportInfo {
   bool figures = true;
 };
 
-// paper_table1.csv (the paper's Table 1 and 2 as tidy rows, for the figures), the figures, and report.md.
-// Returns a note on the figures (empty when they were drawn).
-std::string WriteWalkingReport(const ScoreResult& r, const WalkingReportInfo& info, const std::filesystem::path& out_dir);
+// paper_table1.csv (the paper's Table 1 and 2 as tidy rows, for the figures), the figures, and
+// report.md. Returns a note on the figures (empty when they were drawn).
+std::string WriteWalkingReport(const ScoreResult& r, const WalkingReportInfo& info,
+                               const std::filesystem::path& out_dir);
 
 // The text `rfulab study` and ./scripts/demo print: Table 1 and Table 2 beside the paper's.
 std::string WalkingSummaryText(const ScoreResult& r);

@@ -2,17 +2,22 @@
 // Complementary filter after Yi et al. 2018 (Sensors 18:3765), the filter Yi et al. 2021 used.
 //
 // Gyroscope strapdown integration, corrected in the reference frame E by two separate rotations:
-//  1. inclination: the estimated up direction is turned toward the measured specific force by a fraction
-//     (1 - exp(-dt / acc_time_constant_s)) of the error angle per sample, weighted by how close |acc| is to g
-//     (weight 1 at |acc| = g falling linearly to 0 at a relative deviation of acc_norm_tolerance);
-//  2. heading: a rotation about E's vertical turns the horizontal part of the measured field toward North by
-//     a fraction (1 - exp(-dt / mag_time_constant_s)) of the heading error, weighted by how close |mag| and the
-//     dip angle are to their references (linear ramps to 0 at mag_norm_tolerance and mag_dip_tolerance_deg).
-// The heading correction never changes the inclination, so a disturbed magnetometer cannot tilt the estimate.
-// References for the field norm and dip are taken from the initialising sample unless given.
+//  1. inclination: the estimated up direction is turned toward the measured specific force by a
+//  fraction
+//     (1 - exp(-dt / acc_time_constant_s)) of the error angle per sample, weighted by how close
+//     |acc| is to g (weight 1 at |acc| = g falling linearly to 0 at a relative deviation of
+//     acc_norm_tolerance);
+//  2. heading: a rotation about E's vertical turns the horizontal part of the measured field toward
+//  North by
+//     a fraction (1 - exp(-dt / mag_time_constant_s)) of the heading error, weighted by how close
+//     |mag| and the dip angle are to their references (linear ramps to 0 at mag_norm_tolerance and
+//     mag_dip_tolerance_deg).
+// The heading correction never changes the inclination, so a disturbed magnetometer cannot tilt the
+// estimate. References for the field norm and dip are taken from the initialising sample unless
+// given.
 //
-// This is a re-derivation from the paper's description (adaptive gains from acc/mag deviations), not a
-// transcription of the authors' code, which is not public.
+// This is a re-derivation from the paper's description (adaptive gains from acc/mag deviations),
+// not a transcription of the authors' code, which is not public.
 
 #include <limits>
 #include <string_view>
@@ -22,10 +27,12 @@
 namespace rfu {
 
 struct ComplementaryParams {
-  double acc_time_constant_s = 2.0;   // inclination correction time constant [s]
-  double mag_time_constant_s = 4.0;   // heading correction time constant [s]
-  double acc_norm_tolerance = 0.2;    // relative | |acc| - g | / g at which the acc weight reaches 0 [-]
-  double mag_norm_tolerance = 0.15;   // relative | |mag| - ref | / ref at which the mag weight reaches 0 [-]
+  double acc_time_constant_s = 2.0;  // inclination correction time constant [s]
+  double mag_time_constant_s = 4.0;  // heading correction time constant [s]
+  double acc_norm_tolerance =
+      0.2;  // relative | |acc| - g | / g at which the acc weight reaches 0 [-]
+  double mag_norm_tolerance =
+      0.15;  // relative | |mag| - ref | / ref at which the mag weight reaches 0 [-]
   double mag_dip_tolerance_deg = 10;  // | dip - ref dip | at which the mag weight reaches 0 [deg]
   double gravity = 9.81;              // reference |acc| at rest [m/s^2]
   // Reference field norm [uT] and dip [deg, positive down]; NaN: take them from the first sample.

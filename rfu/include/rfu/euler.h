@@ -1,18 +1,20 @@
 #pragma once
 // Euler/Cardan decompositions (docs/conventions.md).
 //
-// All sequences here are *intrinsic* (rotating axes): "ZXY" means first about Z, then about the new X',
-// then about the new Y''; the rotation matrix is R = Rz(a1) * Rx(a2) * Ry(a3). The same matrix read as
-// extrinsic rotations is Y, then X, then Z about fixed axes.
+// All sequences here are *intrinsic* (rotating axes): "ZXY" means first about Z, then about the new
+// X', then about the new Y''; the rotation matrix is R = Rz(a1) * Rx(a2) * Ry(a3). The same matrix
+// read as extrinsic rotations is Y, then X, then Z about fixed axes.
 //
 // - ZXY: ISB joint angles (Wu et al. 2002; Grood & Suntay 1983), see JointAnglesFromQuat.
-// - XYZ: the gimbal deviation analysis of Yi et al. 2021, Section 3.3.2 (alpha, beta, gamma about X, Y', Z'').
+// - XYZ: the gimbal deviation analysis of Yi et al. 2021, Section 3.3.2 (alpha, beta, gamma about
+// X, Y', Z'').
 //
-// At gimbal lock (middle angle within 1e-10 rad of +-90 deg) the split between the first and third angle is not
-// unique (lost to rounding); the decomposition then puts everything into the first angle (a1 + a3 at +90 deg,
-// a1 - a3 at -90 deg), sets the third to 0 and sets `gimbal_lock`. Everywhere, next to the lock included, the
-// angles rebuild the rotation to ~1e-15 rad and the middle angle is exact to an ulp (atan2 of the quaternion's
-// components, no asin); 1e-7 rad from the lock the first and third angles are still recovered to ~1e-9 rad.
+// At gimbal lock (middle angle within 1e-10 rad of +-90 deg) the split between the first and third
+// angle is not unique (lost to rounding); the decomposition then puts everything into the first
+// angle (a1 + a3 at +90 deg, a1 - a3 at -90 deg), sets the third to 0 and sets `gimbal_lock`.
+// Everywhere, next to the lock included, the angles rebuild the rotation to ~1e-15 rad and the
+// middle angle is exact to an ulp (atan2 of the quaternion's components, no asin); 1e-7 rad from
+// the lock the first and third angles are still recovered to ~1e-9 rad.
 
 #include <string>
 
@@ -35,14 +37,16 @@ Quat QuatFromCardanZXY(double a1_rad, double a2_rad, double a3_rad);
 Cardan CardanXYZ(const Quat& q);
 Quat QuatFromCardanXYZ(double a1_rad, double a2_rad, double a3_rad);
 
-// Any of the six Tait-Bryan (Cardan) sequences, intrinsic, named by its axes in order ("ZXY": R = Rz Rx Ry).
-// Cyclic sequences (XYZ, YZX, ZXY) and the others (XZY, YXZ, ZYX) share the closed form of CardanZXY; the
-// latter through the axis reflection that makes them cyclic. Same accuracy and gimbal-lock rule as above.
+// Any of the six Tait-Bryan (Cardan) sequences, intrinsic, named by its axes in order ("ZXY": R =
+// Rz Rx Ry). Cyclic sequences (XYZ, YZX, ZXY) and the others (XZY, YXZ, ZYX) share the closed form
+// of CardanZXY; the latter through the axis reflection that makes them cyclic. Same accuracy and
+// gimbal-lock rule as above.
 struct CardanSequence {
-  int axes[3] = {2, 0, 1};  // 0 = X, 1 = Y, 2 = Z; all different
+  int axes[3] = {2, 0, 1};   // 0 = X, 1 = Y, 2 = Z; all different
   std::string Name() const;  // e.g. "ZXY"
 };
-// The sequence named `name` ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"; upper case); false if it is not one.
+// The sequence named `name` ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"; upper case); false if it is
+// not one.
 bool ParseCardanSequence(const std::string& name, CardanSequence* out);
 // The six names, for messages.
 const char* CardanSequenceNames();
@@ -54,7 +58,8 @@ Quat QuatFromCardan(const CardanSequence& sequence, double a1_rad, double a2_rad
 enum class Joint { kHip, kKnee, kAnkle };
 
 // Clinical joint angles in radians, with the reported signs of docs/conventions.md:
-// hip flexion +, knee flexion +, ankle dorsiflexion +, adduction (ankle: inversion) +, internal rotation +.
+// hip flexion +, knee flexion +, ankle dorsiflexion +, adduction (ankle: inversion) +, internal
+// rotation +.
 struct JointAngles {
   double flexion_rad = 0.0;
   double adduction_rad = 0.0;

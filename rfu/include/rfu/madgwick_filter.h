@@ -1,13 +1,16 @@
 #pragma once
-// Gradient-descent orientation filter of Madgwick, Harrison, Vaidyanathan 2011 (IEEE ICORR), MARG form:
+// Gradient-descent orientation filter of Madgwick, Harrison, Vaidyanathan 2011 (IEEE ICORR), MARG
+// form:
 //   dq/dt = 1/2 q (x) (0, gyr) - beta * grad / |grad|,   grad = J^T F,
-//   F = [R^T g_E - a; R^T b_E - m] with unit vectors, g_E = (0, 0, 1), b_E = (0, |h_xy|, h_z), h = R m.
-// This is the *corrected* magnetometer reference: the widely copied C implementation uses 2*bx and 2*bz
-// where the paper's equations have bx and bz (the factor-2 bug reported as BROAD issue #1). The Jacobian is
-// the analytic derivative of R(q)^T v with respect to the four quaternion components; E is ENU (x East,
-// y magnetic North, z Up), so the field reference lies in the y-z plane. Written from the paper's equations.
-// Discretisation: the gyro step is the exact exponential map, and the gradient step is taken at the predicted
-// orientation (predict, then correct), so exact data are tracked exactly.
+//   F = [R^T g_E - a; R^T b_E - m] with unit vectors, g_E = (0, 0, 1), b_E = (0, |h_xy|, h_z), h =
+//   R m.
+// This is the *corrected* magnetometer reference: the widely copied C implementation uses 2*bx and
+// 2*bz where the paper's equations have bx and bz (the factor-2 bug reported as BROAD issue #1).
+// The Jacobian is the analytic derivative of R(q)^T v with respect to the four quaternion
+// components; E is ENU (x East, y magnetic North, z Up), so the field reference lies in the y-z
+// plane. Written from the paper's equations. Discretisation: the gyro step is the exact exponential
+// map, and the gradient step is taken at the predicted orientation (predict, then correct), so
+// exact data are tracked exactly.
 
 #include <string_view>
 
@@ -16,9 +19,9 @@
 namespace rfu {
 
 struct MadgwickParams {
-  // Default: betaDef = 0.1 of Madgwick's reference implementation (MadgwickAHRS.c). BROAD's tuned 0.12
-  // (Laidig et al. 2021) belongs to that code's factor-2 field reference, not to this corrected one: here it
-  // is worse on the BROAD trials at hand (docs/filters.md).
+  // Default: betaDef = 0.1 of Madgwick's reference implementation (MadgwickAHRS.c). BROAD's tuned
+  // 0.12 (Laidig et al. 2021) belongs to that code's factor-2 field reference, not to this
+  // corrected one: here it is worse on the BROAD trials at hand (docs/filters.md).
   double beta = 0.1;      // gradient step gain [rad/s]
   void Validate() const;  // throws std::invalid_argument naming the field and value
 };

@@ -1,15 +1,18 @@
 #pragma once
-// Complementary filter with magnetic-disturbance rejection and rest bias estimation, in the spirit of VQF
-// (Laidig & Seel 2023, Information Fusion 91:187), implemented from the paper's description:
-//  - inclination: the specific force is rotated into E and low-passed there (movement accelerations average out,
-//    gravity stays; VQF filters in an almost-inertial frame), then a fraction 1 - exp(-dt/tau) of the angle to
-//    the vertical is corrected;
-//  - rest detection: |gyr| below rest_gyr_dps and |acc| within rest_acc of its low-pass for rest_time_s; while at
+// Complementary filter with magnetic-disturbance rejection and rest bias estimation, in the spirit
+// of VQF (Laidig & Seel 2023, Information Fusion 91:187), implemented from the paper's description:
+//  - inclination: the specific force is rotated into E and low-passed there (movement accelerations
+//  average out,
+//    gravity stays; VQF filters in an almost-inertial frame), then a fraction 1 - exp(-dt/tau) of
+//    the angle to the vertical is corrected;
+//  - rest detection: |gyr| below rest_gyr_dps and |acc| within rest_acc of its low-pass for
+//  rest_time_s; while at
 //    rest the gyro bias estimate follows the gyro (time constant bias_time_constant_s);
-//  - magnetic disturbance: the field is "undisturbed" while its norm and dip stay within mag_norm_tolerance and
-//    mag_dip_tolerance_deg of the reference; only then does it correct the heading. A disturbed but steady field
-//    (candidate norm and dip unchanged within the same tolerances) becomes the new reference after
-//    mag_accept_time_s (the "new reference acceptance" of VQF).
+//  - magnetic disturbance: the field is "undisturbed" while its norm and dip stay within
+//  mag_norm_tolerance and
+//    mag_dip_tolerance_deg of the reference; only then does it correct the heading. A disturbed but
+//    steady field (candidate norm and dip unchanged within the same tolerances) becomes the new
+//    reference after mag_accept_time_s (the "new reference acceptance" of VQF).
 
 #include <string_view>
 
@@ -18,22 +21,24 @@
 namespace rfu {
 
 struct RobustParams {
-  double acc_time_constant_s = 3.0;     // inclination correction [s]
-  double mag_time_constant_s = 9.0;     // heading correction [s]
-  // Relative | |acc| - g | / g at which the acc weight reaches 0. The default (10) means no gating: with the
-  // low-pass below, movement accelerations average out, while gating stops the correction for whole fast
-  // movements (BROAD trial 21: 12 deg with gating at 0.2 against 3.9 deg without).
+  double acc_time_constant_s = 3.0;  // inclination correction [s]
+  double mag_time_constant_s = 9.0;  // heading correction [s]
+  // Relative | |acc| - g | / g at which the acc weight reaches 0. The default (10) means no gating:
+  // with the low-pass below, movement accelerations average out, while gating stops the correction
+  // for whole fast movements (BROAD trial 21: 12 deg with gating at 0.2 against 3.9 deg without).
   double acc_norm_tolerance = 10.0;
-  double acc_lowpass_s = 1.0;           // first-order low-pass of the specific force in E before correcting [s]
-  double gravity = 9.81;                // [m/s^2]
+  double acc_lowpass_s =
+      1.0;                // first-order low-pass of the specific force in E before correcting [s]
+  double gravity = 9.81;  // [m/s^2]
   double rest_gyr_dps = 2.0;            // rest: |gyr| below this [deg/s]
   double rest_acc = 0.5;                // rest: |acc - low-pass acc| below this [m/s^2]
   double rest_time_s = 1.5;             // rest: for this long [s]
   double bias_time_constant_s = 3.0;    // bias estimation at rest [s]
   double mag_norm_tolerance = 0.1;      // disturbance: relative norm deviation (VQF: 10 %)
   double mag_dip_tolerance_deg = 10.0;  // disturbance: dip deviation (VQF: 10 deg)
-  double mag_accept_time_s = 20.0;      // a steady disturbed field becomes the new reference after this [s]
-  void Validate() const;                // throws std::invalid_argument naming the field and value
+  double mag_accept_time_s =
+      20.0;               // a steady disturbed field becomes the new reference after this [s]
+  void Validate() const;  // throws std::invalid_argument naming the field and value
 };
 
 class RobustFilter final : public OrientationFilter {

@@ -1,7 +1,7 @@
 #pragma once
-// Units (docs/conventions.md): SI inside the code; anything else carries a suffix (_deg, _dps, _uT, _hz, _ms).
-// Magnetic field is the one exception to "SI": it is carried in microtesla everywhere and named `_uT`
-// where a name can say so, because that is what every IMU file uses.
+// Units (docs/conventions.md): SI inside the code; anything else carries a suffix (_deg, _dps, _uT,
+// _hz, _ms). Magnetic field is the one exception to "SI": it is carried in microtesla everywhere
+// and named `_uT` where a name can say so, because that is what every IMU file uses.
 
 #include <numbers>
 

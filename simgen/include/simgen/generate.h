@@ -14,16 +14,18 @@ class TableOutput;
 struct GenerateOptions {
   bool overwrite = false;
   int jobs = 0;  // worker threads; 0 = all cores. The output is byte-identical for any value.
-  // Called after each trial with (trials done, trials total); may be empty. Called from one thread at a time.
+  // Called after each trial with (trials done, trials total); may be empty. Called from one thread
+  // at a time.
   std::function<void(int, int)> progress;
-  // Where the per-sample tables (IMU, truth, angles, encoders) go; null: the dataset's CSV files. The manifest
-  // and phases.csv are always written (with other tables, the folder is not a readable dataset: the bench
-  // uses this to time the simulation without the writing).
+  // Where the per-sample tables (IMU, truth, angles, encoders) go; null: the dataset's CSV files.
+  // The manifest and phases.csv are always written (with other tables, the folder is not a readable
+  // dataset: the bench uses this to time the simulation without the writing).
   TableOutput* tables = nullptr;
 };
 
 // Dispatches on scenario.kind ("gimbal", "walking", "rig").
-void GenerateDataset(const Scenario& scenario, const std::filesystem::path& out_dir, const GenerateOptions& options = {});
+void GenerateDataset(const Scenario& scenario, const std::filesystem::path& out_dir,
+                     const GenerateOptions& options = {});
 
 using rfu::ParallelFor;
 

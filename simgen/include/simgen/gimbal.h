@@ -1,7 +1,7 @@
 #pragma once
-// The paper's 3-DoF gimbal experiment (Yi et al. 2021, Section 3.2-3.3), simulated: prescribed "manual"
-// motion of the three hinges, exact IMU signals from MuJoCo, virtual IMU errors, virtual Hall encoders,
-// written as a dataset in format v1.
+// The paper's 3-DoF gimbal experiment (Yi et al. 2021, Section 3.2-3.3), simulated: prescribed
+// "manual" motion of the three hinges, exact IMU signals from MuJoCo, virtual IMU errors, virtual
+// Hall encoders, written as a dataset in format v1.
 
 #include <filesystem>
 #include <functional>

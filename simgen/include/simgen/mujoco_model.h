@@ -2,19 +2,20 @@
 // RAII ownership of MuJoCo models and data, and exact IMU signals from prescribed kinematics.
 // simgen is the only part of rfulab that includes MuJoCo.
 
+#include <mujoco/mujoco.h>
+
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <mujoco/mujoco.h>
-
 #include "rfu/quat.h"
 
 namespace simgen {
 
-// A model that cannot be loaded or lacks what a scenario needs; the message names the file and element.
+// A model that cannot be loaded or lacks what a scenario needs; the message names the file and
+// element.
 class ModelError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -32,13 +33,14 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 // Loads an MJCF file; throws ModelError with MuJoCo's own error text (never throws through MuJoCo).
 MjModelPtr LoadModel(const std::filesystem::path& mjcf);
 
-// Loads MJCF text held in memory (a model rfulab generated, e.g. from a BVH hierarchy); `name` names it in
-// messages. Throws ModelError with MuJoCo's own error text.
+// Loads MJCF text held in memory (a model rfulab generated, e.g. from a BVH hierarchy); `name`
+// names it in messages. Throws ModelError with MuJoCo's own error text.
 MjModelPtr LoadModelFromXml(const std::string& xml, const std::string& name);
 
-// A copy of `m` whose mjData is sized for the kinematics and sensor stages only: a small scratch stack (see
-// KinematicSensors::kStackBase) and no room for contacts or constraint rows. Those stages give the same values
-// with it; mj_makeData of the copy takes a fraction of a millisecond instead of zeroing ~13 MB.
+// A copy of `m` whose mjData is sized for the kinematics and sensor stages only: a small scratch
+// stack (see KinematicSensors::kStackBase) and no room for contacts or constraint rows. Those
+// stages give the same values with it; mj_makeData of the copy takes a fraction of a millisecond
+// instead of zeroing ~13 MB.
 MjModelPtr KinematicsOnlyModel(const mjModel* m);
 
 // Exact signals of one IMU site at one instant.
@@ -49,20 +51,23 @@ struct SiteState {
   rfu::Vec3 acc;     // specific force in S [m/s^2]
 };
 
-// Evaluates MuJoCo's kinematics and sensor stages for given qpos, qvel, qacc: mj_kinematics, mj_comPos,
-// mj_comVel, mj_sensorVel (gyro), then mj_sensorAcc (accelerometer, through mj_rnePostConstraint). This is
-// what mj_inverse would compute for these sensors, without the inverse dynamics.
-// It works on its own KinematicsOnlyModel copy of the model (the values are the same).
+// Evaluates MuJoCo's kinematics and sensor stages for given qpos, qvel, qacc: mj_kinematics,
+// mj_comPos, mj_comVel, mj_sensorVel (gyro), then mj_sensorAcc (accelerometer, through
+// mj_rnePostConstraint). This is what mj_inverse would compute for these sensors, without the
+// inverse dynamics. It works on its own KinematicsOnlyModel copy of the model (the values are the
+// same).
 class KinematicSensors {
  public:
-  // `sites`: names of IMU sites. A site with a <gyro> and an <accelerometer> sensor is read from them; one
-  // without gets the same quantities from mj_objectVelocity / mj_objectAcceleration (local frame).
+  // `sites`: names of IMU sites. A site with a <gyro> and an <accelerometer> sensor is read from
+  // them; one without gets the same quantities from mj_objectVelocity / mj_objectAcceleration
+  // (local frame).
   KinematicSensors(const mjModel* model, const std::filesystem::path& model_file,
                    const std::vector<std::string>& sites);
-  // Scratch stack of the copy [mjtNums]: base + per element x (nv + nbody + nsensordata), at most the model's.
+  // Scratch stack of the copy [mjtNums]: base + per element x (nv + nbody + nsensordata), at most
+  // the model's.
   static constexpr int kStackBase = 10000, kStackPerElement = 100;
-  // Sets the state and evaluates: qpos of model->nq, qvel and qacc of model->nv (ball and free joints
-  // included: MuJoCo's qvel conventions, docs/scenarios.md "Rig").
+  // Sets the state and evaluates: qpos of model->nq, qvel and qacc of model->nv (ball and free
+  // joints included: MuJoCo's qvel conventions, docs/scenarios.md "Rig").
   void Evaluate(const double* qpos, const double* qvel, const double* qacc);
   SiteState Site(std::size_t i) const;
   std::size_t num_sites() const { return site_ids_.size(); }
@@ -79,6 +84,7 @@ class KinematicSensors {
 };
 
 // Id of a named element, or ModelError naming the file and element.
-int RequireId(const mjModel* m, const std::filesystem::path& file, mjtObj type, const std::string& name);
+int RequireId(const mjModel* m, const std::filesystem::path& file, mjtObj type,
+              const std::string& name);
 
 }  // namespace simgen

@@ -1,10 +1,11 @@
 #pragma once
 // Seeded random streams. One stream per noise source (and per IMU, per trial), each seeded from the
-// scenario seed and the stream's name, so that turning one effect off never changes another's draws and
-// the same seed gives the same bytes on every platform and thread count.
+// scenario seed and the stream's name, so that turning one effect off never changes another's draws
+// and the same seed gives the same bytes on every platform and thread count.
 //
-// The engine is std::mt19937_64, whose output sequence the C++ standard fixes; normal deviates come from
-// our own Box-Muller transform because std::normal_distribution differs between standard libraries.
+// The engine is std::mt19937_64, whose output sequence the C++ standard fixes; normal deviates come
+// from our own Box-Muller transform because std::normal_distribution differs between standard
+// libraries.
 
 #include <cstdint>
 #include <random>

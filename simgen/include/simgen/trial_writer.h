@@ -1,17 +1,17 @@
 #pragma once
-// Simulates and writes one trial's IMU and truth files for any model with prescribed joint motion: each IMU
-// samples at its own physical instants (clock error, jitter), MuJoCo's kinematics and sensor stages give the
-// exact signals there, the magnetic field is evaluated at the sensor's position, the IMU's error model turns
-// them into readings. Files (docs/dataset_format.md): <imu>.csv, truth_<imu>.csv, angles.csv, each row streamed
-// to its table as it is computed (nothing of the trial is buffered).
+// Simulates and writes one trial's IMU and truth files for any model with prescribed joint motion:
+// each IMU samples at its own physical instants (clock error, jitter), MuJoCo's kinematics and
+// sensor stages give the exact signals there, the magnetic field is evaluated at the sensor's
+// position, the IMU's error model turns them into readings. Files (docs/dataset_format.md):
+// <imu>.csv, truth_<imu>.csv, angles.csv, each row streamed to its table as it is computed (nothing
+// of the trial is buffered).
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "simgen/imu_error_model.h"
 #include "simgen/magnetic_field.h"
@@ -21,10 +21,10 @@
 namespace simgen {
 
 struct TrialImu {
-  std::string name;          // file name stem
-  std::string site;          // MuJoCo site
-  std::uint64_t device_seed; // the same in every trial
-  std::uint64_t trial_seed;  // this trial
+  std::string name;                           // file name stem
+  std::string site;                           // MuJoCo site
+  std::uint64_t device_seed;                  // the same in every trial
+  std::uint64_t trial_seed;                   // this trial
   rfu::Vec3 attached_uT = rfu::Vec3::Zero();  // body-fixed field (attached magnet), in S
 };
 
@@ -36,13 +36,15 @@ struct TrialSpec {
   const MagneticField* field = nullptr;
   double duration_s = 0.0;
   double period_s = 0.0;
-  // The magnetometer's period (<= period_s: every row). Row n holds a new field reading, measured at that row's
-  // instant, when a magnetometer period has begun since row n - 1 (floor(n T / T_mag) grew; row 0 always);
-  // the other rows' magnetometer columns are NaN, as a logger writes a slower magnetometer.
+  // The magnetometer's period (<= period_s: every row). Row n holds a new field reading, measured
+  // at that row's instant, when a magnetometer period has begun since row n - 1 (floor(n T / T_mag)
+  // grew; row 0 always); the other rows' magnetometer columns are NaN, as a logger writes a slower
+  // magnetometer.
   double mag_period_s = 0.0;
   // Joint state at time t: qpos (model->nq), qvel and qacc (model->nv).
   std::function<void(double t, double* q, double* qd, double* qdd)> state;
-  // Ground-truth angle columns of angles.csv (besides t_s) and how to get them from qpos (model->nq) [deg].
+  // Ground-truth angle columns of angles.csv (besides t_s) and how to get them from qpos
+  // (model->nq) [deg].
   std::vector<std::string> angle_columns;
   std::function<void(const double* q, double* angles_deg)> angles;
 };
@@ -53,11 +55,14 @@ struct TrialOutput {
 };
 
 // Simulates the trial and writes its tables to `tables` (CSV files by default) under `trial_dir`.
-TrialOutput WriteTrial(const TrialSpec& spec, const std::filesystem::path& trial_dir, TableOutput& tables = CsvFiles());
+TrialOutput WriteTrial(const TrialSpec& spec, const std::filesystem::path& trial_dir,
+                       TableOutput& tables = CsvFiles());
 
-// The fields every dataset manifest starts with: format, version, completeness, software, conventions, units,
-// the resolved scenario and the scenario seed with `seed_derivation` (how trial and device seeds follow).
-nlohmann::json ManifestHeader(const nlohmann::json& scenario, std::uint64_t seed, const std::string& seed_derivation);
+// The fields every dataset manifest starts with: format, version, completeness, software,
+// conventions, units, the resolved scenario and the scenario seed with `seed_derivation` (how trial
+// and device seeds follow).
+nlohmann::json ManifestHeader(const nlohmann::json& scenario, std::uint64_t seed,
+                              const std::string& seed_derivation);
 
 nlohmann::json Vec3Json(const rfu::Vec3& v);
 nlohmann::json MatJson(const rfu::Mat3& M);

@@ -1,7 +1,8 @@
 #pragma once
-// `rfulab study`: a scenario from end to end — generate, estimate, score, report (docs/cli.md, "study").
-// Gimbal scenarios run the paper's deviation analysis (Section 3.3); walking scenarios the lower-limb evaluation
-// (Section 4: Tables 1 and 2, ANOVA, figures). study/ joins simgen/ (the only MuJoCo user) and eval/.
+// `rfulab study`: a scenario from end to end — generate, estimate, score, report (docs/cli.md,
+// "study"). Gimbal scenarios run the paper's deviation analysis (Section 3.3); walking scenarios
+// the lower-limb evaluation (Section 4: Tables 1 and 2, ANOVA, figures). study/ joins simgen/ (the
+// only MuJoCo user) and eval/.
 
 #include <filesystem>
 #include <functional>
@@ -15,16 +16,18 @@ namespace study {
 using StageProgress = std::function<void(const std::string&, int, int)>;
 
 struct StudyOptions {
-  std::string filter;       // orientation filter; empty = the scenario's analysis.filter
+  std::string filter;  // orientation filter; empty = the scenario's analysis.filter
   bool figures = true;
-  bool keep_data = false;   // walking: keep dataset/ and estimates/ (GBs for the paper protocol) in the results
+  bool keep_data =
+      false;  // walking: keep dataset/ and estimates/ (GBs for the paper protocol) in the results
   bool overwrite = false;
-  int jobs = 0;             // 0 = all cores; the results are byte-identical for any value
-  StageProgress progress;   // may be empty
+  int jobs = 0;            // 0 = all cores; the results are byte-identical for any value
+  StageProgress progress;  // may be empty
 };
 
-// Runs the study into `out_dir` (staged: nothing appears there until everything is written). Returns the text to
-// print: the gimbal deviation table, or Table 1 and Table 2 beside the paper's.
-std::string RunStudy(const simgen::Scenario& scenario, const std::filesystem::path& out_dir, const StudyOptions& options);
+// Runs the study into `out_dir` (staged: nothing appears there until everything is written).
+// Returns the text to print: the gimbal deviation table, or Table 1 and Table 2 beside the paper's.
+std::string RunStudy(const simgen::Scenario& scenario, const std::filesystem::path& out_dir,
+                     const StudyOptions& options);
 
 }  // namespace study
