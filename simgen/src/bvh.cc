@@ -219,7 +219,7 @@ std::string BvhModelXml(const Bvh& bvh, double unit_m, const std::vector<BvhImu>
   std::vector<std::vector<std::size_t>> children(bvh.joints.size());
   for (std::size_t i = 1; i < bvh.joints.size(); ++i)
     children[static_cast<std::size_t>(bvh.joints[i].parent)].push_back(i);
-  const Quat q_WB = WorldFromBvh();
+  const Quat q_WV = WorldFromBvh();  // V: the BVH file's frame
   // Depth-first, closing each body after its children.
   auto emit = [&](auto&& self, std::size_t i, int depth) -> void {
     const BvhJoint& j = bvh.joints[i];
@@ -227,8 +227,8 @@ std::string BvhModelXml(const Bvh& bvh, double unit_m, const std::vector<BvhImu>
     if (j.parent < 0) {
       xml += fmt::format(
           "{}<body name=\"{}\" pos=\"{}\" quat=\"{} {} {} {}\">\n{}  <freejoint name=\"{}\"/>\n",
-          pad, j.name, Vec(q_WB * (unit_m * j.offset)), Num(q_WB.w()), Num(q_WB.x()), Num(q_WB.y()),
-          Num(q_WB.z()), pad, j.name);
+          pad, j.name, Vec(q_WV * (unit_m * j.offset)), Num(q_WV.w()), Num(q_WV.x()), Num(q_WV.y()),
+          Num(q_WV.z()), pad, j.name);
     } else {
       xml += fmt::format("{}<body name=\"{}\" pos=\"{}\">\n", pad, j.name, Vec(unit_m * j.offset));
       if (Rotates(j)) xml += fmt::format("{}  <joint name=\"{}\" type=\"ball\"/>\n", pad, j.name);
@@ -273,22 +273,24 @@ dataset::Table BvhMotionTable(const Bvh& bvh, double unit_m) {
     for (const char* s : {"_qw", "_qx", "_qy", "_qz"}) t.columns.push_back(bvh.joints[i].name + s);
   }
   t.values.assign(t.columns.size(), std::vector<double>(bvh.frames.size()));
-  const Quat q_WB = WorldFromBvh();
+  const Quat q_WV = WorldFromBvh();  // V: the BVH file's frame
   for (std::size_t f = 0; f < bvh.frames.size(); ++f) {
     const std::vector<double>& frame = bvh.frames[f];
     std::size_t c = 0;
     t.values[c++][f] = static_cast<double>(f) * bvh.frame_time_s;
-    Vec3 p = root.offset;
+    Vec3 p_V = root.offset;  // the root's position in the BVH frame [file unit]
     for (std::size_t k = 0; k < root.channels.size(); ++k) {
       const std::string& ch = root.channels[k];
-      if (ch[1] == 'p') p[ch[0] - 'X'] += frame[root.first_channel + k];
+      if (ch[1] == 'p') p_V[ch[0] - 'X'] += frame[root.first_channel + k];
     }
-    const Vec3 p_W = q_WB * (unit_m * p);
-    const Quat q = (q_WB * JointRotation(root, frame)).normalized();
-    for (const double v : {p_W.x(), p_W.y(), p_W.z(), q.w(), q.x(), q.y(), q.z()})
+    const Vec3 p_W = q_WV * (unit_m * p_V);
+    const Quat q_W_root = (q_WV * JointRotation(root, frame)).normalized();
+    for (const double v :
+         {p_W.x(), p_W.y(), p_W.z(), q_W_root.w(), q_W_root.x(), q_W_root.y(), q_W_root.z()}) {
       t.values[c++][f] = v;
+    }
     for (const std::size_t i : rotating) {
-      const Quat r = JointRotation(bvh.joints[i], frame);
+      const Quat r = JointRotation(bvh.joints[i], frame);  // the segment in its parent
       for (const double v : {r.w(), r.x(), r.y(), r.z()}) t.values[c++][f] = v;
     }
   }

@@ -60,21 +60,11 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
       ManualMotion(sc.motion.j3, sc.duration_s, DeriveSeed(trial_seed, "motion/j3"))};
 
   const MagneticField field(sc.field);
-  TrialSpec spec;
-  spec.model = m;
-  spec.model_file = sc.model;
-  spec.errors = sc.imu.errors;
-  spec.field = &field;
-  spec.duration_s = sc.duration_s;
-  spec.period_s = sc.imu.sample_period_ms * 1e-3;
-  spec.mag_period_s = sc.imu.mag_sample_period_ms * 1e-3;
+  TrialSpec spec = ScenarioTrialSpec(sc, m, field);
   for (const char* name : kGimbalImus) {
-    TrialImu imu{name, name, DeriveSeed(sc.seed, std::string("device/") + name),
-                 DeriveSeed(trial_seed, std::string("imu/") + name), Vec3::Zero()};
-    for (const auto& a : sc.imu.attached) {
-      if (a.imu == name) imu.attached_uT += a.FieldAtSensor_uT();
-    }
-    spec.imus.push_back(imu);
+    spec.imus.push_back(ScenarioTrialImu(sc, name, name,
+                                         DeriveSeed(sc.seed, std::string("device/") + name),
+                                         DeriveSeed(trial_seed, std::string("imu/") + name)));
   }
   spec.state = [&](double t, double* q, double* qd, double* qdd) {
     for (std::size_t j = 0; j < 3; ++j) {

@@ -184,21 +184,11 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
   ParallelFor(sc.trials, options.jobs, [&](int k) {
     const std::string id = fmt::format("trial{:02d}", k + 1);
     const std::uint64_t trial_seed = DeriveSeed(sc.seed, id);
-    TrialSpec spec;
-    spec.model = m;
-    spec.model_file = sc.model;
-    spec.errors = sc.imu.errors;
-    spec.field = &field;
-    spec.duration_s = sc.duration_s;
-    spec.period_s = sc.imu.sample_period_ms * 1e-3;
-    spec.mag_period_s = sc.imu.mag_sample_period_ms * 1e-3;
+    TrialSpec spec = ScenarioTrialSpec(sc, m, field);
     for (const RigImu& ri : sc.rig.imus) {
-      TrialImu imu{ri.name, ri.site, DeriveSeed(sc.seed, "device/" + ri.name),
-                   DeriveSeed(trial_seed, "imu/" + ri.name), Vec3::Zero()};
-      for (const auto& a : sc.imu.attached) {
-        if (a.imu == ri.name) imu.attached_uT += a.FieldAtSensor_uT();
-      }
-      spec.imus.push_back(imu);
+      spec.imus.push_back(ScenarioTrialImu(sc, ri.name, ri.site,
+                                           DeriveSeed(sc.seed, "device/" + ri.name),
+                                           DeriveSeed(trial_seed, "imu/" + ri.name)));
     }
     spec.state = [&](double t, double* q, double* qd, double* qdd) { motion.Eval(t, q, qd, qdd); };
     // Truth angles from the body frames at the nominal instants (forward kinematics of its own).

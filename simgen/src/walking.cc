@@ -599,23 +599,13 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
     if (ti == 0) mountings[si] = q_BS;
     const WalkingMotion motion(subj, sc.walking, sc.duration_s, DeriveSeed(trial_seed, "motion"));
 
-    TrialSpec spec;
-    spec.model = model.get();
-    spec.model_file = sc.model;
-    spec.errors = sc.imu.errors;
-    spec.field = &field;
-    spec.duration_s = motion.duration_s();
-    spec.period_s = sc.imu.sample_period_ms * 1e-3;
-    spec.mag_period_s = sc.imu.mag_sample_period_ms * 1e-3;
+    TrialSpec spec = ScenarioTrialSpec(sc, model.get(), field);
+    spec.duration_s = motion.duration_s();  // the protocol around the walking phase
     for (std::size_t i = 0; i < kLimbImus.size(); ++i) {
       const std::string name = kLimbImus[i];
-      TrialImu imu{name, kImuSites[i],
-                   DeriveSeed(sc.seed, fmt::format("device/{}/{}", subj.id, name)),
-                   DeriveSeed(trial_seed, "imu/" + name), Vec3::Zero()};
-      for (const auto& a : sc.imu.attached) {
-        if (a.imu == name) imu.attached_uT += a.FieldAtSensor_uT();
-      }
-      spec.imus.push_back(imu);
+      spec.imus.push_back(ScenarioTrialImu(
+          sc, name, kImuSites[i], DeriveSeed(sc.seed, fmt::format("device/{}/{}", subj.id, name)),
+          DeriveSeed(trial_seed, "imu/" + name)));
     }
     spec.state = [&](double t, double* q, double* qd, double* qdd) {
       std::array<double, kNumDofs> a{}, b{}, c{};

@@ -107,6 +107,30 @@ TEST(RigEstimate, StaticPoseAlignmentRecoversTheTrueMountingsFromTheKnownPose) {
   for (const auto& row : r.rmse) EXPECT_LT(row.rmse_deg, 1e-6) << row.joint << " " << row.axis;
 }
 
+// The heading's sign: with the Earth field 30 deg East of North, a 9D filter's frame E is W turned
+// about the vertical, and one heading q_EW must take it back. A wrong sign would leave every
+// mounting ~60 deg off.
+TEST(RigEstimate, StaticPoseFindsTheCommonHeadingOfTheFiltersFrames) {
+  rfutest::TempDir dir;
+  simgen::Scenario sc = Arm("ideal");
+  simgen::EarthFieldParams earth;
+  earth.declination_deg = 30.0;
+  sc.field = simgen::FieldParams::Preset("earth", earth);
+  simgen::GenerateDataset(sc, dir / "d");
+  eval::EstimateOptions o;  // the complementary filter (9D): E's y axis is magnetic North
+  o.alignment = eval::Alignment::kStaticPose;
+  o.methods = {"none"};
+  eval::RunEstimate(dir / "d", dir / "e", o);
+  std::ifstream in(dir / "e/trial01/summary.json");
+  const auto summary = dataset::ParseJson(in, dir / "e/trial01/summary.json");
+  for (const char* imu : {"thorax", "upper", "fore", "hand"}) {
+    const auto& a = summary.at("alignments").at(imu);
+    EXPECT_LT(a.at("error_deg").get<double>(), 0.5) << imu;
+    // North 30 deg East of +y_W is +y_E: W turns by +30 deg about z into E.
+    EXPECT_NEAR(a.at("heading_deg").get<double>(), 30.0, 0.5) << imu;
+  }
+}
+
 TEST(RigEstimate, StaticPoseNeedsTheManifestsKnownPose) {
   rfutest::TempDir dir;
   simgen::Scenario sc = Arm("ideal");

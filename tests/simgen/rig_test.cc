@@ -434,8 +434,8 @@ TEST(BvhRig, ReproducesTheJointRotationsAndTheRootPoseAtItsFrames) {
     }
     // The root: W = the BVH frame turned +90 deg about X, lengths in centimetres, offset added.
     const auto& fr = bvh.frames[f];
-    const Vec3 p_B = 0.01 * (Vec3(1, 2, 3) + Vec3(fr[0], fr[1], fr[2]));
-    const Vec3 p_W = simgen::WorldFromBvh() * p_B;
+    const Vec3 p_V = 0.01 * (Vec3(1, 2, 3) + Vec3(fr[0], fr[1], fr[2]));
+    const Vec3 p_W = simgen::WorldFromBvh() * p_V;
     EXPECT_NEAR(root.Col("p_WS_W_x_m")[f], p_W.x(), 1e-12);
     EXPECT_NEAR(root.Col("p_WS_W_y_m")[f], p_W.y(), 1e-12);
     EXPECT_NEAR(root.Col("p_WS_W_z_m")[f], p_W.z(), 1e-12);

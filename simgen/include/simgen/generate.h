@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "rfu/parallel.h"
+#include "simgen/trial_writer.h"
 
 namespace simgen {
 
@@ -22,6 +23,17 @@ struct GenerateOptions {
   // dataset: the bench uses this to time the simulation without the writing).
   TableOutput* tables = nullptr;
 };
+
+// The TrialSpec fields every kind sets alike from its scenario: the model (and its file for
+// messages), the IMU error model, the field, the IMU and magnetometer periods and duration_s (the
+// scenario's; a kind whose trial length differs sets its own).
+TrialSpec ScenarioTrialSpec(const Scenario& scenario, const mjModel* model,
+                            const MagneticField& field);
+// One IMU of a trial, with the body-fixed field of the magnets the scenario attaches to it
+// (imu.attached).
+TrialImu ScenarioTrialImu(const Scenario& scenario, const std::string& name,
+                          const std::string& site, std::uint64_t device_seed,
+                          std::uint64_t trial_seed);
 
 // Dispatches on scenario.kind ("gimbal", "walking", "rig").
 void GenerateDataset(const Scenario& scenario, const std::filesystem::path& out_dir,

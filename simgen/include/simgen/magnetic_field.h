@@ -26,10 +26,10 @@ namespace simgen {
 
 struct EarthFieldParams {
   double strength_uT = 50.0;  // total intensity [uT]
-  double inclination_deg =
-      60.0;  // dip below the horizon, positive down (northern hemisphere) [deg]
-  double declination_deg =
-      0.0;                // angle of the horizontal part East of the world's +y (North) [deg]
+  // Dip below the horizon, positive down (northern hemisphere) [deg].
+  double inclination_deg = 60.0;
+  // Angle of the horizontal part East of the world's +y (North) [deg].
+  double declination_deg = 0.0;
   void Validate() const;  // throws std::invalid_argument naming the field and value
 };
 
