@@ -238,14 +238,14 @@ int main(int argc, char** argv) {
       opts.progress = [](int d, int t) { Progress("generate", d, t); };
       opts.jobs = jobs;
       simgen::GenerateDataset(sc, out_dir, opts);
-      if (sc.kind == "walking") {
+      if (const auto* w = std::get_if<simgen::WalkingSpec>(&sc.spec)) {
         std::cout << fmt::format(
             "wrote dataset {} ({} subjects x {} trials, {} s of walking each)\n", out_dir,
-            sc.subjects, sc.trials, sc.duration_s);
-      } else if (sc.kind == "rig") {
+            w->subjects, sc.trials, sc.duration_s);
+      } else if (const auto* r = std::get_if<simgen::RigSpec>(&sc.spec)) {
         std::cout << fmt::format("wrote dataset {} ({} trials of {} s; {} IMUs, {} joint pairs)\n",
-                                 out_dir, sc.trials, sc.duration_s, sc.rig.imus.size(),
-                                 sc.rig.pairs.size());
+                                 out_dir, sc.trials, sc.duration_s, r->imus.size(),
+                                 r->pairs.size());
       } else {
         std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials,
                                  sc.duration_s);

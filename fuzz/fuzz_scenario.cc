@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::WriteInput(file, data, size);
   try {
     const simgen::Scenario s = simgen::LoadScenario(file);
-    fuzz::Check(s.trials >= 1 && s.subjects >= 1 && s.duration_s > 0.0, "positive sizes");
+    const auto* w = std::get_if<simgen::WalkingSpec>(&s.spec);
+    fuzz::Check(s.trials >= 1 && (!w || w->subjects >= 1) && s.duration_s > 0.0, "positive sizes");
     fuzz::Check(s.imu.sample_period_ms > 0.0, "positive sample period");
     (void)s.ToJson().dump(2);  // what generate writes into manifest.json
   } catch (const simgen::ScenarioError& e) {

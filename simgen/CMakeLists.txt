@@ -10,6 +10,7 @@ add_library(simgen
   src/bvh.cc
   src/mujoco_model.cc
   src/scenario.cc
+  src/scenario_fields.cc
   src/table_sink.cc
   src/trial_writer.cc
   src/gimbal.cc

@@ -49,9 +49,9 @@ simgen::Scenario MakeScenario(Model model, double length, const fs::path& dir) {
 namespace {
 
 double TrialDuration(const simgen::Scenario& sc) {
-  if (sc.kind != "walking") return sc.duration_s;
+  if (!sc.Is<simgen::WalkingSpec>()) return sc.duration_s;
   double end = 0.0;
-  for (const auto& p : simgen::WalkingProtocol(sc.walking, sc.duration_s))
+  for (const auto& p : simgen::WalkingProtocol(sc.As<simgen::WalkingSpec>().walking, sc.duration_s))
     end = std::max(end, p.t_end_s);
   return end;
 }
@@ -79,11 +79,11 @@ FloorInput PrepareFloor(const simgen::Scenario& sc) {
   in.qd.assign(in.samples * nv, 0.0);
   in.qdd.assign(in.samples * nv, 0.0);
   const double period = sc.imu.sample_period_ms * 1e-3;
-  if (sc.kind == "walking") {
+  if (const auto* w = std::get_if<simgen::WalkingSpec>(&sc.spec)) {
     const auto subjects =
-        simgen::MakePopulation(sc.subjects, sc.walking, simgen::DeriveSeed(sc.seed, "population"));
+        simgen::MakePopulation(w->subjects, w->walking, simgen::DeriveSeed(sc.seed, "population"));
     const std::uint64_t trial_seed = simgen::DeriveSeed(sc.seed, "s01_t1");
-    const simgen::WalkingMotion motion(subjects.front(), sc.walking, sc.duration_s,
+    const simgen::WalkingMotion motion(subjects.front(), w->walking, sc.duration_s,
                                        simgen::DeriveSeed(trial_seed, "motion"));
     std::array<std::size_t, simgen::kLimbDofs.size()> adr{};
     for (std::size_t k = 0; k < adr.size(); ++k) {
@@ -101,7 +101,8 @@ FloorInput PrepareFloor(const simgen::Scenario& sc) {
     }
   } else {
     const std::uint64_t trial_seed = simgen::DeriveSeed(sc.seed, "trial01");
-    const simgen::ManualMotionParams* params[] = {&sc.motion.j1, &sc.motion.j2, &sc.motion.j3};
+    const auto& gm = sc.As<simgen::GimbalSpec>().motion;
+    const simgen::ManualMotionParams* params[] = {&gm.j1, &gm.j2, &gm.j3};
     for (std::size_t j = 0; j < 3; ++j) {
       const simgen::ManualMotion motion(
           *params[j], sc.duration_s,

@@ -30,16 +30,15 @@ TrialImu ScenarioTrialImu(const Scenario& sc, const std::string& name, const std
 
 void GenerateDataset(const Scenario& scenario, const std::filesystem::path& out_dir,
                      const GenerateOptions& options) {
-  if (scenario.kind == "walking") {
-    GenerateWalkingDataset(scenario, out_dir, options);
-  } else if (scenario.kind == "rig") {
-    GenerateRigDataset(scenario, out_dir, options);
-  } else if (scenario.kind == "gimbal") {
-    GenerateGimbalDataset(scenario, out_dir, options);
-  } else {
-    throw ScenarioError(scenario.file.string() + ": field 'kind': value '" + scenario.kind +
-                        "': unknown kind");
-  }
+  struct Generate {
+    const Scenario& sc;
+    const std::filesystem::path& out;
+    const GenerateOptions& o;
+    void operator()(const GimbalSpec&) const { GenerateGimbalDataset(sc, out, o); }
+    void operator()(const WalkingSpec&) const { GenerateWalkingDataset(sc, out, o); }
+    void operator()(const RigSpec&) const { GenerateRigDataset(sc, out, o); }
+  };
+  std::visit(Generate{scenario, out_dir, options}, scenario.spec);
 }
 
 }  // namespace simgen

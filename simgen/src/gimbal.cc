@@ -49,15 +49,16 @@ struct TrialResult {
 
 TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& trial_dir,
                           int index, std::uint64_t trial_seed, TableOutput& tables) {
+  const GimbalSpec& gimbal = sc.As<GimbalSpec>();
   std::array<int, 3> qadr{};
   for (int j = 0; j < 3; ++j) {
     const int jid = RequireId(m, sc.model, mjOBJ_JOINT, kGimbalJoints[j]);
     qadr[static_cast<std::size_t>(j)] = m->jnt_qposadr[jid];
   }
   const std::array<ManualMotion, 3> motion = {
-      ManualMotion(sc.motion.j1, sc.duration_s, DeriveSeed(trial_seed, "motion/j1")),
-      ManualMotion(sc.motion.j2, sc.duration_s, DeriveSeed(trial_seed, "motion/j2")),
-      ManualMotion(sc.motion.j3, sc.duration_s, DeriveSeed(trial_seed, "motion/j3"))};
+      ManualMotion(gimbal.motion.j1, sc.duration_s, DeriveSeed(trial_seed, "motion/j1")),
+      ManualMotion(gimbal.motion.j2, sc.duration_s, DeriveSeed(trial_seed, "motion/j2")),
+      ManualMotion(gimbal.motion.j3, sc.duration_s, DeriveSeed(trial_seed, "motion/j3"))};
 
   const MagneticField field(sc.field);
   TrialSpec spec = ScenarioTrialSpec(sc, m, field);
@@ -90,15 +91,15 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
     const std::unique_ptr<TableSink> enc =
         tables.Open(trial_dir / "encoders.csv", {"t_s", "j1_deg", "j2_deg", "j3_deg"});
     Rng noise(DeriveSeed(trial_seed, "encoder_noise"));
-    const double lsb_deg = 360.0 / std::ldexp(1.0, sc.encoders.resolution_bits);
-    const double enc_period = 1.0 / sc.encoders.rate_hz;
+    const double lsb_deg = 360.0 / std::ldexp(1.0, gimbal.encoders.resolution_bits);
+    const double enc_period = 1.0 / gimbal.encoders.rate_hz;
     const auto n_enc = static_cast<std::size_t>(std::floor(sc.duration_s / enc_period + 1e-9)) + 1;
     for (std::size_t n = 0; n < n_enc; ++n) {
       const double t = static_cast<double>(n) * enc_period;
       std::array<double, 3> reading{};
       for (std::size_t j = 0; j < 3; ++j) {
         const double noisy_deg =
-            rfu::RadToDeg(motion[j].Position(t)) + sc.encoders.noise_deg * noise.Normal();
+            rfu::RadToDeg(motion[j].Position(t)) + gimbal.encoders.noise_deg * noise.Normal();
         reading[j] = std::round(noisy_deg / lsb_deg) * lsb_deg;
       }
       enc->Row({t, reading[0], reading[1], reading[2]});
@@ -107,8 +108,8 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
   }
 
   // Protocol phases: the initial rest, then the manual motion.
-  const double rest = std::min({sc.motion.j1.rest_start_s, sc.motion.j2.rest_start_s,
-                                sc.motion.j3.rest_start_s, sc.duration_s});
+  const double rest = std::min({gimbal.motion.j1.rest_start_s, gimbal.motion.j2.rest_start_s,
+                                gimbal.motion.j3.rest_start_s, sc.duration_s});
   std::vector<dataset::Phase> phases;
   if (rest > 0.0) phases.push_back({"rest", 0.0, rest});
   if (rest < sc.duration_s) phases.push_back({"manual_motion", rest, sc.duration_s});

@@ -38,18 +38,19 @@ JointPath JointsBetween(const mjModel* m, int proximal_body, int distal_body) {
 }
 
 MjModelPtr LoadRigModel(const Scenario& sc) {
-  if (!sc.rig.model_xml.empty())
-    return LoadModelFromXml(sc.rig.model_xml, sc.rig.bvh_file.string());
+  const RigSpec& rig = sc.As<RigSpec>();
+  if (!rig.model_xml.empty()) return LoadModelFromXml(rig.model_xml, rig.bvh_file.string());
   return LoadModel(sc.model);
 }
 
 RigMotion MakeRigMotion(const Scenario& sc, const mjModel* m) {
-  if (sc.rig.motion_table) {
-    return RigMotion(*sc.rig.motion_table, m,
-                     sc.rig.model_xml.empty() ? sc.model.filename().string()
-                                              : sc.rig.bvh_file.filename().string());
+  const RigSpec& rig = sc.As<RigSpec>();
+  if (rig.motion_table) {
+    return RigMotion(
+        *rig.motion_table, m,
+        rig.model_xml.empty() ? sc.model.filename().string() : rig.bvh_file.filename().string());
   }
-  return RigMotion(sc.rig.motion_file, m, sc.model);
+  return RigMotion(rig.motion_file, m, sc.model);
 }
 
 namespace {
@@ -64,7 +65,8 @@ Quat BodyQuat(const mjData* d, int body) {
 }
 
 std::string RigImuSite(const Scenario& sc, const std::string& imu) {
-  for (const RigImu& i : sc.rig.imus) {
+  const RigSpec& rig = sc.As<RigSpec>();
+  for (const RigImu& i : rig.imus) {
     if (i.name == imu) return i.site;
   }
   return imu;
@@ -81,9 +83,10 @@ struct PairBodies {
 // heading (eval/estimate.h, Alignment::kStaticPose).
 std::optional<nlohmann::json> StaticPose(const Scenario& sc, const mjModel* m,
                                          const RigMotion& motion) {
-  const auto phase = std::find_if(sc.rig.phases.begin(), sc.rig.phases.end(),
+  const RigSpec& rig = sc.As<RigSpec>();
+  const auto phase = std::find_if(rig.phases.begin(), rig.phases.end(),
                                   [](const RigPhase& p) { return p.label == "static_pre"; });
-  if (phase == sc.rig.phases.end() || sc.rig.pairs.empty()) return std::nullopt;
+  if (phase == rig.phases.end() || rig.pairs.empty()) return std::nullopt;
   const MjModelPtr kin = KinematicsOnlyModel(m);
   const MjDataPtr data(mj_makeData(kin.get()));
   std::vector<double> q(static_cast<std::size_t>(m->nq)), qd(static_cast<std::size_t>(m->nv)),
@@ -92,11 +95,11 @@ std::optional<nlohmann::json> StaticPose(const Scenario& sc, const mjModel* m,
   for (int i = 0; i < m->nq; ++i) data->qpos[i] = q[static_cast<std::size_t>(i)];
   mj_kinematics(kin.get(), data.get());
   nlohmann::json q_WB = nlohmann::json::object();
-  for (const RigImu& imu : sc.rig.imus) {
+  for (const RigImu& imu : rig.imus) {
     const int sid = mj_name2id(m, mjOBJ_SITE, imu.site.c_str());
     q_WB[imu.name] = QuatJson(BodyQuat(data.get(), m->site_bodyid[sid]));
   }
-  const std::string base = sc.rig.pairs.front().proximal;
+  const std::string base = rig.pairs.front().proximal;
   const int sid = mj_name2id(m, mjOBJ_SITE, RigImuSite(sc, base).c_str());
   const Quat q_WBb = BodyQuat(data.get(), m->site_bodyid[sid]);
   const Quat q_SB(Quat(m->site_quat[4 * sid], m->site_quat[4 * sid + 1], m->site_quat[4 * sid + 2],
@@ -129,12 +132,13 @@ std::optional<nlohmann::json> StaticPose(const Scenario& sc, const mjModel* m,
 
 void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
                         const GenerateOptions& options) {
+  const RigSpec& rig = sc.As<RigSpec>();
   const MjModelPtr model = LoadRigModel(sc);
   const mjModel* m = model.get();
   const RigMotion motion = MakeRigMotion(sc, m);
   std::map<std::string, int> body_of;
   nlohmann::json imus = nlohmann::json::array(), mountings = nlohmann::json::object();
-  for (const RigImu& imu : sc.rig.imus) {
+  for (const RigImu& imu : rig.imus) {
     const int sid = RequireId(m, sc.model, mjOBJ_SITE, imu.site);
     const int body = m->site_bodyid[sid];
     body_of[imu.name] = body;
@@ -153,7 +157,7 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
   std::vector<PairBodies> bodies;
   std::vector<std::string> angle_cols;
   nlohmann::json pairs = nlohmann::json::array();
-  for (const RigPair& p : sc.rig.pairs) {
+  for (const RigPair& p : rig.pairs) {
     const PairBodies pb{body_of.at(p.proximal), body_of.at(p.distal)};
     bodies.push_back(pb);
     const JointPath path = JointsBetween(m, pb.proximal, pb.distal);
@@ -185,7 +189,7 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
     const std::string id = fmt::format("trial{:02d}", k + 1);
     const std::uint64_t trial_seed = DeriveSeed(sc.seed, id);
     TrialSpec spec = ScenarioTrialSpec(sc, m, field);
-    for (const RigImu& ri : sc.rig.imus) {
+    for (const RigImu& ri : rig.imus) {
       spec.imus.push_back(ScenarioTrialImu(sc, ri.name, ri.site,
                                            DeriveSeed(sc.seed, "device/" + ri.name),
                                            DeriveSeed(trial_seed, "imu/" + ri.name)));
@@ -200,8 +204,8 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
       for (int i = 0; i < kin->nq; ++i) d->qpos[i] = q[i];
       mj_kinematics(kin.get(), d);
       std::size_t c = 0;
-      for (std::size_t i = 0; i < sc.rig.pairs.size(); ++i) {
-        const RigPair& p = sc.rig.pairs[i];
+      for (std::size_t i = 0; i < rig.pairs.size(); ++i) {
+        const RigPair& p = rig.pairs[i];
         const Quat q_BpBd =
             BodyQuat(d, bodies[i].proximal).conjugate() * BodyQuat(d, bodies[i].distal);
         const rfu::Cardan a = rfu::CardanDecompose(p.sequence, q_BpBd);
@@ -213,7 +217,7 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
     const fs::path dir = staged.path() / "trials" / id;
     const TrialOutput written = WriteTrial(spec, dir, tables);
     std::vector<dataset::Phase> phases;
-    for (const auto& p : sc.rig.phases) phases.push_back({p.label, p.t_start_s, p.t_end_s});
+    for (const auto& p : rig.phases) phases.push_back({p.label, p.t_start_s, p.t_end_s});
     dataset::WritePhases(dir / "phases.csv", phases);
     trial_json[static_cast<std::size_t>(k)] = {{"id", id},
                                                {"subject", "rig"},
@@ -232,13 +236,13 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
                      "trial seed = DeriveSeed(scenario seed, trial id); device seed = "
                      "DeriveSeed(scenario seed, device/<imu>); streams = DeriveSeed(trial "
                      "seed, stream name)");
-  if (!sc.rig.model_xml.empty()) {
+  if (!rig.model_xml.empty()) {
     // The model built from the BVH goes with the data.
-    dataset::WriteTextFile(staged.path() / "model.xml", sc.rig.model_xml);
-    manifest["model"] = {{"name", sc.rig.bvh_file.stem().string()},
+    dataset::WriteTextFile(staged.path() / "model.xml", rig.model_xml);
+    manifest["model"] = {{"name", rig.bvh_file.stem().string()},
                          {"file", "model.xml"},
                          {"kind", "rig"},
-                         {"built_from", sc.rig.bvh_file.filename().string()}};
+                         {"built_from", rig.bvh_file.filename().string()}};
   } else {
     manifest["model"] = {{"name", sc.model.stem().string()},
                          {"file", sc.model.filename().string()},
@@ -246,7 +250,7 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
   }
   manifest["imus"] = imus;
   manifest["pairs"] = pairs;
-  manifest["score_phases"] = sc.rig.score_phases;
+  manifest["score_phases"] = rig.score_phases;
   if (const auto pose = StaticPose(sc, m, motion)) manifest["static_pose"] = *pose;
   manifest["subjects"] = nlohmann::json::array({{{"id", "rig"}, {"mountings", mountings}}});
   manifest["trials"] = trial_json;

@@ -20,10 +20,14 @@
 #include "simgen/mujoco_model.h"
 #include "simgen/rig.h"
 #include "simgen/rig_motion.h"
+#include "simgen/scenario_fields.h"
 #include "simgen/walking.h"
+#include "yaml_fields.h"
 
 namespace simgen {
 namespace fs = std::filesystem;
+using detail::Fields;
+using detail::ReadTable;
 
 std::size_t EditDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -39,196 +43,20 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+std::string ClosestName(const std::string& key, const std::vector<std::string>& valid) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& v : valid) {
+    const std::size_t d = EditDistance(key, v);
+    if (d < best_d) {
+      best_d = d;
+      best = v;
+    }
+  }
+  return best_d <= std::max<std::size_t>(3, key.size() / 2) ? best : "";
+}
+
 namespace {
-
-// A YAML mapping whose keys are checked: every key read is remembered, Finish() rejects the rest.
-class Fields {
- public:
-  Fields(YAML::Node node, const fs::path& file, std::string prefix)
-      : node_(std::move(node)), file_(file), prefix_(std::move(prefix)) {
-    if (node_ && !node_.IsNull() && !node_.IsMap())
-      Fail(prefix_.empty() ? "(top level)" : prefix_, "", "must be a mapping");
-  }
-
-  [[noreturn]] void Fail(const std::string& field, const std::string& value,
-                         const std::string& what) const {
-    const std::string v =
-        value.empty() ? "" : fmt::format(": value '{}'", dataset::Shown(value, 200));
-    throw ScenarioError(fmt::format("{}: field '{}'{}: {}", file_.string(), field, v, what));
-  }
-
-  std::string Path(const std::string& key) const {
-    return prefix_.empty() ? key : prefix_ + "." + key;
-  }
-
-  YAML::Node Get(const std::string& key) {
-    known_.insert(key);
-    if (!node_ || !node_.IsMap()) return YAML::Node();
-    return node_[key];
-  }
-
-  double Number(const std::string& key, double def, double lo, double hi) {
-    const YAML::Node n = Get(key);
-    if (!n || n.IsNull()) return def;
-    double v = 0.0;
-    const std::string text = n.IsScalar() ? n.Scalar() : "";
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v))
-      Fail(Path(key), text, "must be a number");
-    // +inf is accepted only where the upper bound is +inf itself (e.g. "no saturation").
-    if (std::isnan(v) || (std::isinf(v) && !(std::isinf(hi) && v == hi)))
-      Fail(Path(key), text, "must be finite");
-    if (!(v >= lo && v <= hi))
-      Fail(Path(key), text, fmt::format("must be within [{}, {}]", lo, hi));
-    return v;
-  }
-
-  // The elements of a sequence, each as a Fields (a mapping) named key[i].
-  std::vector<Fields> Items(const std::string& key) {
-    const YAML::Node n = Get(key);
-    std::vector<Fields> out;
-    if (!n || n.IsNull()) return out;
-    if (!n.IsSequence()) Fail(Path(key), "", "must be a list");
-    for (std::size_t i = 0; i < n.size(); ++i)
-      out.emplace_back(n[i], file_, fmt::format("{}[{}]", Path(key), i));
-    return out;
-  }
-
-  // The keys of a mapping whose keys are names (e.g. IMU names).
-  std::vector<std::string> Keys() const {
-    std::vector<std::string> out;
-    if (node_ && node_.IsMap()) {
-      for (const auto& kv : node_) out.push_back(KeyText(kv.first));
-    }
-    return out;
-  }
-
-  // A key as text; a list or mapping used as a key (YAML's "? [a, b]") is refused.
-  std::string KeyText(const YAML::Node& key) const {
-    if (!key.IsScalar()) {
-      throw ScenarioError(fmt::format("{}:{}: field '{}': a key must be a plain name, not a {}",
-                                      file_.string(), key.Mark().line + 1,
-                                      prefix_.empty() ? "(top level)" : prefix_,
-                                      key.IsSequence() ? "list"
-                                      : key.IsMap()    ? "mapping"
-                                                       : "null"));
-    }
-    if (!dataset::ValidUtf8(key.Scalar())) {
-      throw ScenarioError(fmt::format("{}:{}: key '{}' is not valid UTF-8 text", file_.string(),
-                                      key.Mark().line + 1, dataset::Shown(key.Scalar(), 60)));
-    }
-    return key.Scalar();
-  }
-
-  bool Has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }
-
-  long long Integer(const std::string& key, long long def, long long lo, long long hi) {
-    const YAML::Node n = Get(key);
-    if (!n || n.IsNull()) return def;
-    long long v = 0;
-    const std::string text = n.IsScalar() ? n.Scalar() : "";
-    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v))
-      Fail(Path(key), text, "must be an integer");
-    if (v < lo || v > hi) Fail(Path(key), text, fmt::format("must be within [{}, {}]", lo, hi));
-    return v;
-  }
-
-  std::string String(const std::string& key, const std::string& def,
-                     const std::vector<std::string>& allowed = {}) {
-    const YAML::Node n = Get(key);
-    if (!n || n.IsNull()) return def;
-    if (!n.IsScalar()) Fail(Path(key), "", "must be a string");
-    const std::string v = n.Scalar();
-    // Strings go into manifest.json, which is UTF-8 (raw bytes or escapes such as "\ud800" can be
-    // invalid).
-    if (!dataset::ValidUtf8(v)) Fail(Path(key), v, "is not valid UTF-8 text");
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Fail(Path(key), v, "must be one of: " + list);
-    }
-    return v;
-  }
-
-  rfu::Mat3 Matrix(const std::string& key, const rfu::Mat3& def) {
-    const YAML::Node n = Get(key);
-    if (!n || n.IsNull()) return def;
-    if (!n.IsSequence() || n.size() != 3) Fail(Path(key), "", "must be a 3x3 list of lists");
-    rfu::Mat3 out;
-    for (std::size_t i = 0; i < 3; ++i) {
-      if (!n[i].IsSequence() || n[i].size() != 3)
-        Fail(fmt::format("{}[{}]", Path(key), i), "", "must be a list of 3 numbers");
-      for (std::size_t j = 0; j < 3; ++j) {
-        double v = 0.0;
-        const std::string text = n[i][j].IsScalar() ? n[i][j].Scalar() : "";
-        if (!n[i][j].IsScalar() || !YAML::convert<double>::decode(n[i][j], v) ||
-            !std::isfinite(v)) {
-          Fail(fmt::format("{}[{}][{}]", Path(key), i, j), text, "must be a finite number");
-        }
-        out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
-      }
-    }
-    return out;
-  }
-
-  rfu::Vec3 Vector(const std::string& key, const rfu::Vec3& def, double lo, double hi) {
-    const YAML::Node n = Get(key);
-    if (!n || n.IsNull()) return def;
-    if (n.IsScalar()) {
-      const double v = Number(key, 0.0, lo, hi);
-      return rfu::Vec3::Constant(v);
-    }
-    if (!n.IsSequence() || n.size() != 3)
-      Fail(Path(key), "", "must be a number or a list of 3 numbers");
-    rfu::Vec3 out;
-    for (std::size_t i = 0; i < 3; ++i) {
-      double v = 0.0;
-      const std::string text = n[i].IsScalar() ? n[i].Scalar() : "";
-      if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], v) || !std::isfinite(v)) {
-        Fail(fmt::format("{}[{}]", Path(key), i), text, "must be a finite number");
-      }
-      if (!(v >= lo && v <= hi))
-        Fail(fmt::format("{}[{}]", Path(key), i), text,
-             fmt::format("must be within [{}, {}]", lo, hi));
-      out[static_cast<Eigen::Index>(i)] = v;
-    }
-    return out;
-  }
-
-  Fields Sub(const std::string& key) { return Fields(Get(key), file_, Path(key)); }
-
-  void Finish() const {
-    if (!node_ || !node_.IsMap()) return;
-    std::set<std::string> seen;
-    for (const auto& kv : node_) {
-      const std::string key = KeyText(kv.first);
-      if (!seen.insert(key).second) {
-        throw ScenarioError(fmt::format("{}:{}: key '{}' appears twice", file_.string(),
-                                        kv.first.Mark().line + 1, Path(key)));
-      }
-      if (known_.count(key)) continue;
-      std::string best;
-      std::size_t best_d = 1000;
-      for (const auto& k : known_) {
-        const std::size_t d = EditDistance(key, k);
-        if (d < best_d) {
-          best_d = d;
-          best = k;
-        }
-      }
-      const std::string hint = best_d <= std::max<std::size_t>(3, key.size() / 2)
-                                   ? fmt::format(" (did you mean '{}'?)", Path(best))
-                                   : "";
-      throw ScenarioError(fmt::format("{}:{}: unknown key '{}'{}", file_.string(),
-                                      kv.first.Mark().line + 1, Path(key), hint));
-    }
-  }
-
- private:
-  YAML::Node node_;
-  fs::path file_;
-  std::string prefix_;
-  std::set<std::string> known_;
-};
 
 // A triad's full scale must hold at least one code (TriadErrorParams::range), named by its scenario
 // keys in the scenario's units (`*_unit` = SI per user unit).
@@ -241,17 +69,8 @@ void RequireRangeOfAnLsb(const Fields& f, const TriadErrorParams& t, const char*
 }
 
 ManualMotionParams ReadMotion(Fields f, const ManualMotionParams& def) {
-  ManualMotionParams p;
-  p.amplitude_deg = f.Number("amplitude_deg", def.amplitude_deg, 0.0, 170.0);
-  p.f_min_hz = f.Number("f_min_hz", def.f_min_hz, 1e-3, 20.0);
-  p.f_max_hz = f.Number("f_max_hz", def.f_max_hz, 1e-3, 20.0);
-  p.components = static_cast<int>(f.Integer("components", def.components, 1, 100));
-  p.rest_start_s = f.Number("rest_start_s", def.rest_start_s, 0.0, 1e6);
-  p.active_min_s = f.Number("active_min_s", def.active_min_s, 1e-3, 1e6);
-  p.active_max_s = f.Number("active_max_s", def.active_max_s, 1e-3, 1e6);
-  p.pause_min_s = f.Number("pause_min_s", def.pause_min_s, 0.0, 1e6);
-  p.pause_max_s = f.Number("pause_max_s", def.pause_max_s, 0.0, 1e6);
-  p.ramp_s = f.Number("ramp_s", def.ramp_s, 1e-3, 1e3);
+  ManualMotionParams p = def;
+  ReadTable(f, ManualMotionFields(), p);
   f.Finish();
   if (p.f_max_hz < p.f_min_hz)
     f.Fail(f.Path("f_max_hz"), fmt::format("{}", p.f_max_hz), "must be >= f_min_hz");
@@ -347,14 +166,6 @@ nlohmann::json TriadJson(const TriadErrorParams& t, const std::string& unit) {
       {"range_" + unit, NumberOrNull(t.range)}};
 }
 
-nlohmann::json MotionJson(const ManualMotionParams& p) {
-  return {{"amplitude_deg", p.amplitude_deg}, {"f_min_hz", p.f_min_hz},
-          {"f_max_hz", p.f_max_hz},           {"components", p.components},
-          {"rest_start_s", p.rest_start_s},   {"active_min_s", p.active_min_s},
-          {"active_max_s", p.active_max_s},   {"pause_min_s", p.pause_min_s},
-          {"pause_max_s", p.pause_max_s},     {"ramp_s", p.ramp_s}};
-}
-
 nlohmann::json VecJson(const rfu::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 // The names of the shipped models (models/*.xml), comma separated.
@@ -442,9 +253,10 @@ std::string Names(const std::vector<std::string>& v) {
 // either drives a hinge (<joint>_deg, degrees whatever the file's unit) or slide (<joint>_m) joint,
 // or is listed in motion.ignore.
 dataset::Table MappedMot(const Scenario& s, const mjModel* m, const Fields& mot) {
-  const MotTable mt = ReadMotTable(s.rig.mot_file);
+  const RigSpec& rig = s.As<RigSpec>();
+  const MotTable mt = ReadMotTable(rig.mot_file);
   dataset::Table t;
-  t.path = s.rig.mot_file;
+  t.path = rig.mot_file;
   t.columns = {"t_s"};
   const double t0 = mt.values[0].front();
   std::vector<double> time = mt.values[0];
@@ -453,14 +265,14 @@ dataset::Table MappedMot(const Scenario& s, const mjModel* m, const Fields& mot)
   std::set<std::string> used;
   for (std::size_t c = 1; c < mt.columns.size(); ++c) {
     const std::string& col = mt.columns[c];
-    if (std::find(s.rig.mot_ignore.begin(), s.rig.mot_ignore.end(), col) != s.rig.mot_ignore.end())
+    if (std::find(rig.mot_ignore.begin(), rig.mot_ignore.end(), col) != rig.mot_ignore.end())
       continue;
-    const auto it = s.rig.mot_columns.find(col);
-    if (it == s.rig.mot_columns.end()) {
+    const auto it = rig.mot_columns.find(col);
+    if (it == rig.mot_columns.end()) {
       mot.Fail(
           mot.Path("columns"), col,
           fmt::format("column '{}' of {} is neither mapped to a joint nor listed in motion.ignore",
-                      col, s.rig.mot_file.filename().string()));
+                      col, rig.mot_file.filename().string()));
     }
     const int j = mj_name2id(m, mjOBJ_JOINT, it->second.c_str());
     const std::string where = mot.Path("columns." + col);
@@ -471,16 +283,16 @@ dataset::Table MappedMot(const Scenario& s, const mjModel* m, const Fields& mot)
     if (type != mjJNT_HINGE && type != mjJNT_SLIDE)
       mot.Fail(where, it->second, "a .mot column drives a hinge or slide joint");
     if (!used.insert(it->second).second) mot.Fail(where, it->second, "is driven by two columns");
-    const double sign = s.rig.mot_signs.count(col) ? s.rig.mot_signs.at(col) : 1.0;
+    const double sign = rig.mot_signs.count(col) ? rig.mot_signs.at(col) : 1.0;
     std::vector<double> v = mt.values[c];
     for (auto& x : v) x = sign * (type == mjJNT_SLIDE || mt.in_degrees ? x : rfu::RadToDeg(x));
     t.columns.push_back(it->second + (type == mjJNT_HINGE ? "_deg" : "_m"));
     t.values.push_back(std::move(v));
   }
-  for (const auto& [col, joint] : s.rig.mot_columns) {
+  for (const auto& [col, joint] : rig.mot_columns) {
     if (std::find(mt.columns.begin(), mt.columns.end(), col) == mt.columns.end()) {
       mot.Fail(mot.Path("columns." + col), joint,
-               fmt::format("{} has no column '{}'", s.rig.mot_file.filename().string(), col));
+               fmt::format("{} has no column '{}'", rig.mot_file.filename().string(), col));
     }
   }
   return t;
@@ -489,6 +301,7 @@ dataset::Table MappedMot(const Scenario& s, const mjModel* m, const Fields& mot)
 // kind: rig. The model is loaded here, so that a site or joint that does not exist is reported with
 // the scenario's field; the motion file is read (and checked against the model's joints) here too.
 void ReadRig(Fields& top, Scenario& s) {
+  RigSpec& rig = s.As<RigSpec>();
   std::error_code ec;
   Fields mot = top.Sub("motion");
   const bool bvh = mot.Has("bvh");
@@ -498,33 +311,33 @@ void ReadRig(Fields& top, Scenario& s) {
       top.Fail("model", "", "a rig built from motion.bvh takes no model (the BVH defines it)");
     const std::string file = mot.String("bvh", "");
     const fs::path p(file);
-    s.rig.bvh_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
-    if (!fs::is_regular_file(s.rig.bvh_file, ec))
+    rig.bvh_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
+    if (!fs::is_regular_file(rig.bvh_file, ec))
       mot.Fail(mot.Path("bvh"), file, "file does not exist");
-    s.rig.bvh_unit_m = mot.Number("bvh_length_unit_m", s.rig.bvh_unit_m, 1e-6, 1e3);
-    s.model = s.rig.bvh_file;
+    rig.bvh_unit_m = mot.Number("bvh_length_unit_m", rig.bvh_unit_m, 1e-6, 1e3);
+    s.model = rig.bvh_file;
   } else if (mot.Has("mot")) {
     if (mot.Has("file")) mot.Fail(mot.Path("file"), "", "give motion.file or motion.mot, not both");
     const std::string file = mot.String("mot", "");
     const fs::path p(file);
-    s.rig.mot_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
-    if (!fs::is_regular_file(s.rig.mot_file, ec))
+    rig.mot_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
+    if (!fs::is_regular_file(rig.mot_file, ec))
       mot.Fail(mot.Path("mot"), file, "file does not exist");
     Fields cols = mot.Sub("columns");
-    for (const auto& k : cols.Keys()) s.rig.mot_columns[k] = cols.String(k, "");
+    for (const auto& k : cols.Keys()) rig.mot_columns[k] = cols.String(k, "");
     cols.Finish();
     Fields signs = mot.Sub("signs");
     for (const auto& k : signs.Keys()) {
       const double v = signs.Number(k, 1.0, -1.0, 1.0);
       if (std::abs(v) != 1.0) signs.Fail(signs.Path(k), fmt::format("{}", v), "must be 1 or -1");
-      if (!s.rig.mot_columns.count(k))
+      if (!rig.mot_columns.count(k))
         signs.Fail(signs.Path(k), "", "is not a column of motion.columns");
-      s.rig.mot_signs[k] = v;
+      rig.mot_signs[k] = v;
     }
     signs.Finish();
     if (const YAML::Node ig = mot.Get("ignore")) {
       if (!ig.IsSequence()) mot.Fail(mot.Path("ignore"), "", "must be a list of .mot column names");
-      for (const auto& v : ig) s.rig.mot_ignore.push_back(v.IsScalar() ? v.Scalar() : "");
+      for (const auto& v : ig) rig.mot_ignore.push_back(v.IsScalar() ? v.Scalar() : "");
     }
     if (!fs::is_regular_file(s.model, ec))
       top.Fail("model", s.model.string(), "is not a file (an MJCF model)");
@@ -536,15 +349,15 @@ void ReadRig(Fields& top, Scenario& s) {
     }
     const std::string file = mot.String("file", "");
     const fs::path p(file);
-    s.rig.motion_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
-    if (!fs::is_regular_file(s.rig.motion_file, ec))
+    rig.motion_file = p.is_absolute() ? p : fs::absolute(s.file).parent_path() / p;
+    if (!fs::is_regular_file(rig.motion_file, ec))
       mot.Fail(mot.Path("file"), file, "file does not exist");
     if (!fs::is_regular_file(s.model, ec))
       top.Fail("model", s.model.string(), "is not a file (an MJCF model)");
   }
   mot.Finish();
   std::shared_ptr<const Bvh> hierarchy;
-  if (bvh) hierarchy = std::make_shared<const Bvh>(ReadBvh(s.rig.bvh_file));
+  if (bvh) hierarchy = std::make_shared<const Bvh>(ReadBvh(rig.bvh_file));
   std::vector<std::string> imu_names;
   for (Fields f : top.Items("imus")) {
     RigImu imu;
@@ -566,7 +379,7 @@ void ReadRig(Fields& top, Scenario& s) {
         for (const auto& j : hierarchy->joints) names.push_back(j.name);
         f.Fail(f.Path("segment"), imu.segment,
                fmt::format("no joint of that name in {} (joints: {})",
-                           s.rig.bvh_file.filename().string(), Names(names)));
+                           rig.bvh_file.filename().string(), Names(names)));
       }
       imu.offset_m = f.Vector("offset_m", rfu::Vec3::Zero(), -100.0, 100.0);
       if (const YAML::Node q = f.Get("q_SB")) {
@@ -590,16 +403,15 @@ void ReadRig(Fields& top, Scenario& s) {
     }
     f.Finish();
     imu_names.push_back(imu.name);
-    s.rig.imus.push_back(imu);
+    rig.imus.push_back(imu);
   }
-  if (s.rig.imus.empty()) top.Fail("imus", "", "missing: a rig needs at least one IMU");
+  if (rig.imus.empty()) top.Fail("imus", "", "missing: a rig needs at least one IMU");
   if (bvh) {
     std::vector<BvhImu> imus;
-    for (const RigImu& i : s.rig.imus) imus.push_back({i.name, i.segment, i.offset_m, i.q_SB});
-    s.rig.model_xml =
-        BvhModelXml(*hierarchy, s.rig.bvh_unit_m, imus, s.rig.bvh_file.stem().string());
-    s.rig.motion_table =
-        std::make_shared<const dataset::Table>(BvhMotionTable(*hierarchy, s.rig.bvh_unit_m));
+    for (const RigImu& i : rig.imus) imus.push_back({i.name, i.segment, i.offset_m, i.q_SB});
+    rig.model_xml = BvhModelXml(*hierarchy, rig.bvh_unit_m, imus, rig.bvh_file.stem().string());
+    rig.motion_table =
+        std::make_shared<const dataset::Table>(BvhMotionTable(*hierarchy, rig.bvh_unit_m));
   }
   MjModelPtr model;
   try {
@@ -608,15 +420,15 @@ void ReadRig(Fields& top, Scenario& s) {
     top.Fail(bvh ? "motion.bvh" : "model", s.model.string(), e.what());
   }
   const mjModel* m = model.get();
-  if (!s.rig.mot_file.empty())
-    s.rig.motion_table = std::make_shared<const dataset::Table>(MappedMot(s, m, mot));
+  if (!rig.mot_file.empty())
+    rig.motion_table = std::make_shared<const dataset::Table>(MappedMot(s, m, mot));
   std::vector<std::string> sites;
   for (int i = 0; i < m->nsite; ++i) {
     const char* n = mj_id2name(m, mjOBJ_SITE, i);
     if (n) sites.push_back(n);
   }
-  for (std::size_t k = 0; k < s.rig.imus.size(); ++k) {
-    const RigImu& imu = s.rig.imus[k];
+  for (std::size_t k = 0; k < rig.imus.size(); ++k) {
+    const RigImu& imu = rig.imus[k];
     if (mj_name2id(m, mjOBJ_SITE, imu.site.c_str()) < 0) {
       top.Fail(fmt::format("imus[{}].site", k), imu.site,
                fmt::format("no site of that name in {} (sites: {})", s.model.filename().string(),
@@ -625,9 +437,9 @@ void ReadRig(Fields& top, Scenario& s) {
   }
   {
     const RigMotion motion = MakeRigMotion(s, m);
-    const std::string source = (bvh                       ? s.rig.bvh_file
-                                : !s.rig.mot_file.empty() ? s.rig.mot_file
-                                                          : s.rig.motion_file)
+    const std::string source = (bvh                     ? rig.bvh_file
+                                : !rig.mot_file.empty() ? rig.mot_file
+                                                        : rig.motion_file)
                                    .filename()
                                    .string();
     if (!top.Has("duration_s")) {
@@ -691,7 +503,7 @@ void ReadRig(Fields& top, Scenario& s) {
     }
     f.Finish();
     joints.push_back(pair.joint);
-    s.rig.pairs.push_back(pair);
+    rig.pairs.push_back(pair);
   }
   std::vector<std::string> labels;
   for (Fields f : top.Items("phases")) {
@@ -703,7 +515,7 @@ void ReadRig(Fields& top, Scenario& s) {
       f.Fail(f.Path("t_end_s"), fmt::format("{}", ph.t_end_s), "must be after t_start_s");
     f.Finish();
     labels.push_back(ph.label);
-    s.rig.phases.push_back(ph);
+    rig.phases.push_back(ph);
   }
   if (const YAML::Node n = top.Get("score_phases")) {
     if (!n.IsSequence()) top.Fail("score_phases", "", "must be a list of phase labels");
@@ -714,7 +526,7 @@ void ReadRig(Fields& top, Scenario& s) {
                  fmt::format("names no phase of the scenario (phases: {})",
                              labels.empty() ? "none" : Names(labels)));
       }
-      s.rig.score_phases.push_back(v);
+      rig.score_phases.push_back(v);
     }
   }
   for (const auto& a : s.imu.attached) {
@@ -724,6 +536,43 @@ void ReadRig(Fields& top, Scenario& s) {
     }
   }
 }
+// The kind's own blocks, read into its spec.
+void ReadKind(Fields& top, GimbalSpec& g, Scenario&) {
+  {
+    Fields f = top.Sub("encoders");
+    ReadTable(f, EncoderFields(), g.encoders);
+    f.Finish();
+  }
+  Fields f = top.Sub("motion");
+  g.motion.j1 = ReadMotion(f.Sub("j1"), g.motion.j1);
+  g.motion.j2 = ReadMotion(f.Sub("j2"), g.motion.j2);
+  g.motion.j3 = ReadMotion(f.Sub("j3"), g.motion.j3);
+  f.Finish();
+}
+
+void ReadKind(Fields& top, WalkingSpec& w, Scenario& s) {
+  ReadTable(top, WalkingSpecFields(), w);
+  Fields f = top.Sub("walking");
+  auto& p = w.walking;
+  ReadTable(f, WalkingFields(), p);
+  if (p.misalignment_max_deg < p.misalignment_min_deg) {
+    f.Fail(f.Path("misalignment_max_deg"), fmt::format("{}", p.misalignment_max_deg),
+           "must be >= misalignment_min_deg");
+  }
+  const std::string mot = f.String("motion_file", "");
+  if (!mot.empty()) {
+    const fs::path mp(mot);
+    p.motion_file = mp.is_absolute() ? mp : fs::absolute(s.file).parent_path() / mp;
+    if (!fs::exists(p.motion_file)) f.Fail(f.Path("motion_file"), mot, "file does not exist");
+  }
+  f.Finish();
+  // The walking phase lasts as long as the motion file (a malformed file is reported here, naming
+  // it).
+  if (!p.motion_file.empty()) s.duration_s = MotFile(p.motion_file).duration_s();
+}
+
+void ReadKind(Fields& top, RigSpec&, Scenario& s) { ReadRig(top, s); }
+
 }  // namespace
 
 YAML::Node LoadYamlFile(const fs::path& file) {
@@ -763,18 +612,29 @@ Scenario LoadScenario(const YAML::Node& root, const fs::path& file) {
   s.file = file;
   Fields top(root, file, "");
   s.name = top.String("name", file.stem().string());
-  s.kind = top.String("kind", "gimbal", {"gimbal", "walking", "rig"});
-  const bool walking = s.kind == "walking";
-  const bool rig = s.kind == "rig";
+  const std::vector<std::string> kinds = KindNames();
+  const std::string kind = top.String("kind", kinds.front(), kinds);
+  if (kind == WalkingSpec::kKind) s.spec = WalkingSpec{};
+  if (kind == RigSpec::kKind) s.spec = RigSpec{};
+  const bool rig = s.Is<RigSpec>();
+  // A key of another kind's block is named as such, rather than as unknown.
+  for (const std::string& k : top.Keys()) {
+    if (const auto e = CheckScenarioKey(kind, k); e && e->rfind("belongs to", 0) == 0)
+      top.Fail(k, "", *e);
+  }
   const bool rig_bvh = rig && root["motion"] && root["motion"].IsMap() && root["motion"]["bvh"];
   if (rig && !rig_bvh && !top.Has("model")) {
     top.Fail("model", "",
              "missing: a rig names its MJCF file (relative to the scenario) or a motion.bvh");
   }
-  const std::string model = top.String("model", walking ? "lower_limb" : "gimbal");
+  const std::string model =
+      top.String("model", std::visit([](const auto& k) { return k.kDefaultModel; }, s.spec));
   // A bare name is a shipped model (models/<name>.xml); anything else is a path relative to the
-  // scenario (checked when the model is loaded, where MuJoCo's message names the file).
-  if (model.find('/') == std::string::npos && model.find(".xml") == std::string::npos) {
+  // scenario (checked when the model is loaded, where MuJoCo's message names the file). A rig built
+  // from a BVH file has none (ReadRig refuses one): its model is the BVH's.
+  if (rig_bvh) {
+    // set by ReadRig
+  } else if (model.find('/') == std::string::npos && model.find(".xml") == std::string::npos) {
     s.model = fs::path(rfulab::kModelsDir) / (model + ".xml");
     std::error_code ec;
     if (!fs::is_regular_file(s.model, ec)) {
@@ -786,52 +646,19 @@ Scenario LoadScenario(const YAML::Node& root, const fs::path& file) {
     const fs::path p(model);
     s.model = p.is_absolute() ? p : fs::absolute(file).parent_path() / p;
   }
-  s.seed = static_cast<std::uint64_t>(top.Integer("seed", 1, 0, (1LL << 62)));
-  s.trials = static_cast<int>(top.Integer("trials", 5, 1, 10000));
-  // Gimbal: the trial length; walking: the length of the walking phase (the protocol adds the
-  // calibrations).
-  s.duration_s = top.Number("duration_s", walking ? 180.0 : 120.0, rig ? 1e-3 : 1.0, 86400.0);
-  if (!rig) s.subjects = static_cast<int>(top.Integer("subjects", 10, 1, 10000));
-  if (walking) {
-    Fields w = top.Sub("walking");
-    auto& p = s.walking;
-    p.mode = w.String("mode", p.mode, {"treadmill", "overground"});
-    p.speed_m_s = w.Number("speed_m_s", p.speed_m_s, 0.3, 3.0);
-    p.speed_sd_m_s = w.Number("speed_sd_m_s", p.speed_sd_m_s, 0.0, 1.0);
-    p.stride_variability_pct =
-        w.Number("stride_variability_pct", p.stride_variability_pct, 0.0, 20.0);
-    p.amplitude_sd_pct = w.Number("amplitude_sd_pct", p.amplitude_sd_pct, 0.0, 40.0);
-    p.offset_sd_deg = w.Number("offset_sd_deg", p.offset_sd_deg, 0.0, 20.0);
-    p.misalignment_min_deg = w.Number("misalignment_min_deg", p.misalignment_min_deg, 0.0, 90.0);
-    p.misalignment_max_deg = w.Number("misalignment_max_deg", p.misalignment_max_deg, 0.0, 90.0);
-    if (p.misalignment_max_deg < p.misalignment_min_deg) {
-      w.Fail(w.Path("misalignment_max_deg"), fmt::format("{}", p.misalignment_max_deg),
-             "must be >= misalignment_min_deg");
-    }
-    p.static_s = w.Number("static_s", p.static_s, 0.5, 600.0);
-    p.functional_s = w.Number("functional_s", p.functional_s, 2.0, 600.0);
-    p.hip_abduction_s = w.Number("hip_abduction_s", p.hip_abduction_s, 2.0, 600.0);
-    p.transition_s = w.Number("transition_s", p.transition_s, 0.0, 600.0);
-    const std::string mot = w.String("motion_file", "");
-    if (!mot.empty()) {
-      const fs::path mp(mot);
-      p.motion_file = mp.is_absolute() ? mp : fs::absolute(file).parent_path() / mp;
-      if (!fs::exists(p.motion_file)) w.Fail(w.Path("motion_file"), mot, "file does not exist");
-    }
-    w.Finish();
-    // The walking phase lasts as long as the motion file (a malformed file is reported here, naming
-    // it).
-    if (!p.motion_file.empty()) s.duration_s = MotFile(p.motion_file).duration_s();
-  }
-
+  ReadTable(top, CommonFields(), s);
+  // The default length is the kind's (a rig's: its motion's, set by ReadRig).
+  if (s.Is<WalkingSpec>()) s.duration_s = WalkingSpec::kDefaultDuration_s;
+  s.duration_s = top.Number("duration_s", s.duration_s, rig ? 1e-3 : 1.0, 86400.0);
+  if (auto* w = std::get_if<WalkingSpec>(&s.spec)) ReadKind(top, *w, s);
   {
     Fields f = top.Sub("imu");
-    s.imu.sample_period_ms = f.Number("sample_period_ms", 13.5, 0.1, 1000.0);
+    s.imu.sample_period_ms = f.Number("sample_period_ms", s.imu.sample_period_ms, 0.1, 1000.0);
     // A magnetometer slower than the gyroscope and accelerometer; never faster (one row per gyro
     // sample).
     s.imu.mag_sample_period_ms =
         f.Number("mag_sample_period_ms", s.imu.sample_period_ms, s.imu.sample_period_ms, 60000.0);
-    s.imu.preset = f.String("preset", "trigno_avanti", ImuErrorParams::PresetNames());
+    s.imu.preset = f.String("preset", s.imu.preset, ImuErrorParams::PresetNames());
     s.imu.errors = ReadImuErrors(f, ImuErrorParams::Preset(s.imu.preset));
     Fields att = f.Sub("attached");
     for (const auto& name : att.Keys()) {
@@ -847,20 +674,11 @@ Scenario LoadScenario(const YAML::Node& root, const fs::path& file) {
     }
     f.Finish();
   }
-  if (!rig) {
-    Fields f = top.Sub("encoders");
-    s.encoders.rate_hz = f.Number("rate_hz", 500.0, 1.0, 100000.0);
-    s.encoders.resolution_bits = static_cast<int>(f.Integer("resolution_bits", 14, 1, 32));
-    s.encoders.noise_deg = f.Number("noise_deg", 0.0, 0.0, 10.0);
-    f.Finish();
-  }
   {
     Fields f = top.Sub("field");
     EarthFieldParams earth;
-    earth.strength_uT = f.Number("earth_strength_uT", 50.0, 0.0, 1000.0);
-    earth.inclination_deg = f.Number("earth_inclination_deg", 60.0, -90.0, 90.0);
-    earth.declination_deg = f.Number("earth_declination_deg", 0.0, -180.0, 180.0);
-    s.field_preset = f.String("preset", "earth", FieldParams::PresetNames());
+    ReadTable(f, EarthFieldFields(), earth);
+    s.field_preset = f.String("preset", s.field_preset, FieldParams::PresetNames());
     s.field = FieldParams::Preset(s.field_preset, earth);
     for (Fields d : f.Items("dipoles")) {
       Dipole dip;
@@ -881,41 +699,80 @@ Scenario LoadScenario(const YAML::Node& root, const fs::path& file) {
     }
     f.Finish();
   }
-  if (rig) {
-    ReadRig(top, s);
-  } else {
-    Fields f = top.Sub("motion");
-    ManualMotionParams d1, d2, d3;
-    d1.amplitude_deg = 15.0;
-    d2.amplitude_deg = 45.0;
-    d3.amplitude_deg = 15.0;
-    s.motion.j1 = ReadMotion(f.Sub("j1"), d1);
-    s.motion.j2 = ReadMotion(f.Sub("j2"), d2);
-    s.motion.j3 = ReadMotion(f.Sub("j3"), d3);
-    f.Finish();
-  }
+  // Gimbal and rig blocks after the IMU and field blocks (a rig checks imu.attached against its
+  // IMUs); walking's were read above, before the IMU block, as they always were.
+  if (auto* g = std::get_if<GimbalSpec>(&s.spec)) ReadKind(top, *g, s);
+  if (rig) ReadKind(top, s.As<RigSpec>(), s);
   {
     Fields f = top.Sub("analysis");
-    s.analysis.filter = f.String("filter", "complementary", rfu::AnalysisFilterNames());
-    s.analysis.subset_s = f.Number("subset_s", 40.0, 0.1, 86400.0);
+    ReadTable(f, AnalysisFields(), s.analysis);
     Fields c = f.Sub("complementary");
-    auto& cp = s.analysis.complementary;
-    cp.acc_time_constant_s = c.Number("acc_time_constant_s", cp.acc_time_constant_s, 1e-3, 1e6);
-    cp.mag_time_constant_s = c.Number("mag_time_constant_s", cp.mag_time_constant_s, 1e-3, 1e6);
-    cp.acc_norm_tolerance = c.Number("acc_norm_tolerance", cp.acc_norm_tolerance, 1e-6, 100.0);
-    cp.mag_norm_tolerance = c.Number("mag_norm_tolerance", cp.mag_norm_tolerance, 1e-6, 100.0);
-    cp.mag_dip_tolerance_deg =
-        c.Number("mag_dip_tolerance_deg", cp.mag_dip_tolerance_deg, 1e-6, 180.0);
+    ReadTable(c, ComplementaryFields(), s.analysis.complementary);
     c.Finish();
     f.Finish();
   }
   top.Finish();
-  if (!walking && !rig && s.analysis.subset_s > s.duration_s) {
+  if (s.Is<GimbalSpec>() && s.analysis.subset_s > s.duration_s) {
     top.Fail("analysis.subset_s", fmt::format("{}", s.analysis.subset_s),
              "must not exceed duration_s");
   }
   return s;
 }
+
+namespace {
+void KindJson(const GimbalSpec& g, nlohmann::json& j) {
+  j["encoders"] = TableJson(EncoderFields(), g.encoders);
+  j["motion"] = {{"j1", TableJson(ManualMotionFields(), g.motion.j1)},
+                 {"j2", TableJson(ManualMotionFields(), g.motion.j2)},
+                 {"j3", TableJson(ManualMotionFields(), g.motion.j3)}};
+}
+
+void KindJson(const WalkingSpec& w, nlohmann::json& j) {
+  j.update(TableJson(WalkingSpecFields(), w));
+  j["walking"] = TableJson(WalkingFields(), w.walking);
+  j["walking"]["motion_file"] = w.walking.motion_file.string();
+}
+
+void KindJson(const RigSpec& r, nlohmann::json& j) {
+  nlohmann::json imus = nlohmann::json::array(), pairs = nlohmann::json::array(),
+                 phases = nlohmann::json::array();
+  for (const auto& i : r.imus) {
+    nlohmann::json ij = {{"name", i.name}, {"site", i.site}};
+    if (!r.bvh_file.empty()) {
+      ij["segment"] = i.segment;
+      ij["offset_m"] = VecJson(i.offset_m);
+      ij["q_SB"] = {i.q_SB.w(), i.q_SB.x(), i.q_SB.y(), i.q_SB.z()};
+    }
+    imus.push_back(ij);
+  }
+  for (const auto& p : r.pairs) {
+    pairs.push_back({{"joint", p.joint},
+                     {"proximal", p.proximal},
+                     {"distal", p.distal},
+                     {"sequence", p.sequence.Name()},
+                     {"axis_names", p.axis_names},
+                     {"signs", p.signs}});
+    if (p.hinge) pairs.back()["hinge"] = *p.hinge;
+  }
+  for (const auto& p : r.phases)
+    phases.push_back({{"phase", p.label}, {"t_start_s", p.t_start_s}, {"t_end_s", p.t_end_s}});
+  j["imus"] = imus;
+  if (!r.bvh_file.empty()) {
+    j["motion"] = {{"bvh", r.bvh_file.filename().string()}, {"bvh_length_unit_m", r.bvh_unit_m}};
+  } else if (!r.mot_file.empty()) {
+    j["motion"] = {{"mot", r.mot_file.filename().string()},
+                   {"columns", r.mot_columns},
+                   {"signs", r.mot_signs},
+                   {"ignore", r.mot_ignore}};
+  } else {
+    j["motion"] = {{"file", r.motion_file.filename().string()}};
+  }
+  j["pairs"] = pairs;
+  j["phases"] = phases;
+  j["score_phases"] = r.score_phases;
+}
+
+}  // namespace
 
 nlohmann::json Scenario::ToJson() const {
   const auto& e = imu.errors;
@@ -940,10 +797,8 @@ nlohmann::json Scenario::ToJson() const {
     gradient.push_back(VecJson(field.gradient_uT_per_m.row(i).transpose()));
   nlohmann::json j = {
       {"name", name},
-      {"kind", kind},
+      {"kind", kind()},
       {"model", model.filename().string()},
-      {"seed", seed},
-      {"trials", trials},
       {"duration_s", duration_s},
       {"imu",
        {{"sample_period_ms", imu.sample_period_ms},
@@ -955,92 +810,37 @@ nlohmann::json Scenario::ToJson() const {
         {"clock_ppm_sigma", e.clock_ppm_sigma},
         {"jitter_sigma_s", e.jitter_sigma_s},
         {"attached", attached}}},
-      {"encoders",
-       {{"rate_hz", encoders.rate_hz},
-        {"resolution_bits", encoders.resolution_bits},
-        {"noise_deg", encoders.noise_deg}}},
       {"field",
        {{"preset", field_preset},
-        {"earth_strength_uT", field.earth.strength_uT},
-        {"earth_inclination_deg", field.earth.inclination_deg},
-        {"earth_declination_deg", field.earth.declination_deg},
         {"dipoles", dipoles},
         {"gradient_uT_per_m", gradient},
         {"gradient_origin_m", VecJson(field.gradient_origin_W)},
         {"heading_zones", zones}}},
-      {"motion",
-       {{"j1", MotionJson(motion.j1)},
-        {"j2", MotionJson(motion.j2)},
-        {"j3", MotionJson(motion.j3)}}},
-      {"subjects", subjects},
-      {"walking",
-       {{"mode", walking.mode},
-        {"speed_m_s", walking.speed_m_s},
-        {"speed_sd_m_s", walking.speed_sd_m_s},
-        {"stride_variability_pct", walking.stride_variability_pct},
-        {"amplitude_sd_pct", walking.amplitude_sd_pct},
-        {"offset_sd_deg", walking.offset_sd_deg},
-        {"misalignment_min_deg", walking.misalignment_min_deg},
-        {"misalignment_max_deg", walking.misalignment_max_deg},
-        {"static_s", walking.static_s},
-        {"functional_s", walking.functional_s},
-        {"hip_abduction_s", walking.hip_abduction_s},
-        {"transition_s", walking.transition_s},
-        {"motion_file", walking.motion_file.string()}}},
-      {"analysis",
-       {{"filter", analysis.filter},
-        {"subset_s", analysis.subset_s},
-        {"complementary",
-         {{"acc_time_constant_s", analysis.complementary.acc_time_constant_s},
-          {"mag_time_constant_s", analysis.complementary.mag_time_constant_s},
-          {"acc_norm_tolerance", analysis.complementary.acc_norm_tolerance},
-          {"mag_norm_tolerance", analysis.complementary.mag_norm_tolerance},
-          {"mag_dip_tolerance_deg", analysis.complementary.mag_dip_tolerance_deg}}}}},
-  };  // Written only when it differs from the IMU's period (the default), so datasets without it
-      // keep their bytes.
+      {"analysis", TableJson(AnalysisFields(), analysis)},
+  };
+  j["field"].update(TableJson(EarthFieldFields(), field.earth));
+  j["analysis"]["complementary"] = TableJson(ComplementaryFields(), analysis.complementary);
+  j.update(TableJson(CommonFields(), *this));
+  // Written only when it differs from the IMU's period (the default), so datasets without it
+  // keep their bytes.
   if (imu.mag_sample_period_ms != imu.sample_period_ms)
     j["imu"]["mag_sample_period_ms"] = imu.mag_sample_period_ms;
-  if (kind == "rig") {
-    for (const char* other : {"encoders", "motion", "subjects", "walking"}) j.erase(other);
-    nlohmann::json imus = nlohmann::json::array(), pairs = nlohmann::json::array(),
-                   phases = nlohmann::json::array();
-    for (const auto& i : rig.imus) {
-      nlohmann::json ij = {{"name", i.name}, {"site", i.site}};
-      if (!rig.bvh_file.empty()) {
-        ij["segment"] = i.segment;
-        ij["offset_m"] = VecJson(i.offset_m);
-        ij["q_SB"] = {i.q_SB.w(), i.q_SB.x(), i.q_SB.y(), i.q_SB.z()};
-      }
-      imus.push_back(ij);
-    }
-    for (const auto& p : rig.pairs) {
-      pairs.push_back({{"joint", p.joint},
-                       {"proximal", p.proximal},
-                       {"distal", p.distal},
-                       {"sequence", p.sequence.Name()},
-                       {"axis_names", p.axis_names},
-                       {"signs", p.signs}});
-      if (p.hinge) pairs.back()["hinge"] = *p.hinge;
-    }
-    for (const auto& p : rig.phases)
-      phases.push_back({{"phase", p.label}, {"t_start_s", p.t_start_s}, {"t_end_s", p.t_end_s}});
-    j["imus"] = imus;
-    if (!rig.bvh_file.empty()) {
-      j["motion"] = {{"bvh", rig.bvh_file.filename().string()},
-                     {"bvh_length_unit_m", rig.bvh_unit_m}};
-    } else if (!rig.mot_file.empty()) {
-      j["motion"] = {{"mot", rig.mot_file.filename().string()},
-                     {"columns", rig.mot_columns},
-                     {"signs", rig.mot_signs},
-                     {"ignore", rig.mot_ignore}};
-    } else {
-      j["motion"] = {{"file", rig.motion_file.filename().string()}};
-    }
-    j["pairs"] = pairs;
-    j["phases"] = phases;
-    j["score_phases"] = rig.score_phases;
-  }
+  std::visit([&](const auto& k) { KindJson(k, j); }, spec);
   return j;
+}
+
+const char* Scenario::kind() const {
+  return std::visit([](const auto& k) { return k.kKind; }, spec);
+}
+
+std::vector<std::string> KindNames() {
+  return {GimbalSpec::kKind, WalkingSpec::kKind, RigSpec::kKind};
+}
+
+ManualMotionParams GimbalHingeMotion(double amplitude_deg) {
+  ManualMotionParams p;
+  p.amplitude_deg = amplitude_deg;
+  return p;
 }
 
 rfu::Vec3 AttachedMagnet::FieldAtSensor_uT() const { return DipoleField_uT(moment_S, -offset_S); }

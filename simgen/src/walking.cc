@@ -558,6 +558,7 @@ MjModelPtr SubjectModel(const mjModel* base, const fs::path& file, const Subject
 
 void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
                             const GenerateOptions& options) {
+  const WalkingSpec& walking = sc.As<WalkingSpec>();
   for (const auto& a : sc.imu.attached) {
     if (std::find(kLimbImus.begin(), kLimbImus.end(), a.imu) == kLimbImus.end()) {
       throw ScenarioError(fmt::format(
@@ -574,14 +575,14 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
     throw ModelError(fmt::format("{}: expected {} degrees of freedom, found {}", sc.model.string(),
                                  kNumDofs, base->nv));
   }
-  if (!sc.walking.motion_file.empty())
-    MotFile check(sc.walking.motion_file);  // fail early, before any output
+  if (!walking.walking.motion_file.empty())
+    MotFile check(walking.walking.motion_file);  // fail early, before any output
   dataset::StagedDir staged(out_dir, options.overwrite);
   TableOutput& tables = options.tables ? *options.tables : CsvFiles();
   const std::vector<Subject> subjects =
-      MakePopulation(sc.subjects, sc.walking, DeriveSeed(sc.seed, "population"));
+      MakePopulation(walking.subjects, walking.walking, DeriveSeed(sc.seed, "population"));
   const MagneticField field(sc.field);
-  const int n_trials = sc.subjects * sc.trials;
+  const int n_trials = walking.subjects * sc.trials;
   std::vector<nlohmann::json> trial_json(static_cast<std::size_t>(n_trials));
   std::vector<std::array<Quat, kLimbImus.size()>> mountings(subjects.size());
   std::mutex progress_mutex;
@@ -597,7 +598,8 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
     std::array<Quat, kLimbImus.size()> q_BS;
     const MjModelPtr model = SubjectModel(base.get(), sc.model, subj, &q_BS);
     if (ti == 0) mountings[si] = q_BS;
-    const WalkingMotion motion(subj, sc.walking, sc.duration_s, DeriveSeed(trial_seed, "motion"));
+    const WalkingMotion motion(subj, walking.walking, sc.duration_s,
+                               DeriveSeed(trial_seed, "motion"));
 
     TrialSpec spec = ScenarioTrialSpec(sc, model.get(), field);
     spec.duration_s = motion.duration_s();  // the protocol around the walking phase

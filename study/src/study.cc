@@ -123,12 +123,15 @@ std::string Rig(const simgen::Scenario& sc, const fs::path& out, const StudyOpti
 }  // namespace
 
 std::string RunStudy(const simgen::Scenario& sc, const fs::path& out, const StudyOptions& o) {
-  if (sc.kind == "gimbal") return Gimbal(sc, out, o);
-  if (sc.kind == "walking") return Walking(sc, out, o);
-  if (sc.kind == "rig") return Rig(sc, out, o);
-  throw simgen::ScenarioError(
-      fmt::format("{}: field 'kind': value '{}': study runs gimbal, walking and rig scenarios",
-                  sc.file.string(), sc.kind));
+  struct Run {
+    const simgen::Scenario& sc;
+    const fs::path& out;
+    const StudyOptions& o;
+    std::string operator()(const simgen::GimbalSpec&) const { return Gimbal(sc, out, o); }
+    std::string operator()(const simgen::WalkingSpec&) const { return Walking(sc, out, o); }
+    std::string operator()(const simgen::RigSpec&) const { return Rig(sc, out, o); }
+  };
+  return std::visit(Run{sc, out, o}, sc.spec);
 }
 
 }  // namespace study

@@ -272,9 +272,9 @@ JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) 
     throw ScenarioError(fmt::format("{}: job {} ({}): {}", spec.file.string(), job.id,
                                     JobParams(spec, job), e.what()));
   }
-  if (js.scenario.kind != "walking" && js.scenario.kind != "rig") {
+  if (js.scenario.Is<simgen::GimbalSpec>()) {
     fail("base", spec.base.string(),
-         fmt::format("kind '{}': sweeps run walking and rig scenarios", js.scenario.kind));
+         fmt::format("kind '{}': sweeps run walking and rig scenarios", js.scenario.kind()));
   }
   if (js.filter.empty()) js.filter = js.scenario.analysis.filter;
   return js;

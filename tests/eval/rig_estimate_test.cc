@@ -26,7 +26,8 @@ simgen::Scenario Arm(const std::string& preset) {
                                              "scenarios" / "arm_rig.yaml");
   sc.trials = 2;
   sc.duration_s = 9.0;
-  sc.rig.phases = {{"static_pre", 0, 3}, {"elbow_calibration", 3, 6}, {"activities", 6, 9}};
+  sc.As<simgen::RigSpec>().phases = {
+      {"static_pre", 0, 3}, {"elbow_calibration", 3, 6}, {"activities", 6, 9}};
   sc.imu.preset = preset;
   sc.imu.errors = simgen::ImuErrorParams::Preset(preset);
   return sc;
@@ -134,7 +135,8 @@ TEST(RigEstimate, StaticPoseFindsTheCommonHeadingOfTheFiltersFrames) {
 TEST(RigEstimate, StaticPoseNeedsTheManifestsKnownPose) {
   rfutest::TempDir dir;
   simgen::Scenario sc = Arm("ideal");
-  sc.rig.phases = {{"activities", 0, 9}};  // no static_pre: no known pose in the manifest
+  sc.As<simgen::RigSpec>().phases = {
+      {"activities", 0, 9}};  // no static_pre: no known pose in the manifest
   simgen::GenerateDataset(sc, dir / "d");
   eval::EstimateOptions o;
   o.alignment = eval::Alignment::kStaticPose;

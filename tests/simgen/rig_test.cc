@@ -224,11 +224,11 @@ TEST(Rig, GimbalExpressedAsARigGivesTheGimbalKindsTruthSignals) {
   // The gimbal's own motion, written at the IMU instants with its exact derivatives.
   const std::uint64_t trial_seed = simgen::DeriveSeed(gimbal.seed, "trial01");
   const simgen::ManualMotion j[3] = {
-      simgen::ManualMotion(gimbal.motion.j1, gimbal.duration_s,
+      simgen::ManualMotion(gimbal.As<simgen::GimbalSpec>().motion.j1, gimbal.duration_s,
                            simgen::DeriveSeed(trial_seed, "motion/j1")),
-      simgen::ManualMotion(gimbal.motion.j2, gimbal.duration_s,
+      simgen::ManualMotion(gimbal.As<simgen::GimbalSpec>().motion.j2, gimbal.duration_s,
                            simgen::DeriveSeed(trial_seed, "motion/j2")),
-      simgen::ManualMotion(gimbal.motion.j3, gimbal.duration_s,
+      simgen::ManualMotion(gimbal.As<simgen::GimbalSpec>().motion.j3, gimbal.duration_s,
                            simgen::DeriveSeed(trial_seed, "motion/j3"))};
   {
     dataset::CsvWriter w(dir / "gimbal_motion.csv",

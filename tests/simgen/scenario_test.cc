@@ -35,7 +35,7 @@ TEST(Scenario, ShippedScenariosLoad) {
     const auto s =
         simgen::LoadScenario(std::filesystem::path(RFULAB_SOURCE_DIR) / "simgen/scenarios" / name);
     EXPECT_TRUE(std::filesystem::exists(s.model)) << s.model;
-    EXPECT_EQ(s.kind, "gimbal");
+    EXPECT_STREQ(s.kind(), "gimbal");
   }
   const auto paper = simgen::LoadScenario(std::filesystem::path(RFULAB_SOURCE_DIR) /
                                           "simgen/scenarios/paper_gimbal.yaml");
@@ -218,7 +218,7 @@ TEST(Scenario, AQuotedStringThatIsNeverClosedIsMalformedYaml) {
   // Closed strings, with escaped quotes, quotes of the other kind and several lines, still load.
   const auto s = simgen::LoadScenario(Write(dir, "name: \"a\\\"b'c\"\nkind: 'gimbal'\n"));
   EXPECT_EQ(s.name, "a\"b'c");
-  EXPECT_EQ(s.kind, "gimbal");
+  EXPECT_STREQ(s.kind(), "gimbal");
   const auto t = simgen::LoadScenario(Write(dir, "name: 'it''s\n  \"fine\"'\nkind: \"gimbal\"\n"));
   EXPECT_EQ(t.name, "it's \"fine\"");
 }

@@ -35,7 +35,7 @@ TrialImu ScenarioTrialImu(const Scenario& scenario, const std::string& name,
                           const std::string& site, std::uint64_t device_seed,
                           std::uint64_t trial_seed);
 
-// Dispatches on scenario.kind ("gimbal", "walking", "rig").
+// Dispatches on the scenario's kind (Scenario::spec).
 void GenerateDataset(const Scenario& scenario, const std::filesystem::path& out_dir,
                      const GenerateOptions& options = {});
 

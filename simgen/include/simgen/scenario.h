@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "dataset/csv.h"
@@ -62,8 +63,12 @@ struct ImuScenario {
   std::vector<AttachedMagnet> attached;
 };
 
+// The paper's gimbal: j2 (its main axis) moves most.
+ManualMotionParams GimbalHingeMotion(double amplitude_deg);
 struct GimbalMotionScenario {
-  ManualMotionParams j1, j2, j3;  // per hinge; j2 is the paper's main axis
+  ManualMotionParams j1 = GimbalHingeMotion(15.0);  // per hinge; j2 is the paper's main axis
+  ManualMotionParams j2 = GimbalHingeMotion(45.0);
+  ManualMotionParams j3 = GimbalHingeMotion(15.0);
 };
 
 struct AnalysisScenario {
@@ -101,7 +106,9 @@ struct RigPhase {
   double t_start_s = 0.0, t_end_s = 0.0;
 };
 
-struct RigScenario {
+struct RigSpec {
+  static constexpr const char* kKind = "rig";
+  static constexpr const char* kDefaultModel = "";  // required (or motion.bvh)
   std::vector<RigImu> imus;
   std::filesystem::path motion_file;  // resolved (a motion table), or empty with bvh_file
   std::filesystem::path bvh_file;     // resolved: the BVH that gives the model and the motion
@@ -119,30 +126,72 @@ struct RigScenario {
   std::vector<std::string> score_phases;  // empty: score the whole trial
 };
 
+// kind: gimbal (the paper's 3-DoF gimbal).
+struct GimbalSpec {
+  static constexpr const char* kKind = "gimbal";
+  static constexpr const char* kDefaultModel = "gimbal";
+  static constexpr double kDefaultDuration_s = 120.0;  // the trial's length [s]
+  EncoderParams encoders;
+  GimbalMotionScenario motion;
+};
+
+// kind: walking (the right lower limb, docs/walking.md).
+struct WalkingSpec {
+  static constexpr const char* kKind = "walking";
+  static constexpr const char* kDefaultModel = "lower_limb";
+  static constexpr double kDefaultDuration_s = 180.0;  // the walking phase's length [s]
+  int subjects = 10;                                   // population size
+  WalkingParams walking;                               // protocol and gait
+};
+
+// What is simulated; the first alternative is the default kind.
+using KindSpec = std::variant<GimbalSpec, WalkingSpec, RigSpec>;
+
 struct Scenario {
-  int subjects = 10;           // walking: population size
-  WalkingParams walking;       // walking: protocol and gait
   std::filesystem::path file;  // where it was read from
   std::string name;
-  std::string kind = "gimbal";  // what is simulated: "gimbal", "walking" or "rig"
   std::filesystem::path model;  // resolved MJCF path
   std::uint64_t seed = 1;
-  int trials = 5;
-  double duration_s = 120.0;
+  int trials = 5;  // walking: per subject
+  // Gimbal and rig: the trial's length; walking: the walking phase's (the protocol adds the
+  // calibrations). The default is the kind's (kDefaultDuration_s; a rig: its motion's length) [s].
+  double duration_s = GimbalSpec::kDefaultDuration_s;
   ImuScenario imu;
-  EncoderParams encoders;
   std::string field_preset = "earth";
   FieldParams field;
-  GimbalMotionScenario motion;
   AnalysisScenario analysis;
-  RigScenario rig;  // rig: IMUs, motion, pairs, phases
+  KindSpec spec;  // the kind's own fields
+
+  // "gimbal", "walking" or "rig".
+  const char* kind() const;
+  template <class T>
+  bool Is() const {
+    return std::holds_alternative<T>(spec);
+  }
+  // The kind's fields; throws std::logic_error when the scenario is of another kind.
+  template <class T>
+  const T& As() const {
+    if (const T* t = std::get_if<T>(&spec)) return *t;
+    throw std::logic_error(std::string("scenario '") + name + "' is kind " + kind() + ", not " +
+                           T::kKind);
+  }
+  template <class T>
+  T& As() {
+    return const_cast<T&>(static_cast<const Scenario&>(*this).As<T>());
+  }
 
   // Everything resolved (defaults included), for the manifest.
   nlohmann::json ToJson() const;
 };
 
+// The names of the kinds, in KindSpec's order.
+std::vector<std::string> KindNames();
+
 // Levenshtein distance, for "did you mean" hints on unknown keys (the scenario and sweep readers).
 std::size_t EditDistance(const std::string& a, const std::string& b);
+// The name in `valid` closest to `key` where it is close enough to be a likely slip (an edit
+// distance of at most max(3, half the key's length)); empty otherwise.
+std::string ClosestName(const std::string& key, const std::vector<std::string>& valid);
 
 // Reads a YAML file (a scenario, a sweep) into a node tree; throws ScenarioError "<file>:<line>:
 // malformed YAML: ..." for anything yaml-cpp refuses, for nesting past its depth guard, and for a
