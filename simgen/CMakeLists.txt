@@ -14,6 +14,10 @@ add_library(simgen
   src/trial_writer.cc
   src/gimbal.cc
   src/gait_cycle.cc
+  src/walking_population.cc
+  src/walking_motion.cc
+  src/mot_file.cc
+  src/subject_model.cc
   src/walking.cc
   src/generate.cc
   src/gait_cycle_coefficients.cc

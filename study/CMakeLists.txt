@@ -1,4 +1,11 @@
 # study: end-to-end runs (generate -> estimate -> score -> report) and sweeps of them. Joins simgen and eval.
-add_library(study src/study.cc src/sweep.cc)
+add_library(study
+  src/study.cc
+  src/sweep_schema.cc
+  src/sweep_path.cc
+  src/sweep_run.cc
+  src/sweep_merge.cc
+  src/sweep_report.cc
+)
 target_include_directories(study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(study PUBLIC simgen eval dataset PRIVATE fmt::fmt yaml-cpp rfulab_warnings)

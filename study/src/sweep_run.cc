@@ -1,0 +1,317 @@
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <system_error>
+
+#include "dataset/dataset.h"
+#include "dataset/error.h"
+#include "eval/estimate.h"
+#include "eval/score.h"
+#include "eval/tidy_csv.h"
+#include "rfu/parallel.h"
+#include "rfu/rfu_methods.h"
+#include "rfulab/version.h"
+#include "simgen/generate.h"
+#include "simgen/scenario.h"
+#include "study/sweep.h"
+#include "sweep_internal.h"
+
+namespace study {
+namespace fs = std::filesystem;
+using eval::Num;
+using eval::TidyCsv;
+using nlohmann::json;
+using simgen::ScenarioError;
+using sweep_internal::JobSetup;
+using sweep_internal::Merge;
+using sweep_internal::ResultHeader;
+using sweep_internal::Setup;
+using sweep_internal::SpecJson;
+
+namespace sweep_internal {
+
+std::string JobParams(const SweepSpec& spec, const SweepJob& job) {
+  std::vector<std::string> parts;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    parts.push_back(spec.axes[a].key + "=" + spec.axes[a].values[job.value[a]]);
+  }
+  parts.push_back("replicate=" + std::to_string(job.replicate));
+  return Join(parts, "; ");
+}
+
+JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) {
+  const Fail fail{spec.file};
+  YAML::Node root = simgen::LoadYamlFile(spec.base);  // checked by LoadSweep already
+  const fs::path base_dir = fs::absolute(spec.base).parent_path();
+  {
+    const YAML::Node& c = root;
+    // Paths in the base scenario are relative to it; the job's copy lives elsewhere.
+    if (c["model"] && c["model"].IsScalar()) {
+      const std::string m = c["model"].Scalar();
+      if ((m.find('/') != std::string::npos || m.find(".xml") != std::string::npos) &&
+          !fs::path(m).is_absolute()) {
+        root["model"] = (base_dir / m).lexically_normal().string();
+      }
+    }
+    if (c["kind"] && c["kind"].IsScalar() && c["kind"].Scalar() == "rig" && c["motion"] &&
+        c["motion"].IsMap() && c["motion"]["file"] && c["motion"]["file"].IsScalar()) {
+      const std::string m = c["motion"]["file"].Scalar();
+      if (!m.empty() && !fs::path(m).is_absolute())
+        root["motion"]["file"] = (base_dir / m).lexically_normal().string();
+    }
+    if (c["walking"] && c["walking"].IsMap() && c["walking"]["motion_file"] &&
+        c["walking"]["motion_file"].IsScalar()) {
+      const std::string m = c["walking"]["motion_file"].Scalar();
+      if (!m.empty() && !fs::path(m).is_absolute())
+        root["walking"]["motion_file"] = (base_dir / m).lexically_normal().string();
+    }
+  }
+  JobSetup js;
+  js.filter = spec.filter;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    const SweepAxis& ax = spec.axes[a];
+    const std::string field = fmt::format("axes[{}].values[{}]", a, job.value[a]);
+    const YAML::Node v = YAML::Load(ax.values[job.value[a]]);
+    if (ax.key == "filter") {
+      js.filter = v.as<std::string>();
+    } else if (ax.key.rfind("rfu.", 0) == 0) {
+      const std::string p = ax.key.substr(4);
+      double x = 0.0;
+      try {
+        x = v.as<double>();
+      } catch (const YAML::Exception&) {
+        fail(field, ax.values[job.value[a]], "expected a number");
+      }
+      auto& r = js.rfu;
+      auto as_int = [&]() {
+        if (x != static_cast<double>(static_cast<int>(x)))
+          fail(field, ax.values[job.value[a]], "expected an integer");
+        return static_cast<int>(x);
+      };
+      if (p == "smoothing_time_s")
+        r.smoothing_time_s = x;
+      else if (p == "fixed_weight")
+        r.fixed_weight = x;
+      else if (p == "joint_axis_min_rate_rad_s")
+        r.joint_axis_min_rate_rad_s = x;
+      else if (p == "heading_window_s")
+        r.heading_window_s = x;
+      else if (p == "heading_time_constant_s")
+        r.heading_time_constant_s = x;
+      else if (p == "yi_window")
+        r.yi_window = as_int();
+      else if (p == "yi_interval")
+        r.yi_interval = as_int();
+      else if (p == "yi_initial_weight")
+        r.yi_initial_weight = x;
+      else if (p == "yi_smoothing_time_s")
+        r.yi_smoothing_time_s = x;
+      try {
+        r.Validate();
+      } catch (const std::invalid_argument& e) {
+        fail(field, ax.values[job.value[a]], e.what());
+      }
+    } else {
+      SetPath(root, ParsePath(ax.key, fmt::format("axes[{}].key", a), fail), 0, v, field, ax.key,
+              fail);
+    }
+  }
+  root["seed"] = job.seed;
+  fs::create_directories(dir);
+  try {
+    // Read from the tree in memory, named as the base (its relative paths were made absolute
+    // above).
+    js.scenario = simgen::LoadScenario(root, spec.base);
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(fmt::format("{}: job {} ({}): {}", spec.file.string(), job.id,
+                                    JobParams(spec, job), e.what()));
+  }
+  if (js.scenario.kind != "walking" && js.scenario.kind != "rig") {
+    fail("base", spec.base.string(),
+         fmt::format("kind '{}': sweeps run walking and rig scenarios", js.scenario.kind));
+  }
+  if (js.filter.empty()) js.filter = js.scenario.analysis.filter;
+  return js;
+}
+
+json SpecJson(const SweepSpec& spec, bool complete) {
+  json axes = json::array();
+  for (const auto& a : spec.axes) {
+    axes.push_back({{"key", a.key}, {"name", a.name}, {"values", a.values}, {"labels", a.labels}});
+  }
+  json jobs = json::array();
+  for (const auto& j : spec.jobs) {
+    json labels = json::object();
+    for (std::size_t a = 0; a < spec.axes.size(); ++a)
+      labels[spec.axes[a].name] = spec.axes[a].labels[j.value[a]];
+    jobs.push_back({{"id", j.id}, {"axes", labels}, {"replicate", j.replicate}, {"seed", j.seed}});
+  }
+  return {{"format", "rfulab-sweep"},
+          {"format_version", 1},
+          {"complete", complete},
+          {"software", {{"name", "rfulab"}, {"version", rfulab::kVersion}}},
+          {"name", spec.name},
+          {"fingerprint", spec.fingerprint},
+          {"base", spec.base.filename().string()},
+          {"seeds", spec.seeds},
+          {"seed_mode", spec.seed_mode},
+          {"filter", spec.filter},
+          {"methods", spec.methods},
+          {"axes", axes},
+          {"jobs", jobs}};
+}
+
+}  // namespace sweep_internal
+
+namespace {
+
+void RunJob(const SweepSpec& spec, const SweepJob& job, const fs::path& out) {
+  const fs::path tmp = out / "tmp" / job.id;
+  fs::remove_all(tmp);
+  const JobSetup js = Setup(spec, job, tmp);
+  simgen::GenerateOptions g;
+  g.jobs = 1;
+  simgen::GenerateDataset(js.scenario, tmp / "dataset", g);
+  eval::EstimateOptions eo;
+  eo.filter.name = js.filter;
+  eo.filter.complementary = js.scenario.analysis.complementary;
+  if (!spec.methods.empty()) eo.methods = spec.methods;
+  eo.rfu = js.rfu;
+  eo.jobs = 1;
+  eval::RunEstimate(tmp / "dataset", tmp / "estimates", eo);
+  eval::ScoreOptions so;
+  so.jobs = 1;
+  const eval::ScoreResult r = eval::ScoreEstimates(tmp / "dataset", tmp / "estimates", so);
+  TidyCsv rows(ResultHeader(spec));
+  auto row = [&](const std::string& subject, const std::string& trial, const std::string& joint,
+                 const std::string& axis, const std::string& method, const char* metric, double v) {
+    std::vector<std::string> c = {job.id};
+    for (std::size_t a = 0; a < spec.axes.size(); ++a)
+      c.push_back(spec.axes[a].labels[job.value[a]]);
+    c.insert(c.end(), {std::to_string(job.replicate), std::to_string(job.seed), subject, trial,
+                       joint, axis, method, metric, Num(v)});
+    rows.Row(std::move(c));
+  };
+  for (const auto& x : r.rmse)
+    row(x.subject, x.trial, x.joint, x.axis, x.method, "rmse_deg", x.rmse_deg);
+  for (const auto& x : r.correction_error) {
+    row(x.subject, x.trial, x.pair, "all", x.method, "correction_error_deg", x.rmse_deg);
+  }
+  // The scratch goes first, then the result is committed (written under a temporary name and
+  // renamed): a job that reads as done never leaves its scratch behind, whenever the run is
+  // stopped.
+  fs::remove_all(tmp);
+  rows.Write(out / "jobs" / (job.id + ".csv"));
+}
+
+std::string FingerprintOf(const fs::path& dir) {
+  const fs::path file = dir / "sweep.json";
+  std::ifstream in(file);
+  if (!in) return {};
+  const json j = dataset::ParseJson(in, file);
+  if (!j.is_object() || !j.contains("fingerprint") || !j.at("fingerprint").is_string()) {
+    throw dataset::FormatError(fmt::format(
+        "{}: field 'fingerprint': value {}: expected the sweep's fingerprint (a "
+        "string); not a sweep directory?",
+        file.string(),
+        j.is_object() && j.contains("fingerprint") ? dataset::JsonValueText(j.at("fingerprint"))
+                                                   : std::string("(missing)")));
+  }
+  return j.at("fingerprint").get<std::string>();
+}
+
+void CheckSameSweep(const SweepSpec& spec, const fs::path& dir, bool must_exist) {
+  const std::string fp = FingerprintOf(dir);
+  if (fp.empty() && !must_exist) return;
+  if (fp.empty()) {
+    throw ScenarioError(
+        fmt::format("{}: missing (not a sweep directory)", (dir / "sweep.json").string()));
+  }
+  if (fp != spec.fingerprint) {
+    throw ScenarioError(
+        fmt::format("{}: field 'fingerprint': value '{}': made by a different sweep, base scenario "
+                    "or rfulab version than {} ({}); use another --out",
+                    (dir / "sweep.json").string(), fp, spec.file.string(), spec.fingerprint));
+  }
+}
+
+}  // namespace
+
+SweepOutcome RunSweep(const SweepSpec& spec, const fs::path& out, const SweepOptions& o) {
+  if (o.shards < 1 || o.shard < 1 || o.shard > o.shards) {
+    throw std::invalid_argument(
+        fmt::format("--shard: value {}/{}: expected I/N with 1 <= I <= N", o.shard, o.shards));
+  }
+  fs::create_directories(out / "jobs");
+  CheckSameSweep(spec, out, false);
+  if (FingerprintOf(out).empty()) dataset::WriteJsonFile(out / "sweep.json", SpecJson(spec, false));
+  SweepOutcome r;
+  r.total = static_cast<int>(spec.jobs.size());
+  auto done = [&](const SweepJob& j) {
+    return fs::is_regular_file(out / "jobs" / (j.id + ".csv"));
+  };
+  // Bring in other shards' results (copied under a temporary name, then renamed: never half a
+  // file).
+  for (const auto& from : o.merge_from) {
+    CheckSameSweep(spec, from, true);
+    for (const auto& j : spec.jobs) {
+      const fs::path src = from / "jobs" / (j.id + ".csv");
+      if (done(j) || !fs::is_regular_file(src)) continue;
+      const fs::path dst = out / "jobs" / (j.id + ".csv");
+      const fs::path part = out / "jobs" / (j.id + ".csv.partial");
+      fs::copy_file(src, part, fs::copy_options::overwrite_existing);
+      fs::rename(part, dst);
+    }
+  }
+  std::vector<const SweepJob*> pending;
+  for (const auto& j : spec.jobs) {
+    if (done(j)) {
+      // The scratch of a done job is no one's (a run stopped by an older version between commit and
+      // cleanup).
+      std::error_code ignored;
+      fs::remove_all(out / "tmp" / j.id, ignored);
+      ++r.skipped;
+    } else if (!o.merge_only && j.index % o.shards == o.shard - 1)
+      pending.push_back(&j);
+  }
+  std::atomic<int> finished{0};
+  std::mutex progress_mutex;
+  if (o.progress && !pending.empty()) o.progress(0, static_cast<int>(pending.size()));
+  rfu::ParallelFor(static_cast<int>(pending.size()), o.jobs, [&](int k) {
+    RunJob(spec, *pending[static_cast<std::size_t>(k)], out);
+    const int d = ++finished;
+    if (o.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      o.progress(d, static_cast<int>(pending.size()));
+    }
+  });
+  r.ran = static_cast<int>(pending.size());
+  for (const auto& j : spec.jobs) r.missing += done(j) ? 0 : 1;
+  std::error_code ec;
+  fs::remove(out / "tmp", ec);  // only if empty: another shard may be running in the same directory
+  if (o.merge_only && r.missing > 0) {
+    std::string first;
+    for (const auto& j : spec.jobs) {
+      if (!done(j)) {
+        first = j.id;
+        break;
+      }
+    }
+    throw dataset::FormatError(
+        fmt::format("{}: {} of {} jobs have no result (first: {}); run the remaining shards "
+                    "or merge their directories with --merge-from",
+                    (out / "jobs").string(), r.missing, r.total, first));
+  }
+  if (r.missing == 0 && (o.shards == 1 || o.merge_only)) {
+    Merge(spec, out, o.figures);
+    r.merged = true;
+  }
+  return r;
+}
+
+}  // namespace study
