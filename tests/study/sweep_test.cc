@@ -164,6 +164,13 @@ TEST_F(SweepTest, BadSweepFilesGiveOneLineErrorsNamingFieldAndValue) {
       {"base: base.yaml\nseeds: 0\naxes: [{key: imu.preset, values: [ideal]}]\n",
        "field 'seeds': value '0'"},
       {"base: base.yaml\naxes: [{key: imu.presett, values: [ideal]}]\n", "imu.presett"},
+      // Scenario keys are checked against the scenario's field tables before any job is set up.
+      {"base: base.yaml\naxes: [{key: walking.sped_m_s, values: [1]}]\n",
+       "field 'axes[0].key': value 'walking.sped_m_s': unknown key (did you mean "
+       "'walking.speed_m_s'?)"},
+      {"base: base.yaml\naxes: [{key: encoders.rate_hz, values: [100]}]\n",
+       "field 'axes[0].key': value 'encoders.rate_hz': belongs to kind 'gimbal'"},
+      {"base: base.yaml\naxes: [{key: rfu.yi_window, values: [20.5]}]\n", "expected an integer"},
       {"base: [\n", "malformed YAML"},
       {"name: \"open\nbase: b.yaml\n", "double-quoted string opened at column 7 is never closed"},
   };

@@ -21,7 +21,7 @@
 #include "simgen/imu_error_model.h"
 #include "simgen/magnetic_field.h"
 #include "simgen/motion.h"
-#include "simgen/walking.h"
+#include "simgen/walking_population.h"
 
 namespace YAML {
 class Node;

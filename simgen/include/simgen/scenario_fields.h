@@ -16,7 +16,7 @@
 #include "simgen/magnetic_field.h"
 #include "simgen/motion.h"
 #include "simgen/scenario.h"
-#include "simgen/walking.h"
+#include "simgen/walking_population.h"
 
 namespace simgen {
 
