@@ -37,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fuzz::Check(t.dir.parent_path() == m.dir / "trials", "trial folders inside the dataset");
     }
     for (const auto& imu : m.imus) {
-      fuzz::Check((m.dir / (imu + ".csv")).parent_path() == m.dir,
+      fuzz::Check((m.dir / (imu.name + ".csv")).parent_path() == m.dir,
                   "IMU files inside the trial folder");
     }
     (void)m.json.dump();  // what a caller may print

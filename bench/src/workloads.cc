@@ -146,11 +146,8 @@ PairInput PreparePair(const fs::path& walking_dataset) {
   const rfu::ImuSeries& s1 = trial.imu.at("thigh").imu;
   const rfu::ImuSeries& s2 = trial.imu.at("shank").imu;
   auto hint = [&](const std::string& imu) -> std::optional<rfu::Vec3> {
-    for (const auto& j : manifest.json.at("imus")) {
-      if (j.at("name") == imu && j.contains("lateral_hint_S")) {
-        const auto& h = j.at("lateral_hint_S");
-        return rfu::Vec3(h.at(0).get<double>(), h.at(1).get<double>(), h.at(2).get<double>());
-      }
+    for (const auto& info : manifest.imus) {
+      if (info.name == imu) return info.lateral_hint_S;
     }
     return std::nullopt;
   };
@@ -165,8 +162,8 @@ PairInput PreparePair(const fs::path& walking_dataset) {
   d.mag2_uT = s2.mag_uT;
   std::vector<rfu::Vec3> g1, g2;
   for (const auto& ph : trial.phases) {
-    if (ph.label.rfind("hip_abduction", 0) == 0) d.together.push_back({ph.t_start_s, ph.t_end_s});
-    if (ph.label != "walking") continue;
+    if (dataset::IsHipAbductionPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
+    if (ph.label != dataset::kPhaseWalking) continue;
     for (std::size_t i = 0; i < s1.size(); ++i) {
       if (s1.t_s[i] >= ph.t_start_s && s1.t_s[i] <= ph.t_end_s) {
         g1.push_back(s1.gyr[i]);

@@ -96,76 +96,285 @@ void NumberArray(const json& j, const fs::path& file, const std::string& field, 
   }
 }
 
+rfu::Vec3 Vec3Field(const json& j, const fs::path& file, const std::string& field) {
+  NumberArray(j, file, field, 3);
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+rfu::Quat QuatField(const json& j, const fs::path& file, const std::string& field) {
+  NumberArray(j, file, field, 4);
+  return rfu::QuatFromWxyz(j[0].get<double>(), j[1].get<double>(), j[2].get<double>(),
+                           j[3].get<double>());
+}
+
+// `j[key]`, which must be a string; `fallback` where it is absent (`required`: missing is an
+// error).
+std::string StringField(const json& j, const fs::path& file, const std::string& where,
+                        const char* key, bool required, const std::string& fallback = "") {
+  const std::string field = where.empty() ? key : where + "." + key;
+  if (!j.contains(key)) {
+    if (required) Bad(file, field, "missing or not a string");
+    return fallback;
+  }
+  if (!j.at(key).is_string())
+    Bad(file, field, fmt::format("value {} is not a string", JsonValueText(j.at(key))));
+  return j.at(key).get<std::string>();
+}
+
 // `j` is a string naming one of the manifest's IMUs.
-void ImuRef(const json& j, const fs::path& file, const std::string& field,
-            const std::set<std::string>& imus) {
+std::string ImuRef(const json& j, const fs::path& file, const std::string& field,
+                   const std::set<std::string>& imus) {
   if (!j.is_string()) Bad(file, field, fmt::format("value {} is not a string", JsonValueText(j)));
   if (!imus.count(j.get<std::string>()))
     Bad(file, field, fmt::format("value {} is not one of the manifest's imus", JsonValueText(j)));
+  return j.get<std::string>();
 }
 
-// The optional blocks readers of a dataset rely on (docs/dataset_format.md): the gimbal geometry,
-// the joint pairs, the IMUs' lateral hints and the subjects' true mountings.
-void CheckOptionalBlocks(const json& j, const fs::path& file, const std::set<std::string>& imus) {
+void CheckObject(const json& j, const fs::path& file, const std::string& field) {
+  if (!j.is_object()) Bad(file, field, fmt::format("value {} is not an object", JsonValueText(j)));
+}
+
+GimbalInfo ParseGimbal(const json& g, const fs::path& file, const std::set<std::string>& imus) {
+  CheckObject(g, file, "gimbal");
+  GimbalInfo out;
+  if (!g.contains("joint") || !g.at("joint").is_string())
+    Bad(file, "gimbal.joint", "missing or not a string");
+  out.joint = g.at("joint").get<std::string>();
+  for (const char* f : {"proximal_imu", "distal_imu"}) {
+    if (!g.contains(f)) Bad(file, std::string("gimbal.") + f, "missing");
+  }
+  out.proximal_imu = ImuRef(g.at("proximal_imu"), file, "gimbal.proximal_imu", imus);
+  out.distal_imu = ImuRef(g.at("distal_imu"), file, "gimbal.distal_imu", imus);
+  if (!g.contains("q_S3S2_null")) Bad(file, "gimbal.q_S3S2_null", "missing");
+  out.q_S3S2_null = QuatField(g.at("q_S3S2_null"), file, "gimbal.q_S3S2_null");
+  if (!g.contains("j2_S3")) Bad(file, "gimbal.j2_S3", "missing");
+  out.j2_S3 = Vec3Field(g.at("j2_S3"), file, "gimbal.j2_S3");
+  return out;
+}
+
+JointPair ParsePair(const json& p, const fs::path& file, const std::string& where,
+                    const std::set<std::string>& imus) {
+  if (!p.is_object()) Bad(file, where, fmt::format("value {} is not an object", JsonValueText(p)));
+  JointPair out;
+  if (!p.contains("joint") || !p.at("joint").is_string())
+    Bad(file, where + ".joint", "missing or not a string");
+  out.joint = p.at("joint").get<std::string>();
+  for (const char* f : {"proximal", "distal"}) {
+    if (!p.contains(f)) Bad(file, where + "." + f, "missing");
+  }
+  out.proximal = ImuRef(p.at("proximal"), file, where + ".proximal", imus);
+  out.distal = ImuRef(p.at("distal"), file, where + ".distal", imus);
+  if (p.contains("sequence")) {
+    const json& q = p.at("sequence");
+    rfu::CardanSequence seq;
+    if (!q.is_string() || !rfu::ParseCardanSequence(q.get<std::string>(), &seq)) {
+      Bad(file, where + ".sequence",
+          fmt::format("value {}: must be one of {}", JsonValueText(q), rfu::CardanSequenceNames()));
+    }
+    out.sequence = seq;
+  }
+  if (p.contains("axis_names")) {
+    const json& n = p.at("axis_names");
+    if (!n.is_array() || n.size() != 3)
+      Bad(file, where + ".axis_names",
+          fmt::format("value {} is not a list of 3 names", JsonValueText(n)));
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!n[i].is_string()) {
+        Bad(file, fmt::format("{}.axis_names[{}]", where, i),
+            fmt::format("value {} is not a name", JsonValueText(n[i])));
+      }
+      out.axis_names[i] = n[i].get<std::string>();
+    }
+  }
+  if (p.contains("signs")) {
+    const json& sg = p.at("signs");
+    NumberArray(sg, file, where + ".signs", 3);
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (std::abs(sg[i].get<double>()) != 1.0) {
+        Bad(file, fmt::format("{}.signs[{}]", where, i),
+            fmt::format("value {} is not 1 or -1", JsonValueText(sg[i])));
+      }
+      out.signs[i] = sg[i].get<double>();
+    }
+  }
+  if (p.contains("hinge")) {
+    if (!p.at("hinge").is_boolean()) {
+      Bad(file, where + ".hinge",
+          fmt::format("value {} is not true or false", JsonValueText(p.at("hinge"))));
+    }
+    out.hinge = p.at("hinge").get<bool>();
+  }
+  out.hinge_from = StringField(p, file, where, "hinge_from", false);
+  out.chain = StringField(p, file, where, "chain", false);
+  return out;
+}
+
+Subject ParseSubject(const json& sj, const fs::path& file, const std::string& where) {
+  if (!sj.is_object() || !sj.contains("id") || !sj.at("id").is_string())
+    Bad(file, where + ".id", "missing or not a string");
+  Subject out;
+  out.id = sj.at("id").get<std::string>();
+  if (!sj.contains("mountings")) return out;
+  const json& mountings = sj.at("mountings");
+  CheckObject(mountings, file, where + ".mountings");
+  for (const auto& [imu, mount] : mountings.items()) {
+    const std::string at = where + ".mountings." + Shown(imu);
+    if (!mount.is_object() || !mount.contains("q_SB")) Bad(file, at + ".q_SB", "missing");
+    Mounting mt;
+    mt.q_SB = QuatField(mount.at("q_SB"), file, at + ".q_SB");
+    mt.segment = StringField(mount, file, at, "segment", false);
+    if (mount.contains("p_BS_B_m"))
+      mt.p_BS_B_m = Vec3Field(mount.at("p_BS_B_m"), file, at + ".p_BS_B_m");
+    out.mountings.emplace(imu, mt);
+  }
+  return out;
+}
+
+StaticPose ParseStaticPose(const json& sp, const fs::path& file,
+                           const std::set<std::string>& imus) {
+  CheckObject(sp, file, "static_pose");
+  StaticPose out;
+  out.phase = StringField(sp, file, "static_pose", "phase", true);
+  if (sp.contains("t_s")) {
+    const json& t = sp.at("t_s");
+    if (!t.is_number() || !std::isfinite(t.get<double>()))
+      Bad(file, "static_pose.t_s",
+          fmt::format("value {} is not a finite number", JsonValueText(t)));
+    out.t_s = t.get<double>();
+  }
+  if (!sp.contains("q_WB")) Bad(file, "static_pose.q_WB", "missing");
+  const json& q_WB = sp.at("q_WB");
+  CheckObject(q_WB, file, "static_pose.q_WB");
+  for (const auto& [imu, q] : q_WB.items()) {
+    out.q_WB.emplace(imu, QuatField(q, file, "static_pose.q_WB." + Shown(imu)));
+  }
+  if (!sp.contains("base_imu")) Bad(file, "static_pose.base_imu", "missing");
+  out.base_imu = ImuRef(sp.at("base_imu"), file, "static_pose.base_imu", imus);
+  for (const char* f : {"heading_axis_B", "heading_axis_S"}) {
+    if (!sp.contains(f)) Bad(file, std::string("static_pose.") + f, "missing");
+  }
+  out.heading_axis_B = Vec3Field(sp.at("heading_axis_B"), file, "static_pose.heading_axis_B");
+  out.heading_axis_S = Vec3Field(sp.at("heading_axis_S"), file, "static_pose.heading_axis_S");
+  return out;
+}
+
+std::optional<double> NumberField(const json& j, const fs::path& file, const std::string& where,
+                                  const char* key) {
+  if (!j.contains(key)) return std::nullopt;
+  const json& v = j.at(key);
+  if (!v.is_number() || !std::isfinite(v.get<double>()))
+    Bad(file, where + "." + key, fmt::format("value {} is not a finite number", JsonValueText(v)));
+  return v.get<double>();
+}
+
+ScenarioTriad ParseTriad(const json& t, const fs::path& file, const std::string& where,
+                         const std::string& unit) {
+  CheckObject(t, file, where);
+  ScenarioTriad out;
+  const std::string bias = "bias_sigma_" + unit;
+  if (t.contains(bias)) out.bias_sigma = Vec3Field(t.at(bias), file, where + "." + bias);
+  out.bias_instability = NumberField(t, file, where, ("bias_instability_" + unit).c_str());
+  out.bias_correlation_time_s = NumberField(t, file, where, "bias_correlation_time_s");
+  out.noise_density = NumberField(t, file, where, ("noise_density_" + unit + "_rthz").c_str());
+  out.noise_rms = NumberField(t, file, where, ("noise_rms_" + unit).c_str());
+  return out;
+}
+
+ScenarioInfo ParseScenario(const json& sc, const fs::path& file) {
+  CheckObject(sc, file, "scenario");
+  ScenarioInfo out;
+  out.name = StringField(sc, file, "scenario", "name", false);
+  if (sc.contains("seed")) {
+    if (!sc.at("seed").is_number_unsigned()) {
+      Bad(file, "scenario.seed",
+          fmt::format("value {} is not a non-negative integer", JsonValueText(sc.at("seed"))));
+    }
+    out.seed = sc.at("seed").get<std::uint64_t>();
+  }
+  out.duration_s = NumberField(sc, file, "scenario", "duration_s");
+  if (sc.contains("imu")) {
+    const json& imu = sc.at("imu");
+    CheckObject(imu, file, "scenario.imu");
+    out.imu_sample_period_ms = NumberField(imu, file, "scenario.imu", "sample_period_ms");
+    out.imu_preset = StringField(imu, file, "scenario.imu", "preset", false);
+    if (imu.contains("gyr")) out.gyr = ParseTriad(imu.at("gyr"), file, "scenario.imu.gyr", "rad_s");
+    if (imu.contains("acc")) out.acc = ParseTriad(imu.at("acc"), file, "scenario.imu.acc", "m_s2");
+    if (imu.contains("mag")) out.mag = ParseTriad(imu.at("mag"), file, "scenario.imu.mag", "uT");
+  }
+  if (sc.contains("field")) {
+    CheckObject(sc.at("field"), file, "scenario.field");
+    out.field_preset = StringField(sc.at("field"), file, "scenario.field", "preset", false);
+  }
+  return out;
+}
+
+// The model kind: model.kind where given, else from the blocks (docs/dataset_format.md).
+ModelKind KindOf(const json& j, const json& model, const fs::path& file) {
+  if (model.contains("kind")) {
+    const json& k = model.at("kind");
+    for (const ModelKind kind : {ModelKind::kGimbal, ModelKind::kWalking, ModelKind::kRig}) {
+      if (k.is_string() && k.get<std::string>() == ToString(kind)) return kind;
+    }
+    Bad(file, "model.kind",
+        fmt::format("value {} is not \"gimbal\", \"walking\" or \"rig\"", JsonValueText(k)));
+  }
+  if (j.contains("gimbal")) return ModelKind::kGimbal;
+  if (j.contains("pairs")) return ModelKind::kWalking;
+  return ModelKind::kOther;
+}
+
+// The optional blocks readers of a dataset rely on (docs/dataset_format.md): the IMUs' lateral
+// hints, the gimbal geometry, the joint pairs, the subjects' true mountings, a rig's score_phases
+// and static_pose.
+void ReadOptionalBlocks(const json& j, const fs::path& file, const std::set<std::string>& imus,
+                        Manifest* m) {
   const json& imu_list = j.at("imus");
   for (std::size_t i = 0; i < imu_list.size(); ++i) {
+    const std::string where = fmt::format("imus[{}]", i);
+    ImuInfo& imu = m->imus[i];
     if (imu_list[i].contains("lateral_hint_S")) {
-      NumberArray(imu_list[i].at("lateral_hint_S"), file, fmt::format("imus[{}].lateral_hint_S", i),
-                  3);
+      imu.lateral_hint_S =
+          Vec3Field(imu_list[i].at("lateral_hint_S"), file, where + ".lateral_hint_S");
     }
+    imu.site = StringField(imu_list[i], file, where, "site", false);
+    imu.body = StringField(imu_list[i], file, where, "body", false);
   }
-  if (j.contains("gimbal")) {
-    const json& g = j.at("gimbal");
-    if (!g.is_object())
-      Bad(file, "gimbal", fmt::format("value {} is not an object", JsonValueText(g)));
-    if (!g.contains("joint") || !g.at("joint").is_string())
-      Bad(file, "gimbal.joint", "missing or not a string");
-    for (const char* f : {"proximal_imu", "distal_imu"}) {
-      if (!g.contains(f)) Bad(file, std::string("gimbal.") + f, "missing");
-      ImuRef(g.at(f), file, std::string("gimbal.") + f, imus);
-    }
-    if (!g.contains("q_S3S2_null")) Bad(file, "gimbal.q_S3S2_null", "missing");
-    NumberArray(g.at("q_S3S2_null"), file, "gimbal.q_S3S2_null", 4);
-    if (!g.contains("j2_S3")) Bad(file, "gimbal.j2_S3", "missing");
-    NumberArray(g.at("j2_S3"), file, "gimbal.j2_S3", 3);
-  }
+  if (j.contains("gimbal")) m->gimbal = ParseGimbal(j.at("gimbal"), file, imus);
   if (j.contains("pairs")) {
     const json& pairs = j.at("pairs");
     if (!pairs.is_array() || pairs.empty()) Bad(file, "pairs", "must be a non-empty array");
-    for (std::size_t i = 0; i < pairs.size(); ++i) {
-      const std::string where = fmt::format("pairs[{}]", i);
-      const json& p = pairs[i];
-      if (!p.is_object())
-        Bad(file, where, fmt::format("value {} is not an object", JsonValueText(p)));
-      if (!p.contains("joint") || !p.at("joint").is_string())
-        Bad(file, where + ".joint", "missing or not a string");
-      for (const char* f : {"proximal", "distal"}) {
-        if (!p.contains(f)) Bad(file, where + "." + f, "missing");
-        ImuRef(p.at(f), file, where + "." + f, imus);
-      }
-    }
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      m->pairs.push_back(ParsePair(pairs[i], file, fmt::format("pairs[{}]", i), imus));
   }
   if (j.contains("subjects")) {
     const json& subjects = j.at("subjects");
     if (!subjects.is_array())
       Bad(file, "subjects", fmt::format("value {} is not an array", JsonValueText(subjects)));
+    std::set<std::string> ids;
     for (std::size_t i = 0; i < subjects.size(); ++i) {
       const std::string where = fmt::format("subjects[{}]", i);
-      const json& sj = subjects[i];
-      if (!sj.is_object() || !sj.contains("id") || !sj.at("id").is_string())
-        Bad(file, where + ".id", "missing or not a string");
-      if (!sj.contains("mountings")) continue;
-      const json& mountings = sj.at("mountings");
-      if (!mountings.is_object())
-        Bad(file, where + ".mountings",
-            fmt::format("value {} is not an object", JsonValueText(mountings)));
-      for (const auto& [imu, mount] : mountings.items()) {
-        const std::string at = where + ".mountings." + Shown(imu);
-        if (!mount.is_object() || !mount.contains("q_SB")) Bad(file, at + ".q_SB", "missing");
-        NumberArray(mount.at("q_SB"), file, at + ".q_SB", 4);
+      m->subjects.push_back(ParseSubject(subjects[i], file, where));
+      if (!ids.insert(m->subjects.back().id).second) {
+        Bad(file, where + ".id",
+            fmt::format("value \"{}\" appears twice", Shown(m->subjects.back().id)));
       }
     }
   }
+  if (j.contains("score_phases")) {
+    const json& sp = j.at("score_phases");
+    if (!sp.is_array())
+      Bad(file, "score_phases",
+          fmt::format("value {} is not a list of phase labels", JsonValueText(sp)));
+    for (std::size_t i = 0; i < sp.size(); ++i) {
+      if (!sp[i].is_string()) {
+        Bad(file, fmt::format("score_phases[{}]", i),
+            fmt::format("value {}: not a phase label", JsonValueText(sp[i])));
+      }
+      m->score_phases.push_back(sp[i].get<std::string>());
+    }
+  }
+  if (j.contains("static_pose")) m->static_pose = ParseStaticPose(j.at("static_pose"), file, imus);
+  if (j.contains("scenario")) m->scenario = ParseScenario(j.at("scenario"), file);
 }
 
 // Checks one IMU file's times against what the manifest says about the trial.
@@ -277,7 +486,9 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
   if (!model.is_object() || !model.contains("name") || !model.at("name").is_string()) {
     Bad(file, "model.name", "missing or not a string");
   }
-  m.model = model.at("name").get<std::string>();
+  m.model.name = model.at("name").get<std::string>();
+  m.model.file = StringField(model, file, "model", "file", false);
+  m.model.kind = KindOf(j, model, file);
   const json& imus = Field(j, file, "imus");
   if (!imus.is_array() || imus.empty()) Bad(file, "imus", "must be a non-empty array");
   std::set<std::string> imu_names;
@@ -291,7 +502,9 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
       Bad(file, where, fmt::format("value \"{}\" is not a plain file name", Shown(name)));
     if (!imu_names.insert(name).second)
       Bad(file, where, fmt::format("value \"{}\" appears twice", Shown(name)));
-    m.imus.push_back(name);
+    ImuInfo imu;
+    imu.name = name;
+    m.imus.push_back(imu);
   }
   const json& trials = Field(j, file, "trials");
   if (!trials.is_array() || trials.empty()) Bad(file, "trials", "must be a non-empty array");
@@ -317,9 +530,12 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
       Bad(file, where + ".duration_s", "missing or not a positive number");
     }
     info.duration_s = t.at("duration_s").get<double>();
-    if (t.contains("subject") && !t.at("subject").is_string()) {
-      Bad(file, where + ".subject",
-          fmt::format("value {} is not a string", JsonValueText(t.at("subject"))));
+    if (t.contains("subject")) {
+      if (!t.at("subject").is_string()) {
+        Bad(file, where + ".subject",
+            fmt::format("value {} is not a string", JsonValueText(t.at("subject"))));
+      }
+      info.subject = t.at("subject").get<std::string>();
     }
     if (t.contains("imu_samples")) {
       const json& n = t.at("imu_samples");
@@ -340,14 +556,43 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
     if (!fs::is_directory(info.dir))
       Bad(file, where + ".id", fmt::format("trial folder {} is missing", info.dir.string()));
     for (const auto& imu : m.imus) {
-      if (!fs::exists(info.dir / (imu + ".csv"))) {
-        Bad(file, where, fmt::format("file {} is missing", (info.dir / (imu + ".csv")).string()));
-      }
+      const fs::path csv = info.dir / (imu.name + ".csv");
+      if (!fs::exists(csv)) Bad(file, where, fmt::format("file {} is missing", csv.string()));
     }
     m.trials.push_back(info);
   }
-  CheckOptionalBlocks(j, file, imu_names);
+  ReadOptionalBlocks(j, file, imu_names, &m);
   return m;
+}
+
+bool IsHipAbductionPhase(const std::string& label) { return label.rfind("hip_abduction", 0) == 0; }
+
+const char* ToString(ModelKind kind) {
+  switch (kind) {
+    case ModelKind::kGimbal:
+      return "gimbal";
+    case ModelKind::kWalking:
+      return "walking";
+    case ModelKind::kRig:
+      return "rig";
+    case ModelKind::kOther:
+      return "other";
+  }
+  return "other";
+}
+
+std::vector<std::string> Manifest::ImuNames() const {
+  std::vector<std::string> names;
+  for (const auto& imu : imus) names.push_back(imu.name);
+  return names;
+}
+
+const Subject* Manifest::SubjectOf(const TrialInfo& trial) const {
+  if (!trial.subject) return nullptr;
+  for (const auto& s : subjects) {
+    if (s.id == *trial.subject) return &s;
+  }
+  return nullptr;
 }
 
 void WritePhases(const fs::path& path, const std::vector<Phase>& phases) {
@@ -405,7 +650,8 @@ TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial) {
   TrialData d;
   d.info = trial;
   const fs::path manifest_file = manifest.dir / "manifest.json";
-  for (const auto& name : manifest.imus) {
+  for (const auto& imu : manifest.imus) {
+    const std::string& name = imu.name;
     const fs::path csv = trial.dir / (name + ".csv");
     d.imu[name] = ReadImuCsv(csv);
     CheckImuTimes(manifest_file, trial, csv, d.imu[name].imu.t_s);

@@ -38,16 +38,13 @@ struct Pair {
   // A rig's joint (the manifest gives its sequence): angles decomposed in `sequence`, times
   // `signs`.
   std::optional<rfu::CardanSequence> sequence;
-  std::vector<std::string> axis_names = {"flexion", "adduction", "rotation"};
+  std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};
   std::array<double, 3> signs = {1.0, 1.0, 1.0};
   bool hinge =
       true;  // false: the methods that rest on a hinge constraint are not run (status not_hinge)
 };
 
-bool IsRig(const dataset::Manifest& m) {
-  return m.json.contains("model") && m.json.at("model").is_object() &&
-         m.json.at("model").value("kind", "") == "rig";
-}
+bool IsRig(const dataset::Manifest& m) { return m.model.kind == dataset::ModelKind::kRig; }
 
 // Methods whose correction rests on the hinge-joint axis (rfu/rfu_methods.h): joint_axis, heading,
 // yi2021.
@@ -55,9 +52,6 @@ bool NeedsHinge(const std::string& method) {
   return method == "joint_axis" || method == "heading" || method == "yi2021";
 }
 
-Vec3 JsonVec(const json& j) {
-  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
-}
 json VecJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 json QuatJson(const Quat& q) {
   const auto w = rfu::QuatToWxyz(rfu::Canonical(q));
@@ -65,50 +59,25 @@ json QuatJson(const Quat& q) {
 }
 
 std::vector<Pair> PairsOf(const dataset::Manifest& m) {
-  const std::string file = (m.dir / "manifest.json").string();
   std::vector<Pair> out;
-  if (m.json.contains("pairs")) {
+  if (!m.pairs.empty()) {
     std::map<std::string, Vec3> hint;
-    for (const auto& imu : m.json.at("imus")) {
-      if (imu.contains("lateral_hint_S"))
-        hint[imu.at("name").get<std::string>()] = JsonVec(imu.at("lateral_hint_S"));
+    for (const auto& imu : m.imus) {
+      if (imu.lateral_hint_S) hint[imu.name] = *imu.lateral_hint_S;
     }
-    for (const auto& p : m.json.at("pairs")) {
+    for (const dataset::JointPair& p : m.pairs) {
       Pair q;
-      q.name = p.at("joint").get<std::string>();
-      q.proximal = p.at("proximal").get<std::string>();
-      q.distal = p.at("distal").get<std::string>();
+      q.name = p.joint;
+      q.proximal = p.proximal;
+      q.distal = p.distal;
       if (hint.count(q.proximal)) q.hint1 = hint[q.proximal];
       if (hint.count(q.distal)) q.hint2 = hint[q.distal];
       q.joint_angles = true;
-      if (p.contains("sequence")) {
-        const std::string where = fmt::format("pairs[{}]", out.size());
-        rfu::CardanSequence s;
-        if (!p.at("sequence").is_string() ||
-            !rfu::ParseCardanSequence(p.at("sequence").get<std::string>(), &s)) {
-          throw dataset::FormatError(
-              fmt::format("{}: field '{}.sequence': value {}: must be one of {}", file, where,
-                          dataset::JsonValueText(p.at("sequence")), rfu::CardanSequenceNames()));
-        }
-        q.sequence = s;
-        const json& names =
-            p.value("axis_names", json::array({"flexion", "adduction", "rotation"}));
-        const json& signs = p.value("signs", json::array({1, 1, 1}));
-        if (!names.is_array() || names.size() != 3 || !signs.is_array() || signs.size() != 3) {
-          throw dataset::FormatError(fmt::format(
-              "{}: field '{}.axis_names' / '{}.signs': expected 3 each", file, where, where));
-        }
-        for (std::size_t i = 0; i < 3; ++i) {
-          if (!names[i].is_string() || !signs[i].is_number() ||
-              std::abs(signs[i].get<double>()) != 1.0) {
-            throw dataset::FormatError(fmt::format(
-                "{}: field '{}.axis_names[{}]' or '.signs[{}]': value {} / {}", file, where, i, i,
-                dataset::JsonValueText(names[i]), dataset::JsonValueText(signs[i])));
-          }
-          q.axis_names[i] = names[i].get<std::string>();
-          q.signs[i] = signs[i].get<double>();
-        }
-        if (p.contains("hinge") && p.at("hinge").is_boolean()) q.hinge = p.at("hinge").get<bool>();
+      q.axis_names = p.axis_names;
+      if (p.sequence) {
+        q.sequence = p.sequence;
+        q.signs = p.signs;
+        q.hinge = p.hinge;
       } else {
         q.joint = q.name == "hip"    ? rfu::Joint::kHip
                   : q.name == "knee" ? rfu::Joint::kKnee
@@ -116,20 +85,18 @@ std::vector<Pair> PairsOf(const dataset::Manifest& m) {
       }
       out.push_back(q);
     }
-  } else if (m.json.contains("gimbal")) {
-    const auto& g = m.json.at("gimbal");
+  } else if (m.gimbal) {
+    const dataset::GimbalInfo& g = *m.gimbal;
     Pair q;
-    q.name = g.at("joint").get<std::string>();
-    q.proximal = g.at("proximal_imu").get<std::string>();
-    q.distal = g.at("distal_imu").get<std::string>();
-    const auto& qs = g.at("q_S3S2_null");
-    const Quat q_S3S2 = rfu::QuatFromWxyz(qs[0], qs[1], qs[2], qs[3]);
-    q.hint2 = JsonVec(g.at("j2_S3"));
-    q.hint1 = q_S3S2.conjugate() * *q.hint2;
+    q.name = g.joint;
+    q.proximal = g.proximal_imu;
+    q.distal = g.distal_imu;
+    q.hint2 = g.j2_S3;
+    q.hint1 = g.q_S3S2_null.conjugate() * *q.hint2;
     out.push_back(q);
   } else {
     throw dataset::FormatError(
-        fmt::format("{}: field 'pairs': missing (no joint pairs to estimate)", file));
+        fmt::format("{}: field 'pairs': missing (no joint pairs to estimate)", m.file().string()));
   }
   return out;
 }
@@ -147,11 +114,6 @@ std::vector<std::size_t> InPhase(const std::vector<double>& t,
   return out;
 }
 
-Quat JsonQuat(const json& j) {
-  return rfu::QuatFromWxyz(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>(),
-                           j.at(3).get<double>());
-}
-
 // OpenSense-style alignment (Alignment::kStaticPose): q_SB = q_ES(static)* q_EW q_WB(known pose),
 // with one heading q_EW about the vertical for every IMU, from the base IMU: its heading axis seen
 // in E (through its orientation estimate) against its segment's heading axis in W (through the
@@ -160,10 +122,10 @@ void StaticPoseAlignment(const dataset::Manifest& m, const dataset::TrialData& t
                          const std::map<std::string, std::vector<Quat>>& q_ES,
                          const std::map<std::string, Quat>& true_q_SB,
                          std::map<std::string, Quat>* q_SB, json* summary) {
-  const json& sp = m.json.at("static_pose");
-  const std::string label = sp.at("phase").get<std::string>();
+  const dataset::StaticPose& sp = *m.static_pose;
+  const std::string& label = sp.phase;
   std::map<std::string, Quat> mean;
-  for (const auto& imu : m.imus) {
+  for (const auto& imu : m.ImuNames()) {
     const auto& t = trial.imu.at(imu).imu.t_s;
     std::vector<Quat> in;
     for (const std::size_t i : InPhase(t, trial.phases, label)) in.push_back(q_ES.at(imu)[i]);
@@ -174,13 +136,13 @@ void StaticPoseAlignment(const dataset::Manifest& m, const dataset::TrialData& t
     }
     mean[imu] = MarkleyMean(in);
   }
-  const std::string base = sp.at("base_imu").get<std::string>();
-  const Vec3 h_E = mean.at(base) * JsonVec(sp.at("heading_axis_S"));
-  const Vec3 h_W = JsonQuat(sp.at("q_WB").at(base)) * JsonVec(sp.at("heading_axis_B"));
+  const std::string& base = sp.base_imu;
+  const Vec3 h_E = mean.at(base) * sp.heading_axis_S;
+  const Vec3 h_W = sp.q_WB.at(base) * sp.heading_axis_B;
   const double psi = std::atan2(h_E.y(), h_E.x()) - std::atan2(h_W.y(), h_W.x());
   const Quat q_EW(Eigen::AngleAxisd(psi, Vec3::UnitZ()));
-  for (const auto& imu : m.imus) {
-    const Quat q = (mean.at(imu).conjugate() * q_EW * JsonQuat(sp.at("q_WB").at(imu))).normalized();
+  for (const auto& imu : m.ImuNames()) {
+    const Quat q = (mean.at(imu).conjugate() * q_EW * sp.q_WB.at(imu)).normalized();
     (*q_SB)[imu] = q;
     json aj = {{"q_SB", QuatJson(q)},
                {"method", "static pose (" + label + "), heading from " + base},
@@ -197,7 +159,7 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
   const dataset::TrialData trial = dataset::ReadTrial(m, info);
   fs::create_directories(dir);
   std::map<std::string, std::vector<Quat>> q_ES;
-  for (const auto& imu : m.imus) {
+  for (const auto& imu : m.ImuNames()) {
     q_ES[imu] = EstimateOrientation(trial, imu, o.filter);
     dataset::CsvWriter w(dir / ("orientation_" + imu + ".csv"),
                          {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
@@ -210,17 +172,8 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
   }
   // Subject's true mountings (simulation) to report alignment errors.
   std::map<std::string, Quat> true_q_SB;
-  if (m.json.contains("subjects")) {
-    for (const auto& t : m.json.at("trials")) {
-      if (t.at("id") != info.id || !t.contains("subject")) continue;
-      for (const auto& s : m.json.at("subjects")) {
-        if (s.at("id") != t.at("subject")) continue;
-        for (const auto& [imu, mount] : s.at("mountings").items()) {
-          const auto& q = mount.at("q_SB");
-          true_q_SB[imu] = rfu::QuatFromWxyz(q[0], q[1], q[2], q[3]);
-        }
-      }
-    }
+  if (const dataset::Subject* subject = m.SubjectOf(info)) {
+    for (const auto& [imu, mount] : subject->mountings) true_q_SB[imu] = mount.q_SB;
   }
   json summary = {{"trial", info.id},
                   {"filter", o.filter.name},
@@ -228,13 +181,13 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
                   {"alignments", json::object()}};
   std::map<std::string, Quat> q_SB;
   const bool walking = std::any_of(trial.phases.begin(), trial.phases.end(),
-                                   [](const auto& p) { return p.label == "walking"; });
+                                   [](const auto& p) { return p.label == dataset::kPhaseWalking; });
   const bool any_angles =
       std::any_of(pairs.begin(), pairs.end(), [](const Pair& p) { return p.joint_angles; });
   if (o.alignment == Alignment::kTruth && any_angles) {
     // The manifest's true mountings: joint-angle errors are then the filter's and the correction's
     // alone.
-    for (const auto& imu : m.imus) {
+    for (const auto& imu : m.ImuNames()) {
       if (!true_q_SB.count(imu)) {
         throw dataset::FormatError(
             fmt::format("{}: trial '{}': no true mounting of IMU '{}' (subjects[].mountings): "
@@ -254,12 +207,12 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
       if (p.hint1) lateral.emplace(p.proximal, *p.hint1);
       if (p.hint2) lateral.emplace(p.distal, *p.hint2);
     }
-    for (const auto& imu : m.imus) {
+    for (const auto& imu : m.ImuNames()) {
       const auto& s = trial.imu.at(imu).imu;
       std::vector<Vec3> acc, gyr;
-      for (const std::size_t i : InPhase(s.t_s, trial.phases, "static_pre"))
+      for (const std::size_t i : InPhase(s.t_s, trial.phases, dataset::kPhaseStaticPre))
         acc.push_back(s.acc[i]);
-      for (const std::size_t i : InPhase(s.t_s, trial.phases, "functional_pre"))
+      for (const std::size_t i : InPhase(s.t_s, trial.phases, dataset::kPhaseFunctionalPre))
         gyr.push_back(s.gyr[i]);
       const Vec3 hint = lateral.count(imu) ? lateral[imu] : Vec3::UnitZ();
       rfu::AlignmentResult a = rfu::AlignSegment(acc, gyr, hint);
@@ -287,8 +240,9 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
       throw dataset::FormatError(fmt::format("{}: {} and {} are not sampled at the same times",
                                              info.dir.string(), p.proximal, p.distal));
     }
-    std::vector<std::size_t> moving =
-        walking ? InPhase(s1.t_s, trial.phases, "walking") : std::vector<std::size_t>{};
+    std::vector<std::size_t> moving = walking
+                                          ? InPhase(s1.t_s, trial.phases, dataset::kPhaseWalking)
+                                          : std::vector<std::size_t>{};
     if (moving.empty()) {
       for (std::size_t i = 0; i < s1.size(); ++i) moving.push_back(i);
     }
@@ -307,7 +261,7 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
     d.j1_S1 = axis.j1_S1;
     d.j2_S2 = axis.j2_S2;
     for (const auto& ph : trial.phases) {
-      if (ph.label.rfind("hip_abduction", 0) == 0) d.together.push_back({ph.t_start_s, ph.t_end_s});
+      if (dataset::IsHipAbductionPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
     }
     json pj = {{"proximal", p.proximal},
                {"distal", p.distal},
@@ -414,20 +368,15 @@ void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir,
     o.alignment = IsRig(m) ? Alignment::kTruth : Alignment::kFunctional;
   }
   if (o.alignment == Alignment::kStaticPose) {
-    const json* sp = m.json.contains("static_pose") ? &m.json.at("static_pose") : nullptr;
-    const bool ok = sp && sp->is_object() && sp->contains("phase") && sp->at("phase").is_string() &&
-                    sp->contains("q_WB") && sp->at("q_WB").is_object() &&
-                    sp->contains("base_imu") && sp->contains("heading_axis_S") &&
-                    sp->contains("heading_axis_B");
-    if (!ok) {
+    if (!m.static_pose) {
       throw std::invalid_argument(
           fmt::format("--alignment static_pose: {} has no usable static_pose block (phase, "
                       "q_WB per IMU, base_imu, heading_axis_B, heading_axis_S; a rig with a "
                       "static_pre phase writes one)",
                       (dataset_dir / "manifest.json").string()));
     }
-    for (const auto& imu : m.imus) {
-      if (!sp->at("q_WB").contains(imu)) {
+    for (const auto& imu : m.ImuNames()) {
+      if (!m.static_pose->q_WB.count(imu)) {
         throw std::invalid_argument(
             fmt::format("--alignment static_pose: {}: field 'static_pose.q_WB': no pose of IMU "
                         "'{}'",

@@ -5,46 +5,30 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dataset/dataset.h"
 #include "dataset/error.h"
 #include "rfu/euler.h"
 #include "rfu/units.h"
 
 namespace eval {
 
-GimbalGeometry GimbalGeometry::FromManifest(const nlohmann::json& manifest,
-                                            const std::string& file) {
-  auto bad = [&file](const std::string& field, const std::string& what) {
-    throw dataset::FormatError(fmt::format("{}: field '{}': {}", file, field, what));
-  };
-  if (!manifest.contains("gimbal") || !manifest.at("gimbal").is_object())
-    bad("gimbal", "missing (not a gimbal dataset)");
-  const auto& g = manifest.at("gimbal");
-  auto numbers = [&](const char* key, std::size_t n) {
-    if (!g.contains(key) || !g.at(key).is_array() || g.at(key).size() != n) {
-      bad(std::string("gimbal.") + key, fmt::format("missing or not {} numbers", n));
-    }
-    std::vector<double> v;
-    for (const auto& x : g.at(key)) {
-      if (!x.is_number())
-        bad(std::string("gimbal.") + key, fmt::format("value {} is not a number", x.dump()));
-      v.push_back(x.get<double>());
-    }
-    return v;
-  };
-  GimbalGeometry geo;
-  const auto q = numbers("q_S3S2_null", 4);
-  geo.q_S3S2_null = rfu::QuatFromWxyz(q[0], q[1], q[2], q[3]);
-  const auto j = numbers("j2_S3", 3);
-  geo.j2_S3 = rfu::Vec3(j[0], j[1], j[2]);
-  if (!(geo.j2_S3.norm() > 0.5)) bad("gimbal.j2_S3", "is not a unit vector");
-  geo.j2_S3.normalize();
-  for (const char* key : {"proximal_imu", "distal_imu", "joint"}) {
-    if (!g.contains(key) || !g.at(key).is_string())
-      bad(std::string("gimbal.") + key, "missing or not a string");
+GimbalGeometry GimbalGeometry::FromManifest(const dataset::Manifest& manifest) {
+  const std::string file = manifest.file().string();
+  if (!manifest.gimbal) {
+    throw dataset::FormatError(
+        fmt::format("{}: field 'gimbal': missing (not a gimbal dataset)", file));
   }
-  geo.proximal_imu = g.at("proximal_imu").get<std::string>();
-  geo.distal_imu = g.at("distal_imu").get<std::string>();
-  geo.joint = g.at("joint").get<std::string>();
+  const dataset::GimbalInfo& g = *manifest.gimbal;
+  GimbalGeometry geo;
+  geo.q_S3S2_null = g.q_S3S2_null;
+  geo.j2_S3 = g.j2_S3;
+  if (!(geo.j2_S3.norm() > 0.5)) {
+    throw dataset::FormatError(fmt::format("{}: field 'gimbal.j2_S3': is not a unit vector", file));
+  }
+  geo.j2_S3.normalize();
+  geo.proximal_imu = g.proximal_imu;
+  geo.distal_imu = g.distal_imu;
+  geo.joint = g.joint;
   return geo;
 }
 

@@ -47,13 +47,17 @@ std::string FilterText(const FilterConfig& f) {
       p.mag_dip_tolerance_deg);
 }
 
+// A scenario's text field for the report: "?" where the manifest does not give it.
+std::string Or(const std::string& s) { return s.empty() ? "?" : s; }
+// The first axis of a triad's bias sigma (0 where not given).
+double First(const std::optional<rfu::Vec3>& v) { return v ? v->x() : 0.0; }
+
 }  // namespace
 
 DeviationStudy RunGimbalStudy(const fs::path& dataset_dir, const fs::path& results_dir,
                               const GimbalStudyOptions& options) {
   const dataset::Manifest manifest = dataset::ReadManifest(dataset_dir);
-  const std::string manifest_file = (manifest.dir / "manifest.json").string();
-  const GimbalGeometry geo = GimbalGeometry::FromManifest(manifest.json, manifest_file);
+  const GimbalGeometry geo = GimbalGeometry::FromManifest(manifest);
 
   fs::create_directories(results_dir / "estimates");
   dataset::CsvWriter series(results_dir / "deviation_series.csv",
@@ -148,14 +152,14 @@ DeviationStudy RunGimbalStudy(const fs::path& dataset_dir, const fs::path& resul
 
   // report.md
   std::ostringstream md;
-  const auto& sc = manifest.json.at("scenario");
+  const dataset::ScenarioInfo sc = manifest.scenario.value_or(dataset::ScenarioInfo{});
   md << "# Gimbal deviation analysis\n\n";
   md << fmt::format(
       "Scenario `{}` (seed {}), {} trials of {} s, IMU period {} ms, preset `{}`; filter `{}`; "
       "rfulab {}.\n\n",
-      sc.value("name", "?"), sc.value("seed", 0), manifest.trials.size(),
-      sc.value("duration_s", 0.0), sc.at("imu").value("sample_period_ms", 0.0),
-      sc.at("imu").value("preset", "?"), FilterText(options.filter), rfulab::kVersion);
+      Or(sc.name), sc.seed.value_or(0), manifest.trials.size(), sc.duration_s.value_or(0.0),
+      sc.imu_sample_period_ms.value_or(0.0), Or(sc.imu_preset), FilterText(options.filter),
+      rfulab::kVersion);
   md << "IMU2's estimate is expressed in IMU3's sensor frame through the mounting of the paper's "
         "Eq. 3 and the "
         "j2 encoder angle (Eq. 4), composed on the sensor side: `q_E2S3' = q_E2S2 * "
@@ -177,7 +181,6 @@ DeviationStudy RunGimbalStudy(const fs::path& dataset_dir, const fs::path& resul
                       ratio <= 1.5 && ratio >= 1.0 / 1.5 ? "yes" : "no");
   }
   {
-    const auto& imu = sc.at("imu");
     md << fmt::format(
         "\nThe simulated IMU errors (resolved from preset `{}` and the scenario): gyro constant "
         "bias σ {} °/s, "
@@ -188,15 +191,14 @@ DeviationStudy RunGimbalStudy(const fs::path& dataset_dir, const fs::path& resul
         "choices bring the deviations to the paper's size, and how much they vary with the device "
         "draw (the "
         "seed): docs/calibration.md.\n",
-        imu.value("preset", "?"),
-        Fixed(rfu::RadToDeg(imu.at("gyr").at("bias_sigma_rad_s")[0].get<double>()), 3),
-        Fixed(rfu::RadToDeg(imu.at("gyr").value("bias_instability_rad_s", 0.0)), 3),
-        imu.at("gyr").value("bias_correlation_time_s", 0.0),
-        Fixed(rfu::RadToDeg(imu.at("gyr").value("noise_density_rad_s_rthz", 0.0)), 4),
-        Fixed(imu.at("acc").at("bias_sigma_m_s2")[0].get<double>() / 9.80665e-3, 1),
-        Fixed(imu.at("acc").value("noise_density_m_s2_rthz", 0.0) / 9.80665e-6, 0),
-        Fixed(imu.at("mag").at("bias_sigma_uT")[0].get<double>(), 2),
-        Fixed(imu.at("mag").value("noise_rms_uT", 0.0), 2), sc.at("field").value("preset", "?"));
+        Or(sc.imu_preset), Fixed(rfu::RadToDeg(First(sc.gyr.bias_sigma)), 3),
+        Fixed(rfu::RadToDeg(sc.gyr.bias_instability.value_or(0.0)), 3),
+        sc.gyr.bias_correlation_time_s.value_or(0.0),
+        Fixed(rfu::RadToDeg(sc.gyr.noise_density.value_or(0.0)), 4),
+        Fixed(First(sc.acc.bias_sigma) / 9.80665e-3, 1),
+        Fixed(sc.acc.noise_density.value_or(0.0) / 9.80665e-6, 0),
+        Fixed(First(sc.mag.bias_sigma), 2), Fixed(sc.mag.noise_rms.value_or(0.0), 2),
+        Or(sc.field_preset));
   }
   md << "\n## RMSE of the differences per " << Fixed(options.subset_s, 0)
      << "-s subset (mean ± SD over trials, deg)\n\n";

@@ -85,8 +85,9 @@ struct ScoredSpan {
     if (whole_trial) return "the whole trial";
     std::string s;
     for (const auto& p : phases) s += (s.empty() ? "" : ", ") + p;
-    return phases.size() == 1 && phases[0] == "walking" ? "the walking phases"
-                                                        : "the scored phases (" + s + ")";
+    return phases.size() == 1 && phases[0] == dataset::kPhaseWalking
+               ? "the walking phases"
+               : "the scored phases (" + s + ")";
   }
 };
 
@@ -184,7 +185,7 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
   // samples.
   std::vector<bool> scored(t.size(), false);
   for (const std::size_t i : walk) scored[i] = true;
-  for (const auto& imu : m.imus) {
+  for (const auto& imu : m.ImuNames()) {
     if (!has_orientation(imu)) continue;
     const auto& q = orientation(imu);
     out.orientation.push_back({subject, info.id, imu, BroadError(q, q_WS.at(imu), scored)});
@@ -331,30 +332,20 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
                            const ScoreOptions& o) {
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
   const std::string dfile = (m.dir / "manifest.json").string();
-  if (!m.json.contains("pairs")) {
+  if (m.pairs.empty()) {
     throw dataset::FormatError(
         fmt::format("{}: field 'pairs': missing: score needs a walking or rig dataset with "
                     "joint angles (model '{}'; for the gimbal use 'rfulab study')",
-                    dfile, m.model));
+                    dfile, m.model.name));
   }
   // What is scored: a rig's score_phases (its whole trial if it lists none), else the walking
   // phase.
   ScoredSpan span;
-  const bool rig = m.json.contains("model") && m.json.at("model").is_object() &&
-                   m.json.at("model").value("kind", "") == "rig";
-  if (rig) {
-    const json& sp = m.json.value("score_phases", json::array());
-    for (const auto& ph : sp) {
-      if (!ph.is_string()) {
-        throw dataset::FormatError(
-            fmt::format("{}: field 'score_phases': value {}: not a phase label", dfile,
-                        dataset::JsonValueText(ph)));
-      }
-      span.phases.push_back(ph.get<std::string>());
-    }
+  if (m.model.kind == dataset::ModelKind::kRig) {
+    span.phases = m.score_phases;
     span.whole_trial = span.phases.empty();
   } else {
-    span.phases = {"walking"};
+    span.phases = {dataset::kPhaseWalking};
   }
   const json em = ReadEstimatesManifest(estimates_dir);
   const std::string efile = (estimates_dir / "manifest.json").string();
@@ -374,24 +365,8 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
     }
   }
   std::vector<PairInfo> pairs;
-  for (const auto& p : m.json.at("pairs")) {
-    PairInfo info{p.at("joint").get<std::string>(),
-                  p.at("proximal").get<std::string>(),
-                  p.at("distal").get<std::string>(),
-                  {kAxes[0], kAxes[1], kAxes[2]},
-                  {}};
-    if (p.contains("axis_names") && p.at("axis_names").is_array() &&
-        p.at("axis_names").size() == 3) {
-      info.axes.clear();
-      for (const auto& a : p.at("axis_names")) {
-        if (!a.is_string()) {
-          throw dataset::FormatError(
-              fmt::format("{}: field 'pairs[].axis_names': value {}: not a name", dfile,
-                          dataset::JsonValueText(a)));
-        }
-        info.axes.push_back(a.get<std::string>());
-      }
-    }
+  for (const dataset::JointPair& p : m.pairs) {
+    PairInfo info{p.joint, p.proximal, p.distal, {p.axis_names.begin(), p.axis_names.end()}, {}};
     if (skipped.count(info.joint)) info.skipped = skipped.at(info.joint);
     for (const auto& s : info.skipped) r.skipped.push_back({info.joint, s, "not_hinge"});
     pairs.push_back(info);
@@ -399,10 +374,7 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
     r.joint_axes.push_back(info.axes);
   }
   std::map<std::string, std::string> subject_of;
-  for (const auto& tj : m.json.at("trials")) {
-    subject_of[tj.at("id").get<std::string>()] =
-        tj.contains("subject") ? tj.at("subject").get<std::string>() : "s";
-  }
+  for (const auto& info : m.trials) subject_of[info.id] = info.subject.value_or("s");
   std::vector<std::string> est_trials;
   std::map<std::string, fs::path>
       trial_dir;  // the trial's folder: "dir" (relative) where given, else the id

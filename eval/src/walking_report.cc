@@ -53,7 +53,7 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
   const auto& t = td.angles.Col("t_s");
   double walk_start = t.front(), walk_end = t.back();
   for (const auto& ph : td.phases) {
-    if (ph.label == "walking") walk_start = ph.t_start_s, walk_end = ph.t_end_s;
+    if (ph.label == dataset::kPhaseWalking) walk_start = ph.t_start_s, walk_end = ph.t_end_s;
   }
   // Skip the start of walking (the ramp), stay inside the phase.
   const double t0 = std::max(walk_start, std::min(walk_start + 30.0, walk_end - kCurveWindowS));
@@ -67,10 +67,9 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
       t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1.0;
   const std::size_t stride = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::lround(1.0 / (kDeviationRateHz * period))));
-  for (const auto& p : m.json.at("pairs")) {
-    const std::string joint = p.at("joint").get<std::string>();
-    const std::string prox = p.at("proximal").get<std::string>(),
-                      dist = p.at("distal").get<std::string>();
+  for (const dataset::JointPair& p : m.pairs) {
+    const std::string& joint = p.joint;
+    const std::string &prox = p.proximal, &dist = p.distal;
     std::array<std::string, 3> cols;
     for (std::size_t a = 0; a < 3; ++a) cols[a] = fmt::format("{}_{}_deg", joint, kAxes[a]);
     for (std::size_t i = 0; i < t.size(); ++i) {
@@ -122,8 +121,8 @@ void WriteAlignmentSummary(const fs::path& dataset_dir, const fs::path& estimate
                            const fs::path& out_dir) {
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
   TidyCsv out({"subject", "trial", "segment", "method", "error_deg"});
-  for (const auto& tj : m.json.at("trials")) {
-    const std::string id = tj.at("id").get<std::string>();
+  for (const auto& info : m.trials) {
+    const std::string& id = info.id;
     const fs::path file = estimates_dir / id / "summary.json";
     std::ifstream in(file);
     if (!in) throw dataset::FormatError(fmt::format("{}: cannot open", file.string()));
@@ -146,7 +145,7 @@ void WriteAlignmentSummary(const fs::path& dataset_dir, const fs::path& estimate
         how = a.at("method").get<std::string>();
       }
       std::replace(how.begin(), how.end(), ',', ';');
-      out.Row({tj.value("subject", "s"), id, imu, how, Num(a.at("error_deg").get<double>())});
+      out.Row({info.subject.value_or("s"), id, imu, how, Num(a.at("error_deg").get<double>())});
     }
   }
   out.Write(out_dir / "alignment.csv");

@@ -110,8 +110,8 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
   const double rest = std::min({sc.motion.j1.rest_start_s, sc.motion.j2.rest_start_s,
                                 sc.motion.j3.rest_start_s, sc.duration_s});
   std::vector<dataset::Phase> phases;
-  if (rest > 0.0) phases.push_back({"rest", 0.0, rest});
-  if (rest < sc.duration_s) phases.push_back({"manual_motion", rest, sc.duration_s});
+  if (rest > 0.0) phases.push_back({dataset::kPhaseRest, 0.0, rest});
+  if (rest < sc.duration_s) phases.push_back({dataset::kPhaseManualMotion, rest, sc.duration_s});
   dataset::WritePhases(trial_dir / "phases.csv", phases);
 
   TrialResult r;

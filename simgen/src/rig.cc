@@ -81,8 +81,9 @@ struct PairBodies {
 // heading (eval/estimate.h, Alignment::kStaticPose).
 std::optional<nlohmann::json> StaticPose(const Scenario& sc, const mjModel* m,
                                          const RigMotion& motion) {
-  const auto phase = std::find_if(sc.rig.phases.begin(), sc.rig.phases.end(),
-                                  [](const RigPhase& p) { return p.label == "static_pre"; });
+  const auto phase =
+      std::find_if(sc.rig.phases.begin(), sc.rig.phases.end(),
+                   [](const RigPhase& p) { return p.label == dataset::kPhaseStaticPre; });
   if (phase == sc.rig.phases.end() || sc.rig.pairs.empty()) return std::nullopt;
   const MjModelPtr kin = KinematicsOnlyModel(m);
   const MjDataPtr data(mj_makeData(kin.get()));

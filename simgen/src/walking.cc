@@ -178,13 +178,13 @@ std::vector<ProtocolPhase> WalkingProtocol(const WalkingParams& p, double walkin
     out.push_back({label, t, t + d});
     t += d + p.transition_s;
   };
-  add("static_pre", p.static_s);
-  add("functional_pre", p.functional_s);
-  add("hip_abduction_pre", p.hip_abduction_s);
-  add("walking", walking_s);
-  add("static_post", p.static_s);
-  add("functional_post", p.functional_s);
-  add("hip_abduction_post", p.hip_abduction_s);
+  add(dataset::kPhaseStaticPre, p.static_s);
+  add(dataset::kPhaseFunctionalPre, p.functional_s);
+  add(dataset::kPhaseHipAbductionPre, p.hip_abduction_s);
+  add(dataset::kPhaseWalking, walking_s);
+  add(dataset::kPhaseStaticPost, p.static_s);
+  add(dataset::kPhaseFunctionalPost, p.functional_s);
+  add(dataset::kPhaseHipAbductionPost, p.hip_abduction_s);
   return out;
 }
 
@@ -476,10 +476,11 @@ WalkingMotion::WalkingMotion(const Subject& subject, const WalkingParams& params
   phases_ = WalkingProtocol(params, walking_s);
   impl->phases = phases_;
   for (const auto& p : phases_) {
-    if (p.label == "walking")
+    if (p.label == dataset::kPhaseWalking)
       impl->walk_env = {p.t_start_s, p.t_end_s, std::min(2.0, 0.25 * (p.t_end_s - p.t_start_s))};
-    const bool functional = p.label.rfind("functional", 0) == 0;
-    const bool abduction = p.label.rfind("hip_abduction", 0) == 0;
+    const bool functional =
+        p.label == dataset::kPhaseFunctionalPre || p.label == dataset::kPhaseFunctionalPost;
+    const bool abduction = dataset::IsHipAbductionPhase(p.label);
     if (functional || abduction) {
       impl->calib_env.push_back(
           {p.t_start_s, p.t_end_s, std::min(1.0, 0.25 * (p.t_end_s - p.t_start_s))});

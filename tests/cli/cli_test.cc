@@ -278,7 +278,7 @@ TEST(Cli, ExportToNedScalarLastAndBackGivesTheOriginalNumbers) {
   ASSERT_EQ(r.status, 0) << r.output;
   const dataset::Manifest m = dataset::ReadManifest(dir / "d");
   const fs::path rel = fs::relative(m.trials.front().dir, dir / "d");
-  const std::string imu = m.imus.front();
+  const std::string imu = m.imus.front().name;
   // Sensor-frame signals are untouched.
   EXPECT_EQ(rfutest::ReadFile(dir / "d" / rel / (imu + ".csv")),
             rfutest::ReadFile(dir / "ned" / rel / (imu + ".csv")));

@@ -94,8 +94,8 @@ TEST(ReadManifest, AcceptsMinimalHandWrittenDataset) {
   ds.WriteManifest(MinimalManifest());
   const dataset::Manifest m = dataset::ReadManifest(ds.dir());
   EXPECT_EQ(m.dir, fs::absolute(ds.dir()));
-  EXPECT_EQ(m.model, "gimbal");
-  EXPECT_THAT(m.imus, ElementsAre("imu_outer"));
+  EXPECT_EQ(m.model.name, "gimbal");
+  EXPECT_THAT(m.ImuNames(), ElementsAre("imu_outer"));
   ASSERT_EQ(m.trials.size(), 1u);
   EXPECT_EQ(m.trials[0].id, "trial_001");
   EXPECT_EQ(m.trials[0].duration_s, 2.5);
@@ -116,7 +116,7 @@ TEST(ReadManifest, KeepsOrderOfImusAndTrials) {
   }
   ds.WriteManifest(j);
   const dataset::Manifest m = dataset::ReadManifest(ds.dir());
-  EXPECT_THAT(m.imus, ElementsAre("imu_outer", "imu_inner"));
+  EXPECT_THAT(m.ImuNames(), ElementsAre("imu_outer", "imu_inner"));
   ASSERT_EQ(m.trials.size(), 2u);
   EXPECT_EQ(m.trials[0].id, "trial_001");
   EXPECT_EQ(m.trials[1].id, "trial_000");
@@ -619,9 +619,9 @@ TEST(ReadManifestError, DeepNestingIsRefusedBeforeItIsBuilt) {
   json j = MinimalManifest();
   json nest = 1;
   for (int i = 0; i < 64; ++i) nest = json::array({nest});
-  j["scenario"] = nest;  // 65 levels below the top: refused
+  j["seeds"] = nest;  // 65 levels below the top: refused (a block the reader does not type)
   EXPECT_THAT(d.ManifestError(j), HasSubstr("nested deeper than 64 levels"));
-  j["scenario"] = nest[0];  // 64: accepted
+  j["seeds"] = nest[0];  // 64: accepted
   d.WriteManifest(j);
   EXPECT_NO_THROW(dataset::ReadManifest(d.dir()));
 }
@@ -810,6 +810,174 @@ TEST(ReadManifestError, OptionalBlocksThatReadersRelyOn) {
   j = MinimalManifest();
   j["trials"][0]["subject"] = 1;
   EXPECT_THAT(d.ManifestError(j), HasSubstr("field 'trials[0].subject': value 1 is not a string"));
+}
+
+// A rig-like manifest with every typed block: two IMUs, one pair, a subject, score_phases,
+// static_pose and a scenario.
+json TypedManifest() {
+  json j = MinimalManifest();
+  j["model"] = {{"name", "arm"}, {"file", "arm.xml"}, {"kind", "rig"}};
+  j["imus"] = json::array({{{"name", "imu_outer"}, {"site", "s_outer"}, {"body", "upper"}},
+                           {{"name", "imu_inner"}, {"lateral_hint_S", {0, 0, -1}}}});
+  j["pairs"] = json::array({{{"joint", "elbow"},
+                             {"proximal", "imu_outer"},
+                             {"distal", "imu_inner"},
+                             {"sequence", "ZYX"},
+                             {"axis_names", {"flexion", "pronation", "deviation"}},
+                             {"signs", {-1, 1, 1}},
+                             {"hinge", false},
+                             {"hinge_from", "model"},
+                             {"chain", "proximal_is_ancestor"}}});
+  j["subjects"] = json::array(
+      {{{"id", "rig"},
+        {"mountings",
+         {{"imu_outer", {{"segment", "upper"}, {"q_SB", {0, 1, 0, 0}}, {"p_BS_B_m", {0.1, 0, 0}}}},
+          {"imu_inner", {{"q_SB", {1, 0, 0, 0}}}}}}}});
+  j["trials"][0]["subject"] = "rig";
+  j["score_phases"] = {"activities"};
+  j["static_pose"] = {{"phase", "static_pre"},
+                      {"t_s", 1.5},
+                      {"q_WB", {{"imu_outer", {1, 0, 0, 0}}, {"imu_inner", {0, 0, 0, 1}}}},
+                      {"base_imu", "imu_outer"},
+                      {"heading_axis_B", {1, 0, 0}},
+                      {"heading_axis_S", {0, 0, 1}}};
+  j["scenario"] = {{"name", "arm"},
+                   {"seed", 7},
+                   {"duration_s", 9.0},
+                   {"imu", {{"sample_period_ms", 10.0}, {"preset", "ideal"}}}};
+  return j;
+}
+
+TEST(ReadManifest, ParsesEveryBlockIntoTypedFieldsOnce) {
+  DatasetDir d;
+  WriteFile(d.dir() / "trials" / "trial_001" / "imu_inner.csv", kImuCsv);
+  d.WriteManifest(TypedManifest());
+  const dataset::Manifest m = dataset::ReadManifest(d.dir());
+  EXPECT_EQ(m.model.name, "arm");
+  EXPECT_EQ(m.model.file, "arm.xml");
+  EXPECT_EQ(m.model.kind, dataset::ModelKind::kRig);
+  ASSERT_EQ(m.imus.size(), 2u);
+  EXPECT_EQ(m.imus[0].site, "s_outer");
+  EXPECT_EQ(m.imus[0].body, "upper");
+  EXPECT_FALSE(m.imus[0].lateral_hint_S);
+  ASSERT_TRUE(m.imus[1].lateral_hint_S);
+  EXPECT_EQ(*m.imus[1].lateral_hint_S, rfu::Vec3(0, 0, -1));
+  ASSERT_EQ(m.pairs.size(), 1u);
+  const dataset::JointPair& p = m.pairs[0];
+  EXPECT_EQ(p.joint, "elbow");
+  EXPECT_EQ(p.proximal, "imu_outer");
+  EXPECT_EQ(p.distal, "imu_inner");
+  ASSERT_TRUE(p.sequence);
+  EXPECT_EQ(p.sequence->Name(), "ZYX");
+  EXPECT_THAT(p.axis_names, ElementsAre("flexion", "pronation", "deviation"));
+  EXPECT_THAT(p.signs, ElementsAre(-1.0, 1.0, 1.0));
+  EXPECT_FALSE(p.hinge);
+  EXPECT_EQ(p.hinge_from, "model");
+  EXPECT_EQ(p.chain, "proximal_is_ancestor");
+  ASSERT_EQ(m.subjects.size(), 1u);
+  const dataset::Subject* s = m.SubjectOf(m.trials[0]);
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->id, "rig");
+  // A half turn about x: q_SB [0, 1, 0, 0] maps y to -y.
+  EXPECT_NEAR((s->mountings.at("imu_outer").q_SB * rfu::Vec3::UnitY() + rfu::Vec3::UnitY()).norm(),
+              0.0, 1e-15);
+  EXPECT_EQ(s->mountings.at("imu_outer").segment, "upper");
+  EXPECT_EQ(*s->mountings.at("imu_outer").p_BS_B_m, rfu::Vec3(0.1, 0, 0));
+  EXPECT_FALSE(s->mountings.at("imu_inner").p_BS_B_m);
+  EXPECT_THAT(m.score_phases, ElementsAre("activities"));
+  ASSERT_TRUE(m.static_pose);
+  EXPECT_EQ(m.static_pose->phase, dataset::kPhaseStaticPre);
+  EXPECT_EQ(m.static_pose->t_s, 1.5);
+  EXPECT_EQ(m.static_pose->base_imu, "imu_outer");
+  EXPECT_EQ(m.static_pose->q_WB.at("imu_inner").z(), 1.0);
+  EXPECT_EQ(m.static_pose->heading_axis_S, rfu::Vec3::UnitZ());
+  ASSERT_TRUE(m.scenario);
+  EXPECT_EQ(m.scenario->name, "arm");
+  EXPECT_EQ(m.scenario->seed, 7u);
+  EXPECT_EQ(m.scenario->imu_sample_period_ms, 10.0);
+  EXPECT_EQ(m.scenario->imu_preset, "ideal");
+  EXPECT_FALSE(m.gimbal);
+}
+
+TEST(ReadManifest, ModelKindFromTheManifestOrItsBlocks) {
+  DatasetDir d;
+  json j = MinimalManifest();
+  d.WriteManifest(j);
+  EXPECT_EQ(dataset::ReadManifest(d.dir()).model.kind, dataset::ModelKind::kOther);
+  j["pairs"] =
+      json::array({{{"joint", "knee"}, {"proximal", "imu_outer"}, {"distal", "imu_outer"}}});
+  d.WriteManifest(j);
+  const dataset::Manifest walking = dataset::ReadManifest(d.dir());
+  EXPECT_EQ(walking.model.kind, dataset::ModelKind::kWalking);
+  // A walking pair has no sequence: the ISB angles, default axis names, signs and hinge.
+  EXPECT_FALSE(walking.pairs[0].sequence);
+  EXPECT_THAT(walking.pairs[0].axis_names, ElementsAre("flexion", "adduction", "rotation"));
+  EXPECT_TRUE(walking.pairs[0].hinge);
+  j["model"]["kind"] = "gimbal";
+  d.WriteManifest(j);
+  EXPECT_EQ(dataset::ReadManifest(d.dir()).model.kind, dataset::ModelKind::kGimbal);
+  EXPECT_STREQ(dataset::ToString(dataset::ModelKind::kRig), "rig");
+}
+
+TEST(ReadManifestError, TypedFieldsNameTheFieldAndValue) {
+  DatasetDir d;
+  WriteFile(d.dir() / "trials" / "trial_001" / "imu_inner.csv", kImuCsv);
+  d.WriteManifest(TypedManifest());
+  ASSERT_NO_THROW(dataset::ReadManifest(d.dir()));
+  struct Case {
+    std::function<void(json&)> edit;
+    std::string want;
+  };
+  const std::vector<Case> cases = {
+      {[](json& j) { j["model"]["kind"] = "robot"; },
+       "field 'model.kind': value \"robot\" is not \"gimbal\", \"walking\" or \"rig\""},
+      {[](json& j) { j["model"]["file"] = 3; }, "field 'model.file': value 3 is not a string"},
+      {[](json& j) { j["imus"][0]["body"] = true; },
+       "field 'imus[0].body': value true is not a string"},
+      {[](json& j) { j["pairs"][0]["sequence"] = "ZZX"; },
+       "field 'pairs[0].sequence': value \"ZZX\": must be one of"},
+      {[](json& j) {
+         j["pairs"][0]["axis_names"] = {"a", "b"};
+       },
+       "field 'pairs[0].axis_names': value [...] (an array of 2) is not a list of 3 names"},
+      {[](json& j) { j["pairs"][0]["axis_names"][2] = 5; },
+       "field 'pairs[0].axis_names[2]': value 5 is not a name"},
+      {[](json& j) { j["pairs"][0]["signs"][1] = 2; },
+       "field 'pairs[0].signs[1]': value 2 is not 1 or -1"},
+      {[](json& j) { j["pairs"][0]["hinge"] = "yes"; },
+       "field 'pairs[0].hinge': value \"yes\" is not true or false"},
+      {[](json& j) { j["pairs"][0].erase("proximal"); }, "field 'pairs[0].proximal': missing"},
+      {[](json& j) { j["subjects"][0]["mountings"]["imu_outer"]["p_BS_B_m"] = "x"; },
+       "field 'subjects[0].mountings.imu_outer.p_BS_B_m': value \"x\" is not a list of 3 numbers"},
+      {[](json& j) { j["subjects"].push_back(j["subjects"][0]); },
+       "field 'subjects[1].id': value \"rig\" appears twice"},
+      {[](json& j) { j["score_phases"] = "activities"; },
+       "field 'score_phases': value \"activities\" is not a list of phase labels"},
+      {[](json& j) {
+         j["score_phases"] = {"activities", 4};
+       },
+       "field 'score_phases[1]': value 4: not a phase label"},
+      {[](json& j) { j["static_pose"].erase("phase"); },
+       "field 'static_pose.phase': missing or not a string"},
+      {[](json& j) {
+         j["static_pose"]["q_WB"]["imu_inner"] = {1, 0};
+       },
+       "field 'static_pose.q_WB.imu_inner': value [...] (an array of 2) is not a list of 4 "
+       "numbers"},
+      {[](json& j) { j["static_pose"]["base_imu"] = "pelvis"; },
+       "field 'static_pose.base_imu': value \"pelvis\" is not one of the manifest's imus"},
+      {[](json& j) { j["static_pose"].erase("heading_axis_S"); },
+       "field 'static_pose.heading_axis_S': missing"},
+      {[](json& j) { j["scenario"]["seed"] = -1; },
+       "field 'scenario.seed': value -1 is not a non-negative integer"},
+      {[](json& j) { j["scenario"]["imu"]["sample_period_ms"] = "10"; },
+       "field 'scenario.imu.sample_period_ms': value \"10\" is not a finite number"},
+  };
+  for (const Case& c : cases) {
+    json j = TypedManifest();
+    c.edit(j);
+    EXPECT_THAT(d.ManifestError(j), HasSubstr(c.want));
+  }
 }
 
 }  // namespace

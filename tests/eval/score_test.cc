@@ -89,7 +89,7 @@ void PlantEstimates(const fs::path& data, const fs::path& est,
     // identity).
     std::map<std::string, std::vector<Quat>> q_ES, q_WS;
     double h = 0.1;
-    for (const auto& imu : m.imus) {
+    for (const auto& imu : m.ImuNames()) {
       q_WS[imu] = eval::QuatSeries(td.truth.at(imu), "q_WS");
       dataset::CsvWriter w(dir / ("orientation_" + imu + ".csv"),
                            {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});

@@ -66,7 +66,7 @@ TEST(GimbalGenerate, IdealSensorsRecordExactlyTheTruthAndTheReaderAcceptsEveryth
   const auto sc = Tiny(dir, "imu: {preset: ideal}\n");
   simgen::GenerateGimbalDataset(sc, dir / "d");
   const auto m = dataset::ReadManifest(dir / "d");
-  EXPECT_EQ(m.model, "gimbal");
+  EXPECT_EQ(m.model.name, "gimbal");
   ASSERT_EQ(m.trials.size(), 2u);
   ASSERT_EQ(m.imus.size(), 4u);
   EXPECT_EQ(m.json.at("scenario").at("seed"), 11);
@@ -74,7 +74,7 @@ TEST(GimbalGenerate, IdealSensorsRecordExactlyTheTruthAndTheReaderAcceptsEveryth
   // 6 s at 13.5 ms: samples at 0, 0.0135, ..., 5.994 -> 445 samples.
   EXPECT_EQ(trial.imu.at("imu3").imu.size(), 445u);
   EXPECT_NEAR(trial.imu.at("imu3").imu.t_s[1], 0.0135, 1e-15);
-  for (const auto& name : m.imus) {
+  for (const auto& name : m.ImuNames()) {
     const auto& imu = trial.imu.at(name).imu;
     const auto& truth = trial.truth.at(name);
     for (std::size_t i = 0; i < imu.size(); i += 17) {

@@ -14,6 +14,8 @@
 // under a staging name (<dataset>.partial) and rename it into place only after the manifest is
 // written.
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -24,6 +26,8 @@
 #include "dataset/csv.h"
 #include "dataset/imu_csv.h"
 #include "dataset/output_lock.h"
+#include "rfu/euler.h"
+#include "rfu/quat.h"
 
 namespace dataset {
 
@@ -42,27 +46,155 @@ struct TrialInfo {
   std::size_t index = 0;  // position in the manifest's list: trials[index]
   std::optional<std::size_t>
       imu_samples;  // rows of every IMU file, where the manifest says (imu_samples)
-  double imu_sample_period_s = 0.0;  // nominal IMU sample period where the manifest says, else 0
+  double imu_sample_period_s = 0.0;    // nominal IMU sample period where the manifest says, else 0
+  std::optional<std::string> subject;  // the subject's id, where the manifest says (walking, rig)
 };
 
 // A step of t_s longer than this many nominal sample periods is a gap (missing samples) in an IMU
 // file.
 inline constexpr double kMaxStepInPeriods = 1.5;
 
-struct Manifest {
-  std::filesystem::path dir;      // dataset directory
-  nlohmann::json json;            // everything, as read
-  std::string model;              // e.g. "gimbal"
-  std::vector<std::string> imus;  // IMU names, in file order
-  std::vector<TrialInfo> trials;
+// Protocol phase labels of phases.csv (docs/dataset_format.md, "phases.csv") that readers act on.
+// Gimbal:
+inline constexpr const char* kPhaseRest = "rest";  // the still start, where filters initialise
+inline constexpr const char* kPhaseManualMotion = "manual_motion";
+// Walking (docs/walking.md); a rig may use the same labels (its static_pre gives the static_pose
+// block):
+inline constexpr const char* kPhaseStaticPre = "static_pre";
+inline constexpr const char* kPhaseFunctionalPre = "functional_pre";
+inline constexpr const char* kPhaseHipAbductionPre = "hip_abduction_pre";
+inline constexpr const char* kPhaseWalking = "walking";
+inline constexpr const char* kPhaseStaticPost = "static_post";
+inline constexpr const char* kPhaseFunctionalPost = "functional_post";
+inline constexpr const char* kPhaseHipAbductionPost = "hip_abduction_post";
+// hip_abduction_pre or hip_abduction_post (the label starts with "hip_abduction").
+bool IsHipAbductionPhase(const std::string& label);
+
+// What a dataset holds, from the manifest's blocks.
+enum class ModelKind {
+  kGimbal,   // the gimbal: a `gimbal` block (model.kind "gimbal", or no kind)
+  kWalking,  // the lower limb: hip/knee/ankle `pairs` with ISB angles (model.kind "walking", or no
+             // kind and `pairs`)
+  kRig,      // model.kind "rig": pairs with their own sequence, axis names and signs
+  kOther,    // no kind, no gimbal block and no pairs (e.g. a recording of IMUs alone)
+};
+// "gimbal", "walking", "rig", "other".
+const char* ToString(ModelKind kind);
+
+struct ModelInfo {
+  std::string name;  // model.name, e.g. "gimbal", "lower_limb", "arm"
+  std::string file;  // model.file where given, else empty
+  ModelKind kind = ModelKind::kOther;
 };
 
-// Reads and validates <dir>/manifest.json: format name, version, completeness, units, the IMU and
-// trial lists (plain, unique names; imu_samples and imu_sample_period_s where given) and that every
-// listed file exists. A staging directory (<name>.partial) is refused whatever it holds: it belongs
-// to an unfinished run. So is a copy in other tools' conventions (a manifest with an `export`
-// block, dataset/export.h) unless `accept_export` (only `rfulab export` reads those). Throws
-// FormatError naming the file, field and value.
+struct ImuInfo {
+  std::string name;                         // plain file name: <trial>/<name>.csv
+  std::string site;                         // the model's site where given, else empty
+  std::string body;                         // the body (segment) it sits on where given, else empty
+  std::optional<rfu::Vec3> lateral_hint_S;  // walking: the segment's lateral axis in S (nominal)
+};
+
+// A joint between two IMUs' segments (the manifest's `pairs`).
+struct JointPair {
+  std::string joint;             // hip, knee, ankle (walking) or a rig's joint name
+  std::string proximal, distal;  // IMU names (checked against the manifest's imus)
+  // A rig's joint: q_BpBd is decomposed in this sequence, each angle times `signs`. Absent: the ISB
+  // angles of a walking joint (rfu::JointAnglesFromEstimates).
+  std::optional<rfu::CardanSequence> sequence;
+  std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};  // angle columns
+  std::array<double, 3> signs = {1.0, 1.0, 1.0};                                 // each +1 or -1
+  // Exactly one hinge between the segments (default true where the manifest does not say): false
+  // rules out the methods that rest on a hinge constraint.
+  bool hinge = true;
+  std::string hinge_from;  // "scenario" or "model" where given, else empty
+  std::string chain;       // "proximal_is_ancestor" or "not_a_chain" where given, else empty
+};
+
+// The gimbal's geometry read off the model (the manifest's `gimbal` block;
+// eval/gimbal_deviation.h).
+struct GimbalInfo {
+  std::string joint;  // the encoder joint between the two IMUs, e.g. "j2"
+  std::string proximal_imu, distal_imu;
+  rfu::Quat q_S3S2_null = rfu::Quat::Identity();  // the proximal IMU's frame in the distal one's
+                                                  // at the null position, as given
+  rfu::Vec3 j2_S3 = rfu::Vec3::UnitY();           // the joint axis in the distal IMU, as given
+};
+
+// An IMU's true placement on its segment (simulation; subjects[].mountings.<imu>).
+struct Mounting {
+  rfu::Quat q_SB = rfu::Quat::Identity();
+  std::string segment;                // where given, else empty
+  std::optional<rfu::Vec3> p_BS_B_m;  // the site's position in its body [m] (rig)
+};
+
+struct Subject {
+  std::string id;
+  std::map<std::string, Mounting> mountings;  // by IMU name (empty where the manifest has none)
+};
+
+// A static phase in which each IMU's segment pose is known (the manifest's `static_pose` block;
+// eval/estimate.h, Alignment::kStaticPose).
+struct StaticPose {
+  std::string phase;                              // its phase label, e.g. kPhaseStaticPre
+  std::optional<double> t_s;                      // the instant the pose was taken at, where given
+  std::map<std::string, rfu::Quat> q_WB;          // per IMU: its segment's orientation in W
+  std::string base_imu;                           // the IMU whose heading fixes the common heading
+  rfu::Vec3 heading_axis_B = rfu::Vec3::UnitX();  // the base segment's heading axis
+  rfu::Vec3 heading_axis_S = rfu::Vec3::UnitX();  // the base IMU's sensor axis nearest to it
+};
+
+// A sensor triad's error parameters as the scenario resolved them, in the triad's unit U (rad/s,
+// m/s^2 or uT; scenario.imu.gyr / acc / mag), each where given.
+struct ScenarioTriad {
+  std::optional<rfu::Vec3> bias_sigma;            // bias_sigma_<U>
+  std::optional<double> bias_instability;         // bias_instability_<U>
+  std::optional<double> bias_correlation_time_s;  // bias_correlation_time_s
+  std::optional<double> noise_density;            // noise_density_<U>_rthz [U/sqrt(Hz)]
+  std::optional<double> noise_rms;                // noise_rms_<U>
+};
+
+// What readers show of the scenario a simulated dataset was generated from (the manifest's
+// `scenario` block, simgen's Scenario::ToJson; `Manifest::json` keeps it whole for copying
+// through).
+struct ScenarioInfo {
+  std::string name;  // where given, else empty
+  std::optional<std::uint64_t> seed;
+  std::optional<double> duration_s;
+  std::optional<double> imu_sample_period_ms;  // scenario.imu.sample_period_ms
+  std::string imu_preset;                      // scenario.imu.preset where given, else empty
+  ScenarioTriad gyr, acc, mag;                 // scenario.imu.gyr [rad/s], acc [m/s^2], mag [uT]
+  std::string field_preset;                    // scenario.field.preset where given, else empty
+};
+
+struct Manifest {
+  std::filesystem::path dir;  // dataset directory
+  // Everything, as read: for copying through (the scenario into a report, `export`), never for
+  // reading fields (use the typed members below).
+  nlohmann::json json;
+  ModelInfo model;
+  std::vector<ImuInfo> imus;  // in file order
+  std::vector<TrialInfo> trials;
+  std::vector<JointPair> pairs;           // empty where the manifest has none (gimbal, recording)
+  std::optional<GimbalInfo> gimbal;       // gimbal datasets
+  std::vector<Subject> subjects;          // empty where the manifest has none
+  std::vector<std::string> score_phases;  // a rig's scored phases (empty: the whole trial)
+  std::optional<StaticPose> static_pose;
+  std::optional<ScenarioInfo> scenario;  // simulated datasets
+
+  std::vector<std::string> ImuNames() const;
+  // The subject of `trial` (its `subject` listed in `subjects`), or nullptr.
+  const Subject* SubjectOf(const TrialInfo& trial) const;
+  // The manifest file, for messages.
+  std::filesystem::path file() const { return dir / "manifest.json"; }
+};
+
+// Reads and validates <dir>/manifest.json once, into the typed members: format name, version,
+// completeness, units, the model, the IMU and trial lists (plain, unique names; imu_samples and
+// imu_sample_period_s where given) and that every listed file exists; the optional blocks (gimbal,
+// pairs, subjects, score_phases, static_pose) where present. A staging directory (<name>.partial)
+// is refused whatever it holds: it belongs to an unfinished run. So is a copy in other tools'
+// conventions (a manifest with an `export` block, dataset/export.h) unless `accept_export` (only
+// `rfulab export` reads those). Throws FormatError naming the file, field and value.
 Manifest ReadManifest(const std::filesystem::path& dir, bool accept_export = false);
 
 // JSON nested deeper than this is refused (manifest.json is about 5 levels deep).

@@ -12,12 +12,15 @@
 // reference frames E2 and E3.
 
 #include <array>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "eval/stats.h"
 #include "rfu/quat.h"
+
+namespace dataset {
+struct Manifest;
+}  // namespace dataset
 
 namespace eval {
 
@@ -28,8 +31,9 @@ struct GimbalGeometry {
   std::string proximal_imu = "imu2";
   std::string distal_imu = "imu3";
   std::string joint = "j2";
-  // From a dataset manifest's "gimbal" block; throws dataset::FormatError naming the field.
-  static GimbalGeometry FromManifest(const nlohmann::json& manifest, const std::string& file);
+  // From a dataset manifest's gimbal block (j2_S3 normalised); throws dataset::FormatError naming
+  // the field where it has none or j2_S3 is not near unit length.
+  static GimbalGeometry FromManifest(const dataset::Manifest& manifest);
   rfu::Quat q_S2S3(double theta_rad) const;
 };
 
