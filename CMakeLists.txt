@@ -41,6 +41,7 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/rfulab/version.h
 #   dataset  <- rfu, nlohmann_json     (on-disk format v1: writer + validating reader)
 #   simgen   <- rfu, dataset, MuJoCo, yaml-cpp   (the only MuJoCo user)
 #   eval     <- rfu, dataset, Boost.Math          (scores any dataset)
+#   estimate <- eval                              (the estimation pipeline; eval/estimate.h)
 #   cli      <- all of the above (thin)
 add_subdirectory(rfu)
 add_subdirectory(dataset)

@@ -1,4 +1,4 @@
 # study: end-to-end runs (generate -> estimate -> score -> report) and sweeps of them. Joins simgen and eval.
 add_library(study src/study.cc src/sweep.cc)
 target_include_directories(study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(study PUBLIC simgen eval dataset PRIVATE fmt::fmt yaml-cpp rfulab_warnings)
+target_link_libraries(study PUBLIC simgen estimate eval dataset PRIVATE fmt::fmt yaml-cpp rfulab_warnings)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "dataset/dataset.h"
@@ -114,6 +115,75 @@ std::vector<std::size_t> InPhase(const std::vector<double>& t,
   return out;
 }
 
+// The options checked against the dataset and resolved (estimate.h); `shown` is the dataset
+// directory as the caller named it, for messages.
+void CheckMethods(const std::vector<std::string>& methods) {
+  const auto names = rfu::RfuMethodNames();
+  for (const auto& method : methods) {
+    if (std::find(names.begin(), names.end(), method) == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument(
+          fmt::format("--methods: unknown method '{}' (known: {})", method, known));
+    }
+  }
+}
+
+EstimateOptions Resolve(const dataset::Manifest& m, const EstimateOptions& options,
+                        const fs::path& shown) {
+  // 6D orientations: the RFU methods must not read the field either.
+  EstimateOptions o = options;
+  o.rfu.use_magnetometer = !rfu::IsMagnetometerFree(o.filter.name);
+  CheckMethods(o.methods);
+  (void)PairsOf(m);  // a dataset without pairs is refused before anything runs
+  if (o.alignment == Alignment::kAuto) {
+    // Rigs: their true mountings (a rig has no calibration protocol); everything else: as before
+    // (the walking protocol's functional calibration where it has one).
+    o.alignment = IsRig(m) ? Alignment::kTruth : Alignment::kFunctional;
+  }
+  if (o.alignment == Alignment::kStaticPose) {
+    if (!m.static_pose) {
+      throw std::invalid_argument(
+          fmt::format("--alignment static_pose: {} has no usable static_pose block (phase, "
+                      "q_WB per IMU, base_imu, heading_axis_B, heading_axis_S; a rig with a "
+                      "static_pre phase writes one)",
+                      (shown / "manifest.json").string()));
+    }
+    for (const auto& imu : m.imus) {
+      if (!m.static_pose->q_WB.count(imu.name)) {
+        throw std::invalid_argument(
+            fmt::format("--alignment static_pose: {}: field 'static_pose.q_WB': no pose of IMU "
+                        "'{}'",
+                        (shown / "manifest.json").string(), imu.name));
+      }
+    }
+  }
+  if (o.alignment == Alignment::kFunctional && IsRig(m)) {
+    throw std::invalid_argument(
+        fmt::format("--alignment functional: {} is a rig dataset without the walking "
+                    "protocol's calibration phases (use --alignment truth)",
+                    shown.string()));
+  }
+  return o;
+}
+
+// The dataset-level part of the estimates (the estimates manifest): `o` resolved, no trials.
+DatasetEstimates Header(const dataset::Manifest& m, const EstimateOptions& o) {
+  DatasetEstimates d;
+  d.dataset = m.dir;
+  d.filter = o.filter.name;
+  d.alignment = ToString(o.alignment);
+  d.methods = o.methods;
+  for (const Pair& p : PairsOf(m)) {
+    EstimatesPair e{p.name, p.proximal, p.distal, p.axis_names, p.sequence.has_value(), {}};
+    for (const auto& method : o.methods) {
+      if (!p.hinge && NeedsHinge(method)) e.skipped.push_back(method);
+    }
+    d.pairs.push_back(e);
+  }
+  return d;
+}
+
 // OpenSense-style alignment (Alignment::kStaticPose): q_SB = q_ES(static)* q_EW q_WB(known pose),
 // with one heading q_EW about the vertical for every IMU, from the base IMU: its heading axis seen
 // in E (through its orientation estimate) against its segment's heading axis in W (through the
@@ -121,7 +191,7 @@ std::vector<std::size_t> InPhase(const std::vector<double>& t,
 void StaticPoseAlignment(const dataset::Manifest& m, const dataset::TrialData& trial,
                          const std::map<std::string, std::vector<Quat>>& q_ES,
                          const std::map<std::string, Quat>& true_q_SB,
-                         std::map<std::string, Quat>* q_SB, json* summary) {
+                         std::map<std::string, Quat>* q_SB, TrialEstimates* out) {
   const dataset::StaticPose& sp = *m.static_pose;
   const std::string& label = sp.phase;
   std::map<std::string, Quat> mean;
@@ -144,41 +214,35 @@ void StaticPoseAlignment(const dataset::Manifest& m, const dataset::TrialData& t
   for (const auto& imu : m.ImuNames()) {
     const Quat q = (mean.at(imu).conjugate() * q_EW * sp.q_WB.at(imu)).normalized();
     (*q_SB)[imu] = q;
-    json aj = {{"q_SB", QuatJson(q)},
-               {"method", "static pose (" + label + "), heading from " + base},
-               {"ok", true},
-               {"heading_deg", rfu::RadToDeg(psi)}};
-    if (true_q_SB.count(imu))
-      aj["error_deg"] = rfu::RadToDeg(rfu::AngleBetween(q, true_q_SB.at(imu)));
-    (*summary)["alignments"][imu] = aj;
+    AlignmentEstimate a;
+    a.imu = imu;
+    a.q_SB = q;
+    a.method = "static pose (" + label + "), heading from " + base;
+    a.ok = true;
+    a.heading_deg = rfu::RadToDeg(psi);
+    if (true_q_SB.count(imu)) a.error_deg = rfu::RadToDeg(rfu::AngleBetween(q, true_q_SB.at(imu)));
+    out->alignments.push_back(a);
   }
 }
 
-json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, const fs::path& dir,
-                   const EstimateOptions& o, const std::vector<Pair>& pairs) {
+// EstimateTrial with `o` resolved.
+TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::TrialInfo& info,
+                                const EstimateOptions& o) {
+  const std::vector<Pair> pairs = PairsOf(m);
   const dataset::TrialData trial = dataset::ReadTrial(m, info);
-  fs::create_directories(dir);
+  TrialEstimates out;
+  out.trial = info.id;
+  out.filter = o.filter.name;
   std::map<std::string, std::vector<Quat>> q_ES;
   for (const auto& imu : m.ImuNames()) {
     q_ES[imu] = EstimateOrientation(trial, imu, o.filter);
-    dataset::CsvWriter w(dir / ("orientation_" + imu + ".csv"),
-                         {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
-    const auto& t = trial.imu.at(imu).imu.t_s;
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      const auto c = rfu::QuatToWxyz(rfu::Canonical(q_ES[imu][i]));
-      w.Row({t[i], c[0], c[1], c[2], c[3]});
-    }
-    w.Close();
+    out.orientations.push_back({imu, trial.imu.at(imu).imu.t_s, q_ES[imu]});
   }
   // Subject's true mountings (simulation) to report alignment errors.
   std::map<std::string, Quat> true_q_SB;
   if (const dataset::Subject* subject = m.SubjectOf(info)) {
     for (const auto& [imu, mount] : subject->mountings) true_q_SB[imu] = mount.q_SB;
   }
-  json summary = {{"trial", info.id},
-                  {"filter", o.filter.name},
-                  {"pairs", json::object()},
-                  {"alignments", json::object()}};
   std::map<std::string, Quat> q_SB;
   const bool walking = std::any_of(trial.phases.begin(), trial.phases.end(),
                                    [](const auto& p) { return p.label == dataset::kPhaseWalking; });
@@ -192,14 +256,19 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
         throw dataset::FormatError(
             fmt::format("{}: trial '{}': no true mounting of IMU '{}' (subjects[].mountings): "
                         "--alignment truth needs a simulated dataset",
-                        (m.dir / "manifest.json").string(), info.id, imu));
+                        m.file().string(), info.id, imu));
       }
       q_SB[imu] = true_q_SB[imu];
-      summary["alignments"][imu] = {
-          {"q_SB", QuatJson(q_SB[imu])}, {"method", "truth"}, {"ok", true}, {"error_deg", 0.0}};
+      AlignmentEstimate a;
+      a.imu = imu;
+      a.q_SB = q_SB[imu];
+      a.method = "truth";
+      a.ok = true;
+      a.error_deg = 0.0;
+      out.alignments.push_back(a);
     }
   } else if (o.alignment == Alignment::kStaticPose && any_angles) {
-    StaticPoseAlignment(m, trial, q_ES, true_q_SB, &q_SB, &summary);
+    StaticPoseAlignment(m, trial, q_ES, true_q_SB, &q_SB, &out);
   } else if (walking) {
     // Functional calibration (Palermo 2014): static_pre for Y, functional_pre for Z.
     std::map<std::string, Vec3> lateral;
@@ -215,22 +284,24 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
       for (const std::size_t i : InPhase(s.t_s, trial.phases, dataset::kPhaseFunctionalPre))
         gyr.push_back(s.gyr[i]);
       const Vec3 hint = lateral.count(imu) ? lateral[imu] : Vec3::UnitZ();
-      rfu::AlignmentResult a = rfu::AlignSegment(acc, gyr, hint);
+      rfu::AlignmentResult r = rfu::AlignSegment(acc, gyr, hint);
       std::string how = "functional calibration";
-      if (a.status == rfu::AlignmentStatus::kNoMotion || a.axis_share < 0.5) {
+      if (r.status == rfu::AlignmentStatus::kNoMotion || r.axis_share < 0.5) {
         // A segment the functional movement does not rotate (the pelvis): Z from the placement
         // hint.
-        a = rfu::AlignSegment(acc, {hint}, hint, 0.0);
+        r = rfu::AlignSegment(acc, {hint}, hint, 0.0);
         how = "static posture + placement hint";
       }
-      q_SB[imu] = a.q_SB;
-      json aj = {{"q_SB", QuatJson(a.q_SB)},
-                 {"method", how},
-                 {"ok", a.status == rfu::AlignmentStatus::kOk},
-                 {"axis_share", a.axis_share}};
+      q_SB[imu] = r.q_SB;
+      AlignmentEstimate a;
+      a.imu = imu;
+      a.q_SB = r.q_SB;
+      a.method = how;
+      a.ok = r.status == rfu::AlignmentStatus::kOk;
+      a.axis_share = r.axis_share;
       if (true_q_SB.count(imu))
-        aj["error_deg"] = rfu::RadToDeg(rfu::AngleBetween(a.q_SB, true_q_SB[imu]));
-      summary["alignments"][imu] = aj;
+        a.error_deg = rfu::RadToDeg(rfu::AngleBetween(r.q_SB, true_q_SB[imu]));
+      out.alignments.push_back(a);
     }
   }
   for (const auto& p : pairs) {
@@ -263,65 +334,166 @@ json EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& info, c
     for (const auto& ph : trial.phases) {
       if (dataset::IsHipAbductionPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
     }
+    PairEstimates pe;
+    pe.joint = p.name;
+    pe.proximal = p.proximal;
+    pe.distal = p.distal;
+    pe.axis_names = p.axis_names;
+    pe.t_s = d.t_s;
+    pe.axis = {axis.j1_S1, axis.j2_S2, axis.status == rfu::JointAxisStatus::kOk,
+               axis.relative_residual, axis.samples_used};
+    pe.angles = p.joint_angles && q_SB.count(p.proximal) && q_SB.count(p.distal);
+    for (const auto& method : o.methods) {
+      MethodEstimate me;
+      me.method = method;
+      if (!p.hinge && NeedsHinge(method)) {
+        // Not run: a hinge constraint on a joint that is not a hinge would be a silent wrong
+        // answer.
+        me.status = MethodStatus::kNotHinge;
+        pe.methods.push_back(std::move(me));
+        continue;
+      }
+      rfu::RfuResult r = rfu::EstimateCorrection(method, d, o.rfu);
+      me.status = MethodStatusOf(r.status);
+      if (pe.angles) {
+        me.angles_deg.resize(d.t_s.size());
+        for (std::size_t i = 0; i < d.t_s.size(); ++i) {
+          std::array<double, 3>& row = me.angles_deg[i];
+          if (p.sequence) {
+            const Quat q_BpBd = (d.q_E1S1[i] * q_SB[p.proximal]).conjugate() * r.q_E1E2[i] *
+                                (d.q_E2S2[i] * q_SB[p.distal]);
+            const rfu::Cardan a = rfu::CardanDecompose(*p.sequence, q_BpBd.normalized());
+            row = {p.signs[0] * rfu::RadToDeg(a.a1_rad), p.signs[1] * rfu::RadToDeg(a.a2_rad),
+                   p.signs[2] * rfu::RadToDeg(a.a3_rad)};
+          } else {
+            const rfu::JointAngles ja = rfu::JointAnglesFromEstimates(
+                p.joint, d.q_E1S1[i], q_SB[p.proximal], r.q_E1E2[i], d.q_E2S2[i], q_SB[p.distal]);
+            row = {rfu::RadToDeg(ja.flexion_rad), rfu::RadToDeg(ja.adduction_rad),
+                   rfu::RadToDeg(ja.rotation_rad)};
+          }
+        }
+      }
+      me.q_E1E2 = std::move(r.q_E1E2);
+      me.fusion_weight = std::move(r.weight);
+      pe.methods.push_back(std::move(me));
+    }
+    out.pairs.push_back(std::move(pe));
+  }
+  return out;
+}
+
+// fn(k) for every trial k of `m`, o.jobs at a time, then o.progress (serialised).
+void ForEachTrial(const dataset::Manifest& m, const EstimateOptions& o,
+                  const std::function<void(std::size_t)>& fn) {
+  const int total = static_cast<int>(m.trials.size());
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  rfu::ParallelFor(total, o.jobs, [&](int k) {
+    fn(static_cast<std::size_t>(k));
+    const int n = ++done;
+    if (o.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      o.progress(n, total);
+    }
+  });
+}
+
+json SummaryJson(const TrialEstimates& t) {
+  json summary = {{"trial", t.trial},
+                  {"filter", t.filter},
+                  {"pairs", json::object()},
+                  {"alignments", json::object()}};
+  for (const AlignmentEstimate& a : t.alignments) {
+    json aj = {{"q_SB", QuatJson(a.q_SB)}, {"method", a.method}, {"ok", a.ok}};
+    if (a.axis_share) aj["axis_share"] = *a.axis_share;
+    if (a.heading_deg) aj["heading_deg"] = *a.heading_deg;
+    if (a.error_deg) aj["error_deg"] = *a.error_deg;
+    summary["alignments"][a.imu] = aj;
+  }
+  for (const PairEstimates& p : t.pairs) {
     json pj = {{"proximal", p.proximal},
                {"distal", p.distal},
                {"joint_axis",
-                {{"j1_S1", VecJson(axis.j1_S1)},
-                 {"j2_S2", VecJson(axis.j2_S2)},
-                 {"ok", axis.status == rfu::JointAxisStatus::kOk},
-                 {"relative_residual", axis.relative_residual},
-                 {"samples", axis.samples_used}}},
+                {{"j1_S1", VecJson(p.axis.j1_S1)},
+                 {"j2_S2", VecJson(p.axis.j2_S2)},
+                 {"ok", p.axis.ok},
+                 {"relative_residual", p.axis.relative_residual},
+                 {"samples", p.axis.samples}}},
                {"methods", json::object()}};
-    const char* kStatus[] = {"ok", "no_calibration", "one_calibration", "degenerate",
-                             "no_magnetometer"};
-    for (const auto& method : o.methods) {
-      if (!p.hinge && NeedsHinge(method)) {
-        // No file: a hinge constraint on a joint that is not a hinge would be a silent wrong
-        // answer.
-        pj["methods"][method] = {{"status", "not_hinge"}};
-        continue;
-      }
-      const rfu::RfuResult r = rfu::EstimateCorrection(method, d, o.rfu);
-      std::vector<std::string> cols = {"t_s", "q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz"};
-      const bool angles = p.joint_angles && q_SB.count(p.proximal) && q_SB.count(p.distal);
-      if (angles) {
-        for (const auto& a : p.axis_names) cols.push_back(fmt::format("{}_{}_deg", p.name, a));
-      }
-      if (!r.weight.empty()) cols.push_back("fusion_weight");
-      dataset::CsvWriter w(dir / (p.name + "_" + method + ".csv"), cols);
-      std::vector<double> row(cols.size());
-      for (std::size_t i = 0; i < d.t_s.size(); ++i) {
-        const auto c = rfu::QuatToWxyz(rfu::Canonical(r.q_E1E2[i]));
-        std::size_t k = 0;
-        row[k++] = d.t_s[i];
-        for (const double v : c) row[k++] = v;
-        if (angles && p.sequence) {
-          const Quat q_BpBd = (d.q_E1S1[i] * q_SB[p.proximal]).conjugate() * r.q_E1E2[i] *
-                              (d.q_E2S2[i] * q_SB[p.distal]);
-          const rfu::Cardan a = rfu::CardanDecompose(*p.sequence, q_BpBd.normalized());
-          row[k++] = p.signs[0] * rfu::RadToDeg(a.a1_rad);
-          row[k++] = p.signs[1] * rfu::RadToDeg(a.a2_rad);
-          row[k++] = p.signs[2] * rfu::RadToDeg(a.a3_rad);
-        } else if (angles) {
-          const rfu::JointAngles ja = rfu::JointAnglesFromEstimates(
-              p.joint, d.q_E1S1[i], q_SB[p.proximal], r.q_E1E2[i], d.q_E2S2[i], q_SB[p.distal]);
-          row[k++] = rfu::RadToDeg(ja.flexion_rad);
-          row[k++] = rfu::RadToDeg(ja.adduction_rad);
-          row[k++] = rfu::RadToDeg(ja.rotation_rad);
-        }
-        if (!r.weight.empty()) row[k++] = r.weight[i];
-        w.Row(row);
-      }
-      w.Close();
-      pj["methods"][method] = {{"status", kStatus[static_cast<int>(r.status)]}};
-    }
-    summary["pairs"][p.name] = pj;
+    for (const MethodEstimate& me : p.methods)
+      pj["methods"][me.method] = {{"status", ToString(me.status)}};
+    summary["pairs"][p.joint] = pj;
   }
-  dataset::WriteJsonFile(dir / "summary.json", summary);
-  return {{"id", info.id}, {"dir", info.id}};
+  return summary;
+}
+
+// The estimates manifest of `d` with these trials (each in the folder named as its id).
+json EstimatesManifest(const DatasetEstimates& d, const std::vector<std::string>& trial_ids) {
+  json pj = json::array();
+  for (const EstimatesPair& p : d.pairs) {
+    json e = {{"joint", p.joint}, {"proximal", p.proximal}, {"distal", p.distal}};
+    if (p.own_sequence) {
+      e["axis_names"] = p.axis_names;
+      json skipped = json::object();
+      for (const auto& method : p.skipped) skipped[method] = ToString(MethodStatus::kNotHinge);
+      e["skipped"] = skipped;
+    }
+    pj.push_back(e);
+  }
+  json trials = json::array();
+  for (const auto& id : trial_ids) trials.push_back({{"id", id}, {"dir", id}});
+  return {{"format", "rfulab-estimates"},
+          {"format_version", 1},
+          {"complete", true},
+          {"software", {{"name", "rfulab"}, {"version", rfulab::kVersion}}},
+          {"dataset", d.dataset.lexically_normal().string()},
+          {"filter", d.filter},
+          {"alignment", d.alignment},
+          {"methods", d.methods},
+          {"pairs", pj},
+          {"trials", trials}};
 }
 
 }  // namespace
+
+void WriteTrialEstimates(const TrialEstimates& t, const fs::path& dir) {
+  fs::create_directories(dir);
+  for (const OrientationEstimate& o : t.orientations) {
+    dataset::CsvWriter w(dir / ("orientation_" + o.imu + ".csv"),
+                         {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
+    for (std::size_t i = 0; i < o.t_s.size(); ++i) {
+      const auto c = rfu::QuatToWxyz(rfu::Canonical(o.q_ES[i]));
+      w.Row({o.t_s[i], c[0], c[1], c[2], c[3]});
+    }
+    w.Close();
+  }
+  for (const PairEstimates& p : t.pairs) {
+    for (const MethodEstimate& me : p.methods) {
+      if (!me.run()) continue;  // no file (summary.json says not_hinge)
+      std::vector<std::string> cols = {"t_s", "q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz"};
+      if (p.angles) {
+        for (const auto& a : p.axis_names) cols.push_back(fmt::format("{}_{}_deg", p.joint, a));
+      }
+      const bool weight = !me.fusion_weight.empty();
+      if (weight) cols.push_back("fusion_weight");
+      dataset::CsvWriter w(dir / (p.joint + "_" + me.method + ".csv"), cols);
+      std::vector<double> row(cols.size());
+      for (std::size_t i = 0; i < p.t_s.size(); ++i) {
+        const auto c = rfu::QuatToWxyz(rfu::Canonical(me.q_E1E2[i]));
+        std::size_t k = 0;
+        row[k++] = p.t_s[i];
+        for (const double v : c) row[k++] = v;
+        if (p.angles) {
+          for (const double v : me.angles_deg[i]) row[k++] = v;
+        }
+        if (weight) row[k++] = me.fusion_weight[i];
+        w.Row(row);
+      }
+      w.Close();
+    }
+  }
+  dataset::WriteJsonFile(dir / "summary.json", SummaryJson(t));
+}
 
 const char* ToString(Alignment a) {
   switch (a) {
@@ -346,87 +518,44 @@ Alignment AlignmentFromName(const std::string& name) {
       fmt::format("--alignment: value '{}': must be auto, truth, functional or static_pose", name));
 }
 
+TrialEstimates EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& trial,
+                             const EstimateOptions& options) {
+  return EstimateResolved(m, trial, Resolve(m, options, m.dir));
+}
+
+DatasetEstimates EstimateDataset(const dataset::Manifest& m, const EstimateOptions& options) {
+  const EstimateOptions o = Resolve(m, options, m.dir);
+  DatasetEstimates d = Header(m, o);
+  d.trials.resize(m.trials.size());
+  ForEachTrial(m, o, [&](std::size_t k) { d.trials[k] = EstimateResolved(m, m.trials[k], o); });
+  return d;
+}
+
+void WriteEstimates(const DatasetEstimates& estimates, const fs::path& out_dir, bool overwrite) {
+  dataset::StagedDir staged(out_dir, overwrite);
+  std::vector<std::string> ids;
+  for (const TrialEstimates& t : estimates.trials) {
+    WriteTrialEstimates(t, staged.path() / t.trial);
+    ids.push_back(t.trial);
+  }
+  dataset::WriteJsonFile(staged.path() / "manifest.json", EstimatesManifest(estimates, ids));
+  staged.Commit();
+}
+
 void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir,
                  const EstimateOptions& options) {
-  // 6D orientations: the RFU methods must not read the field either.
-  EstimateOptions o = options;
-  o.rfu.use_magnetometer = !rfu::IsMagnetometerFree(o.filter.name);
-  for (const auto& m : o.methods) {
-    const auto names = rfu::RfuMethodNames();
-    if (std::find(names.begin(), names.end(), m) == names.end()) {
-      std::string known;
-      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-      throw std::invalid_argument(
-          fmt::format("--methods: unknown method '{}' (known: {})", m, known));
-    }
-  }
+  CheckMethods(options.methods);
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
-  const std::vector<Pair> pairs = PairsOf(m);
-  if (o.alignment == Alignment::kAuto) {
-    // Rigs: their true mountings (a rig has no calibration protocol); everything else: as before
-    // (the walking protocol's functional calibration where it has one).
-    o.alignment = IsRig(m) ? Alignment::kTruth : Alignment::kFunctional;
-  }
-  if (o.alignment == Alignment::kStaticPose) {
-    if (!m.static_pose) {
-      throw std::invalid_argument(
-          fmt::format("--alignment static_pose: {} has no usable static_pose block (phase, "
-                      "q_WB per IMU, base_imu, heading_axis_B, heading_axis_S; a rig with a "
-                      "static_pre phase writes one)",
-                      (dataset_dir / "manifest.json").string()));
-    }
-    for (const auto& imu : m.ImuNames()) {
-      if (!m.static_pose->q_WB.count(imu)) {
-        throw std::invalid_argument(
-            fmt::format("--alignment static_pose: {}: field 'static_pose.q_WB': no pose of IMU "
-                        "'{}'",
-                        (dataset_dir / "manifest.json").string(), imu));
-      }
-    }
-  }
-  if (o.alignment == Alignment::kFunctional && IsRig(m)) {
-    throw std::invalid_argument(
-        fmt::format("--alignment functional: {} is a rig dataset without the walking "
-                    "protocol's calibration phases (use --alignment truth)",
-                    dataset_dir.string()));
-  }
+  const EstimateOptions o = Resolve(m, options, dataset_dir);
+  const DatasetEstimates header = Header(m, o);
   dataset::StagedDir staged(out_dir, o.overwrite);
-  std::vector<json> trials(m.trials.size());
-  std::atomic<int> done{0};
-  std::mutex progress_mutex;
-  rfu::ParallelFor(static_cast<int>(m.trials.size()), o.jobs, [&](int k) {
-    const auto& info = m.trials[static_cast<std::size_t>(k)];
-    trials[static_cast<std::size_t>(k)] = EstimateTrial(m, info, staged.path() / info.id, o, pairs);
-    const int d = ++done;
-    if (o.progress) {
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      o.progress(d, static_cast<int>(m.trials.size()));
-    }
+  std::vector<std::string> ids;
+  for (const auto& info : m.trials) ids.push_back(info.id);
+  ForEachTrial(m, o, [&](std::size_t k) {
+    const auto& info = m.trials[k];
+    WriteTrialEstimates(EstimateResolved(m, info, o), staged.path() / info.id);
   });
-  json pj = json::array();
-  for (const auto& p : pairs) {
-    json e = {{"joint", p.name}, {"proximal", p.proximal}, {"distal", p.distal}};
-    if (p.sequence) {
-      e["axis_names"] = p.axis_names;
-      json skipped = json::object();
-      for (const auto& method : o.methods) {
-        if (!p.hinge && NeedsHinge(method)) skipped[method] = "not_hinge";
-      }
-      e["skipped"] = skipped;
-    }
-    pj.push_back(e);
-  }
-  const json manifest = {{"format", "rfulab-estimates"},
-                         {"format_version", 1},
-                         {"complete", true},
-                         {"software", {{"name", "rfulab"}, {"version", rfulab::kVersion}}},
-                         {"dataset", fs::absolute(dataset_dir).lexically_normal().string()},
-                         {"filter", o.filter.name},
-                         {"alignment", ToString(o.alignment)},
-                         {"methods", o.methods},
-                         {"pairs", pj},
-                         {"trials", trials}};
-  dataset::WriteJsonFile(staged.path() / "manifest.json", manifest);
+  dataset::WriteJsonFile(staged.path() / "manifest.json", EstimatesManifest(header, ids));
   staged.Commit();
 }
 

@@ -4,10 +4,12 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -136,10 +138,138 @@ namespace {
 
 double WrapDeg(double d) { return std::remainder(d, 360.0); }
 
+// One method's series on a pair, as scored.
+struct MethodSeries {
+  std::array<std::vector<double>, 3> angles_deg;  // per axis (the pair's axes), per sample
+  std::vector<Quat> q_E1E2;                       // per sample; empty where the estimates have none
+};
+
+// Where one trial's estimates come from: an estimates directory's files (any program's) or
+// EstimateDataset's values in memory. Every series is checked against the dataset's sample times
+// `t` (angles.csv, `t_file`).
+class TrialSource {
+ public:
+  virtual ~TrialSource() = default;
+  virtual bool HasOrientation(const std::string& imu) const = 0;
+  virtual std::vector<Quat> Orientation(const std::string& imu, const std::vector<double>& t,
+                                        const std::string& t_file) const = 0;
+  virtual MethodSeries Method(const PairInfo& pair, const std::string& method,
+                              const std::vector<double>& t, const std::string& t_file) const = 0;
+};
+
+class FileSource : public TrialSource {
+ public:
+  explicit FileSource(fs::path dir) : dir_(std::move(dir)) {}
+  bool HasOrientation(const std::string& imu) const override {
+    return fs::exists(dir_ / ("orientation_" + imu + ".csv"));
+  }
+  std::vector<Quat> Orientation(const std::string& imu, const std::vector<double>& t,
+                                const std::string& t_file) const override {
+    dataset::TableRules rules;
+    rules.required = {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"};
+    const dataset::Table e = dataset::ReadTable(dir_ / ("orientation_" + imu + ".csv"), rules);
+    return QuatSeries(Checked(e, t, t_file), "q_ES");
+  }
+  MethodSeries Method(const PairInfo& p, const std::string& method, const std::vector<double>& t,
+                      const std::string& t_file) const override {
+    dataset::TableRules rules;
+    rules.required = {"t_s"};
+    for (const auto& a : p.axes) rules.required.push_back(fmt::format("{}_{}_deg", p.joint, a));
+    const dataset::Table e = dataset::ReadTable(dir_ / (p.joint + "_" + method + ".csv"), rules);
+    Checked(e, t, t_file);
+    // The correction columns are optional: all four or none.
+    const int quat_cols =
+        e.Has("q_E1E2_qw") + e.Has("q_E1E2_qx") + e.Has("q_E1E2_qy") + e.Has("q_E1E2_qz");
+    if (quat_cols != 0 && quat_cols != 4) {
+      throw dataset::FormatError(
+          fmt::format("{}: columns q_E1E2_qw..qz: {} of the 4 present (all or none)",
+                      e.path.string(), quat_cols));
+    }
+    MethodSeries out;
+    for (std::size_t k = 0; k < 3 && k < p.axes.size(); ++k)
+      out.angles_deg[k] = e.Col(fmt::format("{}_{}_deg", p.joint, p.axes[k]));
+    if (quat_cols == 4) out.q_E1E2 = QuatSeries(e, "q_E1E2");
+    return out;
+  }
+
+ private:
+  fs::path dir_;
+};
+
+// A quaternion as score reads it back from the files WriteEstimates writes: canonical, then
+// normalised (rfu::QuatFromWxyz), so that scores in memory and of the files are the same numbers.
+Quat AsWritten(const Quat& q) { return rfu::QuatFromWxyz(rfu::QuatToWxyz(rfu::Canonical(q))); }
+
+class MemorySource : public TrialSource {
+ public:
+  explicit MemorySource(const TrialEstimates& t) : t_(t) {}
+  bool HasOrientation(const std::string& imu) const override {
+    return t_.Orientation(imu) != nullptr;
+  }
+  std::vector<Quat> Orientation(const std::string& imu, const std::vector<double>& t,
+                                const std::string& t_file) const override {
+    const OrientationEstimate& o = *t_.Orientation(imu);
+    Check(o.t_s, t, t_file, "orientation of IMU '" + imu + "'");
+    std::vector<Quat> q(o.q_ES.size());
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = AsWritten(o.q_ES[i]);
+    return q;
+  }
+  MethodSeries Method(const PairInfo& p, const std::string& method, const std::vector<double>& t,
+                      const std::string& t_file) const override {
+    const auto pe = std::find_if(t_.pairs.begin(), t_.pairs.end(),
+                                 [&](const PairEstimates& x) { return x.joint == p.joint; });
+    if (pe == t_.pairs.end()) Bad(fmt::format("no estimates of pair '{}'", p.joint));
+    const auto me = std::find_if(pe->methods.begin(), pe->methods.end(),
+                                 [&](const MethodEstimate& x) { return x.method == method; });
+    if (me == pe->methods.end() || !me->run())
+      Bad(fmt::format("pair '{}': method '{}' was not run", p.joint, method));
+    if (!pe->angles || me->angles_deg.size() != pe->t_s.size() ||
+        !std::equal(p.axes.begin(), p.axes.end(), pe->axis_names.begin(), pe->axis_names.end())) {
+      Bad(
+          fmt::format("pair '{}': method '{}': no joint angles about the dataset's axes (both "
+                      "IMUs aligned)",
+                      p.joint, method));
+    }
+    const std::string what = fmt::format("pair '{}' method '{}'", p.joint, method);
+    Check(pe->t_s, t, t_file, what);
+    MethodSeries out;
+    for (std::size_t k = 0; k < 3; ++k) {
+      out.angles_deg[k].resize(me->angles_deg.size());
+      for (std::size_t i = 0; i < me->angles_deg.size(); ++i)
+        out.angles_deg[k][i] = me->angles_deg[i][k];
+    }
+    if (!me->q_E1E2.empty() && me->q_E1E2.size() != t.size())
+      Bad(fmt::format("{}: {} corrections for {} samples", what, me->q_E1E2.size(), t.size()));
+    out.q_E1E2.resize(me->q_E1E2.size());
+    for (std::size_t i = 0; i < out.q_E1E2.size(); ++i) out.q_E1E2[i] = AsWritten(me->q_E1E2[i]);
+    return out;
+  }
+
+ private:
+  [[noreturn]] void Bad(const std::string& what) const {
+    throw dataset::FormatError(fmt::format("estimates of trial '{}': {}", t_.trial, what));
+  }
+  // The same check as Checked() for the files.
+  void Check(const std::vector<double>& ts, const std::vector<double>& t_ref,
+             const std::string& t_file, const std::string& what) const {
+    if (ts.size() != t_ref.size()) {
+      Bad(fmt::format("{}: {} samples, but {} has {} (estimates of another dataset?)", what,
+                      ts.size(), t_file, t_ref.size()));
+    }
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      if (std::abs(ts[i] - t_ref[i]) > 1e-9) {
+        Bad(fmt::format("{}: sample {}: t_s {} differs from {}'s {}", what, i,
+                        dataset::FormatNumber(ts[i]), t_file, dataset::FormatNumber(t_ref[i])));
+      }
+    }
+  }
+  const TrialEstimates& t_;
+};
+
 TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info,
                       const std::string& subject, const std::vector<PairInfo>& pairs,
                       const std::vector<std::string>& methods, const ScoredSpan& span,
-                      const fs::path& dir) {
+                      const TrialSource& src) {
   const dataset::TrialData td = dataset::ReadTrial(m, info);
   const std::string angles_file = (info.dir / "angles.csv").string();
   const auto& t = td.angles.Col("t_s");
@@ -164,15 +294,10 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
   std::map<std::string, std::vector<Quat>> q_ES, q_WS;
   // The estimates' orientations, where they have them (another program's estimates may carry joint
   // angles alone).
-  auto has_orientation = [&](const std::string& imu) {
-    return fs::exists(dir / ("orientation_" + imu + ".csv"));
-  };
+  auto has_orientation = [&](const std::string& imu) { return src.HasOrientation(imu); };
   auto orientation = [&](const std::string& imu) -> const std::vector<Quat>& {
     if (!q_ES.count(imu)) {
-      dataset::TableRules rules;
-      rules.required = {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"};
-      const dataset::Table e = dataset::ReadTable(dir / ("orientation_" + imu + ".csv"), rules);
-      q_ES[imu] = QuatSeries(Checked(e, t, angles_file), "q_ES");
+      q_ES[imu] = src.Orientation(imu, t, angles_file);
       if (!td.truth.count(imu)) {
         throw dataset::FormatError(fmt::format("{}: missing (scoring needs the simulated truth)",
                                                (info.dir / ("truth_" + imu + ".csv")).string()));
@@ -214,35 +339,22 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
         means.push_back(std::nullopt);
         continue;
       }
-      dataset::TableRules rules;
-      rules.required = {"t_s"};
-      for (const auto& a : p.axes) rules.required.push_back(fmt::format("{}_{}_deg", p.joint, a));
-      const dataset::Table e = dataset::ReadTable(dir / (p.joint + "_" + method + ".csv"), rules);
-      Checked(e, t, angles_file);
-      // The correction columns are optional: all four or none.
-      const int quat_cols =
-          e.Has("q_E1E2_qw") + e.Has("q_E1E2_qx") + e.Has("q_E1E2_qy") + e.Has("q_E1E2_qz");
-      if (quat_cols != 0 && quat_cols != 4) {
-        throw dataset::FormatError(
-            fmt::format("{}: columns q_E1E2_qw..qz: {} of the 4 present (all or none)",
-                        e.path.string(), quat_cols));
-      }
-      for (const auto& a : p.axes) {
-        const std::string col = fmt::format("{}_{}_deg", p.joint, a);
-        const auto& est = e.Col(col);
-        const auto& truth = td.angles.Col(col);
+      const MethodSeries e = src.Method(p, method, t, angles_file);
+      for (std::size_t k = 0; k < p.axes.size(); ++k) {
+        const auto& est = e.angles_deg[k];
+        const auto& truth = td.angles.Col(fmt::format("{}_{}_deg", p.joint, p.axes[k]));
         double ss = 0.0;
         for (const std::size_t i : walk) ss += std::pow(WrapDeg(est[i] - truth[i]), 2);
-        out.rmse.push_back({subject, info.id, p.joint, a, method,
+        out.rmse.push_back({subject, info.id, p.joint, p.axes[k], method,
                             std::sqrt(ss / static_cast<double>(walk.size()))});
       }
-      if (quat_cols == 0) {
+      if (e.q_E1E2.empty()) {
         out.left_out.insert(fmt::format(
             "{} {}: no q_E1E2 columns: no correction error and no dispersion", p.joint, method));
         means.push_back(std::nullopt);
         continue;
       }
-      const std::vector<Quat> q = QuatSeries(e, "q_E1E2");
+      const std::vector<Quat>& q = e.q_E1E2;
       std::vector<Quat> walking_q;
       walking_q.reserve(walk.size());
       for (const std::size_t i : walk) walking_q.push_back(q[i]);
@@ -328,18 +440,17 @@ json ReadEstimatesManifest(const fs::path& dir) {
   return j;
 }
 
-ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimates_dir,
-                           const ScoreOptions& o) {
-  const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
-  const std::string dfile = (m.dir / "manifest.json").string();
+namespace {
+
+// What is scored of a dataset (its pairs and span), from its manifest: a rig's score_phases (its
+// whole trial if it lists none), else the walking phase.
+ScoredSpan SpanOf(const dataset::Manifest& m) {
   if (m.pairs.empty()) {
     throw dataset::FormatError(
         fmt::format("{}: field 'pairs': missing: score needs a walking or rig dataset with "
                     "joint angles (model '{}'; for the gimbal use 'rfulab study')",
-                    dfile, m.model.name));
+                    m.file().string(), m.model.name));
   }
-  // What is scored: a rig's score_phases (its whole trial if it lists none), else the walking
-  // phase.
   ScoredSpan span;
   if (m.model.kind == dataset::ModelKind::kRig) {
     span.phases = m.score_phases;
@@ -347,23 +458,17 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   } else {
     span.phases = {dataset::kPhaseWalking};
   }
-  const json em = ReadEstimatesManifest(estimates_dir);
-  const std::string efile = (estimates_dir / "manifest.json").string();
-  ScoreResult r;
+  return span;
+}
+
+// Scores every trial of `m` from `source` (per trial) and aggregates; `r` holds the methods and
+// heading_scored, `skipped` the methods not run per joint.
+ScoreResult ScoreAll(
+    const dataset::Manifest& m, const ScoredSpan& span, ScoreResult r,
+    const std::map<std::string, std::set<std::string>>& skipped,
+    const std::function<std::unique_ptr<TrialSource>(const dataset::TrialInfo&)>& source,
+    const ScoreOptions& o) {
   r.scored = span.Text();
-  r.heading_scored = !(em.contains("filter") && em.at("filter").is_string() &&
-                       rfu::IsMagnetometerFree(em.at("filter").get<std::string>()));
-  for (const auto& mth : em.at("methods")) r.methods.push_back(mth.get<std::string>());
-  std::map<std::string, std::set<std::string>> skipped;  // by joint, from the estimates
-  if (em.contains("pairs") && em.at("pairs").is_array()) {
-    for (const auto& p : em.at("pairs")) {
-      if (!p.is_object() || !p.contains("joint") || !p.at("joint").is_string() ||
-          !p.contains("skipped"))
-        continue;
-      for (const auto& [method, status] : p.at("skipped").items())
-        skipped[p.at("joint").get<std::string>()].insert(method);
-    }
-  }
   std::vector<PairInfo> pairs;
   for (const dataset::JointPair& p : m.pairs) {
     PairInfo info{p.joint, p.proximal, p.distal, {p.axis_names.begin(), p.axis_names.end()}, {}};
@@ -373,46 +478,14 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
     r.joints.push_back(info.joint);
     r.joint_axes.push_back(info.axes);
   }
-  std::map<std::string, std::string> subject_of;
-  for (const auto& info : m.trials) subject_of[info.id] = info.subject.value_or("s");
-  std::vector<std::string> est_trials;
-  std::map<std::string, fs::path>
-      trial_dir;  // the trial's folder: "dir" (relative) where given, else the id
-  for (std::size_t i = 0; i < em.at("trials").size(); ++i) {
-    const json& tj = em.at("trials")[i];
-    const std::string id = tj.at("id").get<std::string>();
-    est_trials.push_back(id);
-    fs::path d = id;
-    if (tj.contains("dir")) {
-      const json& dj = tj.at("dir");
-      const fs::path rel = dj.is_string() ? fs::path(dj.get<std::string>()) : fs::path();
-      const bool escapes =
-          std::any_of(rel.begin(), rel.end(), [](const fs::path& c) { return c == ".."; });
-      if (!dj.is_string() || rel.empty() || rel.is_absolute() || escapes) {
-        throw dataset::FormatError(
-            fmt::format("{}: field 'trials[{}].dir': value {}: expected a relative folder inside "
-                        "the estimates directory",
-                        efile, i, dataset::JsonValueText(dj)));
-      }
-      d = rel;
-    }
-    trial_dir[id] = estimates_dir / d;
-  }
-  for (const auto& info : m.trials) {
-    if (std::find(est_trials.begin(), est_trials.end(), info.id) == est_trials.end()) {
-      throw dataset::FormatError(
-          fmt::format("{}: field 'trials': trial '{}' of {} is missing (estimates of another "
-                      "dataset?)",
-                      efile, info.id, dfile));
-    }
-  }
   std::vector<TrialScore> scores(m.trials.size());
   std::atomic<int> done{0};
   std::mutex progress_mutex;
   rfu::ParallelFor(static_cast<int>(m.trials.size()), o.jobs, [&](int k) {
     const auto& info = m.trials[static_cast<std::size_t>(k)];
+    const std::unique_ptr<TrialSource> src = source(info);
     scores[static_cast<std::size_t>(k)] =
-        ScoreTrial(m, info, subject_of[info.id], pairs, r.methods, span, trial_dir.at(info.id));
+        ScoreTrial(m, info, info.subject.value_or("s"), pairs, r.methods, span, *src);
     const int d = ++done;
     if (o.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -487,6 +560,94 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
     r.dispersion.push_back({"all", disp_methods[mi], DispersionOf(pooled)});
   }
   return r;
+}
+
+}  // namespace
+
+ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimates_dir,
+                           const ScoreOptions& o) {
+  const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
+  const std::string dfile = m.file().string();
+  const ScoredSpan span = SpanOf(m);
+  const json em = ReadEstimatesManifest(estimates_dir);
+  const std::string efile = (estimates_dir / "manifest.json").string();
+  ScoreResult r;
+  r.heading_scored = !(em.contains("filter") && em.at("filter").is_string() &&
+                       rfu::IsMagnetometerFree(em.at("filter").get<std::string>()));
+  for (const auto& mth : em.at("methods")) r.methods.push_back(mth.get<std::string>());
+  std::map<std::string, std::set<std::string>> skipped;  // by joint, from the estimates
+  if (em.contains("pairs") && em.at("pairs").is_array()) {
+    for (const auto& p : em.at("pairs")) {
+      if (!p.is_object() || !p.contains("joint") || !p.at("joint").is_string() ||
+          !p.contains("skipped"))
+        continue;
+      for (const auto& [method, status] : p.at("skipped").items())
+        skipped[p.at("joint").get<std::string>()].insert(method);
+    }
+  }
+  std::vector<std::string> est_trials;
+  std::map<std::string, fs::path>
+      trial_dir;  // the trial's folder: "dir" (relative) where given, else the id
+  for (std::size_t i = 0; i < em.at("trials").size(); ++i) {
+    const json& tj = em.at("trials")[i];
+    const std::string id = tj.at("id").get<std::string>();
+    est_trials.push_back(id);
+    fs::path d = id;
+    if (tj.contains("dir")) {
+      const json& dj = tj.at("dir");
+      const fs::path rel = dj.is_string() ? fs::path(dj.get<std::string>()) : fs::path();
+      const bool escapes =
+          std::any_of(rel.begin(), rel.end(), [](const fs::path& c) { return c == ".."; });
+      if (!dj.is_string() || rel.empty() || rel.is_absolute() || escapes) {
+        throw dataset::FormatError(
+            fmt::format("{}: field 'trials[{}].dir': value {}: expected a relative folder inside "
+                        "the estimates directory",
+                        efile, i, dataset::JsonValueText(dj)));
+      }
+      d = rel;
+    }
+    trial_dir[id] = estimates_dir / d;
+  }
+  for (const auto& info : m.trials) {
+    if (std::find(est_trials.begin(), est_trials.end(), info.id) == est_trials.end()) {
+      throw dataset::FormatError(
+          fmt::format("{}: field 'trials': trial '{}' of {} is missing (estimates of another "
+                      "dataset?)",
+                      efile, info.id, dfile));
+    }
+  }
+  return ScoreAll(
+      m, span, std::move(r), skipped,
+      [&](const dataset::TrialInfo& info) {
+        return std::make_unique<FileSource>(trial_dir.at(info.id));
+      },
+      o);
+}
+
+ScoreResult ScoreEstimates(const dataset::Manifest& m, const DatasetEstimates& estimates,
+                           const ScoreOptions& o) {
+  const ScoredSpan span = SpanOf(m);
+  ScoreResult r;
+  r.heading_scored = !rfu::IsMagnetometerFree(estimates.filter);
+  r.methods = estimates.methods;
+  std::map<std::string, std::set<std::string>> skipped;
+  for (const EstimatesPair& p : estimates.pairs)
+    skipped[p.joint].insert(p.skipped.begin(), p.skipped.end());
+  std::map<std::string, const TrialEstimates*> by_id;
+  for (const TrialEstimates& t : estimates.trials) by_id[t.trial] = &t;
+  for (const auto& info : m.trials) {
+    if (!by_id.count(info.id)) {
+      throw dataset::FormatError(fmt::format(
+          "estimates in memory: trial '{}' of {} is missing (estimates of another dataset?)",
+          info.id, m.file().string()));
+    }
+  }
+  return ScoreAll(
+      m, span, std::move(r), skipped,
+      [&](const dataset::TrialInfo& info) {
+        return std::make_unique<MemorySource>(*by_id.at(info.id));
+      },
+      o);
 }
 
 void WriteScore(const ScoreResult& r, const fs::path& out) {

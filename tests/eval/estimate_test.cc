@@ -1,6 +1,7 @@
 // The estimation pipeline over simulated datasets: all eight methods on a walking and a gimbal
 // dataset; with the truth pseudo-filter and no correction the joint angles are the simulated ones
-// up to the alignment error.
+// up to the alignment error. Estimates in memory score as their files do, and the file sink writes
+// the bytes RunEstimate writes.
 
 #include "eval/estimate.h"
 
@@ -11,6 +12,8 @@
 #include <fstream>
 
 #include "dataset/dataset.h"
+#include "eval/score.h"
+#include "rfulab/version.h"
 #include "simgen/generate.h"
 #include "simgen/scenario.h"
 #include "test_util.h"
@@ -112,6 +115,103 @@ TEST(Estimate, GimbalDatasetGivesCorrectionsForTheJ2PairWithStatuses) {
   EXPECT_EQ(summary.at("pairs").at("j2").at("methods").at("static").at("status"), "no_calibration");
   const auto yi = dataset::ReadTable(t / "j2_yi2021.csv");
   EXPECT_TRUE(yi.Has("fusion_weight"));
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Estimates in memory (EstimateDataset), the file sink (WriteEstimates) and score of either.
+
+void ExpectSameScore(const eval::ScoreResult& a, const eval::ScoreResult& b) {
+  EXPECT_EQ(a.methods, b.methods);
+  EXPECT_EQ(a.joints, b.joints);
+  EXPECT_EQ(a.scored, b.scored);
+  EXPECT_EQ(a.left_out, b.left_out);
+  ASSERT_FALSE(a.rmse.empty());
+  ASSERT_FALSE(a.correction_error.empty());
+  ASSERT_EQ(a.rmse.size(), b.rmse.size());
+  for (std::size_t i = 0; i < a.rmse.size(); ++i) {
+    EXPECT_EQ(a.rmse[i].joint + a.rmse[i].axis + a.rmse[i].method,
+              b.rmse[i].joint + b.rmse[i].axis + b.rmse[i].method);
+    EXPECT_EQ(a.rmse[i].rmse_deg, b.rmse[i].rmse_deg) << a.rmse[i].joint << " " << a.rmse[i].axis;
+  }
+  ASSERT_EQ(a.correction_error.size(), b.correction_error.size());
+  for (std::size_t i = 0; i < a.correction_error.size(); ++i) {
+    EXPECT_EQ(a.correction_error[i].mean_deg, b.correction_error[i].mean_deg);
+    EXPECT_EQ(a.correction_error[i].rmse_deg, b.correction_error[i].rmse_deg);
+  }
+  ASSERT_EQ(a.orientation.size(), b.orientation.size());
+  for (std::size_t i = 0; i < a.orientation.size(); ++i) {
+    EXPECT_EQ(a.orientation[i].error.total_rmse_deg, b.orientation[i].error.total_rmse_deg);
+    EXPECT_EQ(a.orientation[i].error.inclination_rmse_deg,
+              b.orientation[i].error.inclination_rmse_deg);
+  }
+  ASSERT_EQ(a.dispersion.size(), b.dispersion.size());
+  for (std::size_t i = 0; i < a.dispersion.size(); ++i) {
+    EXPECT_EQ(a.dispersion[i].dispersion.deg, b.dispersion[i].dispersion.deg);
+    EXPECT_EQ(a.dispersion[i].dispersion.status, b.dispersion[i].dispersion.status);
+  }
+}
+
+TEST(EstimateInMemory, ScoresAsTheFilesRunEstimateWritesAndTheSinkWritesTheSameBytes) {
+  rfutest::TempDir dir;
+  std::ofstream(dir / "w.yaml") << "kind: walking\nseed: 5\nsubjects: 2\ntrials: 1\nduration_s: 6\n"
+                                   "walking: {static_s: 2, functional_s: 4, hip_abduction_s: 3}\n";
+  simgen::GenerateDataset(simgen::LoadScenario(dir / "w.yaml"), dir / "d");
+  eval::EstimateOptions o;  // complementary filter, functional calibration
+  o.methods = {"none", "static", "heading", "yi2021"};
+  const dataset::Manifest m = dataset::ReadManifest(dir / "d");
+  const eval::DatasetEstimates est = eval::EstimateDataset(m, o);
+  ASSERT_EQ(est.trials.size(), 2u);
+  ASSERT_EQ(est.trials[0].pairs.size(), 3u);
+  EXPECT_EQ(est.alignment, "functional");
+  EXPECT_TRUE(est.trials[0].pairs[1].angles);
+  EXPECT_EQ(est.trials[0].pairs[1].methods[3].fusion_weight.size(),
+            est.trials[0].pairs[1].t_s.size());
+  eval::RunEstimate(dir / "d", dir / "e", o);
+  eval::WriteEstimates(est, dir / "e2", false);
+  EXPECT_TRUE(rfutest::SameTree(dir / "e", dir / "e2"));
+  ExpectSameScore(eval::ScoreEstimates(m, est), eval::ScoreEstimates(dir / "d", dir / "e"));
+}
+
+TEST(EstimateInMemory, ExactAnglesScoreZeroAndAPlantedOffsetScoresItsSize) {
+  // An ideal rig (the shipped arm), the truth pseudo-filter, the true mountings and no correction:
+  // the estimated angles are the simulated ones, so the RMSE is zero; an offset planted on one axis
+  // in memory is scored as exactly that offset.
+  rfutest::TempDir dir;
+  simgen::Scenario sc = simgen::LoadScenario(fs::path(rfulab::kModelsDir).parent_path() / "simgen" /
+                                             "scenarios" / "arm_rig.yaml");
+  sc.trials = 1;
+  sc.duration_s = 4.0;
+  sc.rig.phases = {{"static_pre", 0, 1}, {"activities", 1, 4}};
+  sc.imu.preset = "ideal";
+  sc.imu.errors = simgen::ImuErrorParams::Preset("ideal");
+  simgen::GenerateDataset(sc, dir / "d");
+  const dataset::Manifest m = dataset::ReadManifest(dir / "d");
+  eval::EstimateOptions o;
+  o.filter.name = "truth";
+  o.alignment = eval::Alignment::kTruth;
+  o.methods = {"none"};
+  eval::DatasetEstimates est = eval::EstimateDataset(m, o);
+  constexpr double kExactTol = 1e-6;  // deg: double rounding through the quaternion products
+  for (const auto& row : eval::ScoreEstimates(m, est).rmse) {
+    EXPECT_LT(row.rmse_deg, kExactTol) << row.joint << " " << row.axis;
+  }
+  constexpr double kOffsetDeg = 2.5;
+  for (auto& a : est.trials[0].pairs[1].methods[0].angles_deg) a[0] += kOffsetDeg;
+  const eval::ScoreResult r = eval::ScoreEstimates(m, est);
+  ASSERT_EQ(r.rmse.size(), 9u);  // 3 pairs x 3 axes, method none
+  for (const auto& row : r.rmse) {
+    const bool planted = row.joint == m.pairs[1].joint && row.axis == m.pairs[1].axis_names[0];
+    EXPECT_NEAR(row.rmse_deg, planted ? kOffsetDeg : 0.0, kExactTol)
+        << row.joint << " " << row.axis;
+  }
+  // Estimates of another dataset (a trial missing) are refused, naming the trial.
+  est.trials.clear();
+  try {
+    eval::ScoreEstimates(m, est);
+    ADD_FAILURE() << "no error";
+  } catch (const dataset::FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("trial 'trial01'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

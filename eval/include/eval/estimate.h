@@ -1,28 +1,37 @@
 #pragma once
-// The estimation pipeline (`rfulab estimate`): over a whole dataset (simulated or recorded), per
-// trial: orientation filter on every IMU; per joint pair the joint axis (Seel 2014), every RFU
-// method's correction q_E1E2(t) and, for walking, the joint angles through functional-calibration
-// alignments (Palermo 2014).
+// The estimation pipeline (`rfulab estimate`; CMake target `estimate`): over a whole dataset
+// (simulated or recorded), per trial: orientation filter on every IMU; per joint pair the joint
+// axis (Seel 2014), every RFU method's correction q_E1E2(t) and, for walking, the joint angles
+// through functional-calibration alignments (Palermo 2014).
+//
+// The estimates are typed values in memory (eval/estimates.h): EstimateTrial gives one trial's,
+// EstimateDataset every trial's, and score takes them as they are (eval/score.h). Files are one
+// sink of them: WriteEstimates, and RunEstimate (estimate and write, one trial in memory per job).
 //
 // Output (docs/cli.md, "estimate"):
 //   <out>/manifest.json                     format "rfulab-estimates", version 1, dataset, filter,
-//   methods, trials <out>/<trial>/orientation_<imu>.csv     t_s, q_ES_qw, q_ES_qx, q_ES_qy, q_ES_qz
+//                                           alignment, methods, pairs, trials
+//   <out>/<trial>/orientation_<imu>.csv     t_s, q_ES_qw, q_ES_qx, q_ES_qy, q_ES_qz
 //   <out>/<trial>/<pair>_<method>.csv       t_s, q_E1E2_qw..qz [, <joint>_<axis>_deg x 3: flexion,
-//   adduction,
-//                                           rotation, or a rig pair's axis_names]; none for a hinge
-//                                           method on a rig joint that is not a hinge (summary
-//                                           status "not_hinge")
+//                                           adduction, rotation, or a rig pair's axis_names]
+//                                           [, fusion_weight]; none for a hinge method on a rig
+//                                           joint that is not a hinge (summary status "not_hinge")
 //   <out>/<trial>/summary.json              joint axes, alignments (and their errors against the
-//   truth when the
-//                                           dataset has it), each method's status
+//                                           truth when the dataset has it), each method's status
 
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "eval/estimates.h"
 #include "eval/orientation.h"
 #include "rfu/rfu_methods.h"
+
+namespace dataset {
+struct Manifest;
+struct TrialInfo;
+}  // namespace dataset
 
 namespace eval {
 
@@ -46,11 +55,36 @@ struct EstimateOptions {
   Alignment alignment = Alignment::kAuto;
   std::vector<std::string> methods = rfu::RfuMethodNames();
   rfu::RfuParams rfu;
-  bool overwrite = false;
-  int jobs = 0;  // trials in parallel; the output is byte-identical for any value
+  bool overwrite = false;  // RunEstimate, WriteEstimates: replace an existing output
+  int jobs = 0;            // trials in parallel; the output is byte-identical for any value
   std::function<void(int, int)> progress;  // (trials done, total) after each trial; may be empty
 };
 
+// Every function below first checks `options` against the dataset (std::invalid_argument naming
+// the option: an unknown method, an alignment the dataset cannot give; dataset::FormatError naming
+// the manifest field: no pairs) and resolves them: kAuto is truth for a rig, else functional; after
+// a 6D filter the RFU methods do not read the field either (rfu.use_magnetometer false).
+
+// One trial's estimates (reads the trial's files). Throws dataset::FormatError for a trial whose
+// files do not allow them (two IMUs of a pair at different times, no true mounting for
+// Alignment::kTruth, no samples in the static_pose phase).
+TrialEstimates EstimateTrial(const dataset::Manifest& manifest, const dataset::TrialInfo& trial,
+                             const EstimateOptions& options);
+
+// Every trial's estimates, in memory (options.jobs trials in parallel, options.progress after
+// each). A dataset's estimates take about 60 bytes per sample, pair and method: for large datasets
+// RunEstimate, which holds one trial per job.
+DatasetEstimates EstimateDataset(const dataset::Manifest& manifest, const EstimateOptions& options);
+
+// The sink: writes `estimates` in the layout above into `out_dir`, staged (dataset::StagedDir;
+// refused if it exists, unless `overwrite`).
+void WriteEstimates(const DatasetEstimates& estimates, const std::filesystem::path& out_dir,
+                    bool overwrite);
+// One trial's files (orientations, pair/method CSVs, summary.json) into `dir` (created).
+void WriteTrialEstimates(const TrialEstimates& trial, const std::filesystem::path& dir);
+
+// `rfulab estimate`: ReadManifest, then per trial EstimateTrial and WriteTrialEstimates into a
+// staged `out_dir`; the same files as EstimateDataset + WriteEstimates.
 void RunEstimate(const std::filesystem::path& dataset_dir, const std::filesystem::path& out_dir,
                  const EstimateOptions& options);
 

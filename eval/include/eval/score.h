@@ -29,9 +29,14 @@
 #include <vector>
 
 #include "dataset/csv.h"
+#include "eval/estimates.h"
 #include "eval/filter_eval.h"
 #include "eval/stats.h"
 #include "rfu/quat.h"
+
+namespace dataset {
+struct Manifest;
+}  // namespace dataset
 
 namespace eval {
 
@@ -140,6 +145,14 @@ nlohmann::json ReadEstimatesManifest(const std::filesystem::path& dir);
 // dataset without walking joint angles, estimates of another dataset, or missing/ill-formed files.
 ScoreResult ScoreEstimates(const std::filesystem::path& dataset_dir,
                            const std::filesystem::path& estimates_dir,
+                           const ScoreOptions& options = {});
+
+// Scores estimates in memory (eval/estimate.h, EstimateDataset) against their dataset, without
+// files: the same result as scoring the files WriteEstimates writes of them (quaternions taken as
+// those files give them back: canonical hemisphere, normalised). Throws dataset::FormatError where
+// a trial of the dataset is missing, a series has other sample times, or a scored method has no
+// joint angles.
+ScoreResult ScoreEstimates(const dataset::Manifest& dataset, const DatasetEstimates& estimates,
                            const ScoreOptions& options = {});
 
 // Writes the files listed above into `out_dir` (which must exist).

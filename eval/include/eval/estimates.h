@@ -1,0 +1,109 @@
+#pragma once
+// Estimates of one dataset in memory: what `rfulab estimate` computes (eval/estimate.h,
+// EstimateDataset) and `score` scores (eval/score.h). The files of docs/cli.md "estimate" are one
+// way of storing them (eval/estimate.h, WriteEstimates); every figure here is what those files
+// hold, before the text round trip.
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rfu/quat.h"
+#include "rfu/rfu_methods.h"
+
+namespace eval {
+
+// What became of an RFU method on a pair (summary.json `methods.<method>.status`).
+enum class MethodStatus {
+  kOk,
+  kNoCalibration,   // rfu::RfuStatus::kNoCalibration
+  kOneCalibration,  // rfu::RfuStatus::kOneCalibration
+  kDegenerate,      // rfu::RfuStatus::kDegenerate
+  kNoMagnetometer,  // rfu::RfuStatus::kNoMagnetometer
+  kNotHinge,        // not run: the method rests on a hinge constraint and the joint is not a hinge
+};
+// "ok", "no_calibration", "one_calibration", "degenerate", "no_magnetometer", "not_hinge".
+const char* ToString(MethodStatus status);
+MethodStatus MethodStatusOf(rfu::RfuStatus status);
+
+// One IMU's orientation estimate: q_ES(t), S in its own filter's reference frame E.
+struct OrientationEstimate {
+  std::string imu;
+  std::vector<double> t_s;
+  std::vector<rfu::Quat> q_ES;  // one per t_s
+};
+
+// One RFU method on one pair.
+struct MethodEstimate {
+  std::string method;  // an rfu::RfuMethodNames() name
+  MethodStatus status = MethodStatus::kOk;
+  // One per sample of the pair's t_s; empty where the method was not run (kNotHinge).
+  std::vector<rfu::Quat> q_E1E2;
+  // The joint angles [deg] through the correction and both IMUs' alignments, in the pair's
+  // axis_names order; one per sample where PairEstimates::angles, else empty.
+  std::vector<std::array<double, 3>> angles_deg;
+  std::vector<double> fusion_weight;  // yi2021: lambda at each sample; else empty
+  bool run() const { return status != MethodStatus::kNotHinge; }
+};
+
+// The joint axis (Seel 2014) identified on a pair.
+struct JointAxisEstimate {
+  rfu::Vec3 j1_S1 = rfu::Vec3::UnitX();
+  rfu::Vec3 j2_S2 = rfu::Vec3::UnitX();
+  bool ok = false;
+  double relative_residual = 0.0;
+  int samples = 0;
+};
+
+struct PairEstimates {
+  std::string joint;  // the pair's name (EstimatesPair::joint)
+  std::string proximal, distal;
+  std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};
+  std::vector<double> t_s;  // both IMUs' sample times
+  JointAxisEstimate axis;
+  bool angles = false;  // joint angles were computed (a pair with angles, both IMUs aligned)
+  std::vector<MethodEstimate> methods;  // in DatasetEstimates::methods order
+};
+
+// An IMU's mounting q_SB on its segment, as found (eval/estimate.h, Alignment).
+struct AlignmentEstimate {
+  std::string imu;
+  rfu::Quat q_SB = rfu::Quat::Identity();
+  std::string method;  // in words, e.g. "truth", "functional calibration"
+  bool ok = false;
+  std::optional<double> axis_share;   // functional calibration: rate energy on the axis
+  std::optional<double> heading_deg;  // static pose: the common heading
+  std::optional<double> error_deg;    // against the true mounting, where the dataset has it
+};
+
+struct TrialEstimates {
+  std::string trial;                              // the dataset's trial id
+  std::string filter;                             // the orientation filter's name
+  std::vector<OrientationEstimate> orientations;  // every IMU, in the dataset's order
+  std::vector<AlignmentEstimate> alignments;      // the IMUs aligned, in the dataset's order
+  std::vector<PairEstimates> pairs;               // in DatasetEstimates::pairs order
+  const OrientationEstimate* Orientation(const std::string& imu) const;  // nullptr if none
+};
+
+// A pair as estimated: the dataset's pairs, or the gimbal's joint.
+struct EstimatesPair {
+  std::string joint, proximal, distal;
+  std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};
+  // A pair with its own sequence (a rig): the estimates manifest lists its axis_names and the
+  // methods skipped on it.
+  bool own_sequence = false;
+  std::vector<std::string> skipped;  // methods not run (kNotHinge), in method order
+};
+
+struct DatasetEstimates {
+  std::filesystem::path dataset;  // the dataset directory, absolute
+  std::string filter;             // the orientation filter's name
+  std::string alignment;          // as resolved: "truth", "functional" or "static_pose"
+  std::vector<std::string> methods;
+  std::vector<EstimatesPair> pairs;
+  std::vector<TrialEstimates> trials;  // in the dataset's order
+};
+
+}  // namespace eval
