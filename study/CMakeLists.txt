@@ -8,4 +8,4 @@ add_library(study
   src/sweep_report.cc
 )
 target_include_directories(study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(study PUBLIC simgen eval dataset PRIVATE fmt::fmt yaml-cpp rfulab_warnings)
+target_link_libraries(study PUBLIC simgen estimate eval dataset PRIVATE fmt::fmt yaml-cpp rfulab_warnings)

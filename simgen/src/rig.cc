@@ -84,8 +84,9 @@ struct PairBodies {
 std::optional<nlohmann::json> StaticPose(const Scenario& sc, const mjModel* m,
                                          const RigMotion& motion) {
   const RigSpec& rig = sc.As<RigSpec>();
-  const auto phase = std::find_if(rig.phases.begin(), rig.phases.end(),
-                                  [](const RigPhase& p) { return p.label == "static_pre"; });
+  const auto phase = std::find_if(rig.phases.begin(), rig.phases.end(), [](const RigPhase& p) {
+    return p.label == dataset::kPhaseStaticPre;
+  });
   if (phase == rig.phases.end() || rig.pairs.empty()) return std::nullopt;
   const MjModelPtr kin = KinematicsOnlyModel(m);
   const MjDataPtr data(mj_makeData(kin.get()));

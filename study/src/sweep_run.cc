@@ -181,10 +181,12 @@ void RunJob(const SweepSpec& spec, const SweepJob& job, const fs::path& out) {
   if (!spec.methods.empty()) eo.methods = spec.methods;
   eo.rfu = js.rfu;
   eo.jobs = 1;
-  eval::RunEstimate(tmp / "dataset", tmp / "estimates", eo);
   eval::ScoreOptions so;
   so.jobs = 1;
-  const eval::ScoreResult r = eval::ScoreEstimates(tmp / "dataset", tmp / "estimates", so);
+  // Estimated and scored in memory: only the dataset goes through files.
+  const dataset::Manifest manifest = dataset::ReadManifest(tmp / "dataset");
+  const eval::ScoreResult r =
+      eval::ScoreEstimates(manifest, eval::EstimateDataset(manifest, eo), so);
   TidyCsv rows(ResultHeader(spec));
   auto row = [&](const std::string& subject, const std::string& trial, const std::string& joint,
                  const std::string& axis, const std::string& method, const char* metric, double v) {
