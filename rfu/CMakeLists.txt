@@ -10,6 +10,7 @@ add_library(rfu
   src/magnetometer_free_filter.cc
   src/frame_conventions.cc
   src/joint_axis.cc
+  src/joint_center.cc
   src/alignment.cc
   src/rfu_methods.cc
   src/parallel.cc

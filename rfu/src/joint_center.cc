@@ -1,0 +1,198 @@
+#include "rfu/joint_center.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rfu {
+namespace {
+
+template <typename T>
+void Cross(const T* a, const T* b, T* out) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+// |a + dw x r + w x (w x r)| for one sensor; r in the parameters.
+template <typename T>
+T CentreNorm(const Vec3& a, const Vec3& w, const Vec3& dw, const T* r) {
+  const T wt[3] = {T(w.x()), T(w.y()), T(w.z())};
+  const T dwt[3] = {T(dw.x()), T(dw.y()), T(dw.z())};
+  T wr[3], wwr[3], dwr[3];
+  Cross(wt, r, wr);
+  Cross(wt, wr, wwr);
+  Cross(dwt, r, dwr);
+  const T f[3] = {T(a.x()) + dwr[0] + wwr[0], T(a.y()) + dwr[1] + wwr[1],
+                  T(a.z()) + dwr[2] + wwr[2]};
+  // sqrt has an infinite derivative at 0: a tiny floor keeps the Jacobian finite (free fall).
+  return sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2] + T(1e-12));
+}
+
+// One sample's residual: the difference of the two norms. Parameters: r1 (3), r2 (3).
+struct CentreResidual {
+  Vec3 a1, w1, dw1, a2, w2, dw2;
+  template <typename T>
+  bool operator()(const T* const r1, const T* const r2, T* residual) const {
+    residual[0] = CentreNorm(a1, w1, dw1, r1) - CentreNorm(a2, w2, dw2, r2);
+    return true;
+  }
+};
+
+}  // namespace
+
+void JointCenterParams::Validate() const {
+  if (max_samples < 20) {
+    throw std::invalid_argument("JointCenterParams.max_samples = " + std::to_string(max_samples) +
+                                ": must be >= 20");
+  }
+  if (max_iterations < 1) {
+    throw std::invalid_argument(
+        "JointCenterParams.max_iterations = " + std::to_string(max_iterations) + ": must be >= 1");
+  }
+  if (!(min_rate_rad_s >= 0.0) || !std::isfinite(min_rate_rad_s)) {
+    throw std::invalid_argument(
+        "JointCenterParams.min_rate_rad_s = " + std::to_string(min_rate_rad_s) + ": must be >= 0");
+  }
+  if (!(hinge_ratio >= 0.0 && hinge_ratio < 1.0)) {
+    throw std::invalid_argument("JointCenterParams.hinge_ratio = " + std::to_string(hinge_ratio) +
+                                ": must be in [0, 1)");
+  }
+  if (!(loss_scale_m_s2 >= 0.0) || !std::isfinite(loss_scale_m_s2)) {
+    throw std::invalid_argument("JointCenterParams.loss_scale_m_s2 = " +
+                                std::to_string(loss_scale_m_s2) + ": must be >= 0");
+  }
+}
+
+const char* ToString(JointCenterStatus status) {
+  switch (status) {
+    case JointCenterStatus::kOk:
+      return "ok";
+    case JointCenterStatus::kHingeLike:
+      return "hinge_like";
+    case JointCenterStatus::kTooFewSamples:
+      return "too_few_samples";
+    case JointCenterStatus::kNoConvergence:
+      return "no_convergence";
+  }
+  return "?";
+}
+
+Vec3 SpecificForceAt(const Vec3& acc_S, const Vec3& gyr_S, const Vec3& dgyr_S, const Vec3& r_S) {
+  return acc_S + dgyr_S.cross(r_S) + gyr_S.cross(gyr_S.cross(r_S));
+}
+
+std::vector<Vec3> AngularAcceleration(const std::vector<Vec3>& w, double dt_s) {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
+    throw std::invalid_argument("AngularAcceleration: dt_s = " + std::to_string(dt_s) +
+                                ": must be > 0");
+  }
+  const std::size_t n = w.size();
+  std::vector<Vec3> dw(n, Vec3::Zero());
+  if (n < 3) return dw;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k >= 2 && k + 2 < n) {
+      dw[k] = (-2.0 * w[k - 2] - w[k - 1] + w[k + 1] + 2.0 * w[k + 2]) / (10.0 * dt_s);
+    } else if (k == 0) {
+      dw[k] = (-3.0 * w[0] + 4.0 * w[1] - w[2]) / (2.0 * dt_s);
+    } else if (k == n - 1) {
+      dw[k] = (3.0 * w[n - 1] - 4.0 * w[n - 2] + w[n - 3]) / (2.0 * dt_s);
+    } else {
+      dw[k] = (w[k + 1] - w[k - 1]) / (2.0 * dt_s);
+    }
+  }
+  return dw;
+}
+
+JointCenterResult EstimateJointCenter(const std::vector<Vec3>& a1, const std::vector<Vec3>& w1,
+                                      const std::vector<Vec3>& dw1, const std::vector<Vec3>& a2,
+                                      const std::vector<Vec3>& w2, const std::vector<Vec3>& dw2,
+                                      const JointCenterParams& p) {
+  p.Validate();
+  const std::size_t n = a1.size();
+  for (const auto* v : {&w1, &dw1, &a2, &w2, &dw2}) {
+    if (v->size() != n) {
+      throw std::invalid_argument("EstimateJointCenter: series of " + std::to_string(n) + " and " +
+                                  std::to_string(v->size()) +
+                                  " samples: both sensors' series must be sampled together");
+    }
+  }
+  std::vector<std::size_t> usable;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool finite = a1[i].allFinite() && w1[i].allFinite() && dw1[i].allFinite() &&
+                        a2[i].allFinite() && w2[i].allFinite() && dw2[i].allFinite();
+    const bool moving = w1[i].norm() >= p.min_rate_rad_s || w2[i].norm() >= p.min_rate_rad_s;
+    if (finite && moving) usable.push_back(i);
+  }
+  JointCenterResult out;
+  if (usable.size() < 20) return out;
+  // At most max_samples, evenly spread.
+  std::vector<std::size_t> used;
+  const std::size_t m = std::min(usable.size(), static_cast<std::size_t>(p.max_samples));
+  for (std::size_t k = 0; k < m; ++k) used.push_back(usable[k * usable.size() / m]);
+
+  double r1[3] = {0, 0, 0}, r2[3] = {0, 0, 0};
+  ceres::Problem problem;
+  for (const std::size_t i : used) {
+    auto* cost = new ceres::AutoDiffCostFunction<CentreResidual, 1, 3, 3>(
+        new CentreResidual{a1[i], w1[i], dw1[i], a2[i], w2[i], dw2[i]});
+    ceres::LossFunction* loss =
+        p.loss_scale_m_s2 > 0.0 ? new ceres::CauchyLoss(p.loss_scale_m_s2) : nullptr;
+    problem.AddResidualBlock(cost, loss, r1, r2);
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = p.max_iterations;
+  options.function_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-12;
+  options.gradient_tolerance = 1e-14;
+  options.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+
+  // The Jacobian at the solution (plain residuals): J^T J's eigenvalues are the squared singular
+  // values.
+  Eigen::Matrix<double, 6, 6> jtj = Eigen::Matrix<double, 6, 6>::Zero();
+  double sum_res2 = 0.0, sum_a2 = 0.0;
+  for (const std::size_t i : used) {
+    const ceres::AutoDiffCostFunction<CentreResidual, 1, 3, 3> cost(
+        new CentreResidual{a1[i], w1[i], dw1[i], a2[i], w2[i], dw2[i]});
+    double res = 0.0, j1[3], j2[3];
+    const double* params[2] = {r1, r2};
+    double* jac[2] = {j1, j2};
+    cost.Evaluate(params, &res, jac);
+    const Eigen::Matrix<double, 6, 1> row =
+        (Eigen::Matrix<double, 6, 1>() << j1[0], j1[1], j1[2], j2[0], j2[1], j2[2]).finished();
+    jtj += row * row.transpose();
+    sum_res2 += res * res;
+    sum_a2 += a1[i].squaredNorm();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(jtj);
+  const double s_min = std::sqrt(std::max(eig.eigenvalues()(0), 0.0));
+  const double s_max = std::sqrt(std::max(eig.eigenvalues()(5), 0.0));
+  out.observability = s_max > 0.0 ? s_min / s_max : 0.0;
+  Eigen::Matrix<double, 6, 1> x;
+  x << r1[0], r1[1], r1[2], r2[0], r2[1], r2[2];
+  out.status = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE
+                   ? JointCenterStatus::kOk
+                   : JointCenterStatus::kNoConvergence;
+  if (out.observability < p.hinge_ratio) {
+    // Along the unobservable direction v every point fits: take the one nearest both sensors.
+    const Eigen::Matrix<double, 6, 1> v = eig.eigenvectors().col(0);
+    x -= x.dot(v) * v;
+    if (out.status == JointCenterStatus::kOk) out.status = JointCenterStatus::kHingeLike;
+  }
+  out.r1_S1 = x.head<3>();
+  out.r2_S2 = x.tail<3>();
+  out.samples_used = static_cast<int>(used.size());
+  out.rms_residual_m_s2 = std::sqrt(sum_res2 / static_cast<double>(used.size()));
+  out.relative_residual =
+      sum_a2 > 0.0 ? out.rms_residual_m_s2 / std::sqrt(sum_a2 / static_cast<double>(used.size()))
+                   : 0.0;
+  return out;
+}
+
+}  // namespace rfu

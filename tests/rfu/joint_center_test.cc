@@ -1,0 +1,172 @@
+// Joint centre estimation (rfu/joint_center.h). Independent answers: two segments with closed-form
+// poses about a known centre; the IMU signals come from finite differences of those poses (not
+// from the lever-arm formula the method uses), and the fit must return the planted centre.
+
+#include "rfu/joint_center.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <functional>
+
+#include "test_util.h"
+
+namespace {
+
+using rfu::Mat3;
+using rfu::Vec3;
+
+const Vec3 kGravity_W(0.0, 0.0, -9.81);
+
+// Finite differences with h = 1e-3 s, 5-point stencils: truncation ~h^4 (1e-12), round-off
+// ~eps |x| / h^2 (1e-10); both far below the tolerances below.
+constexpr double kH = 1e-3;
+
+// (Returning the value type, not an Eigen expression of temporaries.)
+template <class F>
+auto D1(const F& f, double t) -> decltype(f(t)) {
+  return (f(t - 2 * kH) - 8.0 * f(t - kH) + 8.0 * f(t + kH) - f(t + 2 * kH)) / (12.0 * kH);
+}
+template <class F>
+auto D2(const F& f, double t) -> decltype(f(t)) {
+  return (-f(t - 2 * kH) + 16.0 * f(t - kH) - 30.0 * f(t) + 16.0 * f(t + kH) - f(t + 2 * kH)) /
+         (12.0 * kH * kH);
+}
+
+Mat3 Rzxy(double a, double b, double c) {
+  return (Eigen::AngleAxisd(a, Vec3::UnitZ()) * Eigen::AngleAxisd(b, Vec3::UnitX()) *
+          Eigen::AngleAxisd(c, Vec3::UnitY()))
+      .toRotationMatrix();
+}
+
+// A segment: its orientation R_WS(t) and the centre's position relative to its sensor, in S.
+struct Segment {
+  std::function<Mat3(double)> R_WS;
+  Vec3 r_S;
+};
+
+Vec3 p_WJ(double t) {
+  return {0.3 * std::sin(1.1 * t), 0.2 * std::cos(0.7 * t), 0.9 + 0.1 * std::sin(1.9 * t)};
+}
+
+// The sensor's signals at t: specific force and rate in S, from differences of its pose.
+void Signals(const Segment& s, double t, Vec3* acc_S, Vec3* gyr_S) {
+  const auto p_WS = [&](double u) -> Vec3 { return p_WJ(u) - s.R_WS(u) * s.r_S; };
+  const Mat3 R = s.R_WS(t);
+  *acc_S = R.transpose() * (D2(p_WS, t) - kGravity_W);
+  const Mat3 W = R.transpose() * D1([&](double u) -> Mat3 { return s.R_WS(u); }, t);  // [w]x
+  *gyr_S = Vec3(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
+}
+
+struct Recording {
+  std::vector<Vec3> a1, w1, a2, w2;
+  double dt_s = 0.01;
+};
+
+Recording Record(const Segment& s1, const Segment& s2, double duration_s, double dt_s) {
+  Recording r;
+  r.dt_s = dt_s;
+  for (double t = 0.0; t <= duration_s; t += dt_s) {
+    Vec3 a, w;
+    Signals(s1, t, &a, &w);
+    r.a1.push_back(a);
+    r.w1.push_back(w);
+    Signals(s2, t, &a, &w);
+    r.a2.push_back(a);
+    r.w2.push_back(w);
+  }
+  return r;
+}
+
+rfu::JointCenterResult Fit(const Recording& r, const rfu::JointCenterParams& p = {}) {
+  return rfu::EstimateJointCenter(r.a1, r.w1, rfu::AngularAcceleration(r.w1, r.dt_s), r.a2, r.w2,
+                                  rfu::AngularAcceleration(r.w2, r.dt_s), p);
+}
+
+const Vec3 kR1_S1(0.02, -0.18, 0.03), kR2_S2(-0.01, 0.21, 0.04);
+
+Segment Proximal() {
+  return {[](double t) {
+            return Rzxy(0.8 * std::sin(1.3 * t), 0.5 * std::sin(0.9 * t + 1.0),
+                        0.6 * std::sin(1.7 * t + 2.0));
+          },
+          kR1_S1};
+}
+
+// The lever-arm transfer: the specific force at the centre seen from sensor 1 is the centre's own.
+TEST(JointCenter, SpecificForceAtTheCentreIsTheCentresOwn) {
+  const Segment s1 = Proximal();
+  for (const double t : {0.3, 1.7, 4.2}) {
+    Vec3 a, w;
+    Signals(s1, t, &a, &w);
+    const Vec3 dw = D1(
+        [&](double u) {
+          Vec3 au, wu;
+          Signals(s1, u, &au, &wu);
+          return wu;
+        },
+        t);
+    const Vec3 want = s1.R_WS(t).transpose() * (D2(p_WJ, t) - kGravity_W);
+    EXPECT_TRUE(rfutest::VecNear(rfu::SpecificForceAt(a, w, dw, s1.r_S), want, 1e-5));
+  }
+}
+
+// The differentiator is exact for quadratics, including its end stencils.
+TEST(JointCenter, AngularAccelerationIsExactForQuadratics) {
+  std::vector<Vec3> w;
+  const double dt = 0.01;
+  for (int k = 0; k < 50; ++k) {
+    const double t = k * dt;
+    w.emplace_back(1.0 + 2.0 * t - 3.0 * t * t, -0.5 * t * t, 4.0 * t);
+  }
+  const auto dw = rfu::AngularAcceleration(w, dt);
+  for (int k = 0; k < 50; ++k) {
+    const double t = k * dt;
+    EXPECT_TRUE(rfutest::VecNear(dw[k], Vec3(2.0 - 6.0 * t, -t, 4.0), 1e-9)) << k;
+  }
+}
+
+// A ball joint moving about all three axes: the centre is fully observable and recovered from both
+// sides. 100 Hz, 20 s; the 5-point derivative's error at 100 Hz (~dt^2 w''') moves it well under
+// 1 mm.
+TEST(JointCenter, RecoversABallJointsCentre) {
+  const Segment s1 = Proximal();
+  const Segment s2 = {[&](double t) -> Mat3 {
+                        return s1.R_WS(t) * Rzxy(1.1 * std::sin(2.1 * t), 0.4 * std::sin(1.4 * t),
+                                                 0.5 * std::sin(0.8 * t + 0.5));
+                      },
+                      kR2_S2};
+  const rfu::JointCenterResult r = Fit(Record(s1, s2, 20.0, 0.01));
+  EXPECT_EQ(r.status, rfu::JointCenterStatus::kOk) << rfu::ToString(r.status);
+  EXPECT_TRUE(rfutest::VecNear(r.r1_S1, kR1_S1, 1e-3));
+  EXPECT_TRUE(rfutest::VecNear(r.r2_S2, kR2_S2, 1e-3));
+  EXPECT_LT(r.relative_residual, 1e-3);
+  EXPECT_GT(r.observability, 0.02);
+}
+
+// A hinge about S1's z (which is S2's z too): the position along the axis is unobservable. The fit
+// says so and returns the axis point nearest both sensors, min |r1 + l z|^2 + |r2 + l z|^2.
+TEST(JointCenter, AHingeGivesTheAxisPointNearestTheSensors) {
+  const Segment s1 = Proximal();
+  const Segment s2 = {
+      [&](double t) -> Mat3 { return s1.R_WS(t) * Rzxy(1.2 * std::sin(2.1 * t) - 0.6, 0.0, 0.0); },
+      kR2_S2};
+  const rfu::JointCenterResult r = Fit(Record(s1, s2, 20.0, 0.01));
+  EXPECT_EQ(r.status, rfu::JointCenterStatus::kHingeLike) << rfu::ToString(r.status);
+  const double l = -(kR1_S1.z() + kR2_S2.z()) / 2.0;
+  EXPECT_TRUE(rfutest::VecNear(r.r1_S1, kR1_S1 + l * Vec3::UnitZ(), 1e-3));
+  EXPECT_TRUE(rfutest::VecNear(r.r2_S2, kR2_S2 + l * Vec3::UnitZ(), 1e-3));
+}
+
+TEST(JointCenter, BadInput) {
+  const std::vector<Vec3> a(30, Vec3::Zero()), b(29, Vec3::Zero());
+  EXPECT_THROW(rfu::EstimateJointCenter(a, a, a, a, b, a), std::invalid_argument);
+  rfu::JointCenterParams p;
+  p.hinge_ratio = 1.5;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  // Too few samples: a status, not an exception.
+  const std::vector<Vec3> few(10, Vec3::UnitZ());
+  EXPECT_EQ(rfu::EstimateJointCenter(few, few, few, few, few, few).status,
+            rfu::JointCenterStatus::kTooFewSamples);
+}
+
+}  // namespace
