@@ -183,10 +183,18 @@ void RunJob(const SweepSpec& spec, const SweepJob& job, const fs::path& out) {
   eo.jobs = 1;
   eval::ScoreOptions so;
   so.jobs = 1;
-  // Estimated and scored in memory: only the dataset goes through files.
+  // Estimated and scored in memory, one trial at a time (a trial's estimates at most are held):
+  // only the dataset goes through files. The job's rows are per trial, in the dataset's order.
   const dataset::Manifest manifest = dataset::ReadManifest(tmp / "dataset");
-  const eval::ScoreResult r =
-      eval::ScoreEstimates(manifest, eval::EstimateDataset(manifest, eo), so);
+  eval::ScoreResult r;
+  for (const dataset::TrialInfo& trial : manifest.trials) {
+    dataset::Manifest one = manifest;
+    one.trials = {trial};
+    const eval::ScoreResult t = eval::ScoreEstimates(one, eval::EstimateDataset(one, eo), so);
+    r.rmse.insert(r.rmse.end(), t.rmse.begin(), t.rmse.end());
+    r.correction_error.insert(r.correction_error.end(), t.correction_error.begin(),
+                              t.correction_error.end());
+  }
   TidyCsv rows(ResultHeader(spec));
   auto row = [&](const std::string& subject, const std::string& trial, const std::string& joint,
                  const std::string& axis, const std::string& method, const char* metric, double v) {
