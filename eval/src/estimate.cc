@@ -16,6 +16,7 @@
 #include "rfu/alignment.h"
 #include "rfu/euler.h"
 #include "rfu/joint_axis.h"
+#include "rfu/joint_center.h"
 #include "rfu/magnetometer_free_filter.h"
 #include "rfu/parallel.h"
 #include "rfu/units.h"
@@ -50,7 +51,8 @@ bool IsRig(const dataset::Manifest& m) { return m.model.kind == dataset::ModelKi
 // Methods whose correction rests on the hinge-joint axis (rfu/rfu_methods.h): joint_axis, heading,
 // yi2021.
 bool NeedsHinge(const std::string& method) {
-  return method == "joint_axis" || method == "heading" || method == "yi2021";
+  return method == "joint_axis" || method == "heading" || method == "yi2021" ||
+         method == "yi2021_jc";
 }
 
 json VecJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
@@ -335,6 +337,24 @@ TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::Trial
       if (dataset::IsHipAbductionPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
     }
     PairEstimates pe;
+    // The joint centre, once per pair, where a method compares joint-centre accelerations.
+    const bool needs_centre =
+        std::any_of(o.methods.begin(), o.methods.end(), [&](const std::string& method) {
+          return method == "yi2021_jc" ||
+                 (method == "gravity" && o.rfu.gravity_acc_source == "joint_centre");
+        });
+    if (needs_centre && d.t_s.size() >= 3) {
+      const double dt = (d.t_s.back() - d.t_s.front()) / static_cast<double>(d.t_s.size() - 1);
+      const rfu::JointCenterResult c =
+          rfu::EstimateJointCenter(d.acc1, d.gyr1, rfu::AngularAcceleration(d.gyr1, dt), d.acc2,
+                                   d.gyr2, rfu::AngularAcceleration(d.gyr2, dt));
+      if (c.status != rfu::JointCenterStatus::kTooFewSamples) {
+        d.r1_S1 = c.r1_S1;
+        d.r2_S2 = c.r2_S2;
+      }
+      pe.centre = JointCentreEstimate{c.r1_S1, c.r2_S2, rfu::ToString(c.status),
+                                      c.relative_residual, c.observability};
+    }
     pe.joint = p.name;
     pe.proximal = p.proximal;
     pe.distal = p.distal;
@@ -420,6 +440,13 @@ json SummaryJson(const TrialEstimates& t) {
                  {"relative_residual", p.axis.relative_residual},
                  {"samples", p.axis.samples}}},
                {"methods", json::object()}};
+    if (p.centre) {
+      pj["joint_centre"] = {{"r1_S1_m", VecJson(p.centre->r1_S1)},
+                            {"r2_S2_m", VecJson(p.centre->r2_S2)},
+                            {"status", p.centre->status},
+                            {"relative_residual", p.centre->relative_residual},
+                            {"observability", p.centre->observability}};
+    }
     for (const MethodEstimate& me : p.methods)
       pj["methods"][me.method] = {{"status", ToString(me.status)}};
     summary["pairs"][p.joint] = pj;

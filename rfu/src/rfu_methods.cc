@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "rfu/joint_center.h"
 #include "rfu/units.h"
 
 namespace rfu {
@@ -180,6 +181,10 @@ void RfuParams::Validate() const {
   if (yi_window < 2)
     throw std::invalid_argument("RfuParams.yi_window = " + std::to_string(yi_window) +
                                 ": must be >= 2");
+  if (gravity_acc_source != "joint_centre" && gravity_acc_source != "raw") {
+    throw std::invalid_argument("RfuParams.gravity_acc_source = '" + gravity_acc_source +
+                                "': must be joint_centre or raw");
+  }
   if (yi_interval < 1)
     throw std::invalid_argument("RfuParams.yi_interval = " + std::to_string(yi_interval) +
                                 ": must be >= 1");
@@ -203,7 +208,8 @@ RfuStream::RfuStream(std::string method, const Vec3& j1_S1, const Vec3& j2_S2, R
   if (method_ == "linear" && together_.size() == 1) status_ = RfuStatus::kOneCalibration;
   // 6D orientations: the methods that fuse the field use gravity alone (q_acc, weight 0) and say
   // so.
-  if (!p_.use_magnetometer && (method_ == "fixed_fusion" || method_ == "yi2021")) {
+  yi_ = method_ == "yi2021" || method_ == "yi2021_jc";
+  if (!p_.use_magnetometer && (method_ == "fixed_fusion" || yi_)) {
     status_ = RfuStatus::kNoMagnetometer;
     lambda_ = 0.0;
   }
@@ -268,7 +274,7 @@ Quat RfuStream::Update(const PairSample& s) {
     q_ = QuatFromAxisAngle(Vec3::UnitZ(), delta_f_);
     return q_;
   }
-  if (method_ == "yi2021") {
+  if (yi_) {
     if (vec_degenerate) MarkDegenerate();
     // Coefficients fitted on the last N samples are used for the following interval I_n (Fig. 9);
     // in 6D the weight stays 0 (gravity alone).
@@ -355,7 +361,8 @@ Quat RfuStream::Update(const PairSample& s) {
 }
 
 std::vector<std::string> RfuMethodNames() {
-  return {"none", "static", "linear", "joint_axis", "gravity", "fixed_fusion", "heading", "yi2021"};
+  return {"none",         "static",  "linear", "joint_axis", "gravity",
+          "fixed_fusion", "heading", "yi2021", "yi2021_jc"};
 }
 
 Quat WahbaSolve(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
@@ -385,6 +392,33 @@ Quat FuseCorrections(const Quat& q_acc, const Quat& q_mag, double lambda) {
 
 Quat IdealCorrection(const Quat& q_E1S1, const Quat& q_WS1, const Quat& q_WS2, const Quat& q_E2S2) {
   return (q_E1S1 * q_WS1.conjugate() * q_WS2 * q_E2S2.conjugate()).normalized();
+}
+
+PairData AtJointCentre(const PairData& d) {
+  d.Validate();
+  const std::size_t n = d.t_s.size();
+  if (n < 3) return d;
+  const double dt = (d.t_s.back() - d.t_s.front()) / static_cast<double>(n - 1);
+  const std::vector<Vec3> dw1 = AngularAcceleration(d.gyr1, dt);
+  const std::vector<Vec3> dw2 = AngularAcceleration(d.gyr2, dt);
+  Vec3 r1 = Vec3::Zero(), r2 = Vec3::Zero();
+  if (d.r1_S1 && d.r2_S2) {
+    r1 = *d.r1_S1;
+    r2 = *d.r2_S2;
+  } else {
+    const JointCenterResult c = EstimateJointCenter(d.acc1, d.gyr1, dw1, d.acc2, d.gyr2, dw2);
+    if (c.status == JointCenterStatus::kTooFewSamples) return d;
+    r1 = c.r1_S1;
+    r2 = c.r2_S2;
+  }
+  PairData out = d;
+  out.r1_S1 = r1;
+  out.r2_S2 = r2;
+  for (std::size_t i = 0; i < n; ++i) {
+    out.acc1[i] = SpecificForceAt(d.acc1[i], d.gyr1[i], dw1[i], r1);
+    out.acc2[i] = SpecificForceAt(d.acc2[i], d.gyr2[i], dw2[i], r2);
+  }
+  return out;
 }
 
 RfuResult EstimateCorrection(std::string_view method, const PairData& d, const RfuParams& p) {
@@ -481,14 +515,18 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
     return r;
   }
 
-  if (method == "gravity" || method == "fixed_fusion" || method == "heading" ||
-      method == "yi2021") {
-    RfuStream stream(std::string(method), d.j1_S1, d.j2_S2, p, d.together);
-    if (method == "yi2021") r.weight.assign(n, p.yi_initial_weight);
+  const bool yi = method == "yi2021" || method == "yi2021_jc";
+  if (method == "gravity" || method == "fixed_fusion" || method == "heading" || yi) {
+    const bool at_centre =
+        (method == "gravity" && p.gravity_acc_source == "joint_centre") || method == "yi2021_jc";
+    const PairData moved = at_centre ? AtJointCentre(d) : PairData();
+    const PairData& in = at_centre ? moved : d;
+    RfuStream stream(std::string(method), in.j1_S1, in.j2_S2, p, in.together);
+    if (yi) r.weight.assign(n, p.yi_initial_weight);
     for (std::size_t i = 0; i < n; ++i) {
-      r.q_E1E2[i] = stream.Update({d.t_s[i], d.q_E1S1[i], d.q_E2S2[i], d.gyr1[i], d.gyr2[i],
-                                   d.acc1[i], d.acc2[i], d.mag1_uT[i], d.mag2_uT[i]});
-      if (method == "yi2021") r.weight[i] = stream.weight();
+      r.q_E1E2[i] = stream.Update({in.t_s[i], in.q_E1S1[i], in.q_E2S2[i], in.gyr1[i], in.gyr2[i],
+                                   in.acc1[i], in.acc2[i], in.mag1_uT[i], in.mag2_uT[i]});
+      if (yi) r.weight[i] = stream.weight();
     }
     if (stream.status() != RfuStatus::kOk) r.status = stream.status();
     return r;

@@ -84,12 +84,14 @@ JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) 
       js.filter = v.as<std::string>();
     } else if (ax.key.rfind("rfu.", 0) == 0) {
       const std::string p = ax.key.substr(4);
-      double x = 0.0;
-      try {
-        x = v.as<double>();
-      } catch (const YAML::Exception&) {
-        fail(field, ax.values[job.value[a]], "expected a number");
-      }
+      const std::string& text = ax.values[job.value[a]];
+      auto number = [&]() {
+        try {
+          return v.as<double>();
+        } catch (const YAML::Exception&) {
+          fail(field, text, "expected a number");
+        }
+      };
       auto& r = js.rfu;
       const auto& rows = RfuFields();
       const auto row =
@@ -99,13 +101,20 @@ JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) 
           [&](auto m) {
             using V = std::remove_reference_t<decltype(r.*m)>;
             if constexpr (std::is_same_v<V, double>) {
-              r.*m = x;
+              r.*m = number();
             } else if constexpr (std::is_same_v<V, int>) {
+              const double x = number();
               if (x != static_cast<double>(static_cast<int>(x)))
-                fail(field, ax.values[job.value[a]], "expected an integer");
+                fail(field, text, "expected an integer");
               r.*m = static_cast<int>(x);
+            } else if constexpr (std::is_same_v<V, std::string>) {
+              if (!v.IsScalar() || std::find(row->choices.begin(), row->choices.end(),
+                                             v.Scalar()) == row->choices.end()) {
+                fail(field, text, "expected one of: " + Join(row->choices));
+              }
+              r.*m = v.Scalar();
             } else {
-              fail(field, ax.values[job.value[a]], "expected a number");
+              fail(field, text, "expected a number");
             }
           },
           row->member);

@@ -54,6 +54,7 @@ const simgen::FieldTable<rfu::RfuParams>& RfuFields() {
       {"yi_interval", &R::yi_interval, 1, 1e9, {}, "samples", ""},
       {"yi_initial_weight", &R::yi_initial_weight, 0.0, 1.0, {}, "", ""},
       {"yi_smoothing_time_s", &R::yi_smoothing_time_s, 0.0, kInf, {}, "s", ""},
+      {"gravity_acc_source", &R::gravity_acc_source, 0, 0, {"joint_centre", "raw"}, "", ""},
   };
   return t;
 }

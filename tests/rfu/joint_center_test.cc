@@ -7,7 +7,10 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
+#include <iostream>
 
+#include "rfu/rfu_methods.h"
+#include "rfu/units.h"
 #include "test_util.h"
 
 namespace {
@@ -48,9 +51,11 @@ Vec3 p_WJ(double t) {
   return {0.3 * std::sin(1.1 * t), 0.2 * std::cos(0.7 * t), 0.9 + 0.1 * std::sin(1.9 * t)};
 }
 
+using Centre = std::function<Vec3(double)>;
+
 // The sensor's signals at t: specific force and rate in S, from differences of its pose.
-void Signals(const Segment& s, double t, Vec3* acc_S, Vec3* gyr_S) {
-  const auto p_WS = [&](double u) -> Vec3 { return p_WJ(u) - s.R_WS(u) * s.r_S; };
+void Signals(const Segment& s, double t, Vec3* acc_S, Vec3* gyr_S, const Centre& centre = p_WJ) {
+  const auto p_WS = [&](double u) -> Vec3 { return centre(u) - s.R_WS(u) * s.r_S; };
   const Mat3 R = s.R_WS(t);
   *acc_S = R.transpose() * (D2(p_WS, t) - kGravity_W);
   const Mat3 W = R.transpose() * D1([&](double u) -> Mat3 { return s.R_WS(u); }, t);  // [w]x
@@ -58,21 +63,29 @@ void Signals(const Segment& s, double t, Vec3* acc_S, Vec3* gyr_S) {
 }
 
 struct Recording {
+  std::vector<double> t_s;
   std::vector<Vec3> a1, w1, a2, w2;
+  std::vector<rfu::Quat> q_WS1, q_WS2;
   double dt_s = 0.01;
 };
 
-Recording Record(const Segment& s1, const Segment& s2, double duration_s, double dt_s) {
+Recording Record(const Segment& s1, const Segment& s2, double duration_s, double dt_s,
+                 const Centre& centre = p_WJ) {
   Recording r;
   r.dt_s = dt_s;
-  for (double t = 0.0; t <= duration_s; t += dt_s) {
+  const auto n = static_cast<int>(std::lround(duration_s / dt_s));
+  for (int k = 0; k <= n; ++k) {
+    const double t = k * dt_s;
     Vec3 a, w;
-    Signals(s1, t, &a, &w);
+    r.t_s.push_back(t);
+    Signals(s1, t, &a, &w, centre);
     r.a1.push_back(a);
     r.w1.push_back(w);
-    Signals(s2, t, &a, &w);
+    Signals(s2, t, &a, &w, centre);
     r.a2.push_back(a);
     r.w2.push_back(w);
+    r.q_WS1.emplace_back(s1.R_WS(t));
+    r.q_WS2.emplace_back(s2.R_WS(t));
   }
   return r;
 }
@@ -90,6 +103,15 @@ Segment Proximal() {
                         0.6 * std::sin(1.7 * t + 2.0));
           },
           kR1_S1};
+}
+
+// The distal segment of a ball joint, turning about all three axes relative to s1.
+Segment BallDistal(const Segment& s1) {
+  return {[s1](double t) -> Mat3 {
+            return s1.R_WS(t) * Rzxy(1.1 * std::sin(2.1 * t), 0.4 * std::sin(1.4 * t),
+                                     0.5 * std::sin(0.8 * t + 0.5));
+          },
+          kR2_S2};
 }
 
 // The lever-arm transfer: the specific force at the centre seen from sensor 1 is the centre's own.
@@ -130,11 +152,7 @@ TEST(JointCenter, AngularAccelerationIsExactForQuadratics) {
 // 1 mm.
 TEST(JointCenter, RecoversABallJointsCentre) {
   const Segment s1 = Proximal();
-  const Segment s2 = {[&](double t) -> Mat3 {
-                        return s1.R_WS(t) * Rzxy(1.1 * std::sin(2.1 * t), 0.4 * std::sin(1.4 * t),
-                                                 0.5 * std::sin(0.8 * t + 0.5));
-                      },
-                      kR2_S2};
+  const Segment s2 = BallDistal(s1);
   const rfu::JointCenterResult r = Fit(Record(s1, s2, 20.0, 0.01));
   EXPECT_EQ(r.status, rfu::JointCenterStatus::kOk) << rfu::ToString(r.status);
   EXPECT_TRUE(rfutest::VecNear(r.r1_S1, kR1_S1, 1e-3));
@@ -155,6 +173,45 @@ TEST(JointCenter, AHingeGivesTheAxisPointNearestTheSensors) {
   const double l = -(kR1_S1.z() + kR2_S2.z()) / 2.0;
   EXPECT_TRUE(rfutest::VecNear(r.r1_S1, kR1_S1 + l * Vec3::UnitZ(), 1e-3));
   EXPECT_TRUE(rfutest::VecNear(r.r2_S2, kR2_S2 + l * Vec3::UnitZ(), 1e-3));
+}
+
+// gravity on joint-centre accelerations (Fasel et al. 2017) where its assumption holds: the centre
+// is at rest, so its specific force is -g in W seen from both sides, and the shortest arc between
+// the two sensors' views of it is a planted tilt of E2 against E1. The raw accelerations carry each
+// segment's own centripetal and tangential terms (here up to ~1 m/s^2) and miss it by degrees.
+TEST(JointCenter, GravityOnJointCentreAccelerationsRecoversAPlantedTilt) {
+  const Segment s1 = Proximal();
+  const Segment s2 = BallDistal(s1);
+  const Recording rec = Record(s1, s2, 30.0, 0.01, [](double) { return Vec3(0.1, -0.2, 0.9); });
+  // E1 = W; E2 = W turned 6 deg about x: q_E1E2 = q_WE2, horizontal axis (gravity sees all of it).
+  const rfu::Quat q_WE2(Eigen::AngleAxisd(rfu::DegToRad(6.0), Vec3::UnitX()));
+  rfu::PairData d;
+  d.t_s = rec.t_s;
+  d.gyr1 = rec.w1, d.gyr2 = rec.w2, d.acc1 = rec.a1, d.acc2 = rec.a2;
+  for (std::size_t i = 0; i < rec.t_s.size(); ++i) {
+    d.q_E1S1.push_back(rec.q_WS1[i]);
+    d.q_E2S2.push_back(q_WE2.conjugate() * rec.q_WS2[i]);
+    d.mag1_uT.push_back(Vec3::Zero());
+    d.mag2_uT.push_back(Vec3::Zero());
+  }
+  auto worst_deg = [&](const rfu::RfuParams& p) {
+    const rfu::RfuResult r = rfu::EstimateCorrection("gravity", d, p);
+    double worst = 0.0;
+    for (std::size_t i = d.t_s.size() / 3; i < d.t_s.size(); ++i)  // after the low-pass settles
+      worst = std::max(worst, rfu::RadToDeg(r.q_E1E2[i].angularDistance(q_WE2)));
+    return worst;
+  };
+  rfu::RfuParams jc, raw;
+  raw.gravity_acc_source = "raw";
+  const double jc_deg = worst_deg(jc), raw_deg = worst_deg(raw);
+  std::cout << "gravity: worst error " << jc_deg << " deg at the joint centre, " << raw_deg
+            << " deg raw\n";
+  EXPECT_LT(jc_deg, 0.01);  // measured 0.002 deg (the 5-point derivative at 100 Hz)
+  EXPECT_GT(raw_deg, 1.0);
+  // A known centre is used as given (and gives the same answer).
+  d.r1_S1 = kR1_S1;
+  d.r2_S2 = kR2_S2;
+  EXPECT_LT(worst_deg(jc), 0.01);
 }
 
 TEST(JointCenter, BadInput) {

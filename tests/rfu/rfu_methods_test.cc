@@ -255,7 +255,7 @@ TEST(RfuMethods, WithoutTheMagnetometerTheFieldIsNeverReadAndTheFusingMethodsSay
       ASSERT_EQ(a.q_E1E2[i].coeffs(), b.q_E1E2[i].coeffs())
           << method << " read the field at sample " << i;
     }
-    if (method == "fixed_fusion" || method == "yi2021") {
+    if (method == "fixed_fusion" || method == "yi2021" || method == "yi2021_jc") {
       EXPECT_EQ(a.status, rfu::RfuStatus::kNoMagnetometer) << method;
       EXPECT_LT(MaxErrorDeg(a.q_E1E2, s.ideal), 1e-7) << method;  // the gravity arc is the tilt
     } else {
@@ -320,7 +320,7 @@ TEST(RfuMethods, BadInputIsRejected) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("gyr2"));
   }
-  EXPECT_EQ(rfu::RfuMethodNames().size(), 8u);
+  EXPECT_EQ(rfu::RfuMethodNames().size(), 9u);
 }
 
 TEST(Wahba, RecoversARotationAndFlagsRankDeficiency) {
@@ -349,13 +349,16 @@ TEST(RfuStream, CausalMethodsGiveExactlyTheBatchResult) {
     s.d.acc2[i] += Vec3(0.3 * std::sin(0.7 * static_cast<double>(i)), 0.1, 0);
     s.d.mag2_uT[i] += Vec3(2 * std::sin(0.01 * static_cast<double>(i)), 0, 1);
   }
-  for (const char* method : {"none", "gravity", "fixed_fusion", "heading", "yi2021"}) {
+  // gravity and yi2021_jc stream accelerations already at the joint centre (rfu::AtJointCentre).
+  const rfu::PairData at_centre = rfu::AtJointCentre(s.d);
+  for (const char* method : {"none", "gravity", "fixed_fusion", "heading", "yi2021", "yi2021_jc"}) {
     const auto batch = rfu::EstimateCorrection(method, s.d);
-    rfu::RfuStream stream(method, s.d.j1_S1, s.d.j2_S2, {}, s.d.together);
-    for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
-      const Quat q =
-          stream.Update({s.d.t_s[i], s.d.q_E1S1[i], s.d.q_E2S2[i], s.d.gyr1[i], s.d.gyr2[i],
-                         s.d.acc1[i], s.d.acc2[i], s.d.mag1_uT[i], s.d.mag2_uT[i]});
+    const bool centre = std::string(method) == "gravity" || std::string(method) == "yi2021_jc";
+    const rfu::PairData& d = centre ? at_centre : s.d;
+    rfu::RfuStream stream(method, d.j1_S1, d.j2_S2, {}, d.together);
+    for (std::size_t i = 0; i < d.t_s.size(); ++i) {
+      const Quat q = stream.Update({d.t_s[i], d.q_E1S1[i], d.q_E2S2[i], d.gyr1[i], d.gyr2[i],
+                                    d.acc1[i], d.acc2[i], d.mag1_uT[i], d.mag2_uT[i]});
       ASSERT_EQ(q.coeffs(), batch.q_E1E2[i].coeffs()) << method << " " << i;
     }
   }
@@ -444,8 +447,12 @@ TEST(RfuMethods, UnobservableSamplesHoldTheLastGoodCorrection) {
     s.d.acc2[i] = Vec3::Zero();
     s.d.mag2_uT[i] = Vec3::Zero();
   }
+  // gravity on the sensors' own accelerations: moved to a joint centre, a zero reading would become
+  // the centre's lever-arm terms, not an unobservable sample.
+  rfu::RfuParams raw;
+  raw.gravity_acc_source = "raw";
   for (const char* method : {"gravity", "fixed_fusion", "yi2021"}) {
-    const auto r = rfu::EstimateCorrection(method, s.d);
+    const auto r = rfu::EstimateCorrection(method, s.d, raw);
     EXPECT_EQ(r.status, rfu::RfuStatus::kDegenerate) << method;
     EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal, 3.0, kT), 1e-6) << method;
   }

@@ -57,12 +57,23 @@ struct JointAxisEstimate {
   int samples = 0;
 };
 
+// The joint centre (rfu/joint_center.h) found on a pair, for the methods on joint-centre
+// accelerations (gravity, yi2021_jc).
+struct JointCentreEstimate {
+  rfu::Vec3 r1_S1 = rfu::Vec3::Zero();  // relative to the proximal sensor, in S1 [m]
+  rfu::Vec3 r2_S2 = rfu::Vec3::Zero();  // relative to the distal sensor, in S2 [m]
+  std::string status;                   // rfu::ToString(JointCenterStatus)
+  double relative_residual = 0.0;
+  double observability = 0.0;
+};
+
 struct PairEstimates {
   std::string joint;  // the pair's name (EstimatesPair::joint)
   std::string proximal, distal;
   std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};
   std::vector<double> t_s;  // both IMUs' sample times
   JointAxisEstimate axis;
+  std::optional<JointCentreEstimate> centre;  // where a method that needs it ran
   bool angles = false;  // joint angles were computed (a pair with angles, both IMUs aligned)
   std::vector<MethodEstimate> methods;  // in DatasetEstimates::methods order
 };

@@ -4,13 +4,21 @@
 // identity = no correction). Methods (docs/rfu.md): none, static (Favre et al. 2008), linear
 // (Brennan et al. 2011), joint_axis (after Vitali et al. 2017), gravity (after Fasel et al. 2017),
 // fixed_fusion (after Seel & Ruppin 2017), heading (Laidig, Schauer, Seel 2017), yi2021 (Yi et al.
-// 2021, as restated in docs/rfu.md).
+// 2021, as restated in docs/rfu.md) and yi2021_jc (beyond the paper: yi2021 on joint-centre
+// accelerations).
+//
+// gravity (by default, as Fasel et al. 2017) and yi2021_jc compare the two sensors' specific forces
+// moved to the joint centre (rfu/joint_center.h: a + dw x r + w x (w x r), r from PairData or
+// estimated from the pair's data, dw by the 5-point derivative): the one vector both segments
+// share. Their batch form is therefore not causal (the centre from the whole series, dw two
+// samples ahead); their streaming form takes accelerations already at the centre.
 //
 // Batch API: a whole series in, q_E1E2 at every sample out. Every method is causal except static
 // and linear (which use the calibration phases) and joint_axis (which interpolates between the
 // samples where the hinge holds). Degenerate inputs give a defined result and a status, never NaN.
 
 #include <deque>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -36,6 +44,9 @@ struct PairData {
   // Calibration movements in which both segments rotate together (e.g. hip ab/adduction with the
   // knee locked), in time order: the first is "before", the last "after" the trial.
   std::vector<Interval> together;
+  // The joint centre relative to each sensor, in S1 and S2 [m] (rfu::EstimateJointCenter), for the
+  // methods on joint-centre accelerations; unset: estimated from this pair's data.
+  std::optional<Vec3> r1_S1, r2_S2;
   void Validate() const;  // throws std::invalid_argument naming the field whose length differs
 };
 
@@ -56,6 +67,9 @@ struct RfuParams {
   // never read; fixed_fusion and yi2021 then use gravity alone (q_acc) and report kNoMagnetometer.
   // Set by the estimation pipeline from the filter's name (eval/estimate.h).
   bool use_magnetometer = true;
+  // gravity: "joint_centre" (Fasel et al. 2017: both specific forces moved to the joint centre) or
+  // "raw" (the sensors' own, as rfulab did before December 2026).
+  std::string gravity_acc_source = "joint_centre";
   void Validate() const;  // throws std::invalid_argument naming the field and value
 };
 
@@ -113,6 +127,7 @@ class RfuStream {
     if (status_ == RfuStatus::kOk) status_ = RfuStatus::kDegenerate;
   }
   std::string method_;
+  bool yi_ = false;  // yi2021 or yi2021_jc (the same algorithm; the data differ)
   Vec3 j1_, j2_;
   RfuParams p_;
   std::vector<Interval> together_;
@@ -131,6 +146,11 @@ class RfuStream {
 };
 
 std::vector<std::string> RfuMethodNames();
+
+// The pair with both accelerations moved to the joint centre (PairData's r1_S1, r2_S2, else
+// estimated from its data with rfu::EstimateJointCenter; where that finds no centre, the raw
+// accelerations are kept). The sample period is the mean step of t_s.
+PairData AtJointCentre(const PairData& data);
 // Throws std::invalid_argument for an unknown method (naming it and the known ones) or invalid
 // data.
 RfuResult EstimateCorrection(std::string_view method, const PairData& data,
