@@ -144,6 +144,21 @@ TEST_F(SweepTest, RefusesADirectoryOfAnotherSweep) {
   }
 }
 
+// Every shipped sweep file passes the key check against the scenario's field tables and expands
+// into jobs whose scenarios load.
+TEST(ShippedSweeps, Load) {
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(
+           std::filesystem::path(RFULAB_SOURCE_DIR) / "study/sweeps")) {
+    if (e.path().extension() != ".yaml" || e.path().stem().string().rfind("base", 0) == 0) continue;
+    SCOPED_TRACE(e.path().string());
+    const study::SweepSpec spec = study::LoadSweep(e.path());
+    EXPECT_FALSE(spec.jobs.empty());
+    ++files;
+  }
+  EXPECT_GE(files, 5u);
+}
+
 TEST_F(SweepTest, BadSweepFilesGiveOneLineErrorsNamingFieldAndValue) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"base: base.yaml\naxis: []\n", "field 'axis': unknown key (did you mean 'axes'?)"},
