@@ -98,7 +98,9 @@ def joint_angle_figure(results: Path, colors) -> None:
 
 
 def rmse_figure(results: Path, methods, colors) -> None:
-    sim = {(r["joint"], r["axis"], r["method"]): (float(r["mean_deg"]), float(r["sd_deg"]))
+    # An SD over one subject does not exist (empty cell, status one_subject): no error bar.
+    sim = {(r["joint"], r["axis"], r["method"]):
+           (float(r["mean_deg"]), float(r["sd_deg"]) if r["sd_deg"] else 0.0)
            for r in read(results / "table1.csv")}
     paper = {(r["joint"], r["axis"], r["method"]): (float(r["mean_deg"]), float(r["sd_deg"]))
              for r in read(results / "paper_table1.csv")}

@@ -655,9 +655,10 @@ void WriteScore(const ScoreResult& r, const fs::path& out) {
   for (const auto& x : r.rmse)
     rmse.Row({x.subject, x.trial, x.joint, x.axis, x.method, Num(x.rmse_deg)});
   rmse.Write(out / "rmse.csv");
-  TidyCsv t1({"joint", "axis", "method", "mean_deg", "sd_deg", "subjects"});
+  TidyCsv t1({"joint", "axis", "method", "mean_deg", "sd_deg", "subjects", "status"});
   for (const auto& x : r.table1)
-    t1.Row({x.joint, x.axis, x.method, Num(x.mean_deg), Num(x.sd_deg), std::to_string(x.subjects)});
+    t1.Row({x.joint, x.axis, x.method, Num(x.mean_deg), x.sd_defined() ? Num(x.sd_deg) : "",
+            std::to_string(x.subjects), x.sd_defined() ? "ok" : "one_subject"});
   t1.Write(out / "table1.csv");
   TidyCsv an({"joint", "axis", "f", "df_between", "df_within", "p", "status", "posthoc"});
   TidyCsv ph(
@@ -768,7 +769,8 @@ std::string Table1Markdown(const ScoreResult& r, bool with_paper) {
         if (!has) s += " not run |";
         for (const auto& c : r.table1) {
           if (c.joint != joint || c.axis != axis || c.method != method) continue;
-          s += fmt::format(" {:.1f} ± {:.1f}", c.mean_deg, c.sd_deg);
+          s += c.sd_defined() ? fmt::format(" {:.1f} ± {:.1f}", c.mean_deg, c.sd_deg)
+                              : fmt::format(" {:.1f} ± n/a", c.mean_deg);
           const int k = PaperIndex(method);
           if (with_paper && pr && k >= 0) {
             s += fmt::format(" ({:.1f} ± {:.1f})", pr->mean_deg[static_cast<std::size_t>(k)],

@@ -323,6 +323,13 @@ TEST(ScoreUndefined, OneSubjectOneTrialGivesStatusesNotNan) {
   const eval::ScoreResult r = eval::RunScore(dir / "d", dir / "e", dir / "s", false);
   ASSERT_FALSE(r.anova.empty());
   for (const auto& a : r.anova) EXPECT_EQ(a.anova.status, eval::AnovaStatus::kNoWithinGroupFreedom);
+  // Table 1's SD over one subject: an empty cell and a status, "n/a" in the Markdown.
+  ASSERT_FALSE(r.table1.empty());
+  for (const auto& c : r.table1) EXPECT_FALSE(c.sd_defined()) << c.joint << c.axis << c.method;
+  const std::string t1 = rfutest::ReadFile(dir / "s" / "table1.csv");
+  EXPECT_THAT(t1, ::testing::HasSubstr("joint,axis,method,mean_deg,sd_deg,subjects,status\n"));
+  EXPECT_THAT(t1, ::testing::HasSubstr("knee,flexion,none,1,,1,one_subject\n"));
+  EXPECT_THAT(rfutest::ReadFile(dir / "s" / "table1.md"), ::testing::HasSubstr("1.0 ± n/a"));
   for (const auto& d : r.dispersion) {
     // Per joint one correction: undefined. Pooled over the three joints: three corrections, each
     // its own subject mean, so chi = 0 (defined, and documented as saying nothing).

@@ -56,6 +56,9 @@ struct Table1Cell {
   std::string joint, axis, method;
   double mean_deg = 0.0, sd_deg = 0.0;
   int subjects = 0;
+  // The sample SD over subjects exists from two subjects on (table1.csv: empty cell, status
+  // "one_subject"; table1.md: n/a).
+  bool sd_defined() const { return subjects >= 2; }
 };
 
 struct AnovaRow {
