@@ -339,15 +339,10 @@ TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::Trial
     PairEstimates pe;
     // The joint centre, once per pair, where a method compares joint-centre accelerations.
     const bool needs_centre =
-        std::any_of(o.methods.begin(), o.methods.end(), [&](const std::string& method) {
-          return method == "yi2021_jc" ||
-                 (method == "gravity" && o.rfu.gravity_acc_source == "joint_centre");
-        });
+        std::any_of(o.methods.begin(), o.methods.end(),
+                    [&](const std::string& method) { return rfu::UsesJointCentre(method, o.rfu); });
     if (needs_centre && d.t_s.size() >= 3) {
-      const double dt = (d.t_s.back() - d.t_s.front()) / static_cast<double>(d.t_s.size() - 1);
-      const rfu::JointCenterResult c =
-          rfu::EstimateJointCenter(d.acc1, d.gyr1, rfu::AngularAcceleration(d.gyr1, dt), d.acc2,
-                                   d.gyr2, rfu::AngularAcceleration(d.gyr2, dt));
+      const rfu::JointCenterResult c = rfu::PairJointCenter(d);
       if (c.status != rfu::JointCenterStatus::kTooFewSamples) {
         d.r1_S1 = c.r1_S1;
         d.r2_S2 = c.r2_S2;

@@ -8,7 +8,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "rfu/joint_center.h"
 #include "rfu/units.h"
 
 namespace rfu {
@@ -394,23 +393,41 @@ Quat IdealCorrection(const Quat& q_E1S1, const Quat& q_WS1, const Quat& q_WS2, c
   return (q_E1S1 * q_WS1.conjugate() * q_WS2 * q_E2S2.conjugate()).normalized();
 }
 
+bool UsesJointCentre(std::string_view method, const RfuParams& p) {
+  return method == "yi2021_jc" || (method == "gravity" && p.gravity_acc_source == "joint_centre");
+}
+
+namespace {
+double MeanStep(const PairData& d) {
+  return (d.t_s.back() - d.t_s.front()) / static_cast<double>(d.t_s.size() - 1);
+}
+}  // namespace
+
+JointCenterResult PairJointCenter(const PairData& d) {
+  d.Validate();
+  if (d.t_s.size() < 3) return {};
+  const double dt = MeanStep(d);
+  return EstimateJointCenter(d.acc1, d.gyr1, AngularAcceleration(d.gyr1, dt), d.acc2, d.gyr2,
+                             AngularAcceleration(d.gyr2, dt));
+}
+
 PairData AtJointCentre(const PairData& d) {
   d.Validate();
   const std::size_t n = d.t_s.size();
   if (n < 3) return d;
-  const double dt = (d.t_s.back() - d.t_s.front()) / static_cast<double>(n - 1);
-  const std::vector<Vec3> dw1 = AngularAcceleration(d.gyr1, dt);
-  const std::vector<Vec3> dw2 = AngularAcceleration(d.gyr2, dt);
   Vec3 r1 = Vec3::Zero(), r2 = Vec3::Zero();
   if (d.r1_S1 && d.r2_S2) {
     r1 = *d.r1_S1;
     r2 = *d.r2_S2;
   } else {
-    const JointCenterResult c = EstimateJointCenter(d.acc1, d.gyr1, dw1, d.acc2, d.gyr2, dw2);
+    const JointCenterResult c = PairJointCenter(d);
     if (c.status == JointCenterStatus::kTooFewSamples) return d;
     r1 = c.r1_S1;
     r2 = c.r2_S2;
   }
+  const double dt = MeanStep(d);
+  const std::vector<Vec3> dw1 = AngularAcceleration(d.gyr1, dt);
+  const std::vector<Vec3> dw2 = AngularAcceleration(d.gyr2, dt);
   PairData out = d;
   out.r1_S1 = r1;
   out.r2_S2 = r2;
@@ -517,8 +534,7 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
 
   const bool yi = method == "yi2021" || method == "yi2021_jc";
   if (method == "gravity" || method == "fixed_fusion" || method == "heading" || yi) {
-    const bool at_centre =
-        (method == "gravity" && p.gravity_acc_source == "joint_centre") || method == "yi2021_jc";
+    const bool at_centre = UsesJointCentre(method, p);
     const PairData moved = at_centre ? AtJointCentre(d) : PairData();
     const PairData& in = at_centre ? moved : d;
     RfuStream stream(std::string(method), in.j1_S1, in.j2_S2, p, in.together);

@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rfu/joint_center.h"
 #include "rfu/quat.h"
 
 namespace rfu {
@@ -146,6 +147,14 @@ class RfuStream {
 };
 
 std::vector<std::string> RfuMethodNames();
+
+// Whether `method` compares joint-centre accelerations with these parameters (gravity unless
+// gravity_acc_source is "raw"; yi2021_jc).
+bool UsesJointCentre(std::string_view method, const RfuParams& params);
+
+// The pair's joint centre by rfu::EstimateJointCenter on its whole series (the sample period: the
+// mean step of t_s; fewer than 3 samples: status kTooFewSamples).
+JointCenterResult PairJointCenter(const PairData& data);
 
 // The pair with both accelerations moved to the joint centre (PairData's r1_S1, r2_S2, else
 // estimated from its data with rfu::EstimateJointCenter; where that finds no centre, the raw
