@@ -12,6 +12,7 @@ add_library(rfu
   src/joint_axis.cc
   src/joint_center.cc
   src/alignment.cc
+  src/multi_vector.cc
   src/rfu_methods.cc
   src/parallel.cc
 )

@@ -1,0 +1,203 @@
+#include "rfu/multi_vector.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rfu {
+namespace {
+
+void RequirePositive(const char* field, double v) {
+  if (!(v > 0.0) || !std::isfinite(v)) {
+    throw std::invalid_argument(std::string("MultiVectorParams.") + field + " = " +
+                                std::to_string(v) + ": must be > 0");
+  }
+}
+
+// Geman-McClure factor of a residual e (in units of its noise) at scale c: 1 for small residuals,
+// 1/4 at e = c, falling as (c/e)^4 (a redescending weight: a gross outlier counts for nothing).
+double RobustFactor(double e, double c) {
+  const double u = e / c;
+  const double d = 1.0 + u * u;
+  return 1.0 / (d * d);
+}
+
+void AddPair(const Vec3& a, const Vec3& b, double w, Mat3* B) {
+  B->noalias() += w * a * b.transpose();
+}
+
+}  // namespace
+
+void MultiVectorParams::Validate() const {
+  RequirePositive("window_time_s", window_time_s);
+  RequirePositive("acc_noise_m_s2", acc_noise_m_s2);
+  RequirePositive("mag_noise_rad", mag_noise_rad);
+  RequirePositive("axis_noise_rad", axis_noise_rad);
+  RequirePositive("mag_norm_tolerance", mag_norm_tolerance);
+  RequirePositive("mag_dip_tolerance_rad", mag_dip_tolerance_rad);
+  RequirePositive("robust_scale", robust_scale);
+  if (!(hold_weight >= 0.0) || !std::isfinite(hold_weight)) {
+    throw std::invalid_argument("MultiVectorParams.hold_weight = " + std::to_string(hold_weight) +
+                                ": must be >= 0");
+  }
+}
+
+Quat RotationFromProfile(const Mat3& B, bool* rank_ok) {
+  const Eigen::JacobiSVD<Mat3> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vec3 s = svd.singularValues();
+  if (rank_ok) *rank_ok = s(0) > 0.0 && s(1) > 1e-6 * s(0);
+  if (!(s(0) > 0.0) || !B.allFinite()) return Quat::Identity();
+  Mat3 M = Mat3::Identity();
+  M(2, 2) = svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0 ? -1.0 : 1.0;
+  return QuatFromMatrix(svd.matrixU() * M * svd.matrixV().transpose());
+}
+
+Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Quat& q_ref,
+                             const MultiVectorParams& p, bool robust, MultiVectorPart part) {
+  Mat3 B = Mat3::Zero();
+  const Mat3 R = q_ref.toRotationMatrix();
+  auto factor = [&](const Vec3& a, const Vec3& b, double noise) {
+    return robust ? RobustFactor((a - R * b).norm() / noise, p.robust_scale) : 1.0;
+  };
+  if (part == MultiVectorPart::kInertial) {
+    if (o.w_acc > 0.0)
+      AddPair(o.a_acc, o.b_acc, o.w_acc * factor(o.a_acc, o.b_acc, p.acc_noise_m_s2), &B);
+    if (o.w_axis > 0.0)
+      AddPair(o.a_axis, o.b_axis, o.w_axis * factor(o.a_axis, o.b_axis, p.axis_noise_rad), &B);
+  } else if (o.w_mag > 0.0) {
+    AddPair(o.a_mag, o.b_mag, o.w_mag * factor(o.a_mag, o.b_mag, p.mag_noise_rad), &B);
+  }
+  return B;
+}
+
+MultiVector::MultiVector(const Vec3& j1_S1, const Vec3& j2_S2, MultiVectorParams params)
+    : j1_S1_(j1_S1.normalized()), j2_S2_(j2_S2.normalized()), p_(params) {
+  p_.Validate();
+  if (!j1_S1_.allFinite() || !j2_S2_.allFinite()) p_.use_joint_axis = false;
+}
+
+MultiVectorObservations MultiVector::Observe(const MultiVectorSample& s) const {
+  MultiVectorObservations o;
+  const Vec3 a = s.q_E1S1 * s.acc1_J_S1, b = s.q_E2S2 * s.acc2_J_S2;
+  if (a.allFinite() && b.allFinite() && a.norm() > 1e-9 && b.norm() > 1e-9) {
+    o.a_acc = a;
+    o.b_acc = b;
+    o.w_acc = 1.0 / (p_.acc_noise_m_s2 * p_.acc_noise_m_s2);
+  }
+  if (p_.use_magnetometer) {
+    const Vec3 m1 = s.q_E1S1 * s.mag1_uT, m2 = s.q_E2S2 * s.mag2_uT;
+    const double n1 = m1.norm(), n2 = m2.norm();
+    if (m1.allFinite() && m2.allFinite() && n1 > 1e-9 && n2 > 1e-9) {
+      // Consistency: the field's norm and dip (angle below each estimate's horizontal) agree
+      // between the sensors where the field is the same at both.
+      const double rel = std::abs(n1 - n2) / (0.5 * (n1 + n2)) / p_.mag_norm_tolerance;
+      const double dip = (std::asin(std::clamp(m1.z() / n1, -1.0, 1.0)) -
+                          std::asin(std::clamp(m2.z() / n2, -1.0, 1.0))) /
+                         p_.mag_dip_tolerance_rad;
+      o.a_mag = m1 / n1;
+      o.b_mag = m2 / n2;
+      o.w_mag = std::exp(-0.5 * (rel * rel + dip * dip)) / (p_.mag_noise_rad * p_.mag_noise_rad);
+    }
+  }
+  if (p_.use_joint_axis) {
+    o.a_axis = s.q_E1S1 * j1_S1_;
+    o.b_axis = s.q_E2S2 * j2_S2_;
+    if (o.a_axis.allFinite() && o.b_axis.allFinite())
+      o.w_axis = 1.0 / (p_.axis_noise_rad * p_.axis_noise_rad);
+  }
+  return o;
+}
+
+Quat MultiVector::Update(const MultiVectorSample& s) {
+  MultiVectorState& st = state_;
+  if (!st.started) {
+    st.started = true;
+    st.t_first_s = s.t_s;
+  } else {
+    const double dt = s.t_s - st.t_prev_s;
+    if (dt > 0.0 && std::isfinite(dt)) {
+      const double decay = std::exp(-dt / p_.window_time_s);
+      st.B_inertial *= decay;
+      st.B_mag *= decay;
+    }
+  }
+  st.t_prev_s = s.t_s;
+  // Robust weights once the first window has filled (before, the previous estimate is not yet a
+  // reference).
+  const bool robust = s.t_s - st.t_first_s >= p_.window_time_s;
+  const MultiVectorObservations o = Observe(s);
+  const Mat3 hold = p_.hold_weight * st.q_E1E2.toRotationMatrix();
+  st.B_inertial += MultiVectorContribution(o, st.q_E1E2, p_, robust, MultiVectorPart::kInertial);
+  // The field is judged against what the accelerations and the axis say (with the previous
+  // estimate where they do not fix the heading), so that a disturbed field cannot pull the
+  // reference it is judged by.
+  const Quat q_inertial = RotationFromProfile(st.B_inertial + hold);
+  st.B_mag += MultiVectorContribution(o, q_inertial, p_, robust, MultiVectorPart::kMagnetic);
+  const Mat3 B = st.B_inertial + st.B_mag;
+  bool rank_ok = false;
+  RotationFromProfile(B, &rank_ok);
+  if (!rank_ok && robust) st.degenerate = true;
+  st.q_E1E2 = RotationFromProfile(B + hold);
+  return st.q_E1E2;
+}
+
+std::vector<Quat> MultiVectorSmooth(const std::vector<MultiVectorSample>& samples,
+                                    const Vec3& j1_S1, const Vec3& j2_S2,
+                                    const MultiVectorParams& params, bool* degenerate) {
+  MultiVector stream(j1_S1, j2_S2, params);
+  const std::size_t n = samples.size();
+  std::vector<Quat> q_ref(n);
+  std::vector<MultiVectorObservations> obs(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    obs[i] = stream.Observe(samples[i]);
+    q_ref[i] = stream.Update(samples[i]);
+  }
+  if (degenerate) *degenerate = stream.state().degenerate;
+  if (n == 0) return q_ref;
+  std::vector<double> decay(n, 0.0);  // decay[i]: from sample i-1 to i
+  for (std::size_t i = 1; i < n; ++i) {
+    const double dt = samples[i].t_s - samples[i - 1].t_s;
+    decay[i] = dt > 0.0 && std::isfinite(dt) ? std::exp(-dt / params.window_time_s) : 1.0;
+  }
+  // The two-sided window of the per-sample contributions C: forward F_i = d_i F_(i-1) + C_i,
+  // backward G_i = d_(i+1) (G_(i+1) + C_(i+1)); the window at i is F_i + G_i.
+  auto two_sided = [&](const std::vector<Mat3>& c) {
+    std::vector<Mat3> w(n);
+    Mat3 acc = Mat3::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      acc = i == 0 ? c[0] : Mat3(decay[i] * acc + c[i]);
+      w[i] = acc;
+    }
+    Mat3 back = Mat3::Zero();
+    for (std::size_t k = n; k-- > 0;) {
+      if (k + 1 < n) back = decay[k + 1] * (back + c[k + 1]);
+      w[k] += back;
+    }
+    return w;
+  };
+  std::vector<Mat3> c_inertial(n), c_mag(n);
+  // Two passes: robust weights against the causal estimate, then against the smoothed one.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < n; ++i) {
+      c_inertial[i] =
+          MultiVectorContribution(obs[i], q_ref[i], params, true, MultiVectorPart::kInertial);
+    }
+    const std::vector<Mat3> w_inertial = two_sided(c_inertial);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Mat3 hold = params.hold_weight * q_ref[i].toRotationMatrix();
+      const Quat q_inertial = RotationFromProfile(w_inertial[i] + hold);
+      c_mag[i] =
+          MultiVectorContribution(obs[i], q_inertial, params, true, MultiVectorPart::kMagnetic);
+    }
+    const std::vector<Mat3> w_mag = two_sided(c_mag);
+    for (std::size_t i = 0; i < n; ++i) {
+      q_ref[i] = RotationFromProfile(w_inertial[i] + w_mag[i] +
+                                     params.hold_weight * q_ref[i].toRotationMatrix());
+    }
+  }
+  return q_ref;
+}
+
+}  // namespace rfu

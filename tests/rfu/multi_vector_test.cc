@@ -1,0 +1,256 @@
+// multi_vector against planted corrections on a closed-form hinge motion: every input is built from
+// known world poses, a known joint-centre specific force and a known field, so the true q_E1E2 is
+// known at every sample.
+#include "rfu/multi_vector.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <vector>
+
+#include "rfu/units.h"
+
+namespace rfu {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRate_hz = 100.0;
+
+Quat Rz(double a) { return QuatFromAxisAngle(Vec3::UnitZ(), a); }
+Quat Rx(double a) { return QuatFromAxisAngle(Vec3::UnitX(), a); }
+Quat Ry(double a) { return QuatFromAxisAngle(Vec3::UnitY(), a); }
+
+struct Motion {
+  Vec3 j1_S1 = Vec3(0.2, 0.9, 0.1).normalized();
+  Vec3 j2_S2 = Vec3(-0.1, 0.95, 0.3).normalized();
+  Quat q_E2W = Rz(DegToRad(-50.0));
+  bool horizontal_acc = true;  // false: the joint centre only feels gravity (no heading in acc)
+  std::function<Quat(double)> q_E1E2 = [](double) {
+    return (Rz(DegToRad(35.0)) * Rx(DegToRad(4.0))).normalized();
+  };
+  // A field added at sensor 2 only (in W) during [t0, t1) [uT].
+  Vec3 disturbance_W = Vec3::Zero();
+  double t0 = 1e9, t1 = 1e9;
+  // The field at sensor 2 turned about the vertical by this angle during [t0, t1) (norm and dip
+  // kept).
+  double turn_rad = 0.0;
+};
+
+const Vec3 kField_W(0.0, 20.0, -42.0);
+
+// The sample at t and the true correction.
+MultiVectorSample SampleAt(const Motion& m, double t, Quat* truth) {
+  const Quat q_WS1 =
+      (Rz(0.3 * std::sin(2 * kPi * 0.5 * t)) * Ry(0.4 * std::sin(2 * kPi * 0.7 * t + 1)) *
+       Rx(0.2 * std::sin(2 * kPi * 0.3 * t)))
+          .normalized();
+  // A hinge: S2 turns about j1 (in S1) by theta; q0 takes j2_S2 onto j1_S1.
+  const Quat q0 = ShortestArc(m.j2_S2, m.j1_S1);
+  const Quat q_WS2 =
+      (q_WS1 * QuatFromAxisAngle(m.j1_S1, 0.8 * std::sin(2 * kPi * 1.0 * t)) * q0).normalized();
+  const Vec3 a_W = m.horizontal_acc
+                       ? Vec3(2.0 * std::sin(2 * kPi * 0.9 * t), 1.5 * std::cos(2 * kPi * 1.3 * t),
+                              9.81 + 1.2 * std::sin(2 * kPi * 1.7 * t))
+                       : Vec3(0.0, 0.0, 9.81);
+  const Quat q_E1E2 = m.q_E1E2(t);
+  const Quat q_E1W = q_E1E2 * m.q_E2W;
+  *truth = q_E1E2;
+  MultiVectorSample s;
+  s.t_s = t;
+  s.q_E1S1 = (q_E1W * q_WS1).normalized();
+  s.q_E2S2 = (m.q_E2W * q_WS2).normalized();
+  s.acc1_J_S1 = q_WS1.conjugate() * a_W;
+  s.acc2_J_S2 = q_WS2.conjugate() * a_W;
+  Vec3 field2_W = kField_W;
+  if (t >= m.t0 && t < m.t1) field2_W = Rz(m.turn_rad) * field2_W + m.disturbance_W;
+  s.mag1_uT = q_WS1.conjugate() * kField_W;
+  s.mag2_uT = q_WS2.conjugate() * field2_W;
+  return s;
+}
+
+struct StreamRun {
+  std::vector<double> t, err_deg, mag_arc_err_deg;
+  double MaxErrAfter(double t_from) const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= t_from) e = std::max(e, err_deg[i]);
+    return e;
+  }
+  double MaxErrIn(double a, double b) const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= a && t[i] < b) e = std::max(e, err_deg[i]);
+    return e;
+  }
+};
+
+StreamRun RunStream(const Motion& m, const MultiVectorParams& p, double duration_s = 30.0,
+                    bool* degenerate = nullptr) {
+  MultiVector mv(m.j1_S1, m.j2_S2, p);
+  StreamRun r;
+  for (int i = 0; i < static_cast<int>(duration_s * kRate_hz); ++i) {
+    const double t = i / kRate_hz;
+    Quat truth;
+    const MultiVectorSample s = SampleAt(m, t, &truth);
+    const Quat q = mv.Update(s);
+    r.t.push_back(t);
+    r.err_deg.push_back(RadToDeg(AngleBetween(q, truth)));
+    // What the field alone would say (the shortest arc between the two fields in E1 and E2).
+    const Quat arc = ShortestArc(s.q_E2S2 * s.mag2_uT, s.q_E1S1 * s.mag1_uT);
+    r.mag_arc_err_deg.push_back(RadToDeg(AngleBetween(arc, truth)));
+  }
+  if (degenerate) *degenerate = mv.state().degenerate;
+  return r;
+}
+
+TEST(MultiVector, RotationFromProfileRecoversAKnownRotation) {
+  const Quat q = (Rz(0.7) * Rx(-0.3) * Ry(1.1)).normalized();
+  Mat3 B = Mat3::Zero();
+  for (const Vec3& b : {Vec3(1, 0, 0), Vec3(0.3, 1, 0), Vec3(0, 0.2, -1)})
+    B += (q * b) * b.transpose();
+  bool ok = false;
+  EXPECT_LT(AngleBetween(RotationFromProfile(B, &ok), q), 1e-12);
+  EXPECT_TRUE(ok);
+  // One direction only: rank deficient.
+  const Vec3 b(0, 0, 1);
+  RotationFromProfile((q * b) * b.transpose(), &ok);
+  EXPECT_FALSE(ok);
+}
+
+TEST(MultiVector, RecoversAPlantedConstantCorrection) {
+  const StreamRun r = RunStream(Motion{}, {});
+  // Exact, noise-free inputs: every observation agrees with the planted correction. The first
+  // samples are pulled towards the initial identity by the hold term (weight 1 against about 900
+  // per sample), which decays geometrically.
+  EXPECT_GT(r.err_deg.front(), 1e-3);
+  EXPECT_LT(r.MaxErrAfter(1.0), 1e-6);
+}
+
+TEST(MultiVector, EachVectorAloneSuffices) {
+  // The joint-centre acceleration alone (full vectors with horizontal parts) fixes the rotation.
+  MultiVectorParams p;
+  p.use_magnetometer = false;
+  p.use_joint_axis = false;
+  EXPECT_LT(RunStream(Motion{}, p).MaxErrAfter(1.0), 1e-6);
+  // Gravity alone cannot see the heading: with the field it can.
+  Motion vertical;
+  vertical.horizontal_acc = false;
+  MultiVectorParams with_mag;
+  with_mag.use_joint_axis = false;
+  EXPECT_LT(RunStream(vertical, with_mag).MaxErrAfter(1.0), 1e-6);
+  // ... or with the hinge axis, which moves in both frames as the segments rotate.
+  MultiVectorParams with_axis;
+  with_axis.use_magnetometer = false;
+  EXPECT_LT(RunStream(vertical, with_axis).MaxErrAfter(1.0), 1e-6);
+}
+
+TEST(MultiVector, GravityAloneIsDegenerateAndHoldsTheHeading) {
+  Motion vertical;
+  vertical.horizontal_acc = false;
+  vertical.q_E1E2 = [](double) { return Rz(DegToRad(20.0)); };  // a pure heading offset
+  MultiVectorParams p;
+  p.use_magnetometer = false;
+  p.use_joint_axis = false;
+  bool degenerate = false;
+  const StreamRun r = RunStream(vertical, p, 10.0, &degenerate);
+  EXPECT_TRUE(degenerate);
+  // The tilt is right (none here); the heading stays where it started (identity): 20 deg off.
+  EXPECT_NEAR(r.err_deg.back(), 20.0, 1e-6);
+}
+
+TEST(MultiVector, TracksAPlantedTimeVaryingCorrectionWithTheWindowsLag) {
+  // A heading that swings by +-10 deg over 10 s and a tilt of +-3 deg over 7 s.
+  Motion m;
+  const double A = DegToRad(10.0), w = 2 * kPi / 10.0, B = DegToRad(3.0), v = 2 * kPi / 7.0;
+  m.q_E1E2 = [=](double t) {
+    return (Rz(DegToRad(30.0) + A * std::sin(w * t)) * Rx(B * std::sin(v * t))).normalized();
+  };
+  MultiVectorParams p;
+  p.window_time_s = 0.25;
+  const StreamRun r = RunStream(m, p);
+  // An exponential window lags a rotation turning at rate r by r * T; the planted correction
+  // turns at most at hypot(A w, B v).
+  const double lag_bound_deg = RadToDeg(std::hypot(A * w, B * v) * p.window_time_s);
+  EXPECT_GT(lag_bound_deg, 1.0);
+  EXPECT_LT(r.MaxErrAfter(2.0), 1.1 * lag_bound_deg);
+  // The two-sided window of the smoother has no lag: its error is the curvature's only (about
+  // T^2 h'' = 0.25 deg for the heading here).
+  std::vector<MultiVectorSample> samples;
+  std::vector<Quat> truth;
+  for (int i = 0; i < static_cast<int>(30.0 * kRate_hz); ++i) {
+    Quat q;
+    samples.push_back(SampleAt(m, i / kRate_hz, &q));
+    truth.push_back(q);
+  }
+  const std::vector<Quat> smooth = MultiVectorSmooth(samples, m.j1_S1, m.j2_S2, p);
+  ASSERT_EQ(smooth.size(), samples.size());
+  double worst = 0.0;
+  for (std::size_t i = 200; i + 200 < smooth.size(); ++i)
+    worst = std::max(worst, RadToDeg(AngleBetween(smooth[i], truth[i])));
+  EXPECT_LT(worst, 0.3 * lag_bound_deg);
+}
+
+TEST(MultiVector, RejectsAFieldThatDiffersBetweenTheSensors) {
+  // 10 s of a local disturbance at sensor 2 (a steel object: +25 uT, changing norm and dip).
+  // Gravity alone gives no heading, so the field is the only heading source: the estimate must
+  // hold.
+  Motion m;
+  m.horizontal_acc = false;
+  m.disturbance_W = Vec3(15.0, 0.0, 20.0);
+  m.t0 = 10.0;
+  m.t1 = 20.0;
+  MultiVectorParams p;
+  p.use_joint_axis = false;
+  const StreamRun r = RunStream(m, p);
+  double mag_worst = 0.0;
+  for (std::size_t i = 0; i < r.t.size(); ++i)
+    if (r.t[i] >= 10.0 && r.t[i] < 20.0) mag_worst = std::max(mag_worst, r.mag_arc_err_deg[i]);
+  EXPECT_GT(mag_worst, 15.0);  // the disturbance matters
+  EXPECT_LT(r.MaxErrIn(10.0, 20.0), 1.0);
+  EXPECT_LT(r.MaxErrAfter(21.0), 1e-3);  // back to exact once the field agrees again
+}
+
+TEST(MultiVector, OutvotesAFieldTurnedWithoutChangingNormOrDip) {
+  // A direction-only disturbance (the field at sensor 2 turned 30 deg about the vertical): norm and
+  // dip agree, so only the robust weights against the heading of the accelerations and of the
+  // hinge axis can reject it.
+  Motion m;
+  m.turn_rad = DegToRad(30.0);
+  m.t0 = 10.0;
+  m.t1 = 20.0;
+  const StreamRun r = RunStream(m, {});
+  double mag_worst = 0.0;
+  for (std::size_t i = 0; i < r.t.size(); ++i)
+    if (r.t[i] >= 10.0 && r.t[i] < 20.0) mag_worst = std::max(mag_worst, r.mag_arc_err_deg[i]);
+  EXPECT_GT(mag_worst, 25.0);
+  EXPECT_LT(r.MaxErrIn(10.0, 20.0), 2.0);
+}
+
+TEST(MultiVector, IgnoresTheFieldWithoutTheMagnetometer) {
+  Motion m;
+  m.disturbance_W = Vec3(200.0, -300.0, 100.0);  // garbage at sensor 2 all the time
+  m.t0 = 0.0;
+  m.t1 = 1e9;
+  MultiVectorParams p;
+  p.use_magnetometer = false;
+  EXPECT_LT(RunStream(m, p).MaxErrAfter(1.0), 1e-6);
+}
+
+TEST(MultiVector, InvalidParamsNameTheField) {
+  MultiVectorParams p;
+  p.window_time_s = 0.0;
+  try {
+    p.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("window_time_s"), std::string::npos);
+  }
+  p = {};
+  p.hold_weight = -1.0;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rfu
