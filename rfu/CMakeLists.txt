@@ -13,6 +13,16 @@ add_library(rfu
   src/joint_center.cc
   src/alignment.cc
   src/rfu_methods.cc
+  src/rfu_registry.cc
+  src/methods/calibration.cc
+  src/methods/none.cc
+  src/methods/static.cc
+  src/methods/linear.cc
+  src/methods/joint_axis.cc
+  src/methods/gravity.cc
+  src/methods/fixed_fusion.cc
+  src/methods/heading.cc
+  src/methods/yi2021.cc
   src/parallel.cc
 )
 target_include_directories(rfu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -14,7 +14,12 @@ function(rfulab_test name source)
 endfunction()
 
 # Which test folders to build (all by default; a subset speeds up work on one library).
-set(RFULAB_TEST_DIRS rfu dataset simgen eval cli study robustness CACHE STRING "test folders to build")
+# A build directory configured before tests/integration existed cached the old default: add it.
+if(RFULAB_TEST_DIRS STREQUAL "rfu;dataset;simgen;eval;cli;study;robustness")
+  set(RFULAB_TEST_DIRS "rfu;dataset;simgen;integration;eval;cli;study;robustness" CACHE STRING
+      "test folders to build" FORCE)
+endif()
+set(RFULAB_TEST_DIRS rfu dataset simgen integration eval cli study robustness CACHE STRING "test folders to build")
 foreach(dir IN LISTS RFULAB_TEST_DIRS)
   add_subdirectory(${dir})
 endforeach()

@@ -48,12 +48,9 @@ struct Pair {
 
 bool IsRig(const dataset::Manifest& m) { return m.model.kind == dataset::ModelKind::kRig; }
 
-// Methods whose correction rests on the hinge-joint axis (rfu/rfu_methods.h): joint_axis, heading,
-// yi2021.
-bool NeedsHinge(const std::string& method) {
-  return method == "joint_axis" || method == "heading" || method == "yi2021" ||
-         method == "yi2021_jc";
-}
+// Methods whose correction rests on the hinge-joint axis (the registry's
+// rfu::RfuMethodInfo::needs_hinge: joint_axis, heading, yi2021, yi2021_jc).
+bool NeedsHinge(const std::string& method) { return rfu::FindRfuMethod(method).needs_hinge; }
 
 json VecJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 json QuatJson(const Quat& q) {

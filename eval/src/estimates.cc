@@ -3,19 +3,12 @@
 namespace eval {
 
 const char* ToString(MethodStatus status) {
-  switch (status) {
-    case MethodStatus::kOk:
-      return "ok";
-    case MethodStatus::kNoCalibration:
-      return "no_calibration";
-    case MethodStatus::kOneCalibration:
-      return "one_calibration";
-    case MethodStatus::kDegenerate:
-      return "degenerate";
-    case MethodStatus::kNoMagnetometer:
-      return "no_magnetometer";
-    case MethodStatus::kNotHinge:
-      return "not_hinge";
+  if (status == MethodStatus::kNotHinge) return "not_hinge";
+  // The others are rfu's statuses (MethodStatusOf), named by rfu::ToString (views of literals).
+  for (const rfu::RfuStatus s :
+       {rfu::RfuStatus::kOk, rfu::RfuStatus::kNoCalibration, rfu::RfuStatus::kOneCalibration,
+        rfu::RfuStatus::kDegenerate, rfu::RfuStatus::kNoMagnetometer}) {
+    if (MethodStatusOf(s) == status) return rfu::ToString(s).data();
   }
   return "unknown";
 }

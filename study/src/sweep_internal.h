@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "eval/tidy_csv.h"
@@ -54,8 +55,19 @@ void SetPath(YAML::Node node, const std::vector<Token>& t, std::size_t i, const 
              const std::string& field, const std::string& path, const Fail& fail);
 std::string AxisColumn(const std::string& key);
 
-// The RFU parameters an axis can set as `rfu.<key>` (rfu::RfuParams; ranges as its Validate()).
-const simgen::FieldTable<rfu::RfuParams>& RfuFields();
+// One RFU parameter an axis can set as `rfu.<key>`: the key (flat, as the registry's
+// rfu::RfuMethodInfo::param_keys name it) and the member of the nested rfu::RfuParams it sets
+// (ranges as its Validate()).
+struct RfuField {
+  using Member = std::variant<double& (*)(rfu::RfuParams&), int& (*)(rfu::RfuParams&),
+                              std::string& (*)(rfu::RfuParams&)>;
+  std::string key;
+  Member member;
+  std::vector<std::string> choices;  // strings: the accepted values
+  std::string unit;                  // empty: none
+};
+// Every sweepable RFU parameter; the keys are the union of the registry's param_keys (tested).
+const std::vector<RfuField>& RfuFields();
 
 // What one job runs with.
 struct JobSetup {

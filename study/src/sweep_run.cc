@@ -99,20 +99,20 @@ JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) 
       if (row == rows.end()) fail(field, ax.key, "unknown RFU parameter");  // LoadSweep checked
       std::visit(
           [&](auto m) {
-            using V = std::remove_reference_t<decltype(r.*m)>;
+            using V = std::remove_reference_t<decltype(m(r))>;
             if constexpr (std::is_same_v<V, double>) {
-              r.*m = number();
+              m(r) = number();
             } else if constexpr (std::is_same_v<V, int>) {
               const double x = number();
               if (x != static_cast<double>(static_cast<int>(x)))
                 fail(field, text, "expected an integer");
-              r.*m = static_cast<int>(x);
+              m(r) = static_cast<int>(x);
             } else if constexpr (std::is_same_v<V, std::string>) {
               if (!v.IsScalar() || std::find(row->choices.begin(), row->choices.end(),
                                              v.Scalar()) == row->choices.end()) {
                 fail(field, text, "expected one of: " + Join(row->choices));
               }
-              r.*m = v.Scalar();
+              m(r) = v.Scalar();
             } else {
               fail(field, text, "expected a number");
             }

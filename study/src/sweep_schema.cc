@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <limits>
 #include <set>
 #include <sstream>
 
@@ -41,25 +40,46 @@ std::vector<std::string> ResultHeader(const SweepSpec& spec) {
   return h;
 }
 
-const simgen::FieldTable<rfu::RfuParams>& RfuFields() {
+const std::vector<RfuField>& RfuFields() {
   using R = rfu::RfuParams;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  static const simgen::FieldTable<R> t = {
-      {"smoothing_time_s", &R::smoothing_time_s, 0.0, kInf, {}, "s", "> 0"},
-      {"fixed_weight", &R::fixed_weight, 0.0, 1.0, {}, "", ""},
-      {"joint_axis_min_rate_rad_s", &R::joint_axis_min_rate_rad_s, 0.0, kInf, {}, "rad/s", "> 0"},
-      {"heading_window_s", &R::heading_window_s, 0.0, kInf, {}, "s", "> 0"},
-      {"heading_time_constant_s", &R::heading_time_constant_s, 0.0, kInf, {}, "s", "> 0"},
-      {"yi_window", &R::yi_window, 2, 1e9, {}, "samples", ""},
-      {"yi_interval", &R::yi_interval, 1, 1e9, {}, "samples", ""},
-      {"yi_initial_weight", &R::yi_initial_weight, 0.0, 1.0, {}, "", ""},
-      {"yi_smoothing_time_s", &R::yi_smoothing_time_s, 0.0, kInf, {}, "s", ""},
-      {"gravity_acc_source", &R::gravity_acc_source, 0, 0, {"joint_centre", "raw"}, "", ""},
+  static const std::vector<RfuField> t = {
+      {"joint_axis_min_rate_rad_s",
+       +[](R& r) -> double& { return r.joint_axis.min_rate_rad_s; },
+       {},
+       "rad/s"},
+      {"joint_axis_smoothing_time_s",
+       +[](R& r) -> double& { return r.joint_axis.smoothing_time_s; },
+       {},
+       "s"},
+      {"gravity_smoothing_time_s",
+       +[](R& r) -> double& { return r.gravity.smoothing_time_s; },
+       {},
+       "s"},
+      {"gravity_acc_source",
+       +[](R& r) -> std::string& { return r.gravity.acc_source; },
+       {"joint_centre", "raw"},
+       ""},
+      {"fixed_weight", +[](R& r) -> double& { return r.fixed_fusion.weight; }, {}, ""},
+      {"heading_window_s", +[](R& r) -> double& { return r.heading.window_s; }, {}, "s"},
+      {"heading_time_constant_s",
+       +[](R& r) -> double& { return r.heading.time_constant_s; },
+       {},
+       "s"},
+      {"yi_window", +[](R& r) -> int& { return r.yi.window; }, {}, "samples"},
+      {"yi_interval", +[](R& r) -> int& { return r.yi.interval; }, {}, "samples"},
+      {"yi_initial_weight", +[](R& r) -> double& { return r.yi.initial_weight; }, {}, ""},
+      {"yi_smoothing_time_s", +[](R& r) -> double& { return r.yi.smoothing_time_s; }, {}, "s"},
   };
   return t;
 }
 
 }  // namespace sweep_internal
+
+std::vector<std::string> RfuSweepKeys() {
+  std::vector<std::string> keys;
+  for (const auto& f : RfuFields()) keys.push_back(f.key);
+  return keys;
+}
 
 namespace {
 
@@ -177,9 +197,13 @@ SweepSpec LoadSweep(const fs::path& file) {
     if (!ax["key"] || !ax["key"].IsScalar()) fail(p + "key", "", "missing");
     out.key = ax["key"].Scalar();
     if (out.key == "seed") fail(p + "key", out.key, "the seed is set by 'seeds' and 'seed_mode'");
+    if (out.key == "rfu.smoothing_time_s") {
+      fail(p + "key", out.key,
+           "split in December 2026: rfu.gravity_smoothing_time_s (gravity) and "
+           "rfu.joint_axis_smoothing_time_s (joint_axis)");
+    }
     if (out.key.rfind("rfu.", 0) == 0) {
-      std::vector<std::string> rfu_keys;
-      for (const auto& f : RfuFields()) rfu_keys.push_back(f.key);
+      const std::vector<std::string> rfu_keys = RfuSweepKeys();
       if (std::find(rfu_keys.begin(), rfu_keys.end(), out.key.substr(4)) == rfu_keys.end()) {
         fail(p + "key", out.key,
              fmt::format("unknown RFU parameter (did you mean 'rfu.{}'?)",

@@ -1,16 +1,11 @@
-// Joint axis identification (Seel et al. 2014): a perfect hinge is recovered exactly, signs follow
-// the conventions (and a flipped sensor), degenerate input gives a status, and the simulated knee's
-// axes are found.
+// Joint axis identification (Seel et al. 2014): a perfect hinge is recovered exactly (batch and
+// streaming), signs follow the conventions (and a flipped sensor), degenerate input gives a status.
+// The simulated knee's axes: tests/integration/joint_axis_walking_test.cc.
 
 #include "rfu/joint_axis.h"
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
-#include <fstream>
 
-#include "dataset/dataset.h"
-#include "simgen/generate.h"
-#include "simgen/scenario.h"
 #include "test_util.h"
 
 namespace {
@@ -101,63 +96,23 @@ TEST(JointAxis, TooLittleRotationGivesAStatusAndTheHints) {
   EXPECT_THROW(rfu::IdentifyJointAxis(g1, g2, bad), std::invalid_argument);
 }
 
-TEST(JointAxis, RecoversTheSimulatedKneeAxesDuringWalking) {
-  // The model's knee is a 3-DoF joint whose internal rotation (about 8 deg peak to peak, Schwartz
-  // et al. 2008) moves with flexion, so its best-fit hinge axis is tilted from the anatomical Z by
-  // several degrees. The independent reference is therefore the principal direction of the true
-  // relative angular velocity in each sensor frame (from the simulated orientations); the
-  // anatomical axis is checked more loosely.
-  rfutest::TempDir dir;
-  std::ofstream(dir / "w.yaml")
-      << "kind: walking\nseed: 2\nsubjects: 1\ntrials: 1\nduration_s: 30\n"
-         "imu: {preset: ideal}\nwalking: {static_s: 1, functional_s: 3, hip_abduction_s: 3}\n";
-  simgen::GenerateDataset(simgen::LoadScenario(dir / "w.yaml"), dir / "d");
-  const auto m = dataset::ReadManifest(dir / "d");
-  const auto trial = dataset::ReadTrial(m, m.trials[0]);
-  const auto& walk = trial.phases[3];
-  std::vector<Vec3> g1, g2;
-  const auto& thigh = trial.imu.at("thigh").imu;
-  const auto& shank = trial.imu.at("shank").imu;
-  const auto& t1 = trial.truth.at("thigh");
-  const auto& t2 = trial.truth.at("shank");
-  auto q_WS = [](const dataset::Table& t, std::size_t i) {
-    return rfu::QuatFromWxyz(t.Col("q_WS_qw")[i], t.Col("q_WS_qx")[i], t.Col("q_WS_qy")[i],
-                             t.Col("q_WS_qz")[i]);
-  };
-  Eigen::Matrix3d scatter1 = Eigen::Matrix3d::Zero(), scatter2 = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < thigh.size(); ++i) {
-    if (thigh.t_s[i] < walk.t_start_s + 3 || thigh.t_s[i] > walk.t_end_s - 3) continue;
-    g1.push_back(thigh.gyr[i]);
-    g2.push_back(shank.gyr[i]);
-    const Quat q_S1S2 = q_WS(t1, i).conjugate() * q_WS(t2, i);
-    const Vec3 rel_S1 = q_S1S2 * shank.gyr[i] - thigh.gyr[i];  // relative rate of the knee, in S1
-    const Vec3 rel_S2 = shank.gyr[i] - q_S1S2.conjugate() * thigh.gyr[i];
-    scatter1 += rel_S1 * rel_S1.transpose();
-    scatter2 += rel_S2 * rel_S2.transpose();
+// The streaming form collects the samples it keeps (both rates at least min_rate_rad_s) and
+// recovers the planted hinge as the batch form does (checked against the planted axes, not against
+// IdentifyJointAxis, which it calls).
+TEST(JointAxisAccumulator, RecoversAPerfectHingeSampleBySample) {
+  const Hinge h = MakeHinge(rfu::QuatFromAxisAngle(Vec3(0.3, 1, -0.2), 1.1), Vec3(0.2, -0.5, 0.84));
+  rfu::JointAxisAccumulator acc;
+  std::size_t both_rotate = 0;  // samples whose rates both reach the default 0.5 rad/s
+  for (std::size_t i = 0; i < h.g1.size(); ++i) {
+    acc.Add(h.g1[i], h.g2[i]);
+    if (h.g1[i].norm() >= 0.5 && h.g2[i].norm() >= 0.5) ++both_rotate;
   }
-  const Vec3 fit1 = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter1).eigenvectors().col(2);
-  const Vec3 fit2 = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter2).eigenvectors().col(2);
-  auto q_SB = [&](const char* imu) {
-    const auto& q = m.json.at("subjects")[0].at("mountings").at(imu).at("q_SB");
-    return rfu::QuatFromWxyz(q[0], q[1], q[2], q[3]);
-  };
-  // The knee's flexion axis is Z of the thigh (= Z of the shank at zero ab/adduction), in each
-  // sensor frame.
-  const Vec3 z1 = q_SB("thigh") * Vec3::UnitZ(), z2 = q_SB("shank") * Vec3::UnitZ();
-  const auto r = rfu::IdentifyJointAxis(g1, g2, {}, z1);  // hint: "to the subject's right"
+  EXPECT_EQ(acc.size(), both_rotate);
+  EXPECT_LT(both_rotate, h.g1.size());  // some samples are left out
+  const auto r = acc.Result(h.j1);
   EXPECT_EQ(r.status, rfu::JointAxisStatus::kOk);
-  // The best-fit axis of the true relative rate is itself ~2 deg from the anatomical Z
-  // (measured: 2.1, 2.2 deg).
-  EXPECT_LT(std::min(AngleDeg(fit1, z1), AngleDeg(-fit1, z1)), 4.0);
-  // Seel's estimate: j2 within 5 deg of that axis (measured 3.0 deg). j1 is looser, 12 deg
-  // (measured 9.9 deg from Z, 11.5 deg from the fit): in gait the thigh itself turns mostly about
-  // the same sagittal axis, so |gyr1 x j1| barely constrains j1's direction in that plane, and the
-  // knee's rotation shifts the optimum. Both signs follow the hint.
-  EXPECT_LT(std::min(AngleDeg(r.j2_S2, fit2), AngleDeg(r.j2_S2, -fit2)), 5.0);
-  EXPECT_LT(std::min(AngleDeg(r.j1_S1, fit1), AngleDeg(r.j1_S1, -fit1)), 12.5);
-  EXPECT_LT(AngleDeg(r.j1_S1, z1), 12.0);
-  EXPECT_LT(AngleDeg(r.j2_S2, z2), 12.0);
-  EXPECT_LT(r.relative_residual, 0.3);
+  EXPECT_LT(AngleDeg(r.j1_S1, h.j1), kExactDeg);
+  EXPECT_LT(AngleDeg(r.j2_S2, h.j2), kExactDeg);
 }
 
 }  // namespace

@@ -202,7 +202,7 @@ TEST(JointCenter, GravityOnJointCentreAccelerationsRecoversAPlantedTilt) {
     return worst;
   };
   rfu::RfuParams jc, raw;
-  raw.gravity_acc_source = "raw";
+  raw.gravity.acc_source = "raw";
   const double jc_deg = worst_deg(jc), raw_deg = worst_deg(raw);
   std::cout << "gravity: worst error " << jc_deg << " deg at the joint centre, " << raw_deg
             << " deg raw\n";

@@ -7,8 +7,8 @@
 
 #include <cmath>
 #include <functional>
+#include <set>
 
-#include "rfu/alignment.h"
 #include "rfu/euler.h"
 #include "rfu/joint_axis.h"
 #include "test_util.h"
@@ -235,6 +235,29 @@ TEST_P(RfuMethodsFacing, Yi2021RecoversAPlantedCorrectionAndFusionWeight) {
             2.0);
 }
 
+// yi2021_jc is yi2021 on accelerations moved to the joint centre. Here the accelerations have no
+// lever arms, so with the centre given at both sensors' origins (r = 0: a + dw x 0 + w x (w x 0)
+// = a) it must recover the planted correction and weight exactly as yi2021 does. (Lever arms are
+// checked for gravity in tests/rfu/joint_center_test.cc.)
+TEST(RfuMethods, Yi2021JcRecoversAPlantedCorrectionAndFusionWeightWithTheCentreGiven) {
+  const double gamma = rfu::DegToRad(8), alpha = rfu::DegToRad(10), beta = rfu::DegToRad(20);
+  const Quat planted = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma);
+  auto s = Make([&](double) { return planted.conjugate(); });
+  const Quat arc_acc = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma + alpha);
+  const Quat arc_mag = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma - beta);
+  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
+    s.d.acc2[i] = s.d.q_E2S2[i].conjugate() * (arc_acc.conjugate() * kG_W);
+    s.d.mag2_uT[i] = s.d.q_E2S2[i].conjugate() * (arc_mag.conjugate() * kM_W);
+  }
+  s.d.r1_S1 = Vec3::Zero();
+  s.d.r2_S2 = Vec3::Zero();
+  const double l_star = std::sin(alpha / 2) / (std::sin(alpha / 2) + std::sin(beta / 2));
+  const auto r = rfu::EstimateCorrection("yi2021_jc", s.d);
+  ASSERT_EQ(r.weight.size(), s.d.t_s.size());
+  EXPECT_NEAR(r.weight.back(), l_star, 1e-6);
+  EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal, 3.0, kT), 1e-4);
+}
+
 // 6D orientations (RfuParams::use_magnetometer false): the field is never read. fixed_fusion and
 // yi2021 give the gravity arc alone and say so; the others are unchanged. A tilt about a horizontal
 // axis is what gravity sees.
@@ -342,43 +365,138 @@ TEST(Wahba, RecoversARotationAndFlagsRankDeficiency) {
 
 namespace {
 
-TEST(RfuStream, CausalMethodsGiveExactlyTheBatchResult) {
-  // Measurements with movement-like disturbances so that every method has something to do.
-  auto s = Make([](double t) { return rfu::QuatFromAxisAngle(Vec3(0.2, 0.1, 1), 0.2 + 0.01 * t); });
-  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
-    s.d.acc2[i] += Vec3(0.3 * std::sin(0.7 * static_cast<double>(i)), 0.1, 0);
-    s.d.mag2_uT[i] += Vec3(2 * std::sin(0.01 * static_cast<double>(i)), 0, 1);
+// The stream of every causal method against a planted correction in closed form (independent of
+// the batch): the output sample by sample, and where the method has one, the weight.
+std::vector<Quat> RunStream(rfu::RfuStream& stream, const rfu::PairData& d) {
+  std::vector<Quat> out;
+  for (std::size_t i = 0; i < d.t_s.size(); ++i) {
+    out.push_back(stream.Update({d.t_s[i], d.q_E1S1[i], d.q_E2S2[i], d.gyr1[i], d.gyr2[i],
+                                 d.acc1[i], d.acc2[i], d.mag1_uT[i], d.mag2_uT[i]}));
   }
-  // gravity and yi2021_jc stream accelerations already at the joint centre (rfu::AtJointCentre).
-  const rfu::PairData at_centre = rfu::AtJointCentre(s.d);
-  for (const char* method : {"none", "gravity", "fixed_fusion", "heading", "yi2021", "yi2021_jc"}) {
-    const auto batch = rfu::EstimateCorrection(method, s.d);
-    const bool centre = std::string(method) == "gravity" || std::string(method) == "yi2021_jc";
-    const rfu::PairData& d = centre ? at_centre : s.d;
-    rfu::RfuStream stream(method, d.j1_S1, d.j2_S2, {}, d.together);
-    for (std::size_t i = 0; i < d.t_s.size(); ++i) {
-      const Quat q = stream.Update({d.t_s[i], d.q_E1S1[i], d.q_E2S2[i], d.gyr1[i], d.gyr2[i],
-                                    d.acc1[i], d.acc2[i], d.mag1_uT[i], d.mag2_uT[i]});
-      ASSERT_EQ(q.coeffs(), batch.q_E1E2[i].coeffs()) << method << " " << i;
-    }
+  return out;
+}
+
+TEST(RfuStream, NoneIsIdentityAndHasNoWeight) {
+  const auto s = Make([](double) { return kPlanted; });
+  rfu::RfuStream stream("none", s.d.j1_S1, s.d.j2_S2);
+  for (const Quat& q : RunStream(stream, s.d))
+    ASSERT_TRUE(rfutest::SameRotation(q, Quat::Identity(), 0.0));
+  EXPECT_TRUE(std::isnan(stream.weight()));
+  EXPECT_EQ(stream.status(), rfu::RfuStatus::kOk);
+}
+
+TEST(RfuStream, FixedFusionFollowsATimeVaryingCorrectionAtEverySample) {
+  // About East, seen alike by gravity and field: both pointwise arcs are the correction, so the
+  // stream is exact at every sample however fast the correction changes.
+  const auto s = Make([](double t) {
+    return rfu::QuatFromAxisAngle(Vec3::UnitX(), rfu::DegToRad(7.0 + 3.0 * std::sin(0.5 * t)));
+  });
+  rfu::RfuStream stream("fixed_fusion", s.d.j1_S1, s.d.j2_S2);
+  EXPECT_LT(MaxErrorDeg(RunStream(stream, s.d), s.ideal), 1e-7);
+  EXPECT_EQ(stream.status(), rfu::RfuStatus::kOk);
+}
+
+TEST(RfuStream, GravityRecoversATiltAndWithoutLowPassFollowsItAtEverySample) {
+  const Vec3 horizontal(1, 0.4, 0);
+  const auto c = Make([&](double) { return rfu::QuatFromAxisAngle(horizontal, rfu::DegToRad(6)); });
+  rfu::RfuStream constant("gravity", c.d.j1_S1, c.d.j2_S2);
+  EXPECT_LT(MaxErrorDeg(RunStream(constant, c.d), c.ideal), 1e-7);
+  // A tilt that changes with time: with a time constant far below the sample period the low-pass
+  // step is 1 - exp(-1e4) = 1, so the stream is the pointwise arc, exact at every sample.
+  const auto v = Make([&](double t) {
+    return rfu::QuatFromAxisAngle(horizontal, rfu::DegToRad(6.0 + 2.0 * std::sin(0.3 * t)));
+  });
+  rfu::RfuParams p;
+  p.gravity.smoothing_time_s = 1e-6;
+  rfu::RfuStream pointwise("gravity", v.d.j1_S1, v.d.j2_S2, p);
+  EXPECT_LT(MaxErrorDeg(RunStream(pointwise, v.d), v.ideal), 1e-7);
+  EXPECT_TRUE(std::isnan(pointwise.weight()));
+}
+
+TEST(RfuStream, HeadingRecoversAPlantedHeadingOffset) {
+  const auto s =
+      Make([](double) { return rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(12)); });
+  rfu::RfuStream stream("heading", s.d.j1_S1, s.d.j2_S2, {}, s.d.together);
+  EXPECT_LT(MaxErrorDeg(RunStream(stream, s.d), s.ideal, 0.5, kT), 1e-6);
+  EXPECT_EQ(stream.status(), rfu::RfuStatus::kOk);
+}
+
+TEST(RfuStream, Yi2021AndYi2021JcRecoverAPlantedCorrectionAndFusionWeight) {
+  // As RfuMethodsFacing.Yi2021RecoversAPlantedCorrectionAndFusionWeight: q_acc errs by +alpha,
+  // q_mag by -beta about East; the planted weight is l* = sin(a/2) / (sin(a/2) + sin(b/2)). The
+  // stream of yi2021_jc takes accelerations as given (here without lever arms): the same answer.
+  const double gamma = rfu::DegToRad(8), alpha = rfu::DegToRad(10), beta = rfu::DegToRad(20);
+  const Quat planted = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma);
+  auto s = Make([&](double) { return planted.conjugate(); });
+  const Quat arc_acc = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma + alpha);
+  const Quat arc_mag = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma - beta);
+  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
+    s.d.acc2[i] = s.d.q_E2S2[i].conjugate() * (arc_acc.conjugate() * kG_W);
+    s.d.mag2_uT[i] = s.d.q_E2S2[i].conjugate() * (arc_mag.conjugate() * kM_W);
+  }
+  const double l_star = std::sin(alpha / 2) / (std::sin(alpha / 2) + std::sin(beta / 2));
+  for (const char* method : {"yi2021", "yi2021_jc"}) {
+    rfu::RfuStream stream(method, s.d.j1_S1, s.d.j2_S2, {}, s.d.together);
+    EXPECT_DOUBLE_EQ(stream.weight(), 0.5) << method;  // the initial weight
+    EXPECT_LT(MaxErrorDeg(RunStream(stream, s.d), s.ideal, 3.0, kT), 1e-4) << method;
+    EXPECT_NEAR(stream.weight(), l_star, 1e-6) << method;
   }
 }
 
-TEST(RfuStream, StaticHoldsTheCalibrationResultOnceTheMovementHasEnded) {
+TEST(RfuStream, StaticHoldsThePlantedCorrectionOnceTheMovementHasEnded) {
   const auto s = Make([](double) { return kPlanted; });
-  const auto batch = rfu::EstimateCorrection("static", s.d);
   rfu::RfuStream stream("static", s.d.j1_S1, s.d.j2_S2, {}, s.d.together);
+  const std::vector<Quat> q = RunStream(stream, s.d);
   for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
-    const Quat q =
-        stream.Update({s.d.t_s[i], s.d.q_E1S1[i], s.d.q_E2S2[i], s.d.gyr1[i], s.d.gyr2[i],
-                       s.d.acc1[i], s.d.acc2[i], s.d.mag1_uT[i], s.d.mag2_uT[i]});
     if (s.d.t_s[i] <= kPre.t_end_s) {
-      EXPECT_TRUE(rfutest::SameRotation(q, Quat::Identity(), 0.0));  // nothing known yet
-    } else {
-      ASSERT_TRUE(rfutest::SameRotation(q, batch.q_E1E2[i], 1e-12)) << i;
+      ASSERT_TRUE(rfutest::SameRotation(q[i], Quat::Identity(), 0.0)) << i;  // nothing known yet
     }
   }
+  EXPECT_LT(MaxErrorDeg(q, s.ideal, kPre.t_end_s + kDt, kT), 1e-7);
+  EXPECT_EQ(stream.status(), rfu::RfuStatus::kOk);
   EXPECT_THROW(rfu::RfuStream("bogus", Vec3::UnitZ(), Vec3::UnitZ()), std::invalid_argument);
+}
+
+TEST(RfuStream, LinearHoldsTheFirstThenTheLastMovementsPlantedCorrection) {
+  // The planted drift a -> b of RfuMethodsFacing.LinearRecoversAPlantedLinearDrift: the stream
+  // cannot interpolate (the future), so it holds a after the first movement and b after the last.
+  const Quat a = kPlanted, b = rfu::QuatFromCardanZXY(0.5, 0.05, -0.1);
+  const auto s = Make([&](double t) {
+    const double u = std::clamp((t - kPre.t_end_s) / (kPost.t_start_s - kPre.t_end_s), 0.0, 1.0);
+    return a.slerp(u, b);
+  });
+  rfu::RfuStream stream("linear", s.d.j1_S1, s.d.j2_S2, {}, s.d.together);
+  const std::vector<Quat> q = RunStream(stream, s.d);
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const double t = s.d.t_s[i];
+    const Quat expected =
+        t <= kPre.t_end_s ? Quat::Identity() : (t <= kPost.t_end_s ? a : b).conjugate();
+    ASSERT_LT(rfu::RadToDeg(rfu::AngleBetween(q[i], expected)), 1e-6) << t;
+  }
+  EXPECT_EQ(stream.status(), rfu::RfuStatus::kOk);
+}
+
+TEST(RfuStream, JointAxisRecoversACorrectionOrthogonalToTheAxisOfAPerfectHinge) {
+  // The setup of RfuMethodsFacing.JointAxisRecoversACorrectionOrthogonalToTheAxisOfAPerfectHinge:
+  // segment 1 still, a constant correction orthogonal to the joint axis. The hinge holds from the
+  // first sample on (|rate| 0.91 rad/s > 0.5), so the stream is exact throughout.
+  auto s = Make([](double) { return Quat::Identity(); });
+  const Vec3 axis_W = s.q_WS1[0] * s.d.j1_S1;
+  const Vec3 u = axis_W.cross(Vec3(0.3, -0.2, 0.9)).normalized();
+  const Quat planted = rfu::QuatFromAxisAngle(u, rfu::DegToRad(9));
+  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
+    s.q_WS2[i] = s.q_WS1[0] * s.q_WS1[i].conjugate() * s.q_WS2[i];
+    s.q_WS1[i] = s.q_WS1[0];
+    s.d.q_E1S1[i] = s.q_WS1[i];
+    s.d.q_E2S2[i] = planted.conjugate() * s.q_WS2[i];
+    s.d.gyr1[i] = Vec3::Zero();
+    s.ideal[i] = planted;
+  }
+  for (std::size_t i = 0; i + 1 < s.d.t_s.size(); ++i) {
+    s.d.gyr2[i] = rfu::RotationVector(s.q_WS2[i].conjugate() * s.q_WS2[i + 1]) / kDt;
+  }
+  rfu::RfuStream stream("joint_axis", s.d.j1_S1, s.d.j2_S2);
+  EXPECT_LT(MaxErrorDeg(RunStream(stream, s.d), s.ideal), 1e-7);
 }
 
 }  // namespace
@@ -412,26 +530,6 @@ TEST(RfuMethods, ASignFlippedSensorGivesTheSameCorrections) {
   }
 }
 
-TEST(Accumulators, StreamingJointAxisAndAlignmentEqualTheirBatchForms) {
-  const auto s = Make([](double) { return kPlanted; });
-  rfu::JointAxisAccumulator acc;
-  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) acc.Add(s.d.gyr1[i], s.d.gyr2[i]);
-  const auto a = acc.Result(s.d.j1_S1),
-             b = rfu::IdentifyJointAxis(s.d.gyr1, s.d.gyr2, {}, s.d.j1_S1);
-  EXPECT_EQ(a.j1_S1, b.j1_S1);
-  EXPECT_EQ(a.j2_S2, b.j2_S2);
-  rfu::AlignmentAccumulator al;
-  std::vector<Vec3> st, fn;
-  for (int i = 0; i < 50; ++i) {
-    st.push_back(Vec3(0.1, 9.8, 0.2));
-    fn.push_back(Vec3(0.05, 0.1, std::sin(0.1 * i)));
-    al.AddStatic(st.back());
-    al.AddFunctional(fn.back());
-  }
-  EXPECT_EQ(al.Result(Vec3::UnitZ()).q_SB.coeffs(),
-            rfu::AlignSegment(st, fn, Vec3::UnitZ()).q_SB.coeffs());
-}
-
 }  // namespace
 
 namespace {
@@ -450,7 +548,7 @@ TEST(RfuMethods, UnobservableSamplesHoldTheLastGoodCorrection) {
   // gravity on the sensors' own accelerations: moved to a joint centre, a zero reading would become
   // the centre's lever-arm terms, not an unobservable sample.
   rfu::RfuParams raw;
-  raw.gravity_acc_source = "raw";
+  raw.gravity.acc_source = "raw";
   for (const char* method : {"gravity", "fixed_fusion", "yi2021"}) {
     const auto r = rfu::EstimateCorrection(method, s.d, raw);
     EXPECT_EQ(r.status, rfu::RfuStatus::kDegenerate) << method;

@@ -6,8 +6,10 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "dataset/dataset.h"
+#include "rfu/rfu_methods.h"
 #include "rfulab/version.h"
 #include "simgen/scenario.h"
 #include "test_util.h"
@@ -27,7 +29,7 @@ const char* kSweep =
     "  - {key: 'field.dipoles[0].moment_Am2', name: moment, values: [[0, 0, 0], [0.2, 0.8, 0.5], "
     "[0.4, 1.6, 1.0]], "
     "labels: [0, 1, 2]}\n"
-    "  - {key: rfu.smoothing_time_s, values: [0.5, 2]}\n";
+    "  - {key: rfu.gravity_smoothing_time_s, values: [0.5, 2]}\n";
 
 class SweepTest : public ::testing::Test {
  protected:
@@ -46,7 +48,7 @@ class SweepTest : public ::testing::Test {
 TEST_F(SweepTest, ExpandsTheGridTimesReplicatesWithDeterministicSeeds) {
   const study::SweepSpec s = study::LoadSweep(dir_ / "s.yaml");
   ASSERT_EQ(s.jobs.size(), 3u * 2u * 2u);
-  EXPECT_EQ(s.axes[1].name, "rfu_smoothing_time_s");
+  EXPECT_EQ(s.axes[1].name, "rfu_gravity_smoothing_time_s");
   EXPECT_EQ(s.jobs[0].id, "job00000");
   // Last axis fastest, replicates innermost; common seeds: a replicate has the same seed at every
   // grid point.
@@ -92,7 +94,8 @@ TEST_F(SweepTest, FourShardsMergedEqualOneRunByteForByte) {
   // The tidy results: one row per subject, trial, joint, axis, method and metric, for every job.
   const std::string results = rfutest::ReadFile(dir_ / "whole" / "results.csv");
   EXPECT_EQ(results.substr(0, results.find('\n')),
-            "job,moment,rfu_smoothing_time_s,replicate,seed,subject,trial,joint,axis,method,metric,"
+            "job,moment,rfu_gravity_smoothing_time_s,replicate,seed,subject,trial,joint,axis,"
+            "method,metric,"
             "value");
   const std::size_t rows =
       static_cast<std::size_t>(std::count(results.begin(), results.end(), '\n')) - 1;
@@ -146,6 +149,17 @@ TEST_F(SweepTest, RefusesADirectoryOfAnotherSweep) {
 
 // Every shipped sweep file passes the key check against the scenario's field tables and expands
 // into jobs whose scenarios load.
+// The sweep's rfu.<key> table and the RFU registry's param_keys name the same parameters: every key
+// a method reads can be swept, and every sweepable key is read by some method.
+TEST(RfuSweepKeys, AreTheRegistrysParameterKeys) {
+  std::set<std::string> from_registry;
+  for (const rfu::RfuMethodInfo& m : rfu::RfuMethods())
+    from_registry.insert(m.param_keys.begin(), m.param_keys.end());
+  const std::vector<std::string> table = study::RfuSweepKeys();
+  EXPECT_EQ(std::set<std::string>(table.begin(), table.end()), from_registry);
+  EXPECT_EQ(std::set<std::string>(table.begin(), table.end()).size(), table.size());  // unique
+}
+
 TEST(ShippedSweeps, Load) {
   std::size_t files = 0;
   for (const auto& e : std::filesystem::directory_iterator(
@@ -166,7 +180,9 @@ TEST_F(SweepTest, BadSweepFilesGiveOneLineErrorsNamingFieldAndValue) {
        "field 'base': value 'nope.yaml'"},
       {"base: base.yaml\naxes: [{key: rfu.yi_windw, values: [1]}]\n",
        "did you mean 'rfu.yi_window'"},
-      {"base: base.yaml\naxes: [{key: rfu.yi_window, values: [1]}]\n", "RfuParams.yi_window = 1"},
+      {"base: base.yaml\naxes: [{key: rfu.yi_window, values: [1]}]\n", "RfuParams.yi.window = 1"},
+      {"base: base.yaml\naxes: [{key: rfu.smoothing_time_s, values: [1]}]\n",
+       "rfu.gravity_smoothing_time_s (gravity) and rfu.joint_axis_smoothing_time_s"},
       {"base: base.yaml\naxes: [{key: imu.preset, values: [ideal, nonsense]}]\n", "nonsense"},
       {"base: base.yaml\naxes: [{key: 'field.dipoles[3].p_m', values: [[0, 0, 0]], labels: [a]}]\n",
        "no list element [3]"},

@@ -46,6 +46,10 @@ struct SweepSpec {
   std::vector<SweepJob> jobs;
 };
 
+// The RFU parameters an axis can set as `rfu.<key>`, in table order (the union of the registry's
+// rfu::RfuMethodInfo::param_keys).
+std::vector<std::string> RfuSweepKeys();
+
 // Reads and validates a sweep file, expands the jobs and checks every job's scenario (so a bad axis
 // value fails before any work). Throws simgen::ScenarioError naming the file, field and value.
 SweepSpec LoadSweep(const std::filesystem::path& file);
