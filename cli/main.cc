@@ -132,8 +132,10 @@ int main(int argc, char** argv) {
                          "a dataset (simulated or recorded)");
   est->add_option("dataset", dataset_dir, "dataset directory (format v1)")->required();
   est->add_option("--out", out_dir, "estimates directory to create")->required();
-  est->add_option("--methods", methods, "comma-separated RFU methods (default: all)")
-      ->delimiter(',');
+  std::string methods_help = "comma-separated RFU methods (default: all, in this order):";
+  for (const rfu::RfuMethodInfo& m : rfu::RfuMethods())
+    methods_help += "\n  " + m.name + ": " + m.summary;
+  est->add_option("--methods", methods, methods_help)->delimiter(',');
   est->add_option("--filter", est_filter,
                   "orientation filter: " + JoinNames(rfu::AnalysisFilterNames()))
       ->check(CLI::IsMember(rfu::AnalysisFilterNames()));
