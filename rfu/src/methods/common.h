@@ -33,20 +33,6 @@ inline std::vector<Quat> Smooth(const std::vector<Quat>& q, const std::vector<do
   return out;
 }
 
-// The sample clock of a stream: the step since the previous sample (0 at the first).
-struct SampleClock {
-  bool first = true;
-  double t_prev_s = 0.0;
-  // Returns dt [s] and sets *was_first.
-  double Tick(double t_s, bool* was_first) {
-    const double dt = first ? 0.0 : t_s - t_prev_s;
-    *was_first = first;
-    first = false;
-    t_prev_s = t_s;
-    return dt;
-  }
-};
-
 // The pointwise vector arcs of a sample: the shortest arc taking IMU 2's specific force (field)
 // seen in E2 onto IMU 1's seen in E1. A zero, non-finite or antiparallel pair is unobservable: the
 // last good arc is held (identity before the first good one). A magnetometer without a new sample
