@@ -14,6 +14,16 @@ add_library(rfu
   src/alignment.cc
   src/multi_vector.cc
   src/rfu_methods.cc
+  src/rfu_registry.cc
+  src/methods/calibration.cc
+  src/methods/none.cc
+  src/methods/static.cc
+  src/methods/linear.cc
+  src/methods/joint_axis.cc
+  src/methods/gravity.cc
+  src/methods/fixed_fusion.cc
+  src/methods/heading.cc
+  src/methods/yi2021.cc
   src/parallel.cc
 )
 target_include_directories(rfu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
