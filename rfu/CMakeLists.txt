@@ -12,7 +12,6 @@ add_library(rfu
   src/joint_axis.cc
   src/joint_center.cc
   src/alignment.cc
-  src/multi_vector.cc
   src/rfu_methods.cc
   src/rfu_registry.cc
   src/methods/calibration.cc
@@ -24,6 +23,7 @@ add_library(rfu
   src/methods/fixed_fusion.cc
   src/methods/heading.cc
   src/methods/yi2021.cc
+  src/methods/multi_vector.cc
   src/parallel.cc
 )
 target_include_directories(rfu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -330,6 +330,7 @@ TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::Trial
     d.mag2_uT = s2.mag_uT;
     d.j1_S1 = axis.j1_S1;
     d.j2_S2 = axis.j2_S2;
+    d.hinge = p.hinge;
     for (const auto& ph : trial.phases) {
       if (dataset::IsHipAbductionPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
     }

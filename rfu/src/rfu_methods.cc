@@ -129,7 +129,8 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& d, const R
   const bool at_centre = info.uses_joint_centre != nullptr && info.uses_joint_centre(p);
   const PairData moved = at_centre ? AtJointCentre(d) : PairData();
   const PairData& in = at_centre ? moved : d;
-  const std::unique_ptr<RfuMethod> stream = info.make({in.j1_S1, in.j2_S2, in.together}, p);
+  const std::unique_ptr<RfuMethod> stream =
+      info.make({in.j1_S1, in.j2_S2, in.together, in.hinge}, p);
   const bool weighted = !std::isnan(stream->weight());
   if (weighted) r.weight.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {

@@ -12,6 +12,7 @@
 #include "rfu/methods/heading.h"
 #include "rfu/methods/joint_axis.h"
 #include "rfu/methods/linear.h"
+#include "rfu/methods/multi_vector.h"
 #include "rfu/methods/none.h"
 #include "rfu/methods/static.h"
 #include "rfu/methods/yi2021.h"
@@ -31,6 +32,8 @@ const std::vector<RfuMethodInfo>& RfuMethods() {
     v.push_back(HeadingMethodInfo());
     v.push_back(Yi2021MethodInfo());
     v.push_back(Yi2021JcMethodInfo());
+    v.push_back(MultiVectorMethodInfo());
+    v.push_back(MultiVectorSmoothMethodInfo());
     return v;
   }();
   return kMethods;
@@ -70,6 +73,7 @@ void RfuParams::Validate() const {
   fixed_fusion.Validate();
   heading.Validate();
   yi.Validate();
+  multi_vector.Validate();
 }
 
 namespace methods {

@@ -1,7 +1,7 @@
 // multi_vector against planted corrections on a closed-form hinge motion: every input is built from
 // known world poses, a known joint-centre specific force and a known field, so the true q_E1E2 is
 // known at every sample.
-#include "rfu/multi_vector.h"
+#include "rfu/methods/multi_vector.h"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "rfu/rfu_methods.h"
+#include "rfu/rfu_params.h"
 #include "rfu/units.h"
 
 namespace rfu {
@@ -41,7 +43,7 @@ struct Motion {
 const Vec3 kField_W(0.0, 20.0, -42.0);
 
 // The sample at t and the true correction.
-MultiVectorSample SampleAt(const Motion& m, double t, Quat* truth) {
+PairSample SampleAt(const Motion& m, double t, Quat* truth) {
   const Quat q_WS1 =
       (Rz(0.3 * std::sin(2 * kPi * 0.5 * t)) * Ry(0.4 * std::sin(2 * kPi * 0.7 * t + 1)) *
        Rx(0.2 * std::sin(2 * kPi * 0.3 * t)))
@@ -57,12 +59,12 @@ MultiVectorSample SampleAt(const Motion& m, double t, Quat* truth) {
   const Quat q_E1E2 = m.q_E1E2(t);
   const Quat q_E1W = q_E1E2 * m.q_E2W;
   *truth = q_E1E2;
-  MultiVectorSample s;
+  PairSample s;
   s.t_s = t;
   s.q_E1S1 = (q_E1W * q_WS1).normalized();
   s.q_E2S2 = (m.q_E2W * q_WS2).normalized();
-  s.acc1_J_S1 = q_WS1.conjugate() * a_W;
-  s.acc2_J_S2 = q_WS2.conjugate() * a_W;
+  s.acc1 = q_WS1.conjugate() * a_W;
+  s.acc2 = q_WS2.conjugate() * a_W;
   Vec3 field2_W = kField_W;
   if (t >= m.t0 && t < m.t1) field2_W = Rz(m.turn_rad) * field2_W + m.disturbance_W;
   s.mag1_uT = q_WS1.conjugate() * kField_W;
@@ -86,14 +88,20 @@ struct StreamRun {
   }
 };
 
-StreamRun RunStream(const Motion& m, const MultiVectorParams& p, double duration_s = 30.0,
-                    bool* degenerate = nullptr) {
-  MultiVector mv(m.j1_S1, m.j2_S2, p);
+// Which vectors the method may use: the field (9D orientations) and the hinge axis.
+struct Use {
+  bool mag = true;
+  bool axis = true;
+};
+
+StreamRun RunStream(const Motion& m, const MultiVectorParams& p, Use use = {},
+                    double duration_s = 30.0, bool* degenerate = nullptr) {
+  MultiVectorMethod mv({m.j1_S1, m.j2_S2, {}, use.axis}, p, use.mag);
   StreamRun r;
   for (int i = 0; i < static_cast<int>(duration_s * kRate_hz); ++i) {
     const double t = i / kRate_hz;
     Quat truth;
-    const MultiVectorSample s = SampleAt(m, t, &truth);
+    const PairSample s = SampleAt(m, t, &truth);
     const Quat q = mv.Update(s);
     r.t.push_back(t);
     r.err_deg.push_back(RadToDeg(AngleBetween(q, truth)));
@@ -103,6 +111,32 @@ StreamRun RunStream(const Motion& m, const MultiVectorParams& p, double duration
   }
   if (degenerate) *degenerate = mv.state().degenerate;
   return r;
+}
+
+// The whole series as a hinge pair with its joint centre at both sensors (zero lever arms given),
+// and the true correction at every sample.
+PairData Series(const Motion& m, double duration_s, std::vector<Quat>* truth) {
+  PairData d;
+  for (int i = 0; i < static_cast<int>(duration_s * kRate_hz); ++i) {
+    Quat q;
+    const PairSample s = SampleAt(m, i / kRate_hz, &q);
+    truth->push_back(q);
+    d.t_s.push_back(s.t_s);
+    d.q_E1S1.push_back(s.q_E1S1);
+    d.q_E2S2.push_back(s.q_E2S2);
+    d.gyr1.push_back(Vec3::Zero());
+    d.gyr2.push_back(Vec3::Zero());
+    d.acc1.push_back(s.acc1);
+    d.acc2.push_back(s.acc2);
+    d.mag1_uT.push_back(s.mag1_uT);
+    d.mag2_uT.push_back(s.mag2_uT);
+  }
+  d.j1_S1 = m.j1_S1;
+  d.j2_S2 = m.j2_S2;
+  d.hinge = true;
+  d.r1_S1 = Vec3::Zero();
+  d.r2_S2 = Vec3::Zero();
+  return d;
 }
 
 TEST(MultiVector, RotationFromProfileRecoversAKnownRotation) {
@@ -130,31 +164,21 @@ TEST(MultiVector, RecoversAPlantedConstantCorrection) {
 
 TEST(MultiVector, EachVectorAloneSuffices) {
   // The joint-centre acceleration alone (full vectors with horizontal parts) fixes the rotation.
-  MultiVectorParams p;
-  p.use_magnetometer = false;
-  p.use_joint_axis = false;
-  EXPECT_LT(RunStream(Motion{}, p).MaxErrAfter(1.0), 1e-6);
+  EXPECT_LT(RunStream(Motion{}, {}, {false, false}).MaxErrAfter(1.0), 1e-6);
   // Gravity alone cannot see the heading: with the field it can.
   Motion vertical;
   vertical.horizontal_acc = false;
-  MultiVectorParams with_mag;
-  with_mag.use_joint_axis = false;
-  EXPECT_LT(RunStream(vertical, with_mag).MaxErrAfter(1.0), 1e-6);
+  EXPECT_LT(RunStream(vertical, {}, {true, false}).MaxErrAfter(1.0), 1e-6);
   // ... or with the hinge axis, which moves in both frames as the segments rotate.
-  MultiVectorParams with_axis;
-  with_axis.use_magnetometer = false;
-  EXPECT_LT(RunStream(vertical, with_axis).MaxErrAfter(1.0), 1e-6);
+  EXPECT_LT(RunStream(vertical, {}, {false, true}).MaxErrAfter(1.0), 1e-6);
 }
 
 TEST(MultiVector, GravityAloneIsDegenerateAndHoldsTheHeading) {
   Motion vertical;
   vertical.horizontal_acc = false;
   vertical.q_E1E2 = [](double) { return Rz(DegToRad(20.0)); };  // a pure heading offset
-  MultiVectorParams p;
-  p.use_magnetometer = false;
-  p.use_joint_axis = false;
   bool degenerate = false;
-  const StreamRun r = RunStream(vertical, p, 10.0, &degenerate);
+  const StreamRun r = RunStream(vertical, {}, {false, false}, 10.0, &degenerate);
   EXPECT_TRUE(degenerate);
   // The tilt is right (none here); the heading stays where it started (identity): 20 deg off.
   EXPECT_NEAR(r.err_deg.back(), 20.0, 1e-6);
@@ -177,15 +201,10 @@ TEST(MultiVector, TracksAPlantedTimeVaryingCorrectionWithTheWindowsLag) {
   EXPECT_LT(r.MaxErrAfter(2.0), 1.1 * lag_bound_deg);
   // The two-sided window of the smoother has no lag: its error is the curvature's only (about
   // T^2 h'' = 0.25 deg for the heading here).
-  std::vector<MultiVectorSample> samples;
   std::vector<Quat> truth;
-  for (int i = 0; i < static_cast<int>(30.0 * kRate_hz); ++i) {
-    Quat q;
-    samples.push_back(SampleAt(m, i / kRate_hz, &q));
-    truth.push_back(q);
-  }
-  const std::vector<Quat> smooth = MultiVectorSmooth(samples, m.j1_S1, m.j2_S2, p);
-  ASSERT_EQ(smooth.size(), samples.size());
+  const PairData d = Series(m, 30.0, &truth);
+  const std::vector<Quat> smooth = MultiVectorSmooth(d, p).q_E1E2;
+  ASSERT_EQ(smooth.size(), truth.size());
   double worst = 0.0;
   for (std::size_t i = 200; i + 200 < smooth.size(); ++i)
     worst = std::max(worst, RadToDeg(AngleBetween(smooth[i], truth[i])));
@@ -201,9 +220,7 @@ TEST(MultiVector, RejectsAFieldThatDiffersBetweenTheSensors) {
   m.disturbance_W = Vec3(15.0, 0.0, 20.0);
   m.t0 = 10.0;
   m.t1 = 20.0;
-  MultiVectorParams p;
-  p.use_joint_axis = false;
-  const StreamRun r = RunStream(m, p);
+  const StreamRun r = RunStream(m, {}, {true, false});
   double mag_worst = 0.0;
   for (std::size_t i = 0; i < r.t.size(); ++i)
     if (r.t[i] >= 10.0 && r.t[i] < 20.0) mag_worst = std::max(mag_worst, r.mag_arc_err_deg[i]);
@@ -233,9 +250,23 @@ TEST(MultiVector, IgnoresTheFieldWithoutTheMagnetometer) {
   m.disturbance_W = Vec3(200.0, -300.0, 100.0);  // garbage at sensor 2 all the time
   m.t0 = 0.0;
   m.t1 = 1e9;
-  MultiVectorParams p;
-  p.use_magnetometer = false;
-  EXPECT_LT(RunStream(m, p).MaxErrAfter(1.0), 1e-6);
+  EXPECT_LT(RunStream(m, {}, {false, true}).MaxErrAfter(1.0), 1e-6);
+}
+
+TEST(MultiVector, BothFormsRunThroughTheRegistry) {
+  // The pipeline's entry point (registry lookup, joint-centre transfer with the given zero lever
+  // arms) recovers the planted correction with either form.
+  std::vector<Quat> truth;
+  const PairData d = Series(Motion{}, 10.0, &truth);
+  for (const char* method : {"multi_vector", "multi_vector_smooth"}) {
+    const RfuResult r = EstimateCorrection(method, d);
+    ASSERT_EQ(r.q_E1E2.size(), truth.size()) << method;
+    EXPECT_EQ(r.status, RfuStatus::kOk) << method;
+    for (std::size_t i = 100; i < truth.size(); ++i)
+      ASSERT_LT(AngleBetween(r.q_E1E2[i], truth[i]), 1e-8) << method << " at " << i;
+  }
+  EXPECT_TRUE(UsesJointCentre("multi_vector", RfuParams{}));
+  EXPECT_FALSE(FindRfuMethod("multi_vector_smooth").causal);
 }
 
 TEST(MultiVector, InvalidParamsNameTheField) {

@@ -281,6 +281,9 @@ TEST(RfuMethods, WithoutTheMagnetometerTheFieldIsNeverReadAndTheFusingMethodsSay
     if (method == "fixed_fusion" || method == "yi2021" || method == "yi2021_jc") {
       EXPECT_EQ(a.status, rfu::RfuStatus::kNoMagnetometer) << method;
       EXPECT_LT(MaxErrorDeg(a.q_E1E2, s.ideal), 1e-7) << method;  // the gravity arc is the tilt
+    } else if (method == "multi_vector" || method == "multi_vector_smooth") {
+      // Without the field (and no hinge given) only gravity is left: the heading is held.
+      EXPECT_EQ(a.status, rfu::RfuStatus::kDegenerate) << method;
     } else {
       EXPECT_EQ(a.status, rfu::EstimateCorrection(method, s.d).status) << method;
     }
@@ -343,7 +346,7 @@ TEST(RfuMethods, BadInputIsRejected) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("gyr2"));
   }
-  EXPECT_EQ(rfu::RfuMethodNames().size(), 9u);
+  EXPECT_EQ(rfu::RfuMethodNames().size(), 11u);
 }
 
 TEST(Wahba, RecoversARotationAndFlagsRankDeficiency) {

@@ -14,10 +14,18 @@ namespace {
 using rfu::Quat;
 using rfu::Vec3;
 
-TEST(RfuRegistry, TheNineMethodsInTheOrderTheyAreRun) {
-  const std::vector<std::string> expected = {"none",       "static",  "linear",
-                                             "joint_axis", "gravity", "fixed_fusion",
-                                             "heading",    "yi2021",  "yi2021_jc"};
+TEST(RfuRegistry, TheElevenMethodsInTheOrderTheyAreRun) {
+  const std::vector<std::string> expected = {"none",
+                                             "static",
+                                             "linear",
+                                             "joint_axis",
+                                             "gravity",
+                                             "fixed_fusion",
+                                             "heading",
+                                             "yi2021",
+                                             "yi2021_jc",
+                                             "multi_vector",
+                                             "multi_vector_smooth"};
   std::vector<std::string> names;
   for (const rfu::RfuMethodInfo& m : rfu::RfuMethods()) {
     names.push_back(m.name);
@@ -44,16 +52,18 @@ TEST(RfuRegistry, AnUnknownNameIsRejectedNamingTheKnownOnes) {
 }
 
 TEST(RfuRegistry, WhatEachMethodSaysAboutItself) {
-  const std::set<std::string> non_causal = {"static", "linear", "joint_axis"};
+  const std::set<std::string> non_causal = {"static", "linear", "joint_axis",
+                                            "multi_vector_smooth"};
   const std::set<std::string> hinge = {"joint_axis", "heading", "yi2021", "yi2021_jc"};
   rfu::RfuParams raw;
   raw.gravity.acc_source = "raw";
   for (const rfu::RfuMethodInfo& m : rfu::RfuMethods()) {
     EXPECT_EQ(m.causal, !non_causal.count(m.name)) << m.name;
     EXPECT_EQ(m.needs_hinge, hinge.count(m.name) == 1) << m.name;
-    const bool centre = m.name == "gravity" || m.name == "yi2021_jc";
-    EXPECT_EQ(rfu::UsesJointCentre(m.name, {}), centre) << m.name;
-    EXPECT_EQ(rfu::UsesJointCentre(m.name, raw), m.name == "yi2021_jc") << m.name;
+    const bool always =
+        m.name == "yi2021_jc" || m.name == "multi_vector" || m.name == "multi_vector_smooth";
+    EXPECT_EQ(rfu::UsesJointCentre(m.name, {}), always || m.name == "gravity") << m.name;
+    EXPECT_EQ(rfu::UsesJointCentre(m.name, raw), always) << m.name;
     // Only yi2021's stream has a weight (its initial one before any fit).
     const auto stream = m.make({}, {});
     if (m.name == "yi2021" || m.name == "yi2021_jc") {
@@ -75,6 +85,13 @@ TEST(RfuRegistry, ParameterKeysAreUniquePerMethodAndNameTheFlatSweepKeys) {
       {"heading", {"heading_window_s", "heading_time_constant_s"}},
       {"yi2021", {"yi_window", "yi_interval", "yi_initial_weight", "yi_smoothing_time_s"}},
       {"yi2021_jc", {"yi_window", "yi_interval", "yi_initial_weight", "yi_smoothing_time_s"}}};
+  const std::vector<std::string> mv = {
+      "multi_vector_window_time_s",      "multi_vector_acc_noise_m_s2",
+      "multi_vector_mag_noise_rad",      "multi_vector_axis_noise_rad",
+      "multi_vector_mag_norm_tolerance", "multi_vector_mag_dip_tolerance_rad",
+      "multi_vector_robust_scale",       "multi_vector_hold_weight"};
+  expected["multi_vector"] = mv;
+  expected["multi_vector_smooth"] = mv;
   for (const rfu::RfuMethodInfo& m : rfu::RfuMethods()) EXPECT_EQ(m.param_keys, expected[m.name]);
 }
 

@@ -36,6 +36,9 @@ struct PairData {
   // The joint centre relative to each sensor, in S1 and S2 [m] (rfu::EstimateJointCenter), for the
   // methods on joint-centre accelerations; unset: estimated from this pair's data.
   std::optional<Vec3> r1_S1, r2_S2;
+  // Whether the joint is a hinge whose axis j1_S1, j2_S2 were identified (multi_vector uses the
+  // axis only then).
+  bool hinge = false;
   void Validate() const;  // throws std::invalid_argument naming the field whose length differs
 };
 
@@ -74,6 +77,7 @@ struct RfuParams;  // rfu/rfu_params.h: the aggregate of every method's paramete
 struct RfuContext {
   Vec3 j1_S1 = Vec3::UnitZ(), j2_S2 = Vec3::UnitZ();  // joint axis in each sensor
   std::vector<Interval> together;                     // calibration movements, time order
+  bool hinge = false;                                 // the joint is a hinge (PairData::hinge)
 };
 
 // Streaming form, one instance per pair and trial.

@@ -9,6 +9,7 @@
 #include "rfu/methods/gravity.h"
 #include "rfu/methods/heading.h"
 #include "rfu/methods/joint_axis.h"
+#include "rfu/methods/multi_vector.h"
 #include "rfu/methods/yi2021.h"
 
 namespace rfu {
@@ -18,7 +19,8 @@ struct RfuParams {
   GravityParams gravity;
   FixedFusionParams fixed_fusion;
   HeadingParams heading;
-  YiParams yi;  // yi2021 and yi2021_jc
+  YiParams yi;                     // yi2021 and yi2021_jc
+  MultiVectorParams multi_vector;  // multi_vector and multi_vector_smooth
   // false for 6D orientations (a filter run without the magnetometer, "<filter>_6d"): the field is
   // never read; fixed_fusion and yi2021 then use gravity alone (q_acc) and report kNoMagnetometer.
   // Set by the estimation pipeline from the filter's name (eval/estimate.h).

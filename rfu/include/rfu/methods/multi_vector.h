@@ -26,14 +26,18 @@
 //
 // Frames: docs/conventions.md; q_E1E2 maps E2 vectors onto E1 (a_E1 = q_E1E2 a_E2).
 
+#include <memory>
 #include <vector>
 
-#include "rfu/quat.h"
+#include "rfu/rfu_method.h"
 
 namespace rfu {
 
 struct MultiVectorParams {
-  double window_time_s = 4.0;  // time constant of the exponential window [s]
+  // Time constant of the exponential window [s]: chosen on the development sweep
+  // study/sweeps/multi_vector.yaml (1, 2, 4, 8 s; docs/rfu.md), where the correction changes within
+  // a stride.
+  double window_time_s = 1.0;
   // Standard deviation of the difference of the two joint-centre specific forces [m/s^2]: 1 cm of
   // centre error at 5 rad/s is 0.25 m/s^2, 1 deg of orientation error on gravity 0.17 m/s^2.
   double acc_noise_m_s2 = 0.5;
@@ -43,20 +47,10 @@ struct MultiVectorParams {
                                      // field's weight falls to exp(-1/2) [-]
   double mag_dip_tolerance_rad = 0.035;  // dip difference at which it falls to exp(-1/2) [rad]
   double robust_scale = 3.0;             // scale of the robust weights, in units of each noise [-]
-  double hold_weight = 1.0;      // weight of the previous estimate's pseudo-observation (3 unit
-                                 // vectors), relative to one unit-vector observation of sigma 1 rad
-  bool use_magnetometer = true;  // false for 6D orientations: the field is never read
-  bool use_joint_axis = true;    // false where the joint is not a hinge
-  void Validate() const;         // throws std::invalid_argument naming the field and value
-};
-
-// One sample's inputs: orientations and the two sensors' readings, the accelerations already moved
-// to the joint centre (rfu::SpecificForceAt).
-struct MultiVectorSample {
-  double t_s = 0.0;
-  Quat q_E1S1 = Quat::Identity(), q_E2S2 = Quat::Identity();
-  Vec3 acc1_J_S1 = Vec3::Zero(), acc2_J_S2 = Vec3::Zero();  // [m/s^2]
-  Vec3 mag1_uT = Vec3::Zero(), mag2_uT = Vec3::Zero();      // [uT]; NaN: no new field sample
+  double hold_weight = 1.0;    // weight of the previous estimate's pseudo-observation (3 unit
+                               // vectors), relative to one unit-vector observation of sigma 1 rad
+  double hold_fraction = 0.0;  // ... plus this share of the window's weight (|B|) [-]
+  void Validate() const;       // throws std::invalid_argument naming the field and value
 };
 
 // The vector pairs of one sample in E1 (a) and E2 (b), with their weights before the robust factor
@@ -78,18 +72,28 @@ struct MultiVectorState {
   bool degenerate = false;  // some sample's window spanned fewer than two directions
 };
 
-class MultiVector {
+// The stream takes accelerations already at the joint centre (PairSample's acc1, acc2;
+// rfu::AtJointCentre). The field is read only with `use_magnetometer` (false for 6D orientations),
+// the joint axis only where the context says the joint is a hinge. Status kDegenerate where the
+// window spanned fewer than two directions after the first window (the correction was held).
+class MultiVectorMethod final : public RfuMethod {
  public:
-  MultiVector(const Vec3& j1_S1, const Vec3& j2_S2, MultiVectorParams params = {});
-  Quat Update(const MultiVectorSample& s);  // q_E1E2 for this sample
+  MultiVectorMethod(const RfuContext& context, MultiVectorParams params = {},
+                    bool use_magnetometer = true);
+  Quat Update(const PairSample& s) override;  // q_E1E2 for this sample
+  RfuStatus status() const override {
+    return state_.degenerate ? RfuStatus::kDegenerate : RfuStatus::kOk;
+  }
   const MultiVectorState& state() const { return state_; }
 
-  // The vector pairs of a sample and its weights before the robust factor (public for the
+  // The vector pairs of a sample and their weights before the robust factor (public for the
   // smoother and tests).
-  MultiVectorObservations Observe(const MultiVectorSample& s) const;
+  MultiVectorObservations Observe(const PairSample& s) const;
 
  private:
   Vec3 j1_S1_, j2_S2_;
+  bool use_axis_;
+  bool use_magnetometer_;
   MultiVectorParams p_;
   MultiVectorState state_;
 };
@@ -106,10 +110,12 @@ Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Quat& q_ref
 // rotation). `rank_ok`: B spans two directions.
 Quat RotationFromProfile(const Mat3& B, bool* rank_ok = nullptr);
 
-// Offline form over a whole series (see above): q_E1E2 at every sample. `degenerate` as in the
-// stream.
-std::vector<Quat> MultiVectorSmooth(const std::vector<MultiVectorSample>& samples,
-                                    const Vec3& j1_S1, const Vec3& j2_S2,
-                                    const MultiVectorParams& params, bool* degenerate = nullptr);
+// Offline form over a whole series whose accelerations are at the joint centre (see above): q_E1E2
+// at every sample, the status as the stream's.
+RfuResult MultiVectorSmooth(const PairData& at_centre, const MultiVectorParams& params,
+                            bool use_magnetometer = true);
+
+RfuMethodInfo MultiVectorMethodInfo();        // multi_vector (causal)
+RfuMethodInfo MultiVectorSmoothMethodInfo();  // multi_vector_smooth (offline)
 
 }  // namespace rfu

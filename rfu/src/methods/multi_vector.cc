@@ -1,4 +1,4 @@
-#include "rfu/multi_vector.h"
+#include "rfu/methods/multi_vector.h"
 
 #include <Eigen/SVD>
 #include <algorithm>
@@ -6,12 +6,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "rfu/rfu_methods.h"
+#include "rfu/rfu_params.h"
+
 namespace rfu {
 namespace {
 
 void RequirePositive(const char* field, double v) {
   if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string("MultiVectorParams.") + field + " = " +
+    throw std::invalid_argument(std::string("RfuParams.multi_vector.") + field + " = " +
                                 std::to_string(v) + ": must be > 0");
   }
 }
@@ -24,8 +27,19 @@ double RobustFactor(double e, double c) {
   return 1.0 / (d * d);
 }
 
+// The previous estimate's pseudo-observation (three unit vectors R e_k -> e_k, weight
+// hold_weight): a direction the window does not see stays where it was.
+Mat3 Hold(const Mat3& R_prev, const MultiVectorParams& p) { return p.hold_weight * R_prev; }
+
 void AddPair(const Vec3& a, const Vec3& b, double w, Mat3* B) {
   B->noalias() += w * a * b.transpose();
+}
+
+std::vector<std::string> MultiVectorParamKeys() {
+  return {"multi_vector_window_time_s",      "multi_vector_acc_noise_m_s2",
+          "multi_vector_mag_noise_rad",      "multi_vector_axis_noise_rad",
+          "multi_vector_mag_norm_tolerance", "multi_vector_mag_dip_tolerance_rad",
+          "multi_vector_robust_scale",       "multi_vector_hold_weight"};
 }
 
 }  // namespace
@@ -39,8 +53,8 @@ void MultiVectorParams::Validate() const {
   RequirePositive("mag_dip_tolerance_rad", mag_dip_tolerance_rad);
   RequirePositive("robust_scale", robust_scale);
   if (!(hold_weight >= 0.0) || !std::isfinite(hold_weight)) {
-    throw std::invalid_argument("MultiVectorParams.hold_weight = " + std::to_string(hold_weight) +
-                                ": must be >= 0");
+    throw std::invalid_argument(
+        "RfuParams.multi_vector.hold_weight = " + std::to_string(hold_weight) + ": must be >= 0");
   }
 }
 
@@ -72,21 +86,25 @@ Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Quat& q_ref
   return B;
 }
 
-MultiVector::MultiVector(const Vec3& j1_S1, const Vec3& j2_S2, MultiVectorParams params)
-    : j1_S1_(j1_S1.normalized()), j2_S2_(j2_S2.normalized()), p_(params) {
+MultiVectorMethod::MultiVectorMethod(const RfuContext& context, MultiVectorParams params,
+                                     bool use_magnetometer)
+    : j1_S1_(context.j1_S1.normalized()),
+      j2_S2_(context.j2_S2.normalized()),
+      use_axis_(context.hinge && j1_S1_.allFinite() && j2_S2_.allFinite()),
+      use_magnetometer_(use_magnetometer),
+      p_(params) {
   p_.Validate();
-  if (!j1_S1_.allFinite() || !j2_S2_.allFinite()) p_.use_joint_axis = false;
 }
 
-MultiVectorObservations MultiVector::Observe(const MultiVectorSample& s) const {
+MultiVectorObservations MultiVectorMethod::Observe(const PairSample& s) const {
   MultiVectorObservations o;
-  const Vec3 a = s.q_E1S1 * s.acc1_J_S1, b = s.q_E2S2 * s.acc2_J_S2;
+  const Vec3 a = s.q_E1S1 * s.acc1, b = s.q_E2S2 * s.acc2;
   if (a.allFinite() && b.allFinite() && a.norm() > 1e-9 && b.norm() > 1e-9) {
     o.a_acc = a;
     o.b_acc = b;
     o.w_acc = 1.0 / (p_.acc_noise_m_s2 * p_.acc_noise_m_s2);
   }
-  if (p_.use_magnetometer) {
+  if (use_magnetometer_) {
     const Vec3 m1 = s.q_E1S1 * s.mag1_uT, m2 = s.q_E2S2 * s.mag2_uT;
     const double n1 = m1.norm(), n2 = m2.norm();
     if (m1.allFinite() && m2.allFinite() && n1 > 1e-9 && n2 > 1e-9) {
@@ -101,7 +119,7 @@ MultiVectorObservations MultiVector::Observe(const MultiVectorSample& s) const {
       o.w_mag = std::exp(-0.5 * (rel * rel + dip * dip)) / (p_.mag_noise_rad * p_.mag_noise_rad);
     }
   }
-  if (p_.use_joint_axis) {
+  if (use_axis_) {
     o.a_axis = s.q_E1S1 * j1_S1_;
     o.b_axis = s.q_E2S2 * j2_S2_;
     if (o.a_axis.allFinite() && o.b_axis.allFinite())
@@ -110,7 +128,7 @@ MultiVectorObservations MultiVector::Observe(const MultiVectorSample& s) const {
   return o;
 }
 
-Quat MultiVector::Update(const MultiVectorSample& s) {
+Quat MultiVectorMethod::Update(const PairSample& s) {
   MultiVectorState& st = state_;
   if (!st.started) {
     st.started = true;
@@ -128,37 +146,41 @@ Quat MultiVector::Update(const MultiVectorSample& s) {
   // reference).
   const bool robust = s.t_s - st.t_first_s >= p_.window_time_s;
   const MultiVectorObservations o = Observe(s);
-  const Mat3 hold = p_.hold_weight * st.q_E1E2.toRotationMatrix();
+  const Mat3 R_prev = st.q_E1E2.toRotationMatrix();
   st.B_inertial += MultiVectorContribution(o, st.q_E1E2, p_, robust, MultiVectorPart::kInertial);
   // The field is judged against what the accelerations and the axis say (with the previous
   // estimate where they do not fix the heading), so that a disturbed field cannot pull the
   // reference it is judged by.
-  const Quat q_inertial = RotationFromProfile(st.B_inertial + hold);
+  const Quat q_inertial = RotationFromProfile(st.B_inertial + Hold(R_prev, p_));
   st.B_mag += MultiVectorContribution(o, q_inertial, p_, robust, MultiVectorPart::kMagnetic);
   const Mat3 B = st.B_inertial + st.B_mag;
   bool rank_ok = false;
   RotationFromProfile(B, &rank_ok);
   if (!rank_ok && robust) st.degenerate = true;
-  st.q_E1E2 = RotationFromProfile(B + hold);
+  st.q_E1E2 = RotationFromProfile(B + Hold(R_prev, p_));
   return st.q_E1E2;
 }
 
-std::vector<Quat> MultiVectorSmooth(const std::vector<MultiVectorSample>& samples,
-                                    const Vec3& j1_S1, const Vec3& j2_S2,
-                                    const MultiVectorParams& params, bool* degenerate) {
-  MultiVector stream(j1_S1, j2_S2, params);
-  const std::size_t n = samples.size();
-  std::vector<Quat> q_ref(n);
+RfuResult MultiVectorSmooth(const PairData& d, const MultiVectorParams& params,
+                            bool use_magnetometer) {
+  d.Validate();
+  MultiVectorMethod stream({d.j1_S1, d.j2_S2, d.together, d.hinge}, params, use_magnetometer);
+  const std::size_t n = d.t_s.size();
+  RfuResult r;
+  std::vector<Quat>& q_ref = r.q_E1E2;
+  q_ref.resize(n);
   std::vector<MultiVectorObservations> obs(n);
   for (std::size_t i = 0; i < n; ++i) {
-    obs[i] = stream.Observe(samples[i]);
-    q_ref[i] = stream.Update(samples[i]);
+    const PairSample s{d.t_s[i],  d.q_E1S1[i], d.q_E2S2[i],  d.gyr1[i],   d.gyr2[i],
+                       d.acc1[i], d.acc2[i],   d.mag1_uT[i], d.mag2_uT[i]};
+    obs[i] = stream.Observe(s);
+    q_ref[i] = stream.Update(s);
   }
-  if (degenerate) *degenerate = stream.state().degenerate;
-  if (n == 0) return q_ref;
+  r.status = stream.status();
+  if (n == 0) return r;
   std::vector<double> decay(n, 0.0);  // decay[i]: from sample i-1 to i
   for (std::size_t i = 1; i < n; ++i) {
-    const double dt = samples[i].t_s - samples[i - 1].t_s;
+    const double dt = d.t_s[i] - d.t_s[i - 1];
     decay[i] = dt > 0.0 && std::isfinite(dt) ? std::exp(-dt / params.window_time_s) : 1.0;
   }
   // The two-sided window of the per-sample contributions C: forward F_i = d_i F_(i-1) + C_i,
@@ -186,18 +208,45 @@ std::vector<Quat> MultiVectorSmooth(const std::vector<MultiVectorSample>& sample
     }
     const std::vector<Mat3> w_inertial = two_sided(c_inertial);
     for (std::size_t i = 0; i < n; ++i) {
-      const Mat3 hold = params.hold_weight * q_ref[i].toRotationMatrix();
-      const Quat q_inertial = RotationFromProfile(w_inertial[i] + hold);
+      const Quat q_inertial =
+          RotationFromProfile(w_inertial[i] + Hold(q_ref[i].toRotationMatrix(), params));
       c_mag[i] =
           MultiVectorContribution(obs[i], q_inertial, params, true, MultiVectorPart::kMagnetic);
     }
     const std::vector<Mat3> w_mag = two_sided(c_mag);
     for (std::size_t i = 0; i < n; ++i) {
-      q_ref[i] = RotationFromProfile(w_inertial[i] + w_mag[i] +
-                                     params.hold_weight * q_ref[i].toRotationMatrix());
+      const Mat3 B = w_inertial[i] + w_mag[i];
+      q_ref[i] = RotationFromProfile(B + Hold(q_ref[i].toRotationMatrix(), params));
     }
   }
-  return q_ref;
+  return r;
+}
+
+RfuMethodInfo MultiVectorMethodInfo() {
+  RfuMethodInfo m;
+  m.name = "multi_vector";
+  m.summary =
+      "rfulab's own: weighted Wahba over a sliding window of every shared vector (joint-centre "
+      "specific force, consistent field, hinge axis), robust weights, causal";
+  m.param_keys = MultiVectorParamKeys();
+  m.uses_joint_centre = [](const RfuParams&) { return true; };
+  m.make = [](const RfuContext& c, const RfuParams& p) -> std::unique_ptr<RfuMethod> {
+    return std::make_unique<MultiVectorMethod>(c, p.multi_vector, p.use_magnetometer);
+  };
+  return m;
+}
+
+RfuMethodInfo MultiVectorSmoothMethodInfo() {
+  RfuMethodInfo m = MultiVectorMethodInfo();
+  m.name = "multi_vector_smooth";
+  m.summary =
+      "rfulab's own: multi_vector with a two-sided window over the whole trial (offline, "
+      "re-weighted once)";
+  m.causal = false;  // the stream is multi_vector itself, the causal version
+  m.batch = [](const PairData& d, const RfuParams& p) {
+    return MultiVectorSmooth(AtJointCentre(d), p.multi_vector, p.use_magnetometer);
+  };
+  return m;
 }
 
 }  // namespace rfu
