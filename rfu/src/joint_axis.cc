@@ -2,6 +2,8 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -40,6 +42,38 @@ struct HingeResidual {
   Vec3 g1_, g2_;
 };
 
+// Accelerometer residual of one sample (Olsson et al. 2020 on joint-centre accelerations):
+// (a1.j1 - a2.j2) / scale. Parameters: (phi1, theta1, phi2, theta2).
+struct AccResidual {
+  AccResidual(const Vec3& a1, const Vec3& a2, double scale) : a1_(a1), a2_(a2), scale_(scale) {}
+  template <typename T>
+  bool operator()(const T* const p, T* residual) const {
+    T j1[3], j2[3];
+    AxisFromAngles(p[0], p[1], j1);
+    AxisFromAngles(p[2], p[3], j2);
+    const T d1 = T(a1_.x()) * j1[0] + T(a1_.y()) * j1[1] + T(a1_.z()) * j1[2];
+    const T d2 = T(a2_.x()) * j2[0] + T(a2_.y()) * j2[1] + T(a2_.z()) * j2[2];
+    residual[0] = (d1 - d2) / T(scale_);
+    return true;
+  }
+  Vec3 a1_, a2_;
+  double scale_;
+};
+
+// At most n of `idx`, evenly spread.
+std::vector<std::size_t> Thin(const std::vector<std::size_t>& idx, std::size_t n) {
+  std::vector<std::size_t> out;
+  const std::size_t m = std::min(idx.size(), n);
+  for (std::size_t k = 0; k < m; ++k) out.push_back(idx[k * idx.size() / m]);
+  return out;
+}
+
+// The angles (phi, theta) of the unit vector v.
+std::array<double, 2> Angles(const Vec3& v) {
+  const Vec3 u = v.normalized();
+  return {std::asin(std::clamp(u.z(), -1.0, 1.0)), std::atan2(u.y(), u.x())};
+}
+
 Vec3 Axis(double phi, double theta) {
   return {std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta), std::sin(phi)};
 }
@@ -50,6 +84,15 @@ void JointAxisParams::Validate() const {
   if (!(min_rate_rad_s >= 0.0) || !std::isfinite(min_rate_rad_s)) {
     throw std::invalid_argument(
         "JointAxisParams.min_rate_rad_s = " + std::to_string(min_rate_rad_s) + ": must be >= 0");
+  }
+  if (!(acc_scale_m_s2 > 0.0) || !std::isfinite(acc_scale_m_s2)) {
+    throw std::invalid_argument(
+        "JointAxisParams.acc_scale_m_s2 = " + std::to_string(acc_scale_m_s2) + ": must be > 0");
+  }
+  if (residual != JointAxisResidual::kGyr && residual != JointAxisResidual::kGyrAcc) {
+    throw std::invalid_argument(
+        "JointAxisParams.residual = " + std::to_string(static_cast<int>(residual)) +
+        ": must be kGyr or kGyrAcc");
   }
   if (max_samples < 20)
     throw std::invalid_argument("JointAxisParams.max_samples = " + std::to_string(max_samples) +
@@ -63,31 +106,77 @@ void JointAxisParams::Validate() const {
   }
 }
 
-JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
-                                  const JointAxisParams& p, const std::optional<Vec3>& hint1,
-                                  const std::optional<Vec3>& hint2) {
+const char* ToString(JointAxisResidual residual) {
+  return residual == JointAxisResidual::kGyrAcc ? "gyr_acc" : "gyr";
+}
+
+JointAxisResidual JointAxisResidualFromString(const std::string& name) {
+  if (name == "gyr") return JointAxisResidual::kGyr;
+  if (name == "gyr_acc") return JointAxisResidual::kGyrAcc;
+  throw std::invalid_argument("joint axis residual '" + name + "': expected gyr or gyr_acc");
+}
+
+namespace {
+
+// The fit on both overloads' behalf: a1, a2 null for the gyroscope residual alone.
+JointAxisResult Identify(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
+                         const std::vector<Vec3>* a1, const std::vector<Vec3>* a2,
+                         const JointAxisParams& p, const std::optional<Vec3>& hint1,
+                         const std::optional<Vec3>& hint2) {
   p.Validate();
-  if (g1.size() != g2.size()) {
+  if (g1.size() != g2.size() || (a1 && (a1->size() != g1.size() || a2->size() != g1.size()))) {
     throw std::invalid_argument("IdentifyJointAxis: " + std::to_string(g1.size()) + " and " +
-                                std::to_string(g2.size()) +
-                                " samples: the two rate series must be sampled together");
+                                std::to_string(g2.size()) + " rate samples" +
+                                (a1 ? ", " + std::to_string(a1->size()) + " and " +
+                                          std::to_string(a2->size()) + " acceleration samples"
+                                    : std::string()) +
+                                ": the series must be sampled together");
   }
-  std::vector<std::size_t> moving;
+  const bool with_acc = a1 != nullptr;
+  std::vector<std::size_t> moving, finite_acc;
   for (std::size_t i = 0; i < g1.size(); ++i) {
     if (g1[i].allFinite() && g2[i].allFinite() && g1[i].norm() >= p.min_rate_rad_s &&
         g2[i].norm() >= p.min_rate_rad_s) {
       moving.push_back(i);
     }
+    if (with_acc && (*a1)[i].allFinite() && (*a2)[i].allFinite()) finite_acc.push_back(i);
   }
   JointAxisResult out;
+  out.residual = with_acc ? JointAxisResidual::kGyrAcc : JointAxisResidual::kGyr;
   if (hint1 && hint1->norm() > 0) out.j1_S1 = hint1->normalized();
   if (hint2 && hint2->norm() > 0) out.j2_S2 = hint2->normalized();
   if (moving.size() < 20) return out;
-  std::vector<std::size_t> used;
-  const std::size_t n =
-      std::min<std::size_t>(moving.size(), static_cast<std::size_t>(p.max_samples));
-  for (std::size_t k = 0; k < n; ++k) used.push_back(moving[k * moving.size() / n]);
+  const std::size_t cap = static_cast<std::size_t>(p.max_samples);
+  const std::vector<std::size_t> used = Thin(moving, cap);
+  const std::vector<std::size_t> used_acc = Thin(finite_acc, cap);
   out.samples_used = static_cast<int>(used.size());
+
+  ceres::Solver::Options opts;
+  opts.linear_solver_type = ceres::DENSE_QR;
+  opts.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  opts.max_num_iterations = p.max_iterations;
+  opts.logging_type = ceres::SILENT;
+  opts.num_threads = 1;
+  // One solve from x; returns whether it converged, with the final cost.
+  const auto solve = [&](std::array<double, 4>& x, double* cost) {
+    ceres::Problem problem;
+    for (const std::size_t i : used) {
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<HingeResidual, 1, 4>(new HingeResidual(g1[i], g2[i])),
+          nullptr, x.data());
+    }
+    if (with_acc) {
+      for (const std::size_t i : used_acc) {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AccResidual, 1, 4>(
+                                     new AccResidual((*a1)[i], (*a2)[i], p.acc_scale_m_s2)),
+                                 nullptr, x.data());
+      }
+    }
+    ceres::Solver::Summary summary;
+    ceres::Solve(opts, &problem, &summary);
+    *cost = summary.final_cost;
+    return summary.termination_type == ceres::CONVERGENCE;
+  };
 
   double best_cost = HUGE_VAL;
   std::array<double, 4> best{};
@@ -98,32 +187,42 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector
     const double z1 = 1.0 - 2.0 * (s + 0.5) / p.starts;
     const double z2 = 1.0 - 2.0 * ((s + p.starts / 2) % p.starts + 0.5) / p.starts;
     std::array<double, 4> x = {std::asin(z1), golden * s, std::asin(z2), golden * s + 1.0};
-    ceres::Problem problem;
-    for (const std::size_t i : used) {
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<HingeResidual, 1, 4>(new HingeResidual(g1[i], g2[i])),
-          nullptr, x.data());
+    double cost = HUGE_VAL;
+    any_converged |= solve(x, &cost);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = x;
     }
-    ceres::Solver::Options opts;
-    opts.linear_solver_type = ceres::DENSE_QR;
-    opts.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    opts.max_num_iterations = p.max_iterations;
-    opts.logging_type = ceres::SILENT;
-    opts.num_threads = 1;
-    ceres::Solver::Summary summary;
-    ceres::Solve(opts, &problem, &summary);
-    any_converged |= summary.termination_type == ceres::CONVERGENCE;
-    if (summary.final_cost < best_cost) {
-      best_cost = summary.final_cost;
+  }
+  if (with_acc) {
+    // The other relative sign, refined from the best solution with j2 flipped (Olsson et al.):
+    // the accelerometer residual tells the two apart.
+    const std::array<double, 2> flipped = Angles(-Axis(best[2], best[3]));
+    std::array<double, 4> x = {best[0], best[1], flipped[0], flipped[1]};
+    double cost = HUGE_VAL;
+    any_converged |= solve(x, &cost);
+    if (cost < best_cost) {
+      best_cost = cost;
       best = x;
     }
   }
   Vec3 j1 = Axis(best[0], best[1]), j2 = Axis(best[2], best[3]);
-  // Relative sign: the axis components of the two rates correlate positively.
-  double corr = 0.0, sum_g1sq = 0.0;
+  // Relative sign from the rates (gyroscope only): the axis components of the two rates correlate
+  // positively.
+  double corr = 0.0, sum_g1sq = 0.0, gyr_sq = 0.0, acc_sq = 0.0;
   for (const std::size_t i : used) {
     corr += g1[i].dot(j1) * g2[i].dot(j2);
     sum_g1sq += g1[i].squaredNorm();
+    const double e = (g1[i].cross(j1)).norm() - (g2[i].cross(j2)).norm();
+    gyr_sq += e * e;
+  }
+  if (with_acc) {
+    for (const std::size_t i : used_acc) {
+      const double e = (*a1)[i].dot(j1) - (*a2)[i].dot(j2);
+      acc_sq += e * e;
+    }
+    out.rms_acc_residual_m_s2 =
+        used_acc.empty() ? 0.0 : std::sqrt(acc_sq / static_cast<double>(used_acc.size()));
   }
   const bool has1 = hint1 && hint1->norm() > 0, has2 = hint2 && hint2->norm() > 0;
   if (has1 && has2) {
@@ -132,7 +231,7 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector
     out.j1_S1 = j1.dot(*hint1) < 0 ? -j1 : j1;
     out.j2_S2 = j2.dot(*hint2) < 0 ? -j2 : j2;
   } else {
-    if (corr < 0.0) j2 = -j2;  // relative sign from the rates
+    if (!with_acc && corr < 0.0) j2 = -j2;  // relative sign from the rates
     // Global sign: the hint (j1's, else j2's), else j1's largest component positive.
     double flip = 1.0;
     if (has1) {
@@ -147,11 +246,36 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector
     out.j1_S1 = flip * j1;
     out.j2_S2 = flip * j2;
   }
-  out.rms_residual_rad_s = std::sqrt(2.0 * best_cost / static_cast<double>(used.size()));
+  out.rms_residual_rad_s = std::sqrt(gyr_sq / static_cast<double>(used.size()));
   const double rms_g1 = std::sqrt(sum_g1sq / static_cast<double>(used.size()));
   out.relative_residual = rms_g1 > 1e-12 ? out.rms_residual_rad_s / rms_g1 : 0.0;
   out.status = any_converged ? JointAxisStatus::kOk : JointAxisStatus::kNoConvergence;
   return out;
+}
+
+}  // namespace
+
+JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
+                                  const JointAxisParams& p, const std::optional<Vec3>& hint1,
+                                  const std::optional<Vec3>& hint2) {
+  return Identify(g1, g2, nullptr, nullptr, p, hint1, hint2);
+}
+
+JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
+                                  const std::vector<Vec3>& a1, const std::vector<Vec3>& a2,
+                                  const JointAxisParams& p, const std::optional<Vec3>& hint1,
+                                  const std::optional<Vec3>& hint2) {
+  if (p.residual == JointAxisResidual::kGyr) {
+    p.Validate();
+    if (a1.size() != g1.size() || a2.size() != g1.size()) {
+      throw std::invalid_argument("IdentifyJointAxis: " + std::to_string(a1.size()) + " and " +
+                                  std::to_string(a2.size()) + " acceleration samples for " +
+                                  std::to_string(g1.size()) +
+                                  " rate samples: the series must be sampled together");
+    }
+    return Identify(g1, g2, nullptr, nullptr, p, hint1, hint2);
+  }
+  return Identify(g1, g2, &a1, &a2, p, hint1, hint2);
 }
 
 }  // namespace rfu

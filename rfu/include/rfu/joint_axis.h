@@ -12,21 +12,49 @@
 // positively, sum (gyr1.j1)(gyr2.j2) > 0, and the global sign follows the one hint given, else j1's
 // largest component is made positive. A flip of one sensor's mounting by 180 deg therefore flips
 // its axis with it.
+//
+// Gyroscope and accelerometer (Olsson, Kok, Seel, Halvorsen 2020, Sensors 20:3534): the overload
+// taking accelerations adds, per sample, the accelerometer residual a1_J.j1 - a2_J.j2 with a_J the
+// specific force at a point of the joint axis (the joint centre) seen in each sensor: both are the
+// same vector, rotated about the hinge axis, so their components along it agree. Olsson et al. use
+// the raw accelerometers (exact only for sensors on the axis); here the caller moves them to the
+// joint centre first (rfu::SpecificForceAt with rfu::EstimateJointCenter's r1, r2, or
+// rfu::AtJointCentre). Why: in gait the thigh turns mostly about the knee axis itself, so the
+// gyroscope residual barely constrains j1's tilt, and the knee's few degrees of ab/adduction and
+// rotation tilt Seel's optimum by 10-14 deg (docs/rfu.md); gravity's component along the axis
+// does constrain it. Unlike the gyroscope residual this one changes when one axis flips, so the
+// fit also gives the relative sign (below).
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "rfu/quat.h"
 
 namespace rfu {
 
+// Which residuals the fit uses (the overload with accelerations; the gyroscope-only overload always
+// uses kGyr).
+enum class JointAxisResidual {
+  kGyr,     // Seel 2014: |gyr1 x j1| - |gyr2 x j2| alone (the accelerations are not read)
+  kGyrAcc,  // plus Olsson 2020's a1_J.j1 - a2_J.j2 on joint-centre accelerations
+};
+const char* ToString(JointAxisResidual residual);  // "gyr", "gyr_acc"
+// The residual named by `name` ("gyr", "gyr_acc"); throws std::invalid_argument naming it.
+JointAxisResidual JointAxisResidualFromString(const std::string& name);
+
 struct JointAxisParams {
   double min_rate_rad_s = 0.5;  // skip samples where either |gyr| is below this [rad/s]
-  int max_samples = 3000;       // use at most this many samples (evenly spread) [-]
-  int starts = 8;               // deterministic starting points spread over the sphere [-]
-  int max_iterations = 100;     // per start
-  void Validate() const;        // throws std::invalid_argument naming the field and value
+  JointAxisResidual residual = JointAxisResidual::kGyrAcc;  // the overload with accelerations
+  // kGyrAcc: an accelerometer residual of this size weighs as much as a gyroscope residual of
+  // 1 rad/s (the accelerometer residual is divided by it) [m/s^2]. Tuned on simulated walking
+  // (seed 777, 4 subjects x 30 s; docs/rfu.md), not on the paper study.
+  double acc_scale_m_s2 = 0.45;
+  int max_samples = 3000;    // use at most this many samples (evenly spread) [-]
+  int starts = 8;            // deterministic starting points spread over the sphere [-]
+  int max_iterations = 100;  // per start
+  void Validate() const;     // throws std::invalid_argument naming the field and value
 };
 
 enum class JointAxisStatus {
@@ -43,12 +71,31 @@ struct JointAxisResult {
   double rms_residual_rad_s = 0.0;  // RMS of |gyr1 x j1| - |gyr2 x j2| at the solution
   double relative_residual =
       0.0;  // quality figure: RMS residual / RMS |gyr1| over the samples used (0 = perfect hinge)
+  JointAxisResidual residual = JointAxisResidual::kGyr;  // the residuals the fit used
+  // kGyrAcc: RMS of a1_J.j1 - a2_J.j2 at the solution [m/s^2] (0 for kGyr).
+  double rms_acc_residual_m_s2 = 0.0;
 };
 
 // gyr1, gyr2: rates of the two sensors at the same instants [rad/s]. Hints (optional) fix the
 // global sign.
 JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& gyr1_S1,
                                   const std::vector<Vec3>& gyr2_S2,
+                                  const JointAxisParams& params = {},
+                                  const std::optional<Vec3>& j1_hint_S1 = std::nullopt,
+                                  const std::optional<Vec3>& j2_hint_S2 = std::nullopt);
+
+// Gyroscope and accelerometer (params.residual kGyrAcc, the default; kGyr ignores acc1_J, acc2_J
+// and equals the overload above). acc1_J_S1, acc2_J_S2: the specific force at the joint centre (a
+// point of the axis) in each sensor frame at the same instants as the rates [m/s^2]. The
+// gyroscope residual is taken where both rates exceed min_rate_rad_s, the accelerometer residual at
+// every sample (each evenly thinned to max_samples). Signs: the fit itself tells the relative sign
+// (the lower cost of (j1, j2) and (j1, -j2), each refined); with a hint for each sensor each axis
+// takes its hint's sign, as above; else the global sign follows the one hint, else j1's largest
+// component is made positive. Throws std::invalid_argument for series of different lengths.
+JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& gyr1_S1,
+                                  const std::vector<Vec3>& gyr2_S2,
+                                  const std::vector<Vec3>& acc1_J_S1,
+                                  const std::vector<Vec3>& acc2_J_S2,
                                   const JointAxisParams& params = {},
                                   const std::optional<Vec3>& j1_hint_S1 = std::nullopt,
                                   const std::optional<Vec3>& j2_hint_S2 = std::nullopt);
