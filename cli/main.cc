@@ -20,6 +20,7 @@
 #include "eval/gimbal_study.h"
 #include "eval/score.h"
 #include "rfu/filter.h"
+#include "rfu/joint_axis.h"
 #include "rfulab/version.h"
 #include "simgen/generate.h"
 #include "simgen/mujoco_model.h"
@@ -143,6 +144,11 @@ int main(int argc, char** argv) {
                   "functional (walking protocol), static_pose (a known static pose, "
                   "OpenSense-style) or auto (rig: truth; else functional)")
       ->check(CLI::IsMember({"auto", "truth", "functional", "static_pose"}));
+  std::string joint_axis = "gyr_acc";
+  est->add_option("--joint-axis", joint_axis,
+                  "joint axis residuals: gyr_acc (Seel's gyroscope and Olsson's accelerometer "
+                  "residual on joint-centre accelerations, default) or gyr (Seel 2014 alone)")
+      ->check(CLI::IsMember({"gyr", "gyr_acc"}));
   est->add_flag("--overwrite", overwrite, "replace an existing output directory");
   est->add_option("--jobs", jobs,
                   "trials in parallel (default: all cores; the output is the same for any value)")
@@ -256,6 +262,7 @@ int main(int argc, char** argv) {
       eval::EstimateOptions eo;
       eo.filter.name = est_filter;
       eo.alignment = eval::AlignmentFromName(alignment);
+      eo.joint_axis.residual = rfu::JointAxisResidualFromString(joint_axis);
       if (!methods.empty()) eo.methods = methods;
       eo.overwrite = overwrite;
       eo.jobs = jobs;

@@ -161,7 +161,10 @@ PairInput PreparePair(const fs::path& walking_dataset) {
   d.q_E2S2 = rfu::EstimateBatch(*filter, s2);
   d.gyr1 = s1.gyr, d.gyr2 = s2.gyr, d.acc1 = s1.acc, d.acc2 = s2.acc, d.mag1_uT = s1.mag_uT,
   d.mag2_uT = s2.mag_uT;
-  std::vector<rfu::Vec3> g1, g2;
+  // The joint axis as `rfulab estimate` finds it: the centre from the whole series, then the rates
+  // and joint-centre accelerations of the walking phase (rfu::JointAxisResidual::kGyrAcc).
+  const rfu::PairData at_centre = rfu::AtJointCentre(d);
+  std::vector<rfu::Vec3> g1, g2, a1, a2;
   for (const auto& ph : trial.phases) {
     if (dataset::IsHipAbductionPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
     if (ph.label != dataset::kPhaseWalking) continue;
@@ -169,11 +172,13 @@ PairInput PreparePair(const fs::path& walking_dataset) {
       if (s1.t_s[i] >= ph.t_start_s && s1.t_s[i] <= ph.t_end_s) {
         g1.push_back(s1.gyr[i]);
         g2.push_back(s2.gyr[i]);
+        a1.push_back(at_centre.acc1[i]);
+        a2.push_back(at_centre.acc2[i]);
       }
     }
   }
   const rfu::JointAxisResult axis =
-      rfu::IdentifyJointAxis(g1, g2, {}, hint("thigh"), hint("shank"));
+      rfu::IdentifyJointAxis(g1, g2, a1, a2, {}, hint("thigh"), hint("shank"));
   d.j1_S1 = axis.j1_S1;
   d.j2_S2 = axis.j2_S2;
   d.Validate();

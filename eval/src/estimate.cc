@@ -136,6 +136,7 @@ EstimateOptions Resolve(const dataset::Manifest& m, const EstimateOptions& optio
   // 6D orientations: the RFU methods must not read the field either.
   EstimateOptions o = options;
   o.rfu.use_magnetometer = !rfu::IsMagnetometerFree(o.filter.name);
+  o.joint_axis.Validate();
   CheckMethods(o.methods);
   (void)PairsOf(m);  // a dataset without pairs is refused before anything runs
   if (o.alignment == Alignment::kAuto) {
@@ -319,28 +320,23 @@ TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::Trial
     if (moving.empty()) {
       for (std::size_t i = 0; i < s1.size(); ++i) moving.push_back(i);
     }
-    std::vector<Vec3> g1, g2;
-    for (const std::size_t i : moving) {
-      g1.push_back(s1.gyr[i]);
-      g2.push_back(s2.gyr[i]);
-    }
-    const rfu::JointAxisResult axis = rfu::IdentifyJointAxis(g1, g2, {}, p.hint1, p.hint2);
     rfu::PairData d;
     d.t_s = s1.t_s;
     d.q_E1S1 = q_ES.at(p.proximal);
     d.q_E2S2 = q_ES.at(p.distal);
     d.gyr1 = s1.gyr, d.gyr2 = s2.gyr, d.acc1 = s1.acc, d.acc2 = s2.acc, d.mag1_uT = s1.mag_uT,
     d.mag2_uT = s2.mag_uT;
-    d.j1_S1 = axis.j1_S1;
-    d.j2_S2 = axis.j2_S2;
     for (const auto& ph : trial.phases) {
       if (dataset::IsHipAbductionPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
     }
     PairEstimates pe;
-    // The joint centre, once per pair, where a method compares joint-centre accelerations.
+    // The joint centre first, once per pair (from the whole series), where the joint axis fit
+    // (gyr_acc) or a method compares joint-centre accelerations.
+    const bool axis_acc = o.joint_axis.residual == rfu::JointAxisResidual::kGyrAcc;
     const bool needs_centre =
-        std::any_of(o.methods.begin(), o.methods.end(),
-                    [&](const std::string& method) { return rfu::UsesJointCentre(method, o.rfu); });
+        axis_acc || std::any_of(o.methods.begin(), o.methods.end(), [&](const std::string& method) {
+          return rfu::UsesJointCentre(method, o.rfu);
+        });
     if (needs_centre && d.t_s.size() >= 3) {
       const rfu::JointCenterResult c = rfu::PairJointCenter(d);
       if (c.status != rfu::JointCenterStatus::kTooFewSamples) {
@@ -350,13 +346,39 @@ TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::Trial
       pe.centre = JointCentreEstimate{c.r1_S1, c.r2_S2, rfu::ToString(c.status),
                                       c.relative_residual, c.observability};
     }
+    // Then the joint axis on the moving samples: rates, and with gyr_acc the accelerations at the
+    // centre (the raw ones where no centre was found).
+    std::vector<Vec3> g1, g2, a1_J, a2_J;
+    for (const std::size_t i : moving) {
+      g1.push_back(s1.gyr[i]);
+      g2.push_back(s2.gyr[i]);
+    }
+    rfu::JointAxisResult axis;
+    if (axis_acc) {
+      const rfu::PairData at = rfu::AtJointCentre(d);
+      for (const std::size_t i : moving) {
+        a1_J.push_back(at.acc1[i]);
+        a2_J.push_back(at.acc2[i]);
+      }
+      axis = rfu::IdentifyJointAxis(g1, g2, a1_J, a2_J, o.joint_axis, p.hint1, p.hint2);
+    } else {
+      axis = rfu::IdentifyJointAxis(g1, g2, o.joint_axis, p.hint1, p.hint2);
+    }
+    d.j1_S1 = axis.j1_S1;
+    d.j2_S2 = axis.j2_S2;
     pe.joint = p.name;
     pe.proximal = p.proximal;
     pe.distal = p.distal;
     pe.axis_names = p.axis_names;
     pe.t_s = d.t_s;
-    pe.axis = {axis.j1_S1, axis.j2_S2, axis.status == rfu::JointAxisStatus::kOk,
-               axis.relative_residual, axis.samples_used};
+    pe.axis = {axis.j1_S1,
+               axis.j2_S2,
+               axis.status == rfu::JointAxisStatus::kOk,
+               axis.relative_residual,
+               axis.samples_used,
+               rfu::ToString(axis.residual),
+               axis.rms_acc_residual_m_s2,
+               axis.gyr_residual_ratio};
     pe.angles = p.joint_angles && q_SB.count(p.proximal) && q_SB.count(p.distal);
     for (const auto& method : o.methods) {
       MethodEstimate me;
@@ -433,7 +455,10 @@ json SummaryJson(const TrialEstimates& t) {
                  {"j2_S2", VecJson(p.axis.j2_S2)},
                  {"ok", p.axis.ok},
                  {"relative_residual", p.axis.relative_residual},
-                 {"samples", p.axis.samples}}},
+                 {"samples", p.axis.samples},
+                 {"residual", p.axis.residual},
+                 {"rms_acc_residual_m_s2", p.axis.rms_acc_residual_m_s2},
+                 {"gyr_residual_ratio", p.axis.gyr_residual_ratio}}},
                {"methods", json::object()}};
     if (p.centre) {
       pj["joint_centre"] = {{"r1_S1_m", VecJson(p.centre->r1_S1)},

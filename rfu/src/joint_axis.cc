@@ -94,6 +94,10 @@ void JointAxisParams::Validate() const {
         "JointAxisParams.residual = " + std::to_string(static_cast<int>(residual)) +
         ": must be kGyr or kGyrAcc");
   }
+  if (!(max_gyr_residual_ratio >= 1.0)) {
+    throw std::invalid_argument("JointAxisParams.max_gyr_residual_ratio = " +
+                                std::to_string(max_gyr_residual_ratio) + ": must be >= 1");
+  }
   if (max_samples < 20)
     throw std::invalid_argument("JointAxisParams.max_samples = " + std::to_string(max_samples) +
                                 ": must be >= 20");
@@ -265,17 +269,26 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& g1, const std::vector
                                   const std::vector<Vec3>& a1, const std::vector<Vec3>& a2,
                                   const JointAxisParams& p, const std::optional<Vec3>& hint1,
                                   const std::optional<Vec3>& hint2) {
-  if (p.residual == JointAxisResidual::kGyr) {
-    p.Validate();
-    if (a1.size() != g1.size() || a2.size() != g1.size()) {
-      throw std::invalid_argument("IdentifyJointAxis: " + std::to_string(a1.size()) + " and " +
-                                  std::to_string(a2.size()) + " acceleration samples for " +
-                                  std::to_string(g1.size()) +
-                                  " rate samples: the series must be sampled together");
-    }
-    return Identify(g1, g2, nullptr, nullptr, p, hint1, hint2);
+  p.Validate();
+  if (a1.size() != g1.size() || a2.size() != g1.size()) {
+    throw std::invalid_argument("IdentifyJointAxis: " + std::to_string(a1.size()) + " and " +
+                                std::to_string(a2.size()) + " acceleration samples for " +
+                                std::to_string(g1.size()) +
+                                " rate samples: the series must be sampled together");
   }
-  return Identify(g1, g2, &a1, &a2, p, hint1, hint2);
+  JointAxisResult gyr = Identify(g1, g2, nullptr, nullptr, p, hint1, hint2);
+  if (p.residual == JointAxisResidual::kGyr) return gyr;
+  JointAxisResult both = Identify(g1, g2, &a1, &a2, p, hint1, hint2);
+  if (both.samples_used == 0) return gyr;
+  // Relative residuals, each floored at 1 % of the rate: a near-perfect hinge keeps either fit.
+  constexpr double kFloor = 0.01;
+  const double ratio =
+      std::max(both.relative_residual, kFloor) / std::max(gyr.relative_residual, kFloor);
+  both.gyr_residual_ratio = ratio;
+  if (ratio <= p.max_gyr_residual_ratio) return both;
+  gyr.rms_acc_residual_m_s2 = both.rms_acc_residual_m_s2;
+  gyr.gyr_residual_ratio = ratio;
+  return gyr;
 }
 
 }  // namespace rfu

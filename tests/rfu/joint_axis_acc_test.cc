@@ -186,10 +186,36 @@ TEST(JointAxisAcc, AGyroscopeBiasTiltsSeelsFitButNotTheCombinedOne) {
   EXPECT_LT(AngleDeg(acc.j2_S2, c.j2_S2()), kHingeDeg);
 }
 
+TEST(JointAxisAcc, AccelerationsThatBreakTheConstraintFallBackToSeelsFit) {
+  // Sensor 2's accelerations turned by 60 deg in S2 (as if its centre or its frame were wrong):
+  // a1_J.j1 = a2_J.j2 no longer holds anywhere near the hinge, the combined fit leaves the
+  // gyroscope's valley (its relative residual grows past max_gyr_residual_ratio) and Seel's fit
+  // is returned.
+  const Chain c = KneeLike();
+  Signals s = Record(c);
+  const Mat3 turn = Rot(Vec3(1.0, 0.4, -0.3), rfu::DegToRad(60.0));
+  for (auto& a : s.a2_J) a = turn * a;
+  const rfu::JointAxisResult r =
+      rfu::IdentifyJointAxis(s.g1, s.g2, s.a1_J, s.a2_J, {}, c.j1_S1(), c.j2_S2());
+  EXPECT_EQ(r.residual, rfu::JointAxisResidual::kGyr);
+  EXPECT_GT(r.gyr_residual_ratio, rfu::JointAxisParams{}.max_gyr_residual_ratio);
+  EXPECT_LT(AngleDeg(r.j1_S1, c.j1_S1()), kHingeDeg);
+  EXPECT_LT(AngleDeg(r.j2_S2, c.j2_S2()), kHingeDeg);
+  // Never rejecting keeps the combined fit, whatever it found.
+  rfu::JointAxisParams always;
+  always.max_gyr_residual_ratio = HUGE_VAL;
+  const rfu::JointAxisResult k =
+      rfu::IdentifyJointAxis(s.g1, s.g2, s.a1_J, s.a2_J, always, c.j1_S1(), c.j2_S2());
+  EXPECT_EQ(k.residual, rfu::JointAxisResidual::kGyrAcc);
+}
+
 TEST(JointAxisAcc, ParamsAndInputsAreChecked) {
   const Signals s = Record(KneeLike(), 3.0);
   rfu::JointAxisParams bad;
   bad.acc_scale_m_s2 = 0.0;
+  EXPECT_THROW(rfu::IdentifyJointAxis(s.g1, s.g2, s.a1_J, s.a2_J, bad), std::invalid_argument);
+  bad = {};
+  bad.max_gyr_residual_ratio = 0.5;
   EXPECT_THROW(rfu::IdentifyJointAxis(s.g1, s.g2, s.a1_J, s.a2_J, bad), std::invalid_argument);
   std::vector<Vec3> short_acc(s.a2_J.begin(), s.a2_J.end() - 1);
   EXPECT_THROW(rfu::IdentifyJointAxis(s.g1, s.g2, s.a1_J, short_acc), std::invalid_argument);

@@ -26,6 +26,7 @@
 
 #include "eval/estimates.h"
 #include "eval/orientation.h"
+#include "rfu/joint_axis.h"
 #include "rfu/rfu_methods.h"
 
 namespace dataset {
@@ -55,6 +56,10 @@ struct EstimateOptions {
   Alignment alignment = Alignment::kAuto;
   std::vector<std::string> methods = rfu::RfuMethodNames();
   rfu::RfuParams rfu;
+  // The joint axis fit of every pair (default: gyroscope and accelerometer residuals on the joint
+  // centre's accelerations; residual kGyr: Seel 2014's gyroscope residual alone, as before
+  // December 2026).
+  rfu::JointAxisParams joint_axis;
   bool overwrite = false;  // RunEstimate, WriteEstimates: replace an existing output
   int jobs = 0;            // trials in parallel; the output is byte-identical for any value
   std::function<void(int, int)> progress;  // (trials done, total) after each trial; may be empty

@@ -48,13 +48,18 @@ struct MethodEstimate {
   bool run() const { return status != MethodStatus::kNotHinge; }
 };
 
-// The joint axis (Seel 2014) identified on a pair.
+// The joint axis (Seel 2014; with Olsson 2020's accelerometer residual, rfu/joint_axis.h)
+// identified on a pair.
 struct JointAxisEstimate {
   rfu::Vec3 j1_S1 = rfu::Vec3::UnitX();
   rfu::Vec3 j2_S2 = rfu::Vec3::UnitX();
   bool ok = false;
   double relative_residual = 0.0;
   int samples = 0;
+  std::string residual = "gyr";        // the residuals fitted: gyr or gyr_acc
+  double rms_acc_residual_m_s2 = 0.0;  // gyr_acc: RMS of a1_J.j1 - a2_J.j2 [m/s^2]
+  double gyr_residual_ratio =
+      0.0;  // gyr_acc: relative residual over the gyr fit's (rfu/joint_axis.h)
 };
 
 // The joint centre (rfu/joint_center.h) found on a pair, for the methods on joint-centre

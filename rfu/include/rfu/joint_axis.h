@@ -51,6 +51,12 @@ struct JointAxisParams {
   // 1 rad/s (the accelerometer residual is divided by it) [m/s^2]. Tuned on simulated walking
   // (seed 777, 4 subjects x 30 s; docs/rfu.md), not on the paper study.
   double acc_scale_m_s2 = 0.45;
+  // kGyrAcc: the gyroscope-only fit is run as well, and kept where the combined fit's relative
+  // (gyroscope) residual exceeds this multiple of its own (both floored at 0.01): the accelerometer
+  // residual may move the axis within the gyroscope's valley, not out of it (a ball joint such as
+  // the hip, or a poorly found centre, breaks a1_J.j1 = a2_J.j2 far more than the knee's wobble)
+  // [-]. Infinity: never.
+  double max_gyr_residual_ratio = 1.5;
   int max_samples = 3000;    // use at most this many samples (evenly spread) [-]
   int starts = 8;            // deterministic starting points spread over the sphere [-]
   int max_iterations = 100;  // per start
@@ -71,9 +77,13 @@ struct JointAxisResult {
   double rms_residual_rad_s = 0.0;  // RMS of |gyr1 x j1| - |gyr2 x j2| at the solution
   double relative_residual =
       0.0;  // quality figure: RMS residual / RMS |gyr1| over the samples used (0 = perfect hinge)
-  JointAxisResidual residual = JointAxisResidual::kGyr;  // the residuals the fit used
-  // kGyrAcc: RMS of a1_J.j1 - a2_J.j2 at the solution [m/s^2] (0 for kGyr).
+  // The residuals of the fit returned: kGyr for the gyroscope-only overload, and for kGyrAcc where
+  // the combined fit was rejected (max_gyr_residual_ratio).
+  JointAxisResidual residual = JointAxisResidual::kGyr;
+  // kGyrAcc requested: RMS of a1_J.j1 - a2_J.j2 at the combined fit's solution [m/s^2], and its
+  // relative residual over the gyroscope-only fit's (floored, whether or not it was kept) [-].
   double rms_acc_residual_m_s2 = 0.0;
+  double gyr_residual_ratio = 0.0;
 };
 
 // gyr1, gyr2: rates of the two sensors at the same instants [rad/s]. Hints (optional) fix the
@@ -91,7 +101,9 @@ JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& gyr1_S1,
 // every sample (each evenly thinned to max_samples). Signs: the fit itself tells the relative sign
 // (the lower cost of (j1, j2) and (j1, -j2), each refined); with a hint for each sensor each axis
 // takes its hint's sign, as above; else the global sign follows the one hint, else j1's largest
-// component is made positive. Throws std::invalid_argument for series of different lengths.
+// component is made positive. Where the combined fit's relative residual exceeds
+// max_gyr_residual_ratio times the gyroscope-only fit's, that fit is returned instead (residual
+// kGyr). Throws std::invalid_argument for series of different lengths.
 JointAxisResult IdentifyJointAxis(const std::vector<Vec3>& gyr1_S1,
                                   const std::vector<Vec3>& gyr2_S2,
                                   const std::vector<Vec3>& acc1_J_S1,
