@@ -44,6 +44,10 @@ struct Pair {
   std::array<double, 3> signs = {1.0, 1.0, 1.0};
   bool hinge =
       true;  // false: the methods that rest on a hinge constraint are not run (status not_hinge)
+  // The joint axis may use the accelerometer residual (EstimateOptions::joint_axis): a hinge (the
+  // knee, the gimbal's j2, a rig's hinge). Not the hip (a ball joint) or the ankle (two axes),
+  // where a1_J.j1 = a2_J.j2 does not hold (docs/rfu.md): Seel's gyroscope fit of the dominant axis.
+  bool axis_acc = true;
 };
 
 bool IsRig(const dataset::Manifest& m) { return m.model.kind == dataset::ModelKind::kRig; }
@@ -81,10 +85,12 @@ std::vector<Pair> PairsOf(const dataset::Manifest& m) {
         q.sequence = p.sequence;
         q.signs = p.signs;
         q.hinge = p.hinge;
+        q.axis_acc = p.hinge;
       } else {
         q.joint = q.name == "hip"    ? rfu::Joint::kHip
                   : q.name == "knee" ? rfu::Joint::kKnee
                                      : rfu::Joint::kAnkle;
+        q.axis_acc = q.joint == rfu::Joint::kKnee;
       }
       out.push_back(q);
     }
@@ -332,7 +338,7 @@ TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::Trial
     PairEstimates pe;
     // The joint centre first, once per pair (from the whole series), where the joint axis fit
     // (gyr_acc) or a method compares joint-centre accelerations.
-    const bool axis_acc = o.joint_axis.residual == rfu::JointAxisResidual::kGyrAcc;
+    const bool axis_acc = p.axis_acc && o.joint_axis.residual == rfu::JointAxisResidual::kGyrAcc;
     const bool needs_centre =
         axis_acc || std::any_of(o.methods.begin(), o.methods.end(), [&](const std::string& method) {
           return rfu::UsesJointCentre(method, o.rfu);

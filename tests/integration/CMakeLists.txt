@@ -1,0 +1,1 @@
+rfulab_test(joint_axis_walking_test joint_axis_walking_test.cc rfu simgen dataset)
