@@ -12,6 +12,10 @@
   scripts/knee_axis_diagnosis.py --scores <score-dir-a> <score-dir-b> [methods]
       the mean over trials of the correction error (correction_error.csv mean_deg) per pair and of
       the knee RMSE (rmse.csv) per axis, for each method, from two `rfulab score` outputs.
+  scripts/knee_axis_diagnosis.py <dataset> --heading <estimates>...
+      the heading part of the knee's correction error of `heading` and `joint_axis` over the walking
+      phase: the error quaternion q_E1E2_ideal * q_E1E2_est* (ideal from the true orientations,
+      CONVENTIONS.md) as 2 atan2(z, w), its |mean| (the bias) and RMS per trial, averaged.
 Needs numpy and scipy (/usr/bin/python3).
 """
 import csv, json, math, os, sys
@@ -122,6 +126,42 @@ def replay(ds):
         print(out, flush=True)
 
 
+def read_cols(path, cols):
+    with open(path) as f:
+        r = csv.reader(f)
+        h = next(r)
+        idx = [h.index(c) for c in cols]
+        return np.array([[float(row[i]) for i in idx] for row in r])
+
+
+def heading(ds, ests, methods=("heading", "joint_axis")):
+    m = json.load(open(os.path.join(ds, "manifest.json")))
+    q_ws = ["q_WS_qw", "q_WS_qx", "q_WS_qy", "q_WS_qz"]
+    q_es = ["q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"]
+    q_c = ["q_E1E2_qw", "q_E1E2_qx", "q_E1E2_qy", "q_E1E2_qz"]
+    for est in ests:
+        out = {}
+        for t in m["trials"]:
+            d = os.path.join(ds, "trials", t["id"])
+            walk = [r for r in csv.DictReader(open(d + "/phases.csv")) if r["phase"] == "walking"][0]
+            t1 = read_cols(d + "/truth_thigh.csv", ["t_s"] + q_ws)
+            t2 = read_cols(d + "/truth_shank.csv", q_ws)
+            sel = (t1[:, 0] >= float(walk["t_start_s"])) & (t1[:, 0] <= float(walk["t_end_s"]))
+            o1 = read_cols(os.path.join(est, t["id"], "orientation_thigh.csv"), q_es)
+            o2 = read_cols(os.path.join(est, t["id"], "orientation_shank.csv"), q_es)
+            ideal = qmul(qmul(qmul(o1, qconj(t1[:, 1:])), t2), qconj(o2))
+            for meth in methods:
+                c = read_cols(os.path.join(est, t["id"], f"knee_{meth}.csv"), q_c)
+                err = qmul(ideal, qconj(c))[sel]
+                err *= np.where(err[:, :1] < 0, -1.0, 1.0)
+                h = np.degrees(2 * np.arctan2(err[:, 3], err[:, 0]))
+                out.setdefault(meth, []).append((abs(np.mean(h)), np.sqrt(np.mean(h ** 2))))
+        for meth, v in out.items():
+            v = np.array(v)
+            print(f"{est} knee {meth}: heading error |mean| {v[:, 0].mean():.2f} deg "
+                  f"[{v[:, 0].min():.2f}, {v[:, 0].max():.2f}], RMS {v[:, 1].mean():.2f} deg, {len(v)} trials")
+
+
 def scores(dirs, methods):
     def mean_of(path, keys, value):
         acc = {}
@@ -154,7 +194,9 @@ if __name__ == "__main__":
         del args[args.index("--joint"):args.index("--joint") + 2]
     if len(args) < 2:
         sys.exit(__doc__)
-    if args[1] == "--replay":
+    if args[1] == "--heading":
+        heading(args[0], args[2:])
+    elif args[1] == "--replay":
         replay(args[0])
     else:
         for est in args[1:]:
