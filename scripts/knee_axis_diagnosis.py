@@ -15,7 +15,7 @@
   scripts/knee_axis_diagnosis.py <dataset> --heading <estimates>...
       the heading part of the knee's correction error of `heading` and `joint_axis` over the walking
       phase: the error quaternion q_E1E2_ideal * q_E1E2_est* (ideal from the true orientations,
-      CONVENTIONS.md) as 2 atan2(z, w), its |mean| (the bias) and RMS per trial, averaged.
+      docs/conventions.md) as 2 atan2(z, w), its |mean| (the bias) and RMS per trial, averaged.
 Needs numpy and scipy (/usr/bin/python3).
 """
 import csv, json, math, os, sys
