@@ -183,6 +183,10 @@ TEST(RobustFilter, EstimatesTheGyroBiasAtRest) {
 
 TEST(RobustFilter, RejectsADisturbedFieldAndAcceptsASteadyNewOne) {
   rfu::RobustParams p;
+  // The acceptance at rest and an immediate flag: by default a new field is accepted only under
+  // rotation and the norm is low-passed over 0.05 s (robust_filter_test.cc tests those).
+  p.mag_accept_min_rate_dps = 0.0;
+  p.mag_lowpass_s = 0.0;
   rfu::RobustFilter f(p);
   const Quat q = rfu::QuatFromCardanZXY(0.2, 0.0, 0.0);
   Vec3 acc, mag;

@@ -12,7 +12,12 @@
 //  mag_norm_tolerance and
 //    mag_dip_tolerance_deg of the reference; only then does it correct the heading. A disturbed but
 //    steady field (candidate norm and dip unchanged within the same tolerances) becomes the new
-//    reference after mag_accept_time_s (the "new reference acceptance" of VQF).
+//    reference after mag_accept_time_s (the "new reference acceptance" of VQF), counting only
+//    while the sensor turns; the norm and dip are low-passed (0.05 s) and the field must pass for
+//    0.5 s before it is taken again (VQF's values);
+//  - hard-iron offset: a field offset fixed in S (a magnet attached near the sensor) is estimated
+//    under rotation from the field's norm and vertical component, and subtracted where that turns
+//    a disturbed field into an undisturbed one (rfulab's own; docs/filters.md).
 
 #include <string_view>
 
@@ -37,7 +42,55 @@ struct RobustParams {
   double mag_norm_tolerance = 0.1;      // disturbance: relative norm deviation (VQF: 10 %)
   double mag_dip_tolerance_deg = 10.0;  // disturbance: dip deviation (VQF: 10 deg)
   double mag_accept_time_s =
-      20.0;               // a steady disturbed field becomes the new reference after this [s]
+      20.0;  // a steady disturbed field becomes the new reference after this [s]
+  // The norm and dip are low-passed over this before the tests (VQF's magCurrentTau, 0.05 s): one
+  // noisy sample neither flags nor clears a disturbance; 0: no low-pass [s].
+  double mag_lowpass_s = 0.05;
+  // The field counts as undisturbed again only after passing the test for this long (VQF's
+  // magMinUndisturbedTime, 0.5 s): a disturbed field that sweeps through the tolerance band while
+  // the sensor turns (a magnet attached near the sensor) is not taken [s].
+  double mag_min_undisturbed_s = 0.5;
+  // A new field's candidate time runs only while the sensor turns faster than this (VQF's
+  // magNewMinGyr, 20 deg/s): at rest a field moving with the sensor cannot be told from a new
+  // world field; under rotation it changes its norm and dip. 0: also at rest [deg/s].
+  double mag_accept_min_rate_dps = 20.0;
+  // Hard-iron offset b_S (a magnet or magnetised part moving with the sensor): the field is read as
+  // mag = q_ES* m_E + b_S. b_S is estimated online by a 3-state Kalman filter (random walk) from
+  // two constraints that hold at every orientation and need no heading: the vertical component and
+  // the norm of mag - b_S are the reference field's, (mag - b_S) . up_S = -|m| sin(dip) and
+  // |mag - b_S| = |m|. Under rotation they pin b_S down; at rest they cannot (see
+  // hard_iron_min_rate_dps). The field less b_S is used only where the raw field fails the
+  // disturbance test, the field less b_S passes it, and b_S is known (sigma below
+  // hard_iron_use_sigma_uT on every axis): an undisturbed field is taken as it is. A change of b_S
+  // (a magnet attached or removed) shows as innovations inconsistent with the noise: when their
+  // normalised square, low-passed over hard_iron_change_time_s, exceeds hard_iron_change_nis, b_S
+  // becomes unknown again (covariance hard_iron_unknown_sigma_uT^2 I). docs/filters.md.
+  // Random walk of b_S: a fixed magnet's offset is constant, changes go through the change test;
+  // chosen, not tuned (0.01 and 0.1 give 2.385 and 2.377 deg against 2.371 deg on the eight BROAD
+  // trials, docs/filters.md) [uT/sqrt(s)]. 0: no hard-iron estimation.
+  double hard_iron_random_walk_uT = 0.03;
+  // Noise of one constraint: the residual of mag - q_ES* m_E with BROAD's reference orientations
+  // in motion, 1-3 uT per axis on an undisturbed trial (06); 0.7 uT at rest [uT].
+  double hard_iron_noise_uT = 2.0;
+  // Sigma of b_S when unknown (at start, after a change): the order of a magnet's offset at
+  // 1-4 cm (BROAD trials 32 / 35: 58 / 8.5 uT) [uT].
+  double hard_iron_unknown_sigma_uT = 30.0;
+  // b_S is used below this sigma: 0.5 uT of a ~15 uT horizontal field is 2 deg of heading [uT].
+  double hard_iron_use_sigma_uT = 0.5;
+  // Change test: the two constraints' normalised innovation squares summed (a chi-square with two
+  // degrees of freedom, mean 2 where the model fits), low-passed; a change above twice that.
+  double hard_iron_change_nis = 4.0;
+  double hard_iron_change_time_s = 1.0;  // low-pass of the NIS in the change test [s]
+  // b_S is used only after this much rotation (time above hard_iron_min_rate_dps) without a change:
+  // a Kalman filter's covariance assumes white noise and shrinks within seconds, also for a fit of
+  // a world-field change that only a longer rotation disproves (VQF's magNewTime, 20 s, for a new
+  // field) [s].
+  double hard_iron_accept_time_s = 20.0;
+  // b_S is learnt only while the sensor turns faster than this (gyro low-passed over 0.5 s, as
+  // VQF's rest filter): a sensor-fixed offset and a world field differ only under rotation, and at
+  // rest the constraints' noisy directions would make b_S look observable (VQF's magNewMinGyr,
+  // 20 deg/s, gates its new-field acceptance for the same reason) [deg/s].
+  double hard_iron_min_rate_dps = 20.0;
   void Validate() const;  // throws std::invalid_argument naming the field and value
 };
 
@@ -55,18 +108,38 @@ class RobustFilter final : public OrientationFilter {
   bool mag_disturbed() const { return disturbed_; }
   double mag_ref_norm_uT() const { return ref_norm_; }
   double mag_ref_dip_rad() const { return ref_dip_; }
+  const Vec3& hard_iron_uT() const { return b_S_; }  // estimated hard-iron offset b_S [uT]
+  // Whether b_S is known well enough to be subtracted (hard_iron_use_sigma_uT).
+  bool hard_iron_known() const;
+  // Whether the last field sample went into the tests and the heading less b_S.
+  bool using_hard_iron() const { return using_hard_iron_; }
+  // The offset constraints' normalised innovation square, low-passed (summed over the two;
+  // ~2 while the model fits).
+  double hard_iron_nis() const { return nis_lp_; }
 
  private:
+  // One Kalman step of the hard-iron estimate from a finite field sample.
+  void UpdateHardIron(const Vec3& mag_uT, double mag_dt_s);
+
   RobustParams params_;
   Quat q_ES_ = Quat::Identity();
   bool initialized_ = false;
   Vec3 bias_ = Vec3::Zero();
   Vec3 acc_lp_ = Vec3::Zero();
+  Vec3 gyr_lp_ = Vec3::Zero();  // gyro low-passed over 0.5 s [rad/s]
   Vec3 acc_E_lp_ = Vec3::Zero();
   double rest_time_ = 0.0;
   double ref_norm_ = 0.0, ref_dip_ = 0.0;
   bool disturbed_ = false;
   double cand_norm_ = 0.0, cand_dip_ = 0.0, cand_time_ = 0.0;
+  double norm_lp_ = 0.0, dip_lp_ = 0.0;      // low-passed field norm [uT] and dip [rad]
+  double norm_c_lp_ = 0.0, dip_c_lp_ = 0.0;  // the same of the field less b_S
+  bool using_hard_iron_ = false;             // the last field sample was taken less b_S
+  double undisturbed_time_ = 0.0;            // how long the field has passed the test [s]
+  Vec3 b_S_ = Vec3::Zero();                  // hard-iron offset estimate [uT]
+  Mat3 P_b_ = Mat3::Zero();                  // its covariance [uT^2]
+  double nis_lp_ = 0.0;                      // low-passed normalised innovation square
+  double b_consistent_s_ = 0.0;              // rotation time since b_S was last unknown [s]
   double mag_elapsed_s_ = 0.0;  // since the last field sample (finite magnetometer reading) [s]
 };
 
