@@ -99,8 +99,9 @@ void RobustFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
   // Rest detection and bias estimation. A non-finite acc skips everything it feeds (low-passes
   // included: one NaN in a low-pass would stay there for ever).
   const bool acc_ok = acc.allFinite();
-  if (acc_ok) acc_lp_ += Fraction(dt_s, 0.5) * (acc - acc_lp_);
-  if (gyr.allFinite()) gyr_lp_ += Fraction(dt_s, 0.5) * (gyr - bias_ - gyr_lp_);
+  const double f_rest = Fraction(dt_s, 0.5);  // the rest filters' 0.5-s low-pass (VQF's)
+  if (acc_ok) acc_lp_ += f_rest * (acc - acc_lp_);
+  if (gyr.allFinite()) gyr_lp_ += f_rest * (gyr - bias_ - gyr_lp_);
   const bool still = acc_ok && RadToDeg((gyr - bias_).norm()) < params_.rest_gyr_dps &&
                      (acc - acc_lp_).norm() < params_.rest_acc;
   rest_time_ = still ? rest_time_ + dt_s : 0.0;

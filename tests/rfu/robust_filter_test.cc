@@ -73,7 +73,7 @@ TEST(RobustFilter, LearnsAMagnetAttachedToTheSensorAndKeepsTheHeading) {
   const HeadingRun clean = Simulate(with, 200.0, 60.0, none);
   const HeadingRun a = Simulate(with, 200.0, 60.0, offset);
   const HeadingRun b = Simulate(without, 200.0, 60.0, offset);
-  // Measured: 5.3 deg with the magnet against 4.8 deg without it; 35 deg without the estimation.
+  // Measured: 5.2 deg with the magnet against 4.8 deg without it; 35 deg without the estimation.
   constexpr double kHeldDeg = 1.0;  // a learnt offset costs less than this over the lag
   EXPECT_LT(a.worst_heading_deg, clean.worst_heading_deg + kHeldDeg);
   EXPECT_GT(b.worst_heading_deg, clean.worst_heading_deg + 20.0);
