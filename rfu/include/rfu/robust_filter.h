@@ -61,7 +61,8 @@ struct RobustParams {
   // |mag - b_S| = |m|. Under rotation they pin b_S down; at rest they cannot (see
   // hard_iron_min_rate_dps). The field less b_S is used only where the raw field fails the
   // disturbance test, the field less b_S passes it, and b_S is known (sigma below
-  // hard_iron_use_sigma_uT on every axis): an undisturbed field is taken as it is. A change of b_S
+  // hard_iron_use_sigma_uT on every axis, hard_iron_accept_time_s of rotation without a change):
+  // an undisturbed field is taken as it is. A change of b_S
   // (a magnet attached or removed) shows as innovations inconsistent with the noise: when their
   // normalised square, low-passed over hard_iron_change_time_s, exceeds hard_iron_change_nis, b_S
   // becomes unknown again (covariance hard_iron_unknown_sigma_uT^2 I). docs/filters.md.
