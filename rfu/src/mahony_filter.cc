@@ -56,6 +56,7 @@ void MahonyFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
     e += params_.k_acc * (acc / na).cross(up_S);
   }
   const double nm = mag_uT.norm();
+  double mag_gain = 0.0;  // k_mag * mag_span where this sample's field is used, else 0
   if (nm > 1e-9 && std::isfinite(nm)) {
     const Vec3 m = mag_uT / nm;
     const Vec3 h_E = q_ES_ * m;
@@ -64,13 +65,17 @@ void MahonyFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, 
       // Heading only: compare the measured horizontal direction with North, both projected off the
       // vertical.
       const Vec3 north_S = q_ES_.conjugate() * Vec3(0, hxy, h_E.z());
-      e += params_.k_mag * mag_span * m.cross(north_S);
+      mag_gain = params_.k_mag * mag_span;
+      e += mag_gain * m.cross(north_S);
     }
   }
   // A step longer than the correction's time constant corrects at most the whole error (gain * dt
   // capped at 1): explicit Euler would overshoot by gain * dt (after an 11-day gap, by 1e6 times
   // the error).
-  const double gain = params_.kp * std::max(params_.k_acc, params_.k_mag * mag_span);
+  // The cap counts the field's gain only where this sample used it: without a field (6D, or
+  // between the samples of a slower magnetometer) mag_span grows without bound, and the cap
+  // would throttle the accelerometer's correction (BROAD trial 01 in 6D: 10.5 deg instead of 0.6).
+  const double gain = params_.kp * std::max(params_.k_acc, mag_gain);
   const double dt_c = gain * dt_s > 1.0 ? 1.0 / gain : dt_s;
   // Integral term (sign: the bias estimate moves against the correction).
   if (params_.ki > 0.0) {

@@ -168,6 +168,28 @@ TEST(MahonyFilter, GainsActAsInMahonysEquationsSoPublishedValuesCarryOver) {
   EXPECT_EQ(rfu::MahonyParams{}.ki, 0.0012);
 }
 
+// Without a field (6D, or a magnetometer slower than the gyroscope between its samples) the tilt
+// correction keeps its gain: after 10 s without a field sample, one step toward an accelerometer
+// tilted by theta turns the estimate by exactly kP sin(theta) dt, as with the field (the step cap
+// once counted the ever-growing field span: BROAD trial 01 in 6D went from 0.6 to 10.5 deg).
+TEST(MahonyFilter, WithoutAFieldTheTiltCorrectsAtItsOwnGain) {
+  const double theta = rfu::DegToRad(2.0), dt = 0.01;
+  const Vec3 no_field = Vec3::Constant(std::nan(""));
+  rfu::MahonyParams p;
+  p.ki = 0.0;
+  rfu::MahonyFilter f(p);  // k_mag at its default
+  const Quat q = Quat::Identity();
+  Vec3 acc, mag;
+  Ideal(q, &acc, &mag);
+  f.Update(Vec3::Zero(), acc, mag, 0.0);  // initialises at the truth
+  for (int i = 0; i < 1000; ++i) f.Update(Vec3::Zero(), acc, no_field, dt);
+  ASSERT_LT(rfu::AngleBetween(f.q_ES(), q), 1e-15);
+  const Vec3 tilted = rfu::QuatFromAxisAngle(Vec3::UnitX(), theta) * acc;
+  f.Update(Vec3::Zero(), tilted, no_field, dt);
+  const Vec3 e = p.k_acc * tilted.normalized().cross(Vec3::UnitZ());
+  EXPECT_LT(rfu::AngleBetween(f.q_ES(), rfu::IntegrateBodyRate(q, p.kp * e, dt)), 1e-15);
+}
+
 TEST(RobustFilter, EstimatesTheGyroBiasAtRest) {
   rfu::RobustFilter f;
   const Quat q = rfu::QuatFromCardanZXY(-0.5, 0.1, 0.0);
