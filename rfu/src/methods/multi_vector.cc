@@ -27,6 +27,16 @@ double RobustFactor(double e, double c) {
   return 1.0 / (d * d);
 }
 
+// Whether B spans two directions (its second singular value above 1e-6 of the first, as
+// RotationFromProfile's rank_ok), from the invariants of B^T B without a decomposition: their
+// eigenvalues are the squared singular values, and I2 = (tr^2 - tr(M^2)) / 2 ~ s0^2 s1^2.
+bool SpansTwoDirections(const Mat3& B) {
+  const Mat3 M = B.transpose() * B;
+  const double t = M.trace();
+  const double i2 = 0.5 * (t * t - (M * M).trace());
+  return t > 0.0 && i2 > 1e-12 * t * t;
+}
+
 // The previous estimate's pseudo-observation (three unit vectors R e_k -> e_k, weight
 // hold_weight): a direction the window does not see stays where it was.
 Mat3 Hold(const Mat3& R_prev, const MultiVectorParams& p) { return p.hold_weight * R_prev; }
@@ -151,12 +161,13 @@ Quat MultiVectorMethod::Update(const PairSample& s) {
   // The field is judged against what the accelerations and the axis say (with the previous
   // estimate where they do not fix the heading), so that a disturbed field cannot pull the
   // reference it is judged by.
-  const Quat q_inertial = RotationFromProfile(st.B_inertial + Hold(R_prev, p_));
-  st.B_mag += MultiVectorContribution(o, q_inertial, p_, robust, MultiVectorPart::kMagnetic);
+  // (Solved only where this sample has a field: the one SVD more per sample.)
+  if (o.w_mag > 0.0) {
+    const Quat q_inertial = RotationFromProfile(st.B_inertial + Hold(R_prev, p_));
+    st.B_mag += MultiVectorContribution(o, q_inertial, p_, robust, MultiVectorPart::kMagnetic);
+  }
   const Mat3 B = st.B_inertial + st.B_mag;
-  bool rank_ok = false;
-  RotationFromProfile(B, &rank_ok);
-  if (!rank_ok && robust) st.degenerate = true;
+  if (robust && !SpansTwoDirections(B)) st.degenerate = true;
   st.q_E1E2 = RotationFromProfile(B + Hold(R_prev, p_));
   return st.q_E1E2;
 }
@@ -208,6 +219,10 @@ RfuResult MultiVectorSmooth(const PairData& d, const MultiVectorParams& params,
     }
     const std::vector<Mat3> w_inertial = two_sided(c_inertial);
     for (std::size_t i = 0; i < n; ++i) {
+      if (!(obs[i].w_mag > 0.0)) {
+        c_mag[i].setZero();
+        continue;
+      }
       const Quat q_inertial =
           RotationFromProfile(w_inertial[i] + Hold(q_ref[i].toRotationMatrix(), params));
       c_mag[i] =
