@@ -29,8 +29,10 @@ def read(path: Path):
 
 
 def method_colors(methods):
-    cmap = plt.get_cmap("tab10")
-    return {m: cmap(i % 10) for i, m in enumerate(methods)}
+    # One distinct colour per method: tab10 up to ten methods, tab20 beyond (eleven by default).
+    n = 10 if len(methods) <= 10 else 20
+    cmap = plt.get_cmap("tab10" if n == 10 else "tab20")
+    return {m: cmap(i % n) for i, m in enumerate(methods)}
 
 
 def deviation_figure(results: Path, colors) -> None:
