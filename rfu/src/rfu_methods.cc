@@ -46,10 +46,14 @@ Quat WahbaSolve(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
     const double wi = i < w.size() ? w[i] : 1.0;
     if (a[i].allFinite() && b[i].allFinite()) B += wi * a[i] * b[i].transpose();
   }
+  return RotationFromProfile(B, rank_ok);
+}
+
+Quat RotationFromProfile(const Mat3& B, bool* rank_ok) {
   const Eigen::JacobiSVD<Mat3> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Vector3d s = svd.singularValues();
   if (rank_ok) *rank_ok = s(0) > 0.0 && s(1) > 1e-6 * s(0);
-  if (!(s(0) > 0.0)) return Quat::Identity();
+  if (!(s(0) > 0.0) || !B.allFinite()) return Quat::Identity();
   Mat3 M = Mat3::Identity();
   M(2, 2) = (svd.matrixU().determinant() * svd.matrixV().determinant()) < 0 ? -1.0 : 1.0;
   return QuatFromMatrix(svd.matrixU() * M * svd.matrixV().transpose());

@@ -16,6 +16,7 @@
 #include <functional>
 #include <vector>
 
+#include "finite_difference.h"
 #include "rfu/joint_axis.h"
 #include "rfu/joint_center.h"
 #include "rfu/units.h"
@@ -29,18 +30,8 @@ using rfu::Vec3;
 
 const Vec3 kGravity_W(0.0, 0.0, -9.81);
 
-// Finite differences with h = 1e-3 s, 5-point stencils: truncation ~h^4, round-off ~eps/h^2, both
-// far below the tolerances below.
-constexpr double kH = 1e-3;
-template <class F>
-auto D1(const F& f, double t) -> decltype(f(t)) {
-  return (f(t - 2 * kH) - 8.0 * f(t - kH) + 8.0 * f(t + kH) - f(t + 2 * kH)) / (12.0 * kH);
-}
-template <class F>
-auto D2(const F& f, double t) -> decltype(f(t)) {
-  return (-f(t - 2 * kH) + 16.0 * f(t - kH) - 30.0 * f(t) + 16.0 * f(t + kH) - f(t + 2 * kH)) /
-         (12.0 * kH * kH);
-}
+using rfutest::D1;
+using rfutest::D2;
 
 Mat3 Rot(const Vec3& axis, double angle_rad) {
   return Eigen::AngleAxisd(angle_rad, axis.normalized()).toRotationMatrix();

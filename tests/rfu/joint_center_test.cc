@@ -9,6 +9,7 @@
 #include <functional>
 #include <iostream>
 
+#include "finite_difference.h"
 #include "rfu/rfu_methods.h"
 #include "rfu/units.h"
 #include "test_util.h"
@@ -20,20 +21,8 @@ using rfu::Vec3;
 
 const Vec3 kGravity_W(0.0, 0.0, -9.81);
 
-// Finite differences with h = 1e-3 s, 5-point stencils: truncation ~h^4 (1e-12), round-off
-// ~eps |x| / h^2 (1e-10); both far below the tolerances below.
-constexpr double kH = 1e-3;
-
-// (Returning the value type, not an Eigen expression of temporaries.)
-template <class F>
-auto D1(const F& f, double t) -> decltype(f(t)) {
-  return (f(t - 2 * kH) - 8.0 * f(t - kH) + 8.0 * f(t + kH) - f(t + 2 * kH)) / (12.0 * kH);
-}
-template <class F>
-auto D2(const F& f, double t) -> decltype(f(t)) {
-  return (-f(t - 2 * kH) + 16.0 * f(t - kH) - 30.0 * f(t) + 16.0 * f(t + kH) - f(t + 2 * kH)) /
-         (12.0 * kH * kH);
-}
+using rfutest::D1;
+using rfutest::D2;
 
 Mat3 Rzxy(double a, double b, double c) {
   return (Eigen::AngleAxisd(a, Vec3::UnitZ()) * Eigen::AngleAxisd(b, Vec3::UnitX()) *

@@ -209,21 +209,31 @@ TEST_P(RfuMethodsFacing, HeadingRecoversAPlantedHeadingOffsetOfAPerfectHinge) {
             1e-6);  // exact as soon as the first window has data
 }
 
-TEST_P(RfuMethodsFacing, Yi2021RecoversAPlantedCorrectionAndFusionWeight) {
-  // Planted correction: a rotation gamma about East. The accelerometer of IMU 2 is corrupted so
-  // that its shortest arc is gamma + alpha, the magnetometer so that its arc is gamma - beta (both
-  // about East). The fused normalize(l q_mag + (1 - l) q_acc) equals the correction for l* =
-  // sin(a/2) / (sin(a/2) + sin(b/2)), and only there do the joint axes agree.
-  const double gamma = rfu::DegToRad(8), alpha = rfu::DegToRad(10), beta = rfu::DegToRad(20);
+// The yi2021 planted case: a correction gamma about East, IMU 2's accelerometer corrupted so that
+// its shortest arc is gamma + alpha and its magnetometer so that its arc is gamma - beta (both
+// about East). The fused normalize(l q_mag + (1 - l) q_acc) equals the correction for l* = sin(a/2)
+// / (sin(a/2) + sin(b/2)), and only there do the joint axes agree.
+constexpr double kYiGammaDeg = 8, kYiAlphaDeg = 10, kYiBetaDeg = 20;
+Synthetic PlantYiCase(const std::function<Synthetic(const std::function<Quat(double)>&)>& make,
+                      double* l_star) {
+  const double gamma = rfu::DegToRad(kYiGammaDeg), alpha = rfu::DegToRad(kYiAlphaDeg),
+               beta = rfu::DegToRad(kYiBetaDeg);
   const Quat planted = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma);
-  auto s = MakeFacing([&](double) { return planted.conjugate(); });
+  Synthetic s = make([&](double) { return planted.conjugate(); });
   const Quat arc_acc = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma + alpha);
   const Quat arc_mag = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma - beta);
   for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
     s.d.acc2[i] = s.d.q_E2S2[i].conjugate() * (arc_acc.conjugate() * kG_W);
     s.d.mag2_uT[i] = s.d.q_E2S2[i].conjugate() * (arc_mag.conjugate() * kM_W);
   }
-  const double l_star = std::sin(alpha / 2) / (std::sin(alpha / 2) + std::sin(beta / 2));
+  *l_star = std::sin(alpha / 2) / (std::sin(alpha / 2) + std::sin(beta / 2));
+  return s;
+}
+
+TEST_P(RfuMethodsFacing, Yi2021RecoversAPlantedCorrectionAndFusionWeight) {
+  // The planted case of PlantYiCase.
+  double l_star = 0.0;
+  auto s = PlantYiCase([&](const auto& q_E2W) { return MakeFacing(q_E2W); }, &l_star);
   const auto r = rfu::EstimateCorrection("yi2021", s.d);
   ASSERT_EQ(r.weight.size(), s.d.t_s.size());
   EXPECT_DOUBLE_EQ(r.weight[50], 0.5);         // the initial weight, before the first window
@@ -428,16 +438,8 @@ TEST(RfuStream, Yi2021AndYi2021JcRecoverAPlantedCorrectionAndFusionWeight) {
   // As RfuMethodsFacing.Yi2021RecoversAPlantedCorrectionAndFusionWeight: q_acc errs by +alpha,
   // q_mag by -beta about East; the planted weight is l* = sin(a/2) / (sin(a/2) + sin(b/2)). The
   // stream of yi2021_jc takes accelerations as given (here without lever arms): the same answer.
-  const double gamma = rfu::DegToRad(8), alpha = rfu::DegToRad(10), beta = rfu::DegToRad(20);
-  const Quat planted = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma);
-  auto s = Make([&](double) { return planted.conjugate(); });
-  const Quat arc_acc = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma + alpha);
-  const Quat arc_mag = rfu::QuatFromAxisAngle(Vec3::UnitX(), gamma - beta);
-  for (std::size_t i = 0; i < s.d.t_s.size(); ++i) {
-    s.d.acc2[i] = s.d.q_E2S2[i].conjugate() * (arc_acc.conjugate() * kG_W);
-    s.d.mag2_uT[i] = s.d.q_E2S2[i].conjugate() * (arc_mag.conjugate() * kM_W);
-  }
-  const double l_star = std::sin(alpha / 2) / (std::sin(alpha / 2) + std::sin(beta / 2));
+  double l_star = 0.0;
+  auto s = PlantYiCase([](const auto& q_E2W) { return Make(q_E2W); }, &l_star);
   for (const char* method : {"yi2021", "yi2021_jc"}) {
     rfu::RfuStream stream(method, s.d.j1_S1, s.d.j2_S2, {}, s.d.together);
     EXPECT_DOUBLE_EQ(stream.weight(), 0.5) << method;  // the initial weight

@@ -78,6 +78,10 @@ RfuResult EstimateCorrection(std::string_view method, const PairData& data,
 // result is the SVD's choice).
 Quat WahbaSolve(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
                 const std::vector<double>& w, bool* rank_ok);
+// The same for the attitude profile matrix B = sum w a b^T (the proper rotation maximising
+// tr(q^T B), SVD; a zero or non-finite B gives identity); WahbaSolve builds B and calls it, the
+// windowed methods keep B themselves (multi_vector).
+Quat RotationFromProfile(const Mat3& B, bool* rank_ok = nullptr);
 
 // normalize(lambda q_mag + (1 - lambda) q_acc) after putting q_mag in q_acc's hemisphere (Eq. 8,
 // restated).

@@ -1,23 +1,16 @@
 #include "rfu/methods/multi_vector.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "common.h"
 #include "rfu/rfu_methods.h"
 #include "rfu/rfu_params.h"
 
 namespace rfu {
 namespace {
-
-void RequirePositive(const char* field, double v) {
-  if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string("RfuParams.multi_vector.") + field + " = " +
-                                std::to_string(v) + ": must be > 0");
-  }
-}
 
 // Geman-McClure factor of a residual e (in units of its noise) at scale c: 1 for small residuals,
 // 1/4 at e = c, falling as (c/e)^4 (a redescending weight: a gross outlier counts for nothing).
@@ -55,27 +48,17 @@ std::vector<std::string> MultiVectorParamKeys() {
 }  // namespace
 
 void MultiVectorParams::Validate() const {
-  RequirePositive("window_time_s", window_time_s);
-  RequirePositive("acc_noise_m_s2", acc_noise_m_s2);
-  RequirePositive("mag_noise_rad", mag_noise_rad);
-  RequirePositive("axis_noise_rad", axis_noise_rad);
-  RequirePositive("mag_norm_tolerance", mag_norm_tolerance);
-  RequirePositive("mag_dip_tolerance_rad", mag_dip_tolerance_rad);
-  RequirePositive("robust_scale", robust_scale);
+  methods::RequirePositive("RfuParams.multi_vector.window_time_s", window_time_s);
+  methods::RequirePositive("RfuParams.multi_vector.acc_noise_m_s2", acc_noise_m_s2);
+  methods::RequirePositive("RfuParams.multi_vector.mag_noise_rad", mag_noise_rad);
+  methods::RequirePositive("RfuParams.multi_vector.axis_noise_rad", axis_noise_rad);
+  methods::RequirePositive("RfuParams.multi_vector.mag_norm_tolerance", mag_norm_tolerance);
+  methods::RequirePositive("RfuParams.multi_vector.mag_dip_tolerance_rad", mag_dip_tolerance_rad);
+  methods::RequirePositive("RfuParams.multi_vector.robust_scale", robust_scale);
   if (!(hold_weight >= 0.0) || !std::isfinite(hold_weight)) {
     throw std::invalid_argument(
         "RfuParams.multi_vector.hold_weight = " + std::to_string(hold_weight) + ": must be >= 0");
   }
-}
-
-Quat RotationFromProfile(const Mat3& B, bool* rank_ok) {
-  const Eigen::JacobiSVD<Mat3> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vec3 s = svd.singularValues();
-  if (rank_ok) *rank_ok = s(0) > 0.0 && s(1) > 1e-6 * s(0);
-  if (!(s(0) > 0.0) || !B.allFinite()) return Quat::Identity();
-  Mat3 M = Mat3::Identity();
-  M(2, 2) = svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0 ? -1.0 : 1.0;
-  return QuatFromMatrix(svd.matrixU() * M * svd.matrixV().transpose());
 }
 
 Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Quat& q_ref,

@@ -106,10 +106,6 @@ enum class MultiVectorPart { kInertial, kMagnetic };  // (acceleration, axis) or
 Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Quat& q_ref,
                              const MultiVectorParams& p, bool robust, MultiVectorPart part);
 
-// The rotation q maximising tr(q^T B) (Wahba's problem for the attitude profile matrix B; a proper
-// rotation). `rank_ok`: B spans two directions.
-Quat RotationFromProfile(const Mat3& B, bool* rank_ok = nullptr);
-
 // Offline form over a whole series whose accelerations are at the joint centre (see above): q_E1E2
 // at every sample, the status as the stream's.
 RfuResult MultiVectorSmooth(const PairData& at_centre, const MultiVectorParams& params,
