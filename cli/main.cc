@@ -69,6 +69,30 @@ simgen::Scenario LoadWithSeed(const std::string& file, std::optional<long long> 
   return s;
 }
 
+// --format, --float32 and --compression of a command that writes tables.
+struct StorageFlags {
+  std::string format = "csv";
+  bool float32 = false;
+  int compression = 0;
+  void Add(CLI::App* cmd, const std::string& what) {
+    cmd->add_option("--format", format,
+                    "csv (default: one CSV file per table) or hdf5 (one " + what +
+                        " with every table; docs/dataset_format.md)")
+        ->check(CLI::IsMember({"csv", "hdf5"}));
+    cmd->add_flag("--float32", float32, "hdf5: store values as float32 (default float64, exact)");
+    cmd->add_option("--compression", compression,
+                    "hdf5: deflate level 0 (none, default) to 9, after byte shuffling");
+  }
+  dataset::StorageOptions Options() const {
+    dataset::StorageOptions o;
+    o.format = dataset::StorageFormatFromName(format, "--format");
+    o.float32 = float32;
+    o.compression_level = compression;
+    o.Validate();
+    return o;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -91,6 +115,8 @@ int main(int argc, char** argv) {
   gen->add_option("--jobs", jobs,
                   "worker threads (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
+  StorageFlags gen_storage;
+  gen_storage.Add(gen, "dataset.h5");
 
   auto* study = app.add_subcommand("study", "generate, estimate, analyse and report");
   study->add_option("scenario", scenario_file, "scenario YAML")->required();
@@ -103,6 +129,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(rfu::AnalysisFilterNames()));
   study->add_flag("--overwrite", overwrite, "replace an existing output directory");
   study->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
+  StorageFlags study_storage;
+  study_storage.Add(study, "dataset.h5 and estimates.h5");
   study->add_flag("--keep-data", keep_data,
                   "walking: keep the dataset and estimates (dataset/, estimates/) in the "
                   "results (GBs for the paper protocol; they can be regenerated from the seed)");
@@ -155,6 +183,8 @@ int main(int argc, char** argv) {
   est->add_option("--jobs", jobs,
                   "trials in parallel (default: all cores; the output is the same for any value)")
       ->check(CLI::Range(0, 1024));
+  StorageFlags est_storage;
+  est_storage.Add(est, "estimates.h5");
 
   std::string estimates_dir;
   auto* score = app.add_subcommand(
@@ -191,6 +221,8 @@ int main(int argc, char** argv) {
                    "repeatable")
       ->check(CLI::ExistingDirectory);
   sweep->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
+  StorageFlags sweep_storage;
+  sweep_storage.Add(sweep, "dataset.h5 per job's scratch dataset");
   sweep
       ->add_option("--jobs", jobs,
                    "sweep jobs in parallel (default: all cores; the results are the same for any "
@@ -245,6 +277,7 @@ int main(int argc, char** argv) {
       opts.overwrite = overwrite;
       opts.progress = [](int d, int t) { Progress("generate", d, t); };
       opts.jobs = jobs;
+      opts.storage = gen_storage.Options();
       simgen::GenerateDataset(sc, out_dir, opts);
       if (const auto* w = std::get_if<simgen::WalkingSpec>(&sc.spec)) {
         std::cout << fmt::format(
@@ -269,6 +302,7 @@ int main(int argc, char** argv) {
       eo.overwrite = overwrite;
       eo.jobs = jobs;
       eo.progress = [](int d, int t) { Progress("estimate", d, t); };
+      eo.storage = est_storage.Options();
       eval::RunEstimate(dataset_dir, out_dir, eo);
       std::cout << fmt::format("wrote estimates {} (filter {}, {} methods)\n", out_dir, est_filter,
                                eo.methods.size());
@@ -326,6 +360,7 @@ int main(int argc, char** argv) {
       for (const auto& d : merge_from) so.merge_from.emplace_back(d);
       so.figures = !no_figures;
       so.jobs = jobs;
+      so.storage = sweep_storage.Options();
       so.progress = [](int d, int t) { Progress("sweep", d, t, "jobs"); };
       const study::SweepSpec spec = study::LoadSweep(sweep_file);
       const study::SweepOutcome r = study::RunSweep(spec, out_dir, so);
@@ -363,6 +398,7 @@ int main(int argc, char** argv) {
       so.keep_data = keep_data;
       so.overwrite = overwrite;
       so.jobs = jobs;
+      so.storage = study_storage.Options();
       so.progress = [](const std::string& stage, int d, int t) { Progress(stage, d, t); };
       std::cout << study::RunStudy(sc, out_dir, so);
       std::cout << fmt::format("results in {} (report.md)\n", out_dir);

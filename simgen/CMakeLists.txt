@@ -12,6 +12,7 @@ add_library(simgen
   src/scenario.cc
   src/scenario_fields.cc
   src/table_sink.cc
+  src/hdf5_tables.cc
   src/trial_writer.cc
   src/gimbal.cc
   src/gait_cycle.cc

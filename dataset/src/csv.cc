@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -94,6 +95,38 @@ std::string Stem(const std::string& column) {
   return best;
 }
 
+// Each column's own NaN rule: nan_allowed, else allow_nan_everywhere_else unless required.
+std::vector<bool> NanAllowed(const std::vector<std::string>& columns, const TableRules& rules) {
+  std::vector<bool> nan_ok(columns.size(), rules.allow_nan_everywhere_else);
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    const bool listed = std::find(rules.nan_allowed.begin(), rules.nan_allowed.end(), columns[c]) !=
+                        rules.nan_allowed.end();
+    const bool required =
+        std::find(rules.required.begin(), rules.required.end(), columns[c]) != rules.required.end();
+    if (listed) nan_ok[c] = true;
+    if (required && !listed) nan_ok[c] = false;
+  }
+  return nan_ok;
+}
+
+// Every required column is present; one of the same stem with another unit is named as such.
+void CheckRequiredColumns(const std::vector<std::string>& columns, const TableRules& rules,
+                          const std::string& where) {
+  for (const auto& req : rules.required) {
+    if (std::find(columns.begin(), columns.end(), req) != columns.end()) continue;
+    if (rules.check_units) {
+      const std::string stem = Stem(req);
+      for (const auto& have : columns) {
+        if (!stem.empty() && Stem(have) == stem) {
+          throw FormatError(fmt::format("{}: column '{}' has the wrong unit: expected '{}'", where,
+                                        Shown(have, 60), req));
+        }
+      }
+    }
+    throw FormatError(fmt::format("{}: missing required column '{}'", where, req));
+  }
+}
+
 }  // namespace
 
 bool Table::Has(const std::string& column) const {
@@ -137,33 +170,9 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
       table.columns.emplace_back(name);
     }
   }
-  for (const auto& req : rules.required) {
-    if (table.Has(req)) continue;
-    if (rules.check_units) {
-      const std::string stem = Stem(req);
-      for (const auto& have : table.columns) {
-        if (!stem.empty() && Stem(have) == stem) {
-          throw FormatError(fmt::format("{}:1: column '{}' has the wrong unit: expected '{}'",
-                                        path.string(), Shown(have, 60), req));
-        }
-      }
-    }
-    throw FormatError(fmt::format("{}:1: missing required column '{}'", path.string(), req));
-  }
+  CheckRequiredColumns(table.columns, rules, path.string() + ":1");
   const std::size_t ncols = table.columns.size();
-  std::vector<bool> nan_ok(ncols, rules.allow_nan_everywhere_else);
-  for (std::size_t c = 0; c < ncols; ++c) {
-    if (std::find(rules.nan_allowed.begin(), rules.nan_allowed.end(), table.columns[c]) !=
-        rules.nan_allowed.end()) {
-      nan_ok[c] = true;
-    }
-    if (std::find(rules.required.begin(), rules.required.end(), table.columns[c]) !=
-            rules.required.end() &&
-        std::find(rules.nan_allowed.begin(), rules.nan_allowed.end(), table.columns[c]) ==
-            rules.nan_allowed.end()) {
-      nan_ok[c] = false;
-    }
-  }
+  const std::vector<bool> nan_ok = NanAllowed(table.columns, rules);
   int time_col = -1;
   if (!rules.time_column.empty()) {
     const auto it = std::find(table.columns.begin(), table.columns.end(), rules.time_column);
@@ -214,6 +223,42 @@ Table ReadTable(const std::filesystem::path& path, const TableRules& rules) {
   if (table.rows() == 0)
     throw FormatError(fmt::format("{}:2: no data rows after the header", path.string()));
   return table;
+}
+
+void CheckTable(const Table& table, const TableRules& rules, const std::string& where) {
+  std::set<std::string> names;
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    if (table.columns[c].empty())
+      throw FormatError(fmt::format("{}: column {}: empty column name", where, c + 1));
+    if (!names.insert(table.columns[c]).second) {
+      throw FormatError(
+          fmt::format("{}: duplicate column '{}'", where, Shown(table.columns[c], 60)));
+    }
+  }
+  CheckRequiredColumns(table.columns, rules, where);
+  const std::vector<bool> nan_ok = NanAllowed(table.columns, rules);
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    if (nan_ok[c]) continue;
+    const auto& col = table.values[c];
+    for (std::size_t r = 0; r < col.size(); ++r) {
+      if (!std::isfinite(col[r])) {
+        throw FormatError(fmt::format("{}: row {}: column '{}': value '{}' is not finite", where,
+                                      r + 1, Shown(table.columns[c], 60), FormatNumber(col[r])));
+      }
+    }
+  }
+  const auto it = std::find(table.columns.begin(), table.columns.end(), rules.time_column);
+  if (!rules.time_column.empty() && it != table.columns.end()) {
+    const auto& t = table.values[static_cast<std::size_t>(it - table.columns.begin())];
+    for (std::size_t r = 1; r < t.size(); ++r) {
+      if (!(t[r] > t[r - 1])) {
+        throw FormatError(
+            fmt::format("{}: row {}: column '{}': time {} does not increase (previous {})", where,
+                        r + 1, rules.time_column, FormatNumber(t[r]), FormatNumber(t[r - 1])));
+      }
+    }
+  }
+  if (table.rows() == 0) throw FormatError(fmt::format("{}: no data rows", where));
 }
 
 std::string FormatNumber(double v) {

@@ -11,6 +11,8 @@
 #include <set>
 #include <sstream>
 
+#include "dataset/hdf5.h"
+#include "dataset/table_store.h"
 #include "rfulab/version.h"
 #include "staging.h"
 
@@ -378,26 +380,29 @@ void ReadOptionalBlocks(const json& j, const fs::path& file, const std::set<std:
 }
 
 // Checks one IMU file's times against what the manifest says about the trial.
-void CheckImuTimes(const fs::path& manifest_file, const TrialInfo& trial, const fs::path& csv,
-                   const std::vector<double>& t) {
+// `table` names the IMU table for messages; CSV rows are named by line (i + 2), HDF5 rows by
+// number (i + 1).
+void CheckImuTimes(const fs::path& manifest_file, const TrialInfo& trial, const std::string& table,
+                   bool csv_lines, const std::vector<double>& t) {
   if (trial.imu_sample_period_s > 0.0) {
     const double max_step = kMaxStepInPeriods * trial.imu_sample_period_s;
     for (std::size_t i = 1; i < t.size(); ++i) {
       if (t[i] - t[i - 1] > max_step) {
-        throw FormatError(fmt::format(
-            "{}:{}: column 't_s': value '{}': a gap of {} s after {} (more than {} "
-            "sample periods of {} s, {} field 'trials[{}].imu_sample_period_s')",
-            csv.string(), i + 2, FormatNumber(t[i]), FormatNumber(t[i] - t[i - 1]),
-            FormatNumber(t[i - 1]), kMaxStepInPeriods, FormatNumber(trial.imu_sample_period_s),
-            manifest_file.filename().string(), trial.index));
+        throw FormatError(
+            fmt::format("{}{}{}: column 't_s': value '{}': a gap of {} s after {} (more than {} "
+                        "sample periods of {} s, {} field 'trials[{}].imu_sample_period_s')",
+                        table, csv_lines ? ":" : ": row ", csv_lines ? i + 2 : i + 1,
+                        FormatNumber(t[i]), FormatNumber(t[i] - t[i - 1]), FormatNumber(t[i - 1]),
+                        kMaxStepInPeriods, FormatNumber(trial.imu_sample_period_s),
+                        manifest_file.filename().string(), trial.index));
       }
     }
   }
   if (trial.imu_samples && t.size() != *trial.imu_samples) {
-    throw FormatError(fmt::format(
-        "{}: {} data rows, but {} field 'trials[{}].imu_samples' has value {} "
-        "(a truncated or extended file)",
-        csv.string(), t.size(), manifest_file.string(), trial.index, *trial.imu_samples));
+    throw FormatError(
+        fmt::format("{}: {} data rows, but {} field 'trials[{}].imu_samples' has value {} "
+                    "(a truncated or extended file)",
+                    table, t.size(), manifest_file.string(), trial.index, *trial.imu_samples));
   }
 }
 
@@ -506,6 +511,9 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
     imu.name = name;
     m.imus.push_back(imu);
   }
+  m.storage = ReadStorage(j, m.dir, file);
+  std::unique_ptr<Hdf5Reader> hdf5;
+  if (m.storage.format == StorageFormat::kHdf5) hdf5 = std::make_unique<Hdf5Reader>(m.storage.file);
   const json& trials = Field(j, file, "trials");
   if (!trials.is_array() || trials.empty()) Bad(file, "trials", "must be a non-empty array");
   std::set<std::string> trial_ids;
@@ -553,11 +561,25 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
       }
       info.imu_sample_period_s = p.get<double>();
     }
-    if (!fs::is_directory(info.dir))
-      Bad(file, where + ".id", fmt::format("trial folder {} is missing", info.dir.string()));
-    for (const auto& imu : m.imus) {
-      const fs::path csv = info.dir / (imu.name + ".csv");
-      if (!fs::exists(csv)) Bad(file, where, fmt::format("file {} is missing", csv.string()));
+    if (m.storage.format == StorageFormat::kCsv) {
+      if (!fs::is_directory(info.dir))
+        Bad(file, where + ".id", fmt::format("trial folder {} is missing", info.dir.string()));
+      for (const auto& imu : m.imus) {
+        const fs::path csv = info.dir / (imu.name + ".csv");
+        if (!fs::exists(csv)) Bad(file, where, fmt::format("file {} is missing", csv.string()));
+      }
+    } else {
+      if (!hdf5->Has("trials/" + info.id)) {
+        Bad(file, where + ".id",
+            fmt::format("trial group /trials/{} is missing from {}", info.id,
+                        m.storage.file.string()));
+      }
+      for (const auto& imu : m.imus) {
+        const std::string table = TrialTable(info, imu.name);
+        if (!hdf5->Has(table)) {
+          Bad(file, where, fmt::format("table {}:/{} is missing", m.storage.file.string(), table));
+        }
+      }
     }
     m.trials.push_back(info);
   }
@@ -650,21 +672,26 @@ TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial) {
   TrialData d;
   d.info = trial;
   const fs::path manifest_file = manifest.dir / "manifest.json";
+  const TableStore tables = DatasetTables(manifest);
+  const bool csv = tables.format() == StorageFormat::kCsv;
   for (const auto& imu : manifest.imus) {
     const std::string& name = imu.name;
-    const fs::path csv = trial.dir / (name + ".csv");
-    d.imu[name] = ReadImuCsv(csv);
-    CheckImuTimes(manifest_file, trial, csv, d.imu[name].imu.t_s);
-    const fs::path truth = trial.dir / ("truth_" + name + ".csv");
-    if (fs::exists(truth)) {
+    const std::string table = TrialTable(trial, name);
+    d.imu[name] = tables.ReadImu(table);
+    CheckImuTimes(manifest_file, trial, tables.Describe(table), csv, d.imu[name].imu.t_s);
+    const std::string truth = TrialTable(trial, "truth_" + name);
+    if (tables.Has(truth)) {
       TableRules rules;
       rules.required = TruthColumns();
-      d.truth.emplace(name, ReadTable(truth, rules));
+      d.truth.emplace(name, tables.Read(truth, rules));
     }
   }
-  if (fs::exists(trial.dir / "angles.csv")) d.angles = ReadTable(trial.dir / "angles.csv");
-  if (fs::exists(trial.dir / "encoders.csv")) d.encoders = ReadTable(trial.dir / "encoders.csv");
-  if (fs::exists(trial.dir / "phases.csv")) d.phases = ReadPhases(trial.dir / "phases.csv");
+  const std::string angles = TrialTable(trial, "angles");
+  const std::string encoders = TrialTable(trial, "encoders");
+  const std::string phases = TrialTable(trial, "phases");
+  if (tables.Has(angles)) d.angles = tables.Read(angles);
+  if (tables.Has(encoders)) d.encoders = tables.Read(encoders);
+  if (tables.Has(phases)) d.phases = tables.ReadPhases(phases);
   return d;
 }
 

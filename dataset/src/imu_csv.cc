@@ -15,7 +15,7 @@ std::array<std::string, 3> VecColumns(const std::string& stem, const std::string
   return {stem + "_x_" + unit, stem + "_y_" + unit, stem + "_z_" + unit};
 }
 
-ImuRecording ReadImuCsv(const std::filesystem::path& path) {
+TableRules ImuTableRules() {
   TableRules rules;
   rules.required.assign(kImuColumns.begin(), kImuColumns.end());
   rules.allow_nan_everywhere_else =
@@ -23,7 +23,10 @@ ImuRecording ReadImuCsv(const std::filesystem::path& path) {
   // A magnetometer slower than the gyroscope: its three columns are NaN in the rows without a new
   // sample.
   rules.nan_allowed = {"mag_x_uT", "mag_y_uT", "mag_z_uT"};
-  const Table t = ReadTable(path, rules);
+  return rules;
+}
+
+ImuRecording ImuFromTable(const Table& t, bool csv_lines) {
   ImuRecording rec;
   const std::size_t n = t.rows();
   rec.imu.reserve(n);
@@ -37,10 +40,12 @@ ImuRecording ReadImuCsv(const std::filesystem::path& path) {
     const bool none = std::isnan(mx) && std::isnan(my) && std::isnan(mz);
     if (!none && !(std::isfinite(mx) && std::isfinite(my) && std::isfinite(mz))) {
       const int c = !std::isfinite(mx) ? 6 : !std::isfinite(my) ? 7 : 8;
+      const std::string where = csv_lines ? fmt::format("{}:{}", t.path.string(), i + 2)
+                                          : fmt::format("{}: row {}", t.path.string(), i + 1);
       throw FormatError(
-          fmt::format("{}:{}: column '{}': value '{}' is not finite: the magnetometer columns of a "
+          fmt::format("{}: column '{}': value '{}' is not finite: the magnetometer columns of a "
                       "row must be three finite numbers or all three nan (no new field sample)",
-                      path.string(), i + 2, kImuColumns[static_cast<std::size_t>(c) + 1],
+                      where, kImuColumns[static_cast<std::size_t>(c) + 1],
                       FormatNumber((*cols[static_cast<std::size_t>(c)])[i])));
     }
     rec.imu.t_s.push_back(ts[i]);
@@ -55,6 +60,10 @@ ImuRecording ReadImuCsv(const std::filesystem::path& path) {
     }
   }
   return rec;
+}
+
+ImuRecording ReadImuCsv(const std::filesystem::path& path) {
+  return ImuFromTable(ReadTable(path, ImuTableRules()), true);
 }
 
 void WriteImuCsv(const std::filesystem::path& path, const rfu::ImuSeries& imu) {

@@ -6,12 +6,14 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "dataset/dataset.h"
+#include "dataset/hdf5.h"
 #include "eval/score.h"
 #include "rfu/alignment.h"
 #include "rfu/euler.h"
@@ -507,16 +509,36 @@ json EstimatesManifest(const DatasetEstimates& d, const std::vector<std::string>
 
 }  // namespace
 
-void WriteTrialEstimates(const TrialEstimates& t, const fs::path& dir) {
+void WriteTrialEstimates(const TrialEstimates& t, const fs::path& dir, dataset::Hdf5Writer* hdf5,
+                         const std::string& group) {
   fs::create_directories(dir);
-  for (const OrientationEstimate& o : t.orientations) {
-    dataset::CsvWriter w(dir / ("orientation_" + o.imu + ".csv"),
-                         {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
-    for (std::size_t i = 0; i < o.t_s.size(); ++i) {
-      const auto c = rfu::QuatToWxyz(rfu::Canonical(o.q_ES[i]));
-      w.Row({o.t_s[i], c[0], c[1], c[2], c[3]});
+  // One table: a CSV file in `dir`, or the dataset <group>/<name> of the HDF5 file.
+  const auto write = [&](const std::string& name, const std::vector<std::string>& cols,
+                         std::size_t rows, const std::function<void(std::size_t, double*)>& row) {
+    std::vector<double> values(cols.size());
+    if (hdf5) {
+      const auto w = hdf5->OpenTable(group + "/" + name, cols);
+      for (std::size_t i = 0; i < rows; ++i) {
+        row(i, values.data());
+        w->Row(values);
+      }
+      w->Close();
+      return;
+    }
+    dataset::CsvWriter w(dir / (name + ".csv"), cols);
+    for (std::size_t i = 0; i < rows; ++i) {
+      row(i, values.data());
+      w.Row(values);
     }
     w.Close();
+  };
+  for (const OrientationEstimate& o : t.orientations) {
+    write("orientation_" + o.imu, {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"}, o.t_s.size(),
+          [&](std::size_t i, double* row) {
+            const auto c = rfu::QuatToWxyz(rfu::Canonical(o.q_ES[i]));
+            row[0] = o.t_s[i];
+            std::copy(c.begin(), c.end(), row + 1);
+          });
   }
   for (const PairEstimates& p : t.pairs) {
     for (const MethodEstimate& me : p.methods) {
@@ -527,9 +549,7 @@ void WriteTrialEstimates(const TrialEstimates& t, const fs::path& dir) {
       }
       const bool weight = !me.fusion_weight.empty();
       if (weight) cols.push_back("fusion_weight");
-      dataset::CsvWriter w(dir / (p.joint + "_" + me.method + ".csv"), cols);
-      std::vector<double> row(cols.size());
-      for (std::size_t i = 0; i < p.t_s.size(); ++i) {
+      write(p.joint + "_" + me.method, cols, p.t_s.size(), [&](std::size_t i, double* row) {
         const auto c = rfu::QuatToWxyz(rfu::Canonical(me.q_E1E2[i]));
         std::size_t k = 0;
         row[k++] = p.t_s[i];
@@ -538,9 +558,7 @@ void WriteTrialEstimates(const TrialEstimates& t, const fs::path& dir) {
           for (const double v : me.angles_deg[i]) row[k++] = v;
         }
         if (weight) row[k++] = me.fusion_weight[i];
-        w.Row(row);
-      }
-      w.Close();
+      });
     }
   }
   dataset::WriteJsonFile(dir / "summary.json", SummaryJson(t));
@@ -582,14 +600,38 @@ DatasetEstimates EstimateDataset(const dataset::Manifest& m, const EstimateOptio
   return d;
 }
 
-void WriteEstimates(const DatasetEstimates& estimates, const fs::path& out_dir, bool overwrite) {
+namespace {
+
+// The estimates' HDF5 file in the staging directory where `storage` asks for one, else null.
+std::unique_ptr<dataset::Hdf5Writer> EstimatesHdf5(const fs::path& staging,
+                                                   const dataset::StorageOptions& storage) {
+  if (storage.format != dataset::StorageFormat::kHdf5) return nullptr;
+  return std::make_unique<dataset::Hdf5Writer>(staging / dataset::kEstimatesHdf5File, storage);
+}
+
+// The manifest, with the storage block (and the HDF5 file closed) where there is one.
+void WriteEstimatesManifest(const fs::path& staging, json manifest,
+                            const dataset::StorageOptions& storage, dataset::Hdf5Writer* hdf5) {
+  if (hdf5) {
+    hdf5->Close();
+    manifest["storage"] = storage.ToJson(dataset::kEstimatesHdf5File);
+  }
+  dataset::WriteJsonFile(staging / "manifest.json", manifest);
+}
+
+}  // namespace
+
+void WriteEstimates(const DatasetEstimates& estimates, const fs::path& out_dir, bool overwrite,
+                    const dataset::StorageOptions& storage) {
+  storage.Validate();
   dataset::StagedDir staged(out_dir, overwrite);
+  const auto hdf5 = EstimatesHdf5(staged.path(), storage);
   std::vector<std::string> ids;
   for (const TrialEstimates& t : estimates.trials) {
-    WriteTrialEstimates(t, staged.path() / t.trial);
+    WriteTrialEstimates(t, staged.path() / t.trial, hdf5.get(), t.trial);
     ids.push_back(t.trial);
   }
-  dataset::WriteJsonFile(staged.path() / "manifest.json", EstimatesManifest(estimates, ids));
+  WriteEstimatesManifest(staged.path(), EstimatesManifest(estimates, ids), storage, hdf5.get());
   staged.Commit();
 }
 
@@ -599,14 +641,16 @@ void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir,
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
   const EstimateOptions o = Resolve(m, options, dataset_dir);
   const DatasetEstimates header = Header(m, o);
+  o.storage.Validate();
   dataset::StagedDir staged(out_dir, o.overwrite);
+  const auto hdf5 = EstimatesHdf5(staged.path(), o.storage);
   std::vector<std::string> ids;
   for (const auto& info : m.trials) ids.push_back(info.id);
   ForEachTrial(m, o, [&](std::size_t k) {
     const auto& info = m.trials[k];
-    WriteTrialEstimates(EstimateResolved(m, info, o), staged.path() / info.id);
+    WriteTrialEstimates(EstimateResolved(m, info, o), staged.path() / info.id, hdf5.get(), info.id);
   });
-  dataset::WriteJsonFile(staged.path() / "manifest.json", EstimatesManifest(header, ids));
+  WriteEstimatesManifest(staged.path(), EstimatesManifest(header, ids), o.storage, hdf5.get());
   staged.Commit();
 }
 

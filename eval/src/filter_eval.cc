@@ -4,10 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <map>
 #include <sstream>
 
 #include "dataset/dataset.h"
+#include "dataset/hdf5.h"
+#include "dataset/hdf5.h"
 #include "dataset/imu_csv.h"
 #include "rfu/filter.h"
 #include "rfu/magnetometer_free_filter.h"
@@ -44,24 +48,50 @@ OrientationError BroadError(const std::vector<rfu::Quat>& est, const std::vector
 std::vector<FilterEvalRow> RunFilterEval(const fs::path& dir, const fs::path& out_dir,
                                          const std::vector<std::string>& filters, bool overwrite) {
   for (const auto& f : filters) rfu::MakeFilter(f);  // unknown names fail before any work
-  if (!fs::is_directory(dir))
-    throw dataset::FormatError(fmt::format("{}: not a directory", dir.string()));
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.is_regular_file() && e.path().extension() == ".csv") files.push_back(e.path());
+  // The recordings: the .csv files of a folder, or the tables at the root of one HDF5 file.
+  struct Recording {
+    std::string trial;  // the file's stem, or the table's name
+    std::string where;  // for messages
+    std::function<dataset::ImuRecording()> read;
+  };
+  std::vector<Recording> recordings;
+  std::unique_ptr<dataset::Hdf5Reader> hdf5;
+  std::error_code ec;
+  if (fs::is_regular_file(dir, ec)) {
+    hdf5 = std::make_unique<dataset::Hdf5Reader>(dir);
+    for (const auto& name : hdf5->List("")) {
+      recordings.push_back({name, fmt::format("{}:/{}", dir.string(), name), [&hdf5, name] {
+                              return dataset::ImuFromTable(
+                                  hdf5->ReadTable(name, dataset::ImuTableRules()), false);
+                            }});
+    }
+    if (recordings.empty())
+      throw dataset::FormatError(fmt::format("{}: no tables at the root", dir.string()));
+  } else {
+    if (!fs::is_directory(dir, ec)) {
+      throw dataset::FormatError(
+          fmt::format("{}: not a directory (nor an HDF5 file of recordings)", dir.string()));
+    }
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.is_regular_file() && e.path().extension() == ".csv") files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw dataset::FormatError(fmt::format("{}: no .csv files", dir.string()));
+    for (const auto& f : files)
+      recordings.push_back(
+          {f.stem().string(), f.string() + ":1", [f] { return dataset::ReadImuCsv(f); }});
   }
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw dataset::FormatError(fmt::format("{}: no .csv files", dir.string()));
   // Locked and staged like every other output: nothing appears under out_dir until both tables are
   // written.
   dataset::StagedDir staged(out_dir, overwrite);
   std::vector<FilterEvalRow> rows;
-  for (const auto& file : files) {
-    const dataset::ImuRecording rec = dataset::ReadImuCsv(file);
+  for (const Recording& recording : recordings) {
+    const dataset::ImuRecording rec = recording.read();
     for (const char* c : {"ref_qw", "ref_qx", "ref_qy", "ref_qz", "movement"}) {
       if (!rec.extra.count(c)) {
         throw dataset::FormatError(
-            fmt::format("{}:1: missing column '{}' (a BROAD-style reference)", file.string(), c));
+            fmt::format("{}: missing column '{}' (a BROAD-style reference)", recording.where, c));
       }
     }
     const auto &w = rec.extra.at("ref_qw"), &x = rec.extra.at("ref_qx"),
@@ -78,8 +108,8 @@ std::vector<FilterEvalRow> RunFilterEval(const fs::path& dir, const fs::path& ou
     for (const auto& name : filters) {
       auto f = rfu::MakeFilter(name);
       const auto est = rfu::EstimateBatch(*f, rec.imu);
-      rows.push_back({file.stem().string(), name, BroadError(est, ref, valid),
-                      !rfu::IsMagnetometerFree(name)});
+      rows.push_back(
+          {recording.trial, name, BroadError(est, ref, valid), !rfu::IsMagnetometerFree(name)});
     }
   }
   std::ostringstream csv, summary;

@@ -17,6 +17,7 @@
 
 #include "dataset/csv.h"
 #include "dataset/dataset.h"
+#include "dataset/table_store.h"
 #include "eval/filter_eval.h"
 #include "eval/paper_figures.h"
 #include "eval/tidy_csv.h"
@@ -159,15 +160,17 @@ class TrialSource {
 
 class FileSource : public TrialSource {
  public:
-  explicit FileSource(fs::path dir) : dir_(std::move(dir)) {}
+  // The trial's tables "<dir>/<name>" of `store` (the estimates directory's files or HDF5 file).
+  FileSource(const dataset::TableStore& store, std::string dir)
+      : store_(store), dir_(std::move(dir)) {}
   bool HasOrientation(const std::string& imu) const override {
-    return fs::exists(dir_ / ("orientation_" + imu + ".csv"));
+    return store_.Has(dir_ + "/orientation_" + imu);
   }
   std::vector<Quat> Orientation(const std::string& imu, const std::vector<double>& t,
                                 const std::string& t_file) const override {
     dataset::TableRules rules;
     rules.required = {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"};
-    const dataset::Table e = dataset::ReadTable(dir_ / ("orientation_" + imu + ".csv"), rules);
+    const dataset::Table e = store_.Read(dir_ + "/orientation_" + imu, rules);
     return QuatSeries(Checked(e, t, t_file), "q_ES");
   }
   MethodSeries Method(const PairInfo& p, const std::string& method, const std::vector<double>& t,
@@ -175,7 +178,7 @@ class FileSource : public TrialSource {
     dataset::TableRules rules;
     rules.required = {"t_s"};
     for (const auto& a : p.axes) rules.required.push_back(fmt::format("{}_{}_deg", p.joint, a));
-    const dataset::Table e = dataset::ReadTable(dir_ / (p.joint + "_" + method + ".csv"), rules);
+    const dataset::Table e = store_.Read(dir_ + "/" + p.joint + "_" + method, rules);
     Checked(e, t, t_file);
     // The correction columns are optional: all four or none.
     const int quat_cols =
@@ -193,7 +196,8 @@ class FileSource : public TrialSource {
   }
 
  private:
-  fs::path dir_;
+  const dataset::TableStore& store_;
+  std::string dir_;
 };
 
 // A quaternion as score reads it back from the files WriteEstimates writes: canonical, then
@@ -606,8 +610,10 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
       }
       d = rel;
     }
-    trial_dir[id] = estimates_dir / d;
+    trial_dir[id] = d;
   }
+  const dataset::TableStore store(
+      estimates_dir, dataset::ReadStorage(em, estimates_dir, estimates_dir / "manifest.json"));
   for (const auto& info : m.trials) {
     if (std::find(est_trials.begin(), est_trials.end(), info.id) == est_trials.end()) {
       throw dataset::FormatError(
@@ -619,7 +625,7 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   return ScoreAll(
       m, span, std::move(r), skipped,
       [&](const dataset::TrialInfo& info) {
-        return std::make_unique<FileSource>(trial_dir.at(info.id));
+        return std::make_unique<FileSource>(store, trial_dir.at(info.id).generic_string());
       },
       o);
 }

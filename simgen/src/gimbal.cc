@@ -12,6 +12,7 @@
 #include "dataset/dataset.h"
 #include "rfu/units.h"
 #include "rfulab/version.h"
+#include "simgen/hdf5_tables.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/rng.h"
 #include "simgen/trial_writer.h"
@@ -113,7 +114,7 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
   std::vector<dataset::Phase> phases;
   if (rest > 0.0) phases.push_back({dataset::kPhaseRest, 0.0, rest});
   if (rest < sc.duration_s) phases.push_back({dataset::kPhaseManualMotion, rest, sc.duration_s});
-  dataset::WritePhases(trial_dir / "phases.csv", phases);
+  tables.WritePhases(trial_dir / "phases.csv", phases);
 
   TrialResult r;
   r.json = {{"id", trial_dir.filename().string()},
@@ -140,7 +141,8 @@ void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir,
   const MjModelPtr model = LoadModel(sc.model);
   const mjModel* m = model.get();
   dataset::StagedDir staged(out_dir, options.overwrite);
-  TableOutput& tables = options.tables ? *options.tables : CsvFiles();
+  const std::unique_ptr<Hdf5Tables> hdf5 = Hdf5Output(staged.path(), options);
+  TableOutput& tables = options.tables ? *options.tables : hdf5 ? *hdf5 : CsvFiles();
 
   KinematicSensors geometry_probe(m, sc.model, {std::begin(kGimbalImus), std::end(kGimbalImus)});
   nlohmann::json imus = nlohmann::json::array();
@@ -174,6 +176,7 @@ void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir,
   manifest["imus"] = imus;
   manifest["gimbal"] = GimbalGeometry(m, sc.model, geometry_probe);
   manifest["trials"] = trials;
+  if (hdf5) hdf5->Finish(&manifest);
   dataset::WriteJsonFile(staged.path() / "manifest.json", manifest);
   staged.Commit();
 }

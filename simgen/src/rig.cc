@@ -10,6 +10,7 @@
 #include "dataset/dataset.h"
 #include "rfu/euler.h"
 #include "rfu/units.h"
+#include "simgen/hdf5_tables.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/rig_motion.h"
 #include "simgen/rng.h"
@@ -181,7 +182,8 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
     for (const auto& a : p.axis_names) angle_cols.push_back(fmt::format("{}_{}_deg", p.joint, a));
   }
   dataset::StagedDir staged(out_dir, options.overwrite);
-  TableOutput& tables = options.tables ? *options.tables : CsvFiles();
+  const std::unique_ptr<Hdf5Tables> hdf5 = Hdf5Output(staged.path(), options);
+  TableOutput& tables = options.tables ? *options.tables : hdf5 ? *hdf5 : CsvFiles();
   const MagneticField field(sc.field);
   std::vector<nlohmann::json> trial_json(static_cast<std::size_t>(sc.trials));
   std::mutex progress_mutex;
@@ -219,7 +221,7 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
     const TrialOutput written = WriteTrial(spec, dir, tables);
     std::vector<dataset::Phase> phases;
     for (const auto& p : rig.phases) phases.push_back({p.label, p.t_start_s, p.t_end_s});
-    dataset::WritePhases(dir / "phases.csv", phases);
+    tables.WritePhases(dir / "phases.csv", phases);
     trial_json[static_cast<std::size_t>(k)] = {{"id", id},
                                                {"subject", "rig"},
                                                {"index", k},
@@ -255,6 +257,7 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
   if (const auto pose = StaticPose(sc, m, motion)) manifest["static_pose"] = *pose;
   manifest["subjects"] = nlohmann::json::array({{{"id", "rig"}, {"mountings", mountings}}});
   manifest["trials"] = trial_json;
+  if (hdf5) hdf5->Finish(&manifest);
   dataset::WriteJsonFile(staged.path() / "manifest.json", manifest);
   staged.Commit();
 }

@@ -135,6 +135,11 @@ class CsvFileOutput final : public TableOutput {
 
 }  // namespace
 
+void TableOutput::WritePhases(const std::filesystem::path& path,
+                              const std::vector<dataset::Phase>& phases) {
+  dataset::WritePhases(path, phases);
+}
+
 TableOutput& CsvFiles() {
   static CsvFileOutput output;
   return output;

@@ -13,6 +13,7 @@
 #include "rfu/quat.h"
 #include "rfu/units.h"
 #include "simgen/generate.h"
+#include "simgen/hdf5_tables.h"
 #include "simgen/magnetic_field.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/rng.h"
@@ -59,7 +60,8 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
   if (!walking.walking.motion_file.empty())
     MotFile check(walking.walking.motion_file);  // fail early, before any output
   dataset::StagedDir staged(out_dir, options.overwrite);
-  TableOutput& tables = options.tables ? *options.tables : CsvFiles();
+  const std::unique_ptr<Hdf5Tables> hdf5 = Hdf5Output(staged.path(), options);
+  TableOutput& tables = options.tables ? *options.tables : hdf5 ? *hdf5 : CsvFiles();
   const std::vector<Subject> subjects =
       MakePopulation(walking.subjects, walking.walking, DeriveSeed(sc.seed, "population"));
   const MagneticField field(sc.field);
@@ -111,7 +113,7 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
     const TrialOutput written = WriteTrial(spec, dir, tables);
     std::vector<dataset::Phase> phases;
     for (const auto& p : motion.phases()) phases.push_back({p.label, p.t_start_s, p.t_end_s});
-    dataset::WritePhases(dir / "phases.csv", phases);
+    tables.WritePhases(dir / "phases.csv", phases);
     trial_json[static_cast<std::size_t>(k)] = {{"id", id},
                                                {"subject", subj.id},
                                                {"index", ti},
@@ -175,6 +177,7 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
                        {{"joint", "ankle"}, {"proximal", "shank"}, {"distal", "foot"}}};
   manifest["subjects"] = subj_json;
   manifest["trials"] = trial_json;
+  if (hdf5) hdf5->Finish(&manifest);
   dataset::WriteJsonFile(staged.path() / "manifest.json", manifest);
   staged.Commit();
 }

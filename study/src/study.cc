@@ -18,6 +18,7 @@ namespace {
 simgen::GenerateOptions GenerateOptionsFor(const StudyOptions& o) {
   simgen::GenerateOptions g;
   g.jobs = o.jobs;
+  g.storage = o.storage;
   if (o.progress) g.progress = [p = o.progress](int d, int t) { p("generate", d, t); };
   return g;
 }
@@ -51,6 +52,7 @@ eval::ScoreResult GenerateEstimateScore(const simgen::Scenario& sc, const StudyO
   eo->filter = FilterFor(sc, o);
   eo->alignment = alignment;
   eo->jobs = o.jobs;
+  eo->storage = o.storage;
   if (o.progress) eo->progress = [p = o.progress](int d, int t) { p("estimate", d, t); };
   eval::RunEstimate(data, est, *eo);
   eval::ScoreOptions so;

@@ -177,12 +177,14 @@ json SpecJson(const SweepSpec& spec, bool complete) {
 
 namespace {
 
-void RunJob(const SweepSpec& spec, const SweepJob& job, const fs::path& out) {
+void RunJob(const SweepSpec& spec, const SweepJob& job, const fs::path& out,
+            const dataset::StorageOptions& storage) {
   const fs::path tmp = out / "tmp" / job.id;
   fs::remove_all(tmp);
   const JobSetup js = Setup(spec, job, tmp);
   simgen::GenerateOptions g;
   g.jobs = 1;
+  g.storage = storage;
   simgen::GenerateDataset(js.scenario, tmp / "dataset", g);
   eval::EstimateOptions eo;
   eo.filter.name = js.filter;
@@ -300,7 +302,7 @@ SweepOutcome RunSweep(const SweepSpec& spec, const fs::path& out, const SweepOpt
   std::mutex progress_mutex;
   if (o.progress && !pending.empty()) o.progress(0, static_cast<int>(pending.size()));
   rfu::ParallelFor(static_cast<int>(pending.size()), o.jobs, [&](int k) {
-    RunJob(spec, *pending[static_cast<std::size_t>(k)], out);
+    RunJob(spec, *pending[static_cast<std::size_t>(k)], out, o.storage);
     const int d = ++finished;
     if (o.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);

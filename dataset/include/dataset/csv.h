@@ -43,6 +43,12 @@ struct TableRules {
 // message names the file, the line (1-based, header = line 1), the column and the offending value.
 Table ReadTable(const std::filesystem::path& path, const TableRules& rules = {});
 
+// The rules of `rules` for a table read from elsewhere than CSV (HDF5, dataset/hdf5.h): column
+// names non-empty and unique, required columns (and wrong units), NaN/Inf where not allowed, the
+// time column strictly increasing, at least one row. Each FormatError starts with `where` and names
+// the row (1-based), column and value.
+void CheckTable(const Table& table, const TableRules& rules, const std::string& where);
+
 // Streams rows to a CSV file.
 class CsvWriter {
  public:

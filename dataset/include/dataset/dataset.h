@@ -26,6 +26,7 @@
 #include "dataset/csv.h"
 #include "dataset/imu_csv.h"
 #include "dataset/output_lock.h"
+#include "dataset/storage.h"
 #include "rfu/euler.h"
 #include "rfu/quat.h"
 
@@ -180,6 +181,7 @@ struct Manifest {
   std::vector<std::string> score_phases;  // a rig's scored phases (empty: the whole trial)
   std::optional<StaticPose> static_pose;
   std::optional<ScenarioInfo> scenario;  // simulated datasets
+  StorageInfo storage;                   // where the tables are (CSV files or one HDF5 file)
 
   std::vector<std::string> ImuNames() const;
   // The subject of `trial` (its `subject` listed in `subjects`), or nullptr.

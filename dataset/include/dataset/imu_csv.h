@@ -36,6 +36,11 @@ struct ImuRecording {
 // and value.
 ImuRecording ReadImuCsv(const std::filesystem::path& path);
 
+// The rules ReadImuCsv reads with, and the recording of a table read with them (from CSV, where
+// row i is on line i + 2, or from HDF5, csv_lines false: row i + 1).
+TableRules ImuTableRules();
+ImuRecording ImuFromTable(const Table& table, bool csv_lines);
+
 // Writes the ten columns of docs/conventions.md.
 void WriteImuCsv(const std::filesystem::path& path, const rfu::ImuSeries& imu);
 

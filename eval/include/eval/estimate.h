@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "dataset/storage.h"
 #include "eval/estimates.h"
 #include "eval/orientation.h"
 #include "rfu/joint_axis.h"
@@ -32,6 +33,7 @@
 namespace dataset {
 struct Manifest;
 struct TrialInfo;
+class Hdf5Writer;
 }  // namespace dataset
 
 namespace eval {
@@ -62,6 +64,8 @@ struct EstimateOptions {
   rfu::JointAxisParams joint_axis;
   bool overwrite = false;  // RunEstimate, WriteEstimates: replace an existing output
   int jobs = 0;            // trials in parallel; the output is byte-identical for any value
+  // RunEstimate: CSV files (default) or one HDF5 file, estimates.h5 (docs/dataset_format.md).
+  dataset::StorageOptions storage;
   std::function<void(int, int)> progress;  // (trials done, total) after each trial; may be empty
 };
 
@@ -84,9 +88,12 @@ DatasetEstimates EstimateDataset(const dataset::Manifest& manifest, const Estima
 // The sink: writes `estimates` in the layout above into `out_dir`, staged (dataset::StagedDir;
 // refused if it exists, unless `overwrite`).
 void WriteEstimates(const DatasetEstimates& estimates, const std::filesystem::path& out_dir,
-                    bool overwrite);
-// One trial's files (orientations, pair/method CSVs, summary.json) into `dir` (created).
-void WriteTrialEstimates(const TrialEstimates& trial, const std::filesystem::path& dir);
+                    bool overwrite, const dataset::StorageOptions& storage = {});
+// One trial's files (orientations, pair/method CSVs, summary.json) into `dir` (created); with
+// `hdf5`, the tables go to the datasets <group>/<name> of that file instead (summary.json stays in
+// `dir`).
+void WriteTrialEstimates(const TrialEstimates& trial, const std::filesystem::path& dir,
+                         dataset::Hdf5Writer* hdf5 = nullptr, const std::string& group = "");
 
 // `rfulab estimate`: ReadManifest, then per trial EstimateTrial and WriteTrialEstimates into a
 // staged `out_dir`; the same files as EstimateDataset + WriteEstimates.

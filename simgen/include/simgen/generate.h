@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 
+#include "dataset/storage.h"
 #include "rfu/parallel.h"
 #include "simgen/trial_writer.h"
 
@@ -22,6 +23,9 @@ struct GenerateOptions {
   // The manifest and phases.csv are always written (with other tables, the folder is not a readable
   // dataset: the bench uses this to time the simulation without the writing).
   TableOutput* tables = nullptr;
+  // CSV files (the default) or one HDF5 file, dataset.h5 (docs/dataset_format.md, "HDF5"); unused
+  // where `tables` is set.
+  dataset::StorageOptions storage;
 };
 
 // The TrialSpec fields every kind sets alike from its scenario: the model (and its file for

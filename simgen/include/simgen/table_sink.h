@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "dataset/dataset.h"
+
 namespace simgen {
 
 // One table, written row by row.
@@ -38,6 +40,10 @@ class TableOutput {
   virtual ~TableOutput() = default;
   virtual std::unique_ptr<TableSink> Open(const std::filesystem::path& path,
                                           const std::vector<std::string>& columns) = 0;
+  // A trial's phases.csv (dataset::WritePhases); an output with a file of its own (HDF5) stores
+  // them there.
+  virtual void WritePhases(const std::filesystem::path& path,
+                           const std::vector<dataset::Phase>& phases);
 };
 
 // CSV files (docs/dataset_format.md): the same bytes as dataset::CsvWriter writes, through a larger

@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "dataset/storage.h"
 #include "simgen/scenario.h"
 
 namespace study {
@@ -21,7 +22,10 @@ struct StudyOptions {
   bool keep_data =
       false;  // walking: keep dataset/ and estimates/ (GBs for the paper protocol) in the results
   bool overwrite = false;
-  int jobs = 0;            // 0 = all cores; the results are byte-identical for any value
+  int jobs = 0;  // 0 = all cores; the results are byte-identical for any value
+  // How the dataset and the estimates are stored (scratch, or kept with keep_data): CSV or HDF5;
+  // the results do not depend on it.
+  dataset::StorageOptions storage;
   StageProgress progress;  // may be empty
 };
 

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "dataset/storage.h"
+
 namespace study {
 
 struct SweepAxis {
@@ -58,6 +60,8 @@ struct SweepOptions {
   int shard = 1, shards = 1;  // run the jobs with index % shards == shard - 1
   int jobs = 0;               // sweep jobs in parallel (0 = all cores); results do not depend on it
   bool figures = true;
+  // How each job's scratch dataset is stored (CSV or HDF5); the results do not depend on it.
+  dataset::StorageOptions storage;
   bool merge_only = false;  // run nothing: merge what is there (and what merge_from brings)
   std::vector<std::filesystem::path>
       merge_from;  // other sweep directories (shards) whose job results to bring in
