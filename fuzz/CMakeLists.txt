@@ -19,6 +19,7 @@ rfulab_fuzzer(fuzz_imu_csv fuzz_imu_csv.cc dataset)
 rfulab_fuzzer(fuzz_manifest fuzz_manifest.cc dataset)
 rfulab_fuzzer(fuzz_phases fuzz_phases.cc dataset)
 rfulab_fuzzer(fuzz_scenario fuzz_scenario.cc simgen)
+rfulab_fuzzer(fuzz_hdf5 fuzz_hdf5.cc dataset)
 
 # `cmake --build --preset fuzz` builds these only (not the CLI, eval or the tests).
 add_custom_target(fuzzers DEPENDS ${RFULAB_FUZZERS})

@@ -39,8 +39,9 @@ constexpr double kGoalFilterNs = 1000.0;     // every filter, per sample
 constexpr double kGoalMemoryGrowthMb =
     2.0;  // peak memory of generation, longest trial minus base trial
 
-// Generation variants: tables discarded or written as CSV.
-constexpr const char* kVariants[] = {"nowrite", "write"};
+// nowrite: the tables discarded; write: CSV files; write_hdf5: one HDF5 file (float64, no
+// compression, the default of --format hdf5).
+constexpr const char* kVariants[] = {"nowrite", "write", "write_hdf5"};
 
 std::string Key(const std::string& a, const std::string& b) { return a + "/" + b; }
 
@@ -81,10 +82,12 @@ class WorkDir {
 };
 
 // One generation run into `out` (removed first, outside the timing).
-void Generate(const simgen::Scenario& sc, const fs::path& out, simgen::TableOutput* tables) {
+void Generate(const simgen::Scenario& sc, const fs::path& out, simgen::TableOutput* tables,
+              dataset::StorageFormat format = dataset::StorageFormat::kCsv) {
   simgen::GenerateOptions o;
   o.jobs = 1;
   o.tables = tables;
+  o.storage.format = format;
   simgen::GenerateDataset(sc, out, o);
 }
 
@@ -207,10 +210,13 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
       for (const char* v : kVariants) {
         const fs::path out = work.path() / "gen" / fmt::format("{}_{}", base, v);
         Remove(out);
-        simgen::TableOutput* tables = std::string_view(v) == "write" ? nullptr : &discard;
+        const std::string_view variant = v;
+        simgen::TableOutput* tables = variant == "nowrite" ? &discard : nullptr;
+        const auto format = variant == "write_hdf5" ? dataset::StorageFormat::kHdf5
+                                                    : dataset::StorageFormat::kCsv;
         AddTimed(
-            timed[Key(base, v)], [&] { Generate(w.sc, out, tables); }, 1);
-        if (std::string_view(v) == "write") megabytes[base] = DirMegabytes(out);
+            timed[Key(base, v)], [&] { Generate(w.sc, out, tables, format); }, 1);
+        if (variant != "nowrite") megabytes[Key(base, v)] = DirMegabytes(out);
         Remove(out);
       }
     }
@@ -242,8 +248,8 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
           "x", R);
       add("simgen", variant, "cpu_ratio_to_floor_per_instant",
           s.cpu_median() / (instants * floor_cpu_s), "x", R);
-      if (std::string_view(v) == "write")
-        add("simgen", variant, "written_mb", megabytes[base], "MB", 0);
+      if (std::string_view(v) != "nowrite")
+        add("simgen", variant, "written_mb", megabytes[Key(base, v)], "MB", 0);
     }
   }
 
@@ -401,6 +407,14 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
     }
     if (const BenchRow* r = report.Find("simgen", model + "_write", "cpu_ratio_to_floor")) {
       goal(fmt::format("simgen {} end to end (writing) / floor, cpu", model), r->value,
+           kGoalSimgenVsFloor, "x", true);
+    }
+    if (const BenchRow* r = report.Find("simgen", model + "_write_hdf5", "ratio_to_floor")) {
+      goal(fmt::format("simgen {} end to end (writing HDF5) / floor, wall", model), r->value,
+           kGoalSimgenVsFloor, "x", true);
+    }
+    if (const BenchRow* r = report.Find("simgen", model + "_write_hdf5", "cpu_ratio_to_floor")) {
+      goal(fmt::format("simgen {} end to end (writing HDF5) / floor, cpu", model), r->value,
            kGoalSimgenVsFloor, "x", true);
     }
     if (const BenchRow* r =

@@ -179,6 +179,12 @@ bool ConvertCsv(const fs::path& in, const fs::path& out, const Conventions& from
 ExportSummary ExportDataset(const fs::path& in_dir, const fs::path& out_dir,
                             const ExportOptions& o) {
   const Manifest m = ReadManifest(in_dir, /*accept_export=*/true);
+  if (m.storage.format != StorageFormat::kCsv) {
+    throw FormatError(fmt::format(
+        "{}: field 'storage.format': value \"{}\": export converts CSV datasets (generate with "
+        "--format csv)",
+        m.file().string(), ToString(m.storage.format)));
+  }
   const Conventions from = ConventionsOf(m), to{o.frame, o.quat_order};
   StagedDir staged(out_dir, o.overwrite);
   ExportSummary summary;

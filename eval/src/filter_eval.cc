@@ -5,12 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <memory>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "dataset/dataset.h"
-#include "dataset/hdf5.h"
 #include "dataset/hdf5.h"
 #include "dataset/imu_csv.h"
 #include "rfu/filter.h"

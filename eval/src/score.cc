@@ -388,6 +388,10 @@ TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info
 
 }  // namespace
 
+dataset::TableStore EstimatesTables(const fs::path& dir, const json& manifest) {
+  return dataset::TableStore(dir, dataset::ReadStorage(manifest, dir, dir / "manifest.json"));
+}
+
 json ReadEstimatesManifest(const fs::path& dir) {
   const fs::path file = dir / "manifest.json";
   std::ifstream in(file);

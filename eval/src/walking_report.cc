@@ -8,6 +8,7 @@
 #include <map>
 
 #include "dataset/dataset.h"
+#include "dataset/table_store.h"
 #include "eval/paper_figures.h"
 #include "eval/plotting.h"
 #include "eval/tidy_csv.h"
@@ -33,10 +34,11 @@ const dataset::TrialInfo& FindTrial(const dataset::Manifest& m, const std::strin
       fmt::format("{}: field 'trials': no trial '{}'", (m.dir / "manifest.json").string(), id));
 }
 
-std::vector<Quat> ReadQuats(const fs::path& file, const std::string& stem) {
+std::vector<Quat> ReadQuats(const dataset::TableStore& store, const std::string& table,
+                            const std::string& stem) {
   dataset::TableRules rules;
   rules.required = {"t_s", stem + "_qw", stem + "_qx", stem + "_qy", stem + "_qz"};
-  return QuatSeries(dataset::ReadTable(file, rules), stem);
+  return QuatSeries(store.Read(table, rules), stem);
 }
 
 std::string Mean1(const std::vector<double>& v) {
@@ -63,6 +65,7 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
   TidyCsv curves({"t_s", "joint", "method", "flexion_deg", "adduction_deg", "rotation_deg"});
   TidyCsv dev({"t_s", "joint", "method", "correction_error_deg"});
   const fs::path edir = estimates_dir / trial_id;
+  const dataset::TableStore store = EstimatesTables(estimates_dir, em);
   const double period =
       t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1.0;
   const std::size_t stride = std::max<std::size_t>(
@@ -77,8 +80,8 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
       curves.Row({Num(t[i]), joint, "truth", Num(td.angles.Col(cols[0])[i]),
                   Num(td.angles.Col(cols[1])[i]), Num(td.angles.Col(cols[2])[i])});
     }
-    const auto q_E1S1 = ReadQuats(edir / ("orientation_" + prox + ".csv"), "q_ES");
-    const auto q_E2S2 = ReadQuats(edir / ("orientation_" + dist + ".csv"), "q_ES");
+    const auto q_E1S1 = ReadQuats(store, trial_id + "/orientation_" + prox, "q_ES");
+    const auto q_E2S2 = ReadQuats(store, trial_id + "/orientation_" + dist, "q_ES");
     const auto q_WS1 = QuatSeries(td.truth.at(prox), "q_WS");
     const auto q_WS2 = QuatSeries(td.truth.at(dist), "q_WS");
     if (q_E1S1.size() != t.size() || q_E2S2.size() != t.size()) {
@@ -94,7 +97,7 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
     for (const auto& method : methods) {
       dataset::TableRules rules;
       rules.required = {"t_s", cols[0], cols[1], cols[2]};
-      const dataset::Table e = dataset::ReadTable(edir / (joint + "_" + method + ".csv"), rules);
+      const dataset::Table e = store.Read(trial_id + "/" + joint + "_" + method, rules);
       if (e.rows() != t.size()) {
         throw dataset::FormatError(
             fmt::format("{}: {} rows, the dataset has {}", e.path.string(), e.rows(), t.size()));

@@ -8,6 +8,7 @@ namespace fs = std::filesystem;
 #include <fstream>
 
 #include "dataset/dataset.h"
+#include "dataset/hdf5.h"
 #include "eval/filter_eval.h"
 #include "rfu/euler.h"
 #include "test_util.h"
@@ -150,6 +151,52 @@ TEST(FilterEval, SixDFiltersAreScoredOnInclinationAlone) {
   EXPECT_THAT(table, ::testing::HasSubstr("\nrec,robust_6d,6d,,,"));
   EXPECT_THAT(rfutest::ReadFile(dir / "out/filter_eval_summary.csv"),
               ::testing::HasSubstr("\nrobust_6d,6d,1,,,"));
+}
+
+}  // namespace
+
+namespace {
+
+// The same recording as a table at the root of an HDF5 file (dataset/hdf5.h) scores the same, and
+// the trial is named by the table.
+TEST(FilterEval, AnHdf5FileOfRecordingsScoresLikeTheCsvFolder) {
+  rfutest::TempDir dir;
+  fs::create_directories(dir / "in");
+  const std::vector<std::string> cols = {"t_s",        "gyr_x_rad_s", "gyr_y_rad_s", "gyr_z_rad_s",
+                                         "acc_x_m_s2", "acc_y_m_s2",  "acc_z_m_s2",  "mag_x_uT",
+                                         "mag_y_uT",   "mag_z_uT",    "ref_qw",      "ref_qx",
+                                         "ref_qy",     "ref_qz",      "movement"};
+  const Quat q = rfu::QuatFromCardanZXY(0.3, 0.1, 0.0);
+  const Quat turn = rfu::QuatFromAxisAngle(Vec3::UnitZ(), rfu::DegToRad(10));
+  std::vector<std::vector<double>> rows;
+  for (int i = 0; i < 300; ++i) {
+    // A filter that starts with a heading 10 deg off converges: a non-zero error to compare.
+    const Quat r = i < 150 ? q : turn * q;
+    const Vec3 a = r.conjugate() * Vec3(0, 0, 9.81), m = r.conjugate() * Vec3(0, 25, -43.3);
+    rows.push_back({0.01 * i, 0, 0, 0, a.x(), a.y(), a.z(), m.x(), m.y(), m.z(), r.w(), r.x(),
+                    r.y(), r.z(), 1.0});
+  }
+  {
+    dataset::CsvWriter w(dir / "in" / "rec.csv", cols);
+    for (const auto& r : rows) w.Row(r);
+    w.Close();
+    dataset::StorageOptions o;
+    o.format = dataset::StorageFormat::kHdf5;
+    dataset::Hdf5Writer h(dir / "rec.h5", o);
+    h.WriteTable("rec", cols, rows);
+    h.Close();
+  }
+  const auto csv = eval::RunFilterEval(dir / "in", dir / "out_csv", {"complementary", "robust"});
+  const auto h5 = eval::RunFilterEval(dir / "rec.h5", dir / "out_h5", {"complementary", "robust"});
+  ASSERT_EQ(h5.size(), csv.size());
+  for (std::size_t i = 0; i < csv.size(); ++i) {
+    EXPECT_EQ(h5[i].trial, "rec");
+    EXPECT_EQ(h5[i].error.samples, 300u);
+    EXPECT_GT(h5[i].error.total_rmse_deg, 0.1);
+    EXPECT_EQ(h5[i].error.total_rmse_deg, csv[i].error.total_rmse_deg);
+  }
+  EXPECT_EQ(rfutest::ReadFile(dir / "out_h5" / "filter_eval.csv"),
+            rfutest::ReadFile(dir / "out_csv" / "filter_eval.csv"));
 }
 
 }  // namespace

@@ -9,7 +9,7 @@ add_dependencies(two_writers_test rfulab)
 
 # Each libFuzzer target (fuzz/) built with an ordinary main (fuzz/replay_main.cc) and run once over its seed
 # corpus: the targets' invariants on every build, under the sanitizers too (scripts/test-sanitizers).
-foreach(target_and_lib csv:dataset imu_csv:dataset manifest:dataset phases:dataset scenario:simgen)
+foreach(target_and_lib csv:dataset imu_csv:dataset manifest:dataset phases:dataset scenario:simgen hdf5:dataset)
   string(REPLACE ":" ";" parts ${target_and_lib})
   list(GET parts 0 t)
   list(GET parts 1 lib)

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "dataset/csv.h"
+#include "dataset/table_store.h"
 #include "eval/estimates.h"
 #include "eval/filter_eval.h"
 #include "eval/stats.h"
@@ -143,6 +144,11 @@ std::vector<rfu::Quat> QuatSeries(const dataset::Table& t, const std::string& st
 // (docs/dataset_format.md, "Estimates of other programs"). Throws dataset::FormatError naming the
 // file, field and value.
 nlohmann::json ReadEstimatesManifest(const std::filesystem::path& dir);
+// The tables of the estimates directory `dir` whose manifest is `manifest` (CSV files or
+// estimates.h5, the manifest's storage block): "<trial dir>/orientation_<imu>",
+// "<trial dir>/<joint>_<method>".
+dataset::TableStore EstimatesTables(const std::filesystem::path& dir,
+                                    const nlohmann::json& manifest);
 
 // Computes everything from a dataset and an estimates directory. Throws dataset::FormatError for a
 // dataset without walking joint angles, estimates of another dataset, or missing/ill-formed files.
