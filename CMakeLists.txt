@@ -11,6 +11,7 @@ endif()
 
 option(RFULAB_WERROR "Treat warnings as errors" ON)
 option(RFULAB_BUILD_TESTS "Build the test suite" ON)
+option(RFULAB_SYSTEM_TESTS "Test the install tree and its package (tests/install)" ON)
 
 # Every target of the project compiles with the same warning set.
 add_library(rfulab_warnings INTERFACE)
@@ -33,8 +34,13 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math
 
-# Version and the absolute path of the shipped models, baked into the binaries.
+# The version, and where the shipped files are found at run time: relative to an installed executable, else
+# the source tree (rfulab/resources.h; docs/install.md).
+include(GNUInstallDirs)
+set(RFULAB_DATA_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/rfulab)
+file(RELATIVE_PATH RFULAB_DATA_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR} ${RFULAB_DATA_INSTALL_DIR})
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/rfulab/version.h @ONLY)
+configure_file(cmake/resources.h.in ${CMAKE_BINARY_DIR}/generated/rfulab/resources.h @ONLY)
 
 # Dependency direction (docs/architecture.md):
 #   rfu      <- Eigen, Ceres           (algorithms; never MuJoCo)
@@ -58,3 +64,6 @@ if(RFULAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# cmake --install, the CMake package (find_package(rfulab CONFIG)) and CPack's .deb (docs/install.md).
+include(cmake/Install.cmake)

@@ -5,7 +5,7 @@ add_library(bench
   src/measure.cc
   src/workloads.cc
 )
-target_include_directories(bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(bench PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bench PUBLIC rfu dataset simgen PRIVATE fmt::fmt rfulab_warnings)
 target_compile_definitions(bench PRIVATE RFULAB_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 

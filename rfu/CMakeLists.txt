@@ -26,6 +26,6 @@ add_library(rfu
   src/methods/multi_vector.cc
   src/parallel.cc
 )
-target_include_directories(rfu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rfu PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 find_package(Threads REQUIRED)
 target_link_libraries(rfu PUBLIC Eigen3::Eigen Ceres::ceres Threads::Threads PRIVATE rfulab_warnings)

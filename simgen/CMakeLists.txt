@@ -23,5 +23,5 @@ add_library(simgen
   src/generate.cc
   src/gait_cycle_coefficients.cc
 )
-target_include_directories(simgen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(simgen PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(simgen PUBLIC rfu dataset mujoco::mujoco yaml-cpp fmt::fmt PRIVATE rfulab_warnings)

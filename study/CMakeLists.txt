@@ -7,5 +7,5 @@ add_library(study
   src/sweep_merge.cc
   src/sweep_report.cc
 )
-target_include_directories(study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(study PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(study PUBLIC simgen estimate eval dataset PRIVATE fmt::fmt yaml-cpp rfulab_warnings)

@@ -23,6 +23,9 @@ set(RFULAB_TEST_DIRS rfu dataset simgen integration eval cli study robustness CA
 foreach(dir IN LISTS RFULAB_TEST_DIRS)
   add_subdirectory(${dir})
 endforeach()
+if(RFULAB_SYSTEM_TESTS)  # cmake --install, a consumer project and the .deb (docs/install.md)
+  add_subdirectory(install)
+endif()
 
 # Every reference in the repository resolves inside it: no citations of material outside the project, every
 # relative Markdown link and anchor exists (tests/docs/check_references.py; Debian's python3, standard library).

@@ -4,7 +4,7 @@
 
 #include <cstdlib>
 
-#include "rfulab/version.h"
+#include "rfulab/resources.h"
 
 namespace eval {
 namespace fs = std::filesystem;
@@ -31,7 +31,7 @@ std::string ShellQuote(const std::string& s) {
 std::string RunPlotScript(const std::string& script, const std::vector<std::string>& args,
                           const fs::path& log) {
   std::string cmd =
-      PythonInterpreter() + " " + ShellQuote((fs::path(rfulab::kPlotsDir) / script).string());
+      PythonInterpreter() + " " + ShellQuote((rfulab::PlotsDir() / script).string());
   for (const auto& a : args) cmd += " " + ShellQuote(a);
   cmd += " > " + ShellQuote(log.string()) + " 2>&1";
   const int rc = std::system(cmd.c_str());

@@ -15,7 +15,7 @@
 
 #include "rfu/filter.h"
 #include "rfu/units.h"
-#include "rfulab/version.h"
+#include "rfulab/resources.h"
 #include "simgen/bvh.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/rig.h"
@@ -172,7 +172,7 @@ nlohmann::json VecJson(const rfu::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 std::string ShippedModels() {
   std::vector<std::string> names;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(rfulab::kModelsDir, ec)) {
+  for (const auto& e : fs::directory_iterator(rfulab::ModelsDir(), ec)) {
     if (e.path().extension() == ".xml") names.push_back(e.path().stem().string());
   }
   std::sort(names.begin(), names.end());
@@ -635,7 +635,7 @@ Scenario LoadScenario(const YAML::Node& root, const fs::path& file) {
   if (rig_bvh) {
     // set by ReadRig
   } else if (model.find('/') == std::string::npos && model.find(".xml") == std::string::npos) {
-    s.model = fs::path(rfulab::kModelsDir) / (model + ".xml");
+    s.model = rfulab::ModelsDir() / (model + ".xml");
     std::error_code ec;
     if (!fs::is_regular_file(s.model, ec)) {
       top.Fail("model", model,
