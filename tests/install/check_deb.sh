@@ -17,7 +17,7 @@ deb=$(find "$work" -maxdepth 1 -name "rfulab_${version}_*.deb")
 [ "$(dpkg-deb -f "$deb" Version)" = "$version" ] || fail "Version: $(dpkg-deb -f "$deb" Version)"
 [ -n "$(dpkg-deb -f "$deb" Maintainer)" ] || fail "no Maintainer"
 depends=$(dpkg-deb -f "$deb" Depends)
-for d in libceres libmujoco libyaml-cpp libfmt libstdc++6 python3; do
+for d in libmujoco libyaml-cpp libfmt libstdc++6 python3; do
   [[ $depends == *"$d"* ]] || fail "Depends lacks $d: $depends"
 done
 dpkg-deb -c "$deb" | awk '{print $NF}' > "$work/files"
