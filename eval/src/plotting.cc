@@ -30,8 +30,7 @@ std::string ShellQuote(const std::string& s) {
 
 std::string RunPlotScript(const std::string& script, const std::vector<std::string>& args,
                           const fs::path& log) {
-  std::string cmd =
-      PythonInterpreter() + " " + ShellQuote((rfulab::PlotsDir() / script).string());
+  std::string cmd = PythonInterpreter() + " " + ShellQuote((rfulab::PlotsDir() / script).string());
   for (const auto& a : args) cmd += " " + ShellQuote(a);
   cmd += " > " + ShellQuote(log.string()) + " 2>&1";
   const int rc = std::system(cmd.c_str());
