@@ -38,3 +38,10 @@ add_test(NAME examples.score_your_algorithm
 # Every C++ file follows .clang-format (clang-format 14; skipped where it is missing or another version).
 add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format.clang_format PROPERTIES SKIP_RETURN_CODE 77)
+
+# Tests that start services of their own (tests/slurm: munged, slurmctld and slurmd on localhost); off for builds
+# whose binaries the services cannot run well (sanitizers).
+option(RFULAB_SYSTEM_TESTS "Run the tests that start a one-node Slurm (tests/slurm)" ON)
+if(RFULAB_SYSTEM_TESTS)
+  add_subdirectory(slurm)
+endif()
