@@ -170,8 +170,11 @@ PartitionName=test Nodes=localhost Default=YES MaxTime=INFINITE State=UP
         self._start("slurmd", [self.tools["slurmd"], "-D", "-f", self.conf, "-N", "localhost"])
 
         def idle():
-            r = subprocess.run([self.tools["sinfo"], "-h", "-n", "localhost", "-o", "%t"], env=self.env,
-                               capture_output=True, text=True)
+            try:
+                r = subprocess.run([self.tools["sinfo"], "-h", "-n", "localhost", "-o", "%t"], env=self.env,
+                                   capture_output=True, text=True, timeout=10)
+            except subprocess.TimeoutExpired:
+                return False
             return r.returncode == 0 and r.stdout.strip() == "idle"
 
         self._wait_for("the node 'localhost' idle in sinfo", idle)
@@ -265,7 +268,7 @@ def run_test(cluster, rfulab, source_dir, work):
     # Until both have left the queue (polled: sbatch --wait polls at 2, 10, 42 s, which would triple the time).
     deadline = time.monotonic() + RUN_TIMEOUT_S
     while subprocess.run([tools["squeue"], "-h", "-o", "%i", "-j", f"{array_id},{merge_id}"], env=env,
-                         capture_output=True, text=True).stdout.strip():
+                         capture_output=True, text=True, timeout=30).stdout.strip():
         if time.monotonic() > deadline:
             print(f"FAIL: the array and its merge not done within {RUN_TIMEOUT_S} s")
             return False
