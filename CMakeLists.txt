@@ -11,7 +11,7 @@ endif()
 
 option(RFULAB_WERROR "Treat warnings as errors" ON)
 option(RFULAB_BUILD_TESTS "Build the test suite" ON)
-option(RFULAB_SYSTEM_TESTS "Test the install tree and its package (tests/install)" ON)
+option(RFULAB_SYSTEM_TESTS "Test the install tree, its package and a one-node Slurm (tests/install, tests/slurm)" ON)
 
 # Every target of the project compiles with the same warning set.
 add_library(rfulab_warnings INTERFACE)

@@ -23,8 +23,12 @@ set(RFULAB_TEST_DIRS rfu dataset simgen integration eval cli study robustness CA
 foreach(dir IN LISTS RFULAB_TEST_DIRS)
   add_subdirectory(${dir})
 endforeach()
-if(RFULAB_SYSTEM_TESTS)  # cmake --install, a consumer project and the .deb (docs/install.md)
+# Tests of the system around the project (RFULAB_SYSTEM_TESTS, off in the sanitizer preset): cmake --install, a
+# consumer project and the .deb (tests/install, docs/install.md); a one-node Slurm of munged, slurmctld and slurmd
+# on localhost running the documented job array (tests/slurm, docs/sweeps.md).
+if(RFULAB_SYSTEM_TESTS)
   add_subdirectory(install)
+  add_subdirectory(slurm)
 endif()
 
 # Every reference in the repository resolves inside it: no citations of material outside the project, every
@@ -41,10 +45,3 @@ add_test(NAME examples.score_your_algorithm
 # Every C++ file follows .clang-format (clang-format 14; skipped where it is missing or another version).
 add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format.clang_format PROPERTIES SKIP_RETURN_CODE 77)
-
-# Tests that start services of their own (tests/slurm: munged, slurmctld and slurmd on localhost); off for builds
-# whose binaries the services cannot run well (sanitizers).
-option(RFULAB_SYSTEM_TESTS "Run the tests that start a one-node Slurm (tests/slurm)" ON)
-if(RFULAB_SYSTEM_TESTS)
-  add_subdirectory(slurm)
-endif()
