@@ -44,7 +44,7 @@ configure_file(cmake/resources.h.in ${CMAKE_BINARY_DIR}/generated/rfulab/resourc
 
 # Dependency direction (docs/architecture.md):
 #   rfu      <- Eigen, Ceres           (algorithms; never MuJoCo)
-#   dataset  <- rfu, nlohmann_json     (on-disk format v1: writer + validating reader)
+#   dataset  <- rfu, nlohmann_json, HDF5 (on-disk format v1, CSV or HDF5: writers + validating readers)
 #   simgen   <- rfu, dataset, MuJoCo, yaml-cpp   (the only MuJoCo user)
 #   eval     <- rfu, dataset, Boost.Math          (scores any dataset)
 #   estimate <- eval                              (the estimation pipeline; eval/estimate.h)
