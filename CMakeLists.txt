@@ -11,6 +11,7 @@ endif()
 
 option(RFULAB_WERROR "Treat warnings as errors" ON)
 option(RFULAB_BUILD_TESTS "Build the test suite" ON)
+option(RFULAB_PYTHON "Build the rfulab Python package (pybind11; docs/python.md)" ON)
 
 # Every target of the project compiles with the same warning set.
 add_library(rfulab_warnings INTERFACE)
@@ -50,6 +51,9 @@ add_subdirectory(eval)
 add_subdirectory(bench)
 add_subdirectory(study)
 add_subdirectory(cli)
+if(RFULAB_PYTHON)  # the Python package in <build>/python/rfulab (docs/python.md)
+  add_subdirectory(python)
+endif()
 if(RFULAB_FUZZ)  # libFuzzer targets: cmake --preset fuzz (clang), docs/robustness.md
   add_subdirectory(fuzz)
 endif()

@@ -35,6 +35,11 @@ add_test(NAME examples.score_your_algorithm
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_score_example.py $<TARGET_FILE:rfulab>
                  ${PROJECT_SOURCE_DIR})
 
+# The Python package's pytest suite and example (python/tests; Debian python3-pytest).
+if(RFULAB_PYTHON)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/python/tests ${CMAKE_CURRENT_BINARY_DIR}/python)
+endif()
+
 # Every C++ file follows .clang-format (clang-format 14; skipped where it is missing or another version).
 add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format.clang_format PROPERTIES SKIP_RETURN_CODE 77)

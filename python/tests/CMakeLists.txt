@@ -1,0 +1,13 @@
+# The rfulab Python package's tests (docs/python.md), added from tests/CMakeLists.txt when RFULAB_PYTHON.
+# python/tests (pytest, Debian python3-pytest): against known answers and the CLI's files.
+add_test(NAME python.pytest
+         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(python.pytest PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RFULAB_BINARY=$<TARGET_FILE:rfulab>;RFULAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  TIMEOUT 300)
+# examples/python_joint_angle.py on a small generated dataset, writing its PNG.
+add_test(NAME examples.python_joint_angle
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_example.py)
+set_tests_properties(examples.python_joint_angle PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RFULAB_BINARY=$<TARGET_FILE:rfulab>;RFULAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  TIMEOUT 300)
