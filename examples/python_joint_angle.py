@@ -2,9 +2,10 @@
 """Knee flexion from two IMUs with the rfulab Python package, plotted against the simulation's truth.
 
 Loads a walking dataset (rfulab.load_dataset), runs an orientation filter on the thigh and shank IMUs
-(rfulab.estimate_orientation), identifies the knee axis (rfulab.identify_joint_axis), aligns each sensor to its
+(rfulab.estimate_orientation), identifies the knee axis from the gyroscopes alone (rfulab.identify_joint_axis;
+`rfulab estimate` adds the accelerometer residual on joint-centre accelerations), aligns each sensor to its
 segment by functional calibration on the static_pre and functional_pre phases (rfulab.align_segment), estimates
-the reference frame correction with an RFU method (rfulab.estimate_correction) and computes the knee angles
+the reference frame correction with an RFU method (rfulab.estimate_correction; default multi_vector) and computes the knee angles
 (rfulab.joint_angles); then plots knee flexion against the dataset's exact angle (angles.csv) with matplotlib
 and prints the RMSE over the walking phase.
 
@@ -37,7 +38,7 @@ def main():
     ap.add_argument("dataset", help="a walking dataset (rfulab generate)")
     ap.add_argument("--trial", help="trial id (default: the first)")
     ap.add_argument("--filter", default="complementary", help="one of rfulab.filter_names()")
-    ap.add_argument("--method", default="yi2021", help="one of rfulab.rfu_method_names()")
+    ap.add_argument("--method", default="multi_vector", help="one of rfulab.rfu_method_names()")
     ap.add_argument("--out", default="knee_flexion.png", help="PNG to write")
     args = ap.parse_args()
 

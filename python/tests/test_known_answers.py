@@ -160,10 +160,19 @@ def test_planted_rfu_correction_recovered():
     assert np.max(qangle(ideal, q_E1E2)) < 1e-7
     none = rfulab.estimate_correction("none", **pair)
     np.testing.assert_array_equal(none["q_E1E2"], np.tile([1.0, 0, 0, 0], (len(pair["t_s"]), 1)))
-    for method in ("yi2021", "fixed_fusion"):
+    # multi_vector solves Wahba's problem on the pair's vectors (specific force, field, axis) seen in both
+    # frames over a window: exact on exact data, tilt included, once the window has filled (the second half).
+    half = len(pair["t_s"]) // 2
+    for method in ("multi_vector", "multi_vector_smooth"):
         r = rfulab.estimate_correction(method, **pair, r1_S1=np.zeros(3), r2_S2=np.zeros(3))
-        late = r["q_E1E2"][len(pair["t_s"]) // 2:]
-        assert np.degrees(np.max(qangle(late, q_E1E2))) < 0.5, (method, r["status"])
+        assert r["status"] == "ok"
+        assert np.max(qangle(r["q_E1E2"][half:], q_E1E2)) < 1e-6, method
+    # heading (Laidig 2017) corrects the heading alone: a planted heading offset is recovered once it has
+    # locked on (the second half).
+    q_heading = qaxis([0, 0, 1], math.radians(35))
+    pair, _, _ = planted_pair(q_heading)
+    late = rfulab.estimate_correction("heading", **pair)["q_E1E2"][half:]
+    assert np.degrees(np.max(qangle(late, q_heading))) < 0.01
 
 
 def test_rfu_stream_of_causal_method_matches_batch():
