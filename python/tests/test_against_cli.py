@@ -12,6 +12,7 @@ import rfulab
 from conftest import run_cli
 
 METHODS = ["none", "static", "yi2021"]
+NORMALISE_ROUNDING = 4e-16  # a unit quaternion normalised once more moves by an ulp or two
 
 
 def tree(root):
@@ -124,3 +125,15 @@ def test_score_writes_the_cli_score(work, cli_dataset, cli_estimates):
     for row, got in zip(rows, r["rmse"]):
         assert float(row["rmse_deg"]) == pytest.approx(got["rmse_deg"], rel=1e-12)
         assert row["method"] == got["method"]
+
+
+def test_estimate_orientation_gives_the_cli_orientations(cli_dataset, cli_estimates):
+    # The batch filter on a dataset's IMU columns is what `rfulab estimate` wrote for that IMU (its files hold
+    # the canonical hemisphere w >= 0, normalised again: equal to the rounding of that normalisation).
+    d = rfulab.load_dataset(cli_dataset)
+    e = rfulab.load_estimates(cli_estimates)
+    for tid, trial in d["trials"].items():
+        for imu, columns in trial["imu"].items():
+            q_ES = rfulab.canonical(rfulab.estimate_orientation(*rfulab.imu_arrays(columns), filter="complementary"))
+            want = rfulab.quat_columns(e["trials"][tid]["tables"]["orientation_" + imu], "q_ES")
+            np.testing.assert_allclose(q_ES, want, rtol=0, atol=NORMALISE_ROUNDING, err_msg=f"{tid} {imu}")
