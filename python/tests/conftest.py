@@ -82,3 +82,10 @@ def qangle(q1, q2):
     """Angle between orientations [rad], sign-aware."""
     d = np.abs(np.sum(np.asarray(q1) * np.asarray(q2), axis=-1))
     return 2 * np.arccos(np.clip(d, 0.0, 1.0))
+
+
+def require_csv_trials(dataset):
+    """Skips a test that reads or edits a dataset's CSV files where the dataset is stored otherwise (HDF5)."""
+    trials = os.path.join(dataset, "trials")
+    if not os.path.isdir(trials) or not any(f.endswith(".csv") for _, _, fs in os.walk(trials) for f in fs):
+        pytest.skip("the dataset's trials are not stored as CSV files")

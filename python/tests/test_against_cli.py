@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import rfulab
-from conftest import run_cli
+from conftest import require_csv_trials, run_cli
 
 METHODS = ["none", "static", "yi2021"]
 NORMALISE_ROUNDING = 4e-16  # a unit quaternion normalised once more moves by an ulp or two
@@ -64,6 +64,7 @@ def test_generate_writes_the_cli_dataset(cli_dataset, py_dataset):
 
 
 def test_load_dataset_matches_the_files(cli_dataset):
+    require_csv_trials(cli_dataset)
     d = rfulab.load_dataset(cli_dataset)
     with open(os.path.join(cli_dataset, "manifest.json")) as f:
         manifest = json.load(f)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import rfulab
-from conftest import run_cli
+from conftest import require_csv_trials, run_cli
 
 
 def cli_error(*args):
@@ -25,6 +25,7 @@ def one_line(e):
 
 
 def test_corrupt_imu_file_names_file_column_and_value(work, cli_dataset):
+    require_csv_trials(cli_dataset)
     bad = str(work / "bad_dataset")
     shutil.copytree(cli_dataset, bad)
     trial = sorted(os.listdir(os.path.join(bad, "trials")))[0]
