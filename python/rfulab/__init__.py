@@ -70,3 +70,6 @@ ScenarioError.__doc__ = ("A scenario file with a bad field; the one-line message
                          "field and value (simgen::ScenarioError).")
 ModelError.__doc__ = ("A model that cannot be loaded or lacks what the scenario needs "
                       "(simgen::ModelError).")
+for _error in (FormatError, IoError, ScenarioError, ModelError):
+    _error.__module__ = __name__
+del _error
