@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <utility>
 
 #include "dataset/hdf5.h"
@@ -38,6 +39,19 @@ ImuRecording TableStore::ReadImu(const std::string& name) const {
 std::vector<Phase> TableStore::ReadPhases(const std::string& name) const {
   if (hdf5_) return hdf5_->ReadPhases(name);
   return dataset::ReadPhases(root_ / (name + ".csv"));
+}
+
+std::vector<std::string> TableStore::List(const std::string& group) const {
+  if (hdf5_) return hdf5_->List(group);
+  std::vector<std::string> names;
+  std::error_code ec;
+  const fs::path dir = root_ / group;
+  if (!fs::is_directory(dir, ec)) return names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".csv") names.push_back(e.path().stem());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 std::string TableStore::Describe(const std::string& name) const {

@@ -130,12 +130,13 @@ void BindDataset(py::module_& m) {
         const std::string efile = (path / "manifest.json").string();
         struct Trial {
           std::string id;
-          std::vector<dataset::Table> tables;
+          std::vector<std::pair<std::string, dataset::Table>> tables;  // by name
           std::optional<nlohmann::json> summary;
         };
         std::vector<Trial> trials;
         {
           py::gil_scoped_release release;
+          const dataset::TableStore store = eval::EstimatesTables(path, em);
           for (std::size_t i = 0; i < em.at("trials").size(); ++i) {
             const nlohmann::json& tj = em.at("trials")[i];
             Trial t;
@@ -158,14 +159,12 @@ void BindDataset(py::module_& m) {
               throw dataset::FormatError(
                   fmt::format("{}: field 'trials[{}]': folder {} missing", efile, i, dir.string()));
             }
-            std::set<fs::path> csvs;
-            for (const auto& e : fs::directory_iterator(dir)) {
-              if (e.path().extension() == ".csv") csvs.insert(e.path());
-            }
             dataset::TableRules rules;
             rules.allow_nan_everywhere_else = true;
             rules.check_units = false;
-            for (const fs::path& f : csvs) t.tables.push_back(dataset::ReadTable(f, rules));
+            for (const std::string& name : store.List(rel.generic_string())) {
+              t.tables.emplace_back(name, store.Read(rel.generic_string() + "/" + name, rules));
+            }
             if (fs::exists(dir / "summary.json")) {
               std::ifstream in(dir / "summary.json");
               t.summary = dataset::ParseJson(in, dir / "summary.json");
@@ -179,9 +178,7 @@ void BindDataset(py::module_& m) {
         py::dict td;
         for (const Trial& t : trials) {
           py::dict d, tables;
-          for (const dataset::Table& table : t.tables) {
-            tables[py::str(table.path.stem().string())] = TableDict(table);
-          }
+          for (const auto& [name, table] : t.tables) tables[py::str(name)] = TableDict(table);
           d["tables"] = tables;
           d["summary"] = t.summary ? FromJson(*t.summary) : py::object(py::none());
           td[py::str(t.id)] = d;
@@ -190,7 +187,8 @@ void BindDataset(py::module_& m) {
         return out;
       },
       py::arg("path"),
-      "Reads the output of estimate() / `rfulab estimate` (docs/cli.md, \"estimate\"). Returns a "
+      "Reads the output of estimate() / `rfulab estimate` (docs/cli.md, \"estimate\"; CSV files or "
+      "estimates.h5). Returns a "
       "dict: path, manifest (a dict), trials {id: {tables {file stem: {column: (N,) array}}, "
       "summary (summary.json as a dict, or None)}}; e.g. tables['orientation_thigh_r'] holds "
       "t_s, q_ES_qw..qz and tables['knee_yi2021'] t_s, q_E1E2_qw..qz, knee_flexion_deg, ...");

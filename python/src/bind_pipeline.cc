@@ -37,14 +37,25 @@ void CheckJobs(int jobs) {
   }
 }
 
+// format "csv" or "hdf5", float32, compression 0..9 (docs/dataset_format.md, "HDF5").
+dataset::StorageOptions Storage(const std::string& format, bool float32, int compression) {
+  dataset::StorageOptions o;
+  o.format = dataset::StorageFormatFromName(format, "format");
+  o.float32 = float32;
+  o.compression_level = compression;
+  o.Validate();
+  return o;
+}
+
 }  // namespace
 
 void BindPipeline(py::module_& m) {
   m.def(
       "generate",
       [](const fs::path& scenario_path, const fs::path& out, std::optional<long long> seed,
-         bool overwrite, int jobs) {
+         bool overwrite, int jobs, const std::string& format, bool float32, int compression) {
         CheckJobs(jobs);
+        const dataset::StorageOptions storage = Storage(format, float32, compression);
         py::gil_scoped_release release;
         simgen::Scenario sc = simgen::LoadScenario(scenario_path);
         if (seed) {
@@ -56,19 +67,24 @@ void BindPipeline(py::module_& m) {
         simgen::GenerateOptions opts;
         opts.overwrite = overwrite;
         opts.jobs = jobs;
+        opts.storage = storage;
         simgen::GenerateDataset(sc, out, opts);
         return out.string();
       },
       py::arg("scenario_path"), py::arg("out"), py::arg("seed") = py::none(),
-      py::arg("overwrite") = false, py::arg("jobs") = 0,
-      "`rfulab generate SCENARIO --out OUT [--seed S] [--overwrite] [--jobs J]`: simulates the "
-      "scenario YAML into a dataset directory (format v1, written staged: nothing half-written). "
-      "Returns OUT. The output is byte-identical for any jobs (0: all cores).");
+      py::arg("overwrite") = false, py::arg("jobs") = 0, py::arg("format") = "csv",
+      py::arg("float32") = false, py::arg("compression") = 0,
+      "`rfulab generate SCENARIO --out OUT [--seed S] [--overwrite] [--jobs J] [--format F] "
+      "[--float32] [--compression N]`: simulates the scenario YAML into a dataset directory "
+      "(format v1, written staged: nothing half-written; format \"csv\" or \"hdf5\": one "
+      "dataset.h5, float32 and compression 0..9 for HDF5 only). Returns OUT. The output is "
+      "byte-identical for any jobs (0: all cores).");
   m.def(
       "estimate",
       [](const fs::path& dataset_dir, const fs::path& out, const std::string& filter,
          const std::optional<std::vector<std::string>>& methods, const std::string& alignment,
-         const std::string& joint_axis, bool overwrite, int jobs) {
+         const std::string& joint_axis, bool overwrite, int jobs, const std::string& format,
+         bool float32, int compression) {
         CheckJobs(jobs);
         const std::vector<std::string> filters = rfu::AnalysisFilterNames();
         if (std::find(filters.begin(), filters.end(), filter) == filters.end()) {
@@ -82,6 +98,7 @@ void BindPipeline(py::module_& m) {
         if (methods) eo.methods = *methods;
         eo.overwrite = overwrite;
         eo.jobs = jobs;
+        eo.storage = Storage(format, float32, compression);
         py::gil_scoped_release release;
         eval::RunEstimate(dataset_dir, out, eo);
         return out.string();
@@ -89,11 +106,13 @@ void BindPipeline(py::module_& m) {
       py::arg("dataset"), py::arg("out"), py::arg("filter") = "complementary",
       py::arg("methods") = py::none(), py::arg("alignment") = "auto",
       py::arg("joint_axis") = "gyr_acc", py::arg("overwrite") = false, py::arg("jobs") = 0,
+      py::arg("format") = "csv", py::arg("float32") = false, py::arg("compression") = 0,
       "`rfulab estimate DATASET --out OUT`: orientation filter `filter` on every IMU, per pair "
       "the joint axis (joint_axis \"gyr_acc\" or \"gyr\"), the alignments (alignment \"auto\", "
       "\"truth\", \"functional\" or \"static_pose\"), every RFU method in `methods` (default: "
       "all, rfulab.rfu_method_names()) and the joint angles, written into OUT (docs/cli.md, "
-      "\"estimate\"; read back with load_estimates). Returns OUT.");
+      "\"estimate\"; read back with load_estimates; format \"hdf5\": one estimates.h5). Returns "
+      "OUT.");
   m.def(
       "score",
       [](const fs::path& dataset_dir, const fs::path& estimates, const fs::path& out,

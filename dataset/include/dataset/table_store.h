@@ -31,6 +31,9 @@ class TableStore {
   // The ten IMU columns (ReadImuCsv's rules).
   ImuRecording ReadImu(const std::string& name) const;
   std::vector<Phase> ReadPhases(const std::string& name) const;
+  // The tables directly in `group` ("a/b"), by name, sorted: the stems of its .csv files, or the
+  // HDF5 file's objects in that group.
+  std::vector<std::string> List(const std::string& group) const;
   // The table for messages: "<root>/<name>.csv" or "<file>:/<name>".
   std::string Describe(const std::string& name) const;
 
