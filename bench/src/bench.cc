@@ -212,8 +212,8 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
         Remove(out);
         const std::string_view variant = v;
         simgen::TableOutput* tables = variant == "nowrite" ? &discard : nullptr;
-        const auto format = variant == "write_hdf5" ? dataset::StorageFormat::kHdf5
-                                                    : dataset::StorageFormat::kCsv;
+        const auto format =
+            variant == "write_hdf5" ? dataset::StorageFormat::kHdf5 : dataset::StorageFormat::kCsv;
         AddTimed(
             timed[Key(base, v)], [&] { Generate(w.sc, out, tables, format); }, 1);
         if (variant != "nowrite") megabytes[Key(base, v)] = DirMegabytes(out);

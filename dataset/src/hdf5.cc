@@ -285,7 +285,9 @@ std::vector<std::string> ReadStrings(hid_t object, const char* attribute,
   }
   std::vector<std::string> out;
   if (H5Tis_variable_str(type.get()) > 0) {
+    // In the file's character set: HDF5 does not convert between ASCII and UTF-8 strings.
     const Id mem = StringType();
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
     std::vector<char*> ptrs(n, nullptr);
     if (H5Aread(attr.get(), mem.get(), ptrs.data()) < 0)
       throw FormatError(fmt::format("{}: attribute '{}' cannot be read", where, attribute));

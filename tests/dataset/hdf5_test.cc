@@ -127,6 +127,7 @@ std::vector<std::string> StringAttribute(const fs::path& file, const char* datas
   const hid_t a = H5Aopen(d, name, H5P_DEFAULT);
   const hid_t type = H5Tcopy(H5T_C_S1);
   H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);  // as written
   const hid_t space = H5Aget_space(a);
   std::vector<char*> p(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
   H5Aread(a, type, p.data());
