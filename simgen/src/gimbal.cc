@@ -76,6 +76,10 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
       qdd[a] = k.qdd;
     }
   };
+  spec.position = [&](double t, double* q) {
+    for (std::size_t j = 0; j < 3; ++j)
+      q[static_cast<std::size_t>(qadr[j])] = motion[j].Position(t);
+  };
   spec.angle_columns = {"j1_deg", "j2_deg", "j3_deg"};
   spec.angles = [&](const double* q, double* out) {
     for (std::size_t j = 0; j < 3; ++j)

@@ -214,6 +214,9 @@ ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_
   gyr_sigma_d_ = params_.gyr.noise_density * sqrt_fs;
   acc_sigma_d_ = params_.acc.noise_density * sqrt_fs;
   mag_sigma_d_ = params_.mag.noise_rms;
+  gyr_c_ = TriadConstants(params_.gyr, sample_period_s);
+  acc_c_ = TriadConstants(params_.acc, sample_period_s);
+  mag_c_ = TriadConstants(params_.mag, sample_period_s);
   // Per-device draws (device seed), each from its own stream.
   Rng gyr_bias(DeriveSeed(device_seed, "gyr_bias"));
   Rng acc_bias(DeriveSeed(device_seed, "acc_bias"));
@@ -263,42 +266,61 @@ double ImuErrorModel::Quantise(double v, double lsb) {
 
 double ImuErrorModel::Saturate(double v, double range) { return std::clamp(v, -range, range); }
 
-double ImuErrorModel::Digitise(double v, double lsb, double range) {
-  if (!(lsb > 0.0)) return Saturate(v, range);
-  // Codes per sign; 1e-9 keeps a range that is a whole number of LSBs whole despite the division's
-  // rounding.
-  const double n = std::floor(range / lsb + 1e-9);
-  return std::clamp(std::round(v / lsb), -n, n - 1.0) * lsb;
+namespace {
+
+// Codes per sign of an ADC of step lsb > 0 and full scale range; 1e-9 keeps a range that is a whole
+// number of LSBs whole despite the division's rounding.
+double Codes(double lsb, double range) { return std::floor(range / lsb + 1e-9); }
+
+double DigitiseWith(double v, double lsb, double range, double codes) {
+  if (!(lsb > 0.0)) return ImuErrorModel::Saturate(v, range);
+  return std::clamp(std::round(v / lsb), -codes, codes - 1.0) * lsb;
 }
 
-rfu::Vec3 ImuErrorModel::Finish(const rfu::Vec3& v, const TriadErrorParams& p) const {
+}  // namespace
+
+double ImuErrorModel::Digitise(double v, double lsb, double range) {
+  return DigitiseWith(v, lsb, range, lsb > 0.0 ? Codes(lsb, range) : 0.0);
+}
+
+ImuErrorModel::TriadConstants::TriadConstants(const TriadErrorParams& p, double dt)
+    : lsb(p.lsb),
+      range(p.range),
+      codes(p.lsb > 0.0 ? Codes(p.lsb, p.range) : 0.0),
+      gm_on(p.bias_instability != 0.0),
+      rw_on(p.bias_random_walk != 0.0) {
+  // The same expressions, in the same order, as a per-sample evaluation would use.
+  gm_phi = std::exp(-dt / p.bias_correlation_time_s);
+  gm_weight = p.bias_instability * std::sqrt(1.0 - gm_phi * gm_phi);
+  rw_weight = p.bias_random_walk * std::sqrt(dt);
+}
+
+rfu::Vec3 ImuErrorModel::Finish(const rfu::Vec3& v, const TriadConstants& c) {
   rfu::Vec3 out;
-  for (int i = 0; i < 3; ++i) out[i] = Digitise(v[i], p.lsb, p.range);
+  for (int i = 0; i < 3; ++i) out[i] = DigitiseWith(v[i], c.lsb, c.range, c.codes);
   return out;
 }
 
-void ImuErrorModel::StepBias(BiasProcess& b, const TriadErrorParams& p, Rng& gm, Rng& rw) const {
+void ImuErrorModel::StepBias(BiasProcess& b, const TriadConstants& c, Rng& gm, Rng& rw) {
   // A process whose sigma is zero stays exactly zero, so its draws are skipped (each process has
   // its own stream). The random walk stays +0 either way; a zero Gauss-Markov state may differ from
   // the full update only in the sign of its zeros, which no output can see: the bias in effect is
   // (b0 + gm) + rw, and a zero gm leaves a nonzero b0 unchanged, while (+-0) + rw is rw (+0 when
   // the walk is off too).
-  const double dt = period_s_;
-  if (p.bias_instability != 0.0) {
-    const double phi = std::exp(-dt / p.bias_correlation_time_s);
+  if (c.gm_on) {
     const rfu::Vec3 wg = Normal3(gm);
-    b.gm = phi * b.gm + p.bias_instability * std::sqrt(1.0 - phi * phi) * wg;
+    b.gm = c.gm_phi * b.gm + c.gm_weight * wg;
   }
-  if (p.bias_random_walk != 0.0) {
+  if (c.rw_on) {
     const rfu::Vec3 wr = Normal3(rw);
-    b.rw += p.bias_random_walk * std::sqrt(dt) * wr;
+    b.rw += c.rw_weight * wr;
   }
 }
 
 ImuReading ImuErrorModel::Apply(const ImuTruth& t) {
   if (!first_) {
-    StepBias(gyr_bias_, params_.gyr, gyr_gm_, gyr_rw_);
-    StepBias(acc_bias_, params_.acc, acc_gm_, acc_rw_);
+    StepBias(gyr_bias_, gyr_c_, gyr_gm_, gyr_rw_);
+    StepBias(acc_bias_, acc_c_, acc_gm_, acc_rw_);
   }
   first_ = false;
   ImuReading r;
@@ -308,10 +330,10 @@ ImuReading ImuErrorModel::Apply(const ImuTruth& t) {
   const rfu::Vec3 ng = gyr_sigma_d_ * Normal3(gyr_noise_);
   const rfu::Vec3 na = acc_sigma_d_ * Normal3(acc_noise_);
   const rfu::Vec3 nm = mag_sigma_d_ * Normal3(mag_noise_);
-  r.gyr = Finish(device_.gyr_matrix * t.gyr + device_.g_sensitivity * t.acc + r.gyr_bias + ng,
-                 params_.gyr);
-  r.acc = Finish(device_.acc_matrix * t.acc + r.acc_bias + na, params_.acc);
-  r.mag_uT = Finish(device_.mag_matrix * t.mag_uT + r.mag_bias_uT + nm, params_.mag);
+  r.gyr =
+      Finish(device_.gyr_matrix * t.gyr + device_.g_sensitivity * t.acc + r.gyr_bias + ng, gyr_c_);
+  r.acc = Finish(device_.acc_matrix * t.acc + r.acc_bias + na, acc_c_);
+  r.mag_uT = Finish(device_.mag_matrix * t.mag_uT + r.mag_bias_uT + nm, mag_c_);
   return r;
 }
 

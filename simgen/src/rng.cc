@@ -20,7 +20,11 @@ std::uint64_t DeriveSeed(std::uint64_t parent, std::string_view name) {
   return Mix64(Mix64(parent) ^ h);
 }
 
-double Rng::Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+// The 53 bits fit a signed integer, whose conversion is one instruction (the unsigned one is not);
+// the value is the same.
+double Rng::Uniform() {
+  return static_cast<double>(static_cast<std::int64_t>(engine_() >> 11)) * 0x1.0p-53;
+}
 
 double Rng::Normal() {
   if (have_spare_) {

@@ -77,7 +77,7 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir, TableOu
   const std::unique_ptr<TableSink> angles = tables.Open(trial_dir / "angles.csv", angle_cols);
 
   const auto nq = static_cast<std::size_t>(m->nq), nv = static_cast<std::size_t>(m->nv);
-  std::vector<double> q(nq, 0.0), qd(nv, 0.0), qdd(nv, 0.0);
+  std::vector<double> q(nq, 0.0), qd(nv, 0.0), qdd(nv, 0.0), q_angles(nq, 0.0);
   std::vector<double> angle_row(angle_cols.size(), 0.0);
   // The state and MuJoCo's stages are pure functions of the instant: IMUs that sample at the same
   // instant (no clock error or jitter) share one evaluation, and so does the angles row at the
@@ -150,9 +150,14 @@ TrialOutput WriteTrial(const TrialSpec& spec, const fs::path& trial_dir, TableOu
                          r.mag_bias_uT.z()});
     }
     const double t = static_cast<double>(n) * spec.period_s;
-    state_at(t);
     angle_row[0] = t;
-    spec.angles(q.data(), angle_row.data() + 1);
+    if (spec.position && !(have_state && std::bit_cast<std::uint64_t>(t) == state_bits)) {
+      spec.position(t, q_angles.data());  // the IMUs sampled elsewhere: qpos alone
+      spec.angles(q_angles.data(), angle_row.data() + 1);
+    } else {
+      state_at(t);
+      spec.angles(q.data(), angle_row.data() + 1);
+    }
     angles->Row(angle_row);
   }
   for (auto& w : imu_out) w->Close();

@@ -143,11 +143,22 @@ class ImuErrorModel {
     rfu::Vec3 gm = rfu::Vec3::Zero();
     rfu::Vec3 rw = rfu::Vec3::Zero();
   };
-  rfu::Vec3 Finish(const rfu::Vec3& v, const TriadErrorParams& p) const;
-  void StepBias(BiasProcess& b, const TriadErrorParams& p, Rng& gm, Rng& rw) const;
+  // What a triad's per-sample steps use, computed once from its parameters and the period: the
+  // ADC's codes per sign, the Gauss-Markov factor and weight, the random walk's weight.
+  struct TriadConstants {
+    double lsb = 0.0, range = kInf;
+    double codes = 0.0;  // floor(range / lsb + 1e-9) (lsb > 0)
+    bool gm_on = false, rw_on = false;
+    double gm_phi = 0.0, gm_weight = 0.0, rw_weight = 0.0;
+    TriadConstants() = default;
+    TriadConstants(const TriadErrorParams& p, double dt);
+  };
+  static rfu::Vec3 Finish(const rfu::Vec3& v, const TriadConstants& c);
+  static void StepBias(BiasProcess& b, const TriadConstants& c, Rng& gm, Rng& rw);
 
   ImuErrorParams params_;
   double period_s_;
+  TriadConstants gyr_c_, acc_c_, mag_c_;
   double gyr_sigma_d_ = 0.0, acc_sigma_d_ = 0.0, mag_sigma_d_ = 0.0;
   ImuDevice device_;
   BiasProcess gyr_bias_, acc_bias_;

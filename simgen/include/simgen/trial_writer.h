@@ -43,6 +43,9 @@ struct TrialSpec {
   double mag_period_s = 0.0;
   // Joint state at time t: qpos (model->nq), qvel and qacc (model->nv).
   std::function<void(double t, double* q, double* qd, double* qdd)> state;
+  // Optional: qpos alone at time t, exactly the q that `state` gives (cheaper where the velocity
+  // and acceleration are not needed). The angles row of an instant no IMU sampled uses it.
+  std::function<void(double t, double* q)> position;
   // Ground-truth angle columns of angles.csv (besides t_s) and how to get them from qpos
   // (model->nq) [deg].
   std::vector<std::string> angle_columns;
