@@ -102,8 +102,15 @@ TrialResult SimulateTrial(const Scenario& sc, const mjModel* m, const fs::path& 
       const double t = static_cast<double>(n) * enc_period;
       std::array<double, 3> reading{};
       for (std::size_t j = 0; j < 3; ++j) {
-        const double noisy_deg =
-            rfu::RadToDeg(motion[j].Position(t)) + gimbal.encoders.noise_deg * noise.Normal();
+        const double deg = rfu::RadToDeg(motion[j].Position(t));
+        double noisy_deg = deg;
+        // Without noise the term is a zero (0 N), which leaves a nonzero angle exactly as it is:
+        // its draw is skipped (the stream still advances). A zero angle takes the sign of the sum
+        // of two zeros, which depends on the draw's sign: it is drawn.
+        if (gimbal.encoders.noise_deg == 0.0 && deg != 0.0)
+          noise.SkipNormal();
+        else
+          noisy_deg = deg + gimbal.encoders.noise_deg * noise.Normal();
         reading[j] = std::round(noisy_deg / lsb_deg) * lsb_deg;
       }
       enc->Row({t, reading[0], reading[1], reading[2]});

@@ -26,19 +26,47 @@ double Rng::Uniform() {
   return static_cast<double>(static_cast<std::int64_t>(engine_() >> 11)) * 0x1.0p-53;
 }
 
+namespace {
+
+// Box-Muller on (0, 1] x [0, 1): both values of the pair from one sin/cos evaluation. noipa: the
+// compiler must not specialise it for a caller that needs one value (the sine alone might round
+// otherwise than the sine of the joint evaluation), so every value comes from the same code.
+[[gnu::noipa]] void BoxMuller(double u1, double u2, double* first, double* second) {
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  const double a = 2.0 * 3.14159265358979323846 * u2;
+  *second = r * std::sin(a);
+  *first = r * std::cos(a);
+}
+
+}  // namespace
+
 double Rng::Normal() {
   if (have_spare_) {
     have_spare_ = false;
+    if (!spare_ready_) {
+      double first = 0.0;
+      BoxMuller(u1_, u2_, &first, &spare_);
+    }
     return spare_;
   }
-  // Box-Muller on (0, 1] x [0, 1).
-  const double u1 = 1.0 - Uniform();
-  const double u2 = Uniform();
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  const double a = 2.0 * 3.14159265358979323846 * u2;
-  spare_ = r * std::sin(a);
+  u1_ = 1.0 - Uniform();
+  u2_ = Uniform();
+  double first = 0.0;
+  BoxMuller(u1_, u2_, &first, &spare_);
   have_spare_ = true;
-  return r * std::cos(a);
+  spare_ready_ = true;
+  return first;
+}
+
+void Rng::SkipNormal() {
+  if (have_spare_) {
+    have_spare_ = false;
+    return;
+  }
+  u1_ = 1.0 - Uniform();
+  u2_ = Uniform();
+  have_spare_ = true;
+  spare_ready_ = false;
 }
 
 }  // namespace simgen

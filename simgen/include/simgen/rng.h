@@ -26,11 +26,16 @@ class Rng {
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
   // Standard normal N(0, 1).
   double Normal();
+  // Advances the stream past one Normal() without computing it: the draws after it are those that
+  // follow a Normal(). (Box-Muller gives two values per pair of uniforms; a pair whose both values
+  // are skipped costs two engine steps, nothing more.)
+  void SkipNormal();
 
  private:
   std::mt19937_64 engine_;
-  bool have_spare_ = false;
-  double spare_ = 0.0;
+  bool have_spare_ = false;   // the second value of the current pair is next
+  bool spare_ready_ = false;  // and spare_ holds it (else it is computed from u1_, u2_)
+  double u1_ = 0.0, u2_ = 0.0, spare_ = 0.0;
 };
 
 }  // namespace simgen
