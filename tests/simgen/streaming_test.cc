@@ -14,6 +14,7 @@
 #include <map>
 #include <mutex>
 #include <random>
+#include <vector>
 
 #include "dataset/csv.h"
 #include "dataset/dataset.h"
@@ -23,6 +24,7 @@
 #include "simgen/imu_error_model.h"
 #include "simgen/motion.h"
 #include "simgen/mujoco_model.h"
+#include "simgen/rng.h"
 #include "simgen/scenario.h"
 #include "simgen/table_sink.h"
 #include "simgen/walking.h"
@@ -393,6 +395,32 @@ TEST(ImuErrorModel, ProcessesWithZeroSigmaStayExactlyAtTheirStart) {
               std::bit_cast<std::uint64_t>(model.Timestamp(k)));
     const simgen::ImuReading r = model.Apply(truth);
     for (int i = 0; i < 3; ++i) ASSERT_EQ(r.acc_bias[i], acc_bias0[i]);
+  }
+}
+
+// The stream's definition (simgen/rng.h): mt19937_64, Box-Muller on (0, 1] x [0, 1), the cosine
+// value first. Skipped draws leave every later value where it was, whichever of a pair is skipped.
+TEST(Rng, SkipNormalAdvancesTheStreamExactlyAsNormalDoes) {
+  std::mt19937_64 engine(42);
+  std::vector<double> reference;
+  for (int i = 0; i < 500; ++i) {
+    const double u1 = 1.0 - static_cast<double>(engine() >> 11) * 0x1.0p-53;
+    const double u2 = static_cast<double>(engine() >> 11) * 0x1.0p-53;
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    const double a = 2.0 * 3.14159265358979323846 * u2;
+    reference.push_back(r * std::cos(a));
+    reference.push_back(r * std::sin(a));
+  }
+  simgen::Rng rng(42);
+  std::mt19937_64 pattern(7);
+  for (std::size_t k = 0; k < reference.size(); ++k) {
+    if (pattern() % 3 == 0) {
+      rng.SkipNormal();
+    } else {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(rng.Normal()),
+                std::bit_cast<std::uint64_t>(reference[k]))
+          << "draw " << k;
+    }
   }
 }
 
