@@ -28,10 +28,18 @@ double Rng::Uniform() {
 
 namespace {
 
+// GCC's noipa (no inlining, cloning or interprocedural propagation); clang, which builds only the
+// fuzz targets here (no dataset bytes are checked there), has no such attribute: noinline.
+#if defined(__clang__)
+#define RFULAB_NO_IPA __attribute__((noinline))
+#else
+#define RFULAB_NO_IPA [[gnu::noipa]]
+#endif
+
 // Box-Muller on (0, 1] x [0, 1): both values of the pair from one sin/cos evaluation. noipa: the
 // compiler must not specialise it for a caller that needs one value (the sine alone might round
 // otherwise than the sine of the joint evaluation), so every value comes from the same code.
-[[gnu::noipa]] void BoxMuller(double u1, double u2, double* first, double* second) {
+RFULAB_NO_IPA void BoxMuller(double u1, double u2, double* first, double* second) {
   const double r = std::sqrt(-2.0 * std::log(u1));
   const double a = 2.0 * 3.14159265358979323846 * u2;
   *second = r * std::sin(a);
