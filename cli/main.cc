@@ -84,12 +84,7 @@ struct StorageFlags {
                     "hdf5: deflate level 0 (none, default) to 9, after byte shuffling");
   }
   dataset::StorageOptions Options() const {
-    dataset::StorageOptions o;
-    o.format = dataset::StorageFormatFromName(format, "--format");
-    o.float32 = float32;
-    o.compression_level = compression;
-    o.Validate();
-    return o;
+    return dataset::StorageOptions::FromFlags(format, float32, compression);
   }
 };
 

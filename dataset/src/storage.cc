@@ -35,6 +35,16 @@ void StorageOptions::Validate() const {
   }
 }
 
+StorageOptions StorageOptions::FromFlags(const std::string& format, bool float32,
+                                         int compression_level, const std::string& format_flag) {
+  StorageOptions o;
+  o.format = StorageFormatFromName(format, format_flag);
+  o.float32 = float32;
+  o.compression_level = compression_level;
+  o.Validate();
+  return o;
+}
+
 nlohmann::json StorageOptions::ToJson(const std::string& file) const {
   nlohmann::json j = {{"format", ToString(format)}};
   if (format == StorageFormat::kHdf5) {

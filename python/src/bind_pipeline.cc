@@ -37,16 +37,6 @@ void CheckJobs(int jobs) {
   }
 }
 
-// format "csv" or "hdf5", float32, compression 0..9 (docs/dataset_format.md, "HDF5").
-dataset::StorageOptions Storage(const std::string& format, bool float32, int compression) {
-  dataset::StorageOptions o;
-  o.format = dataset::StorageFormatFromName(format, "format");
-  o.float32 = float32;
-  o.compression_level = compression;
-  o.Validate();
-  return o;
-}
-
 }  // namespace
 
 void BindPipeline(py::module_& m) {
@@ -55,7 +45,8 @@ void BindPipeline(py::module_& m) {
       [](const fs::path& scenario_path, const fs::path& out, std::optional<long long> seed,
          bool overwrite, int jobs, const std::string& format, bool float32, int compression) {
         CheckJobs(jobs);
-        const dataset::StorageOptions storage = Storage(format, float32, compression);
+        const dataset::StorageOptions storage =
+            dataset::StorageOptions::FromFlags(format, float32, compression, "format");
         py::gil_scoped_release release;
         simgen::Scenario sc = simgen::LoadScenario(scenario_path);
         if (seed) {
@@ -98,7 +89,7 @@ void BindPipeline(py::module_& m) {
         if (methods) eo.methods = *methods;
         eo.overwrite = overwrite;
         eo.jobs = jobs;
-        eo.storage = Storage(format, float32, compression);
+        eo.storage = dataset::StorageOptions::FromFlags(format, float32, compression, "format");
         py::gil_scoped_release release;
         eval::RunEstimate(dataset_dir, out, eo);
         return out.string();

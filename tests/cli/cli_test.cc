@@ -13,6 +13,7 @@
 
 #include "dataset/csv.h"
 #include "dataset/dataset.h"
+#include "run_rfulab.h"
 #include "test_util.h"
 
 namespace {
@@ -20,26 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct Run {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Run Rfulab(const std::string& args) {
-  const std::string cmd = std::string(RFULAB_BINARY) + " " + args + " 2>&1";
-  Run r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::size_t Lines(const std::string& s) {
-  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
-}
+using rfutest::Lines;
+using rfutest::Rfulab;
 
 const std::string kTiny =
     "name: cli\nseed: 2\ntrials: 1\nduration_s: 4\nanalysis: {subset_s: 2}\n"

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "run_rfulab.h"
 #include "test_util.h"
 
 namespace {
@@ -19,26 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct CliRun {
-  int status = -1;
-  std::string output;
-};
-
-CliRun Rfulab(const std::string& args) {
-  const std::string cmd = std::string(RFULAB_BINARY) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::size_t Lines(const std::string& s) {
-  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
-}
+using rfutest::Lines;
+using rfutest::Rfulab;
 
 const std::string kWalking =
     "kind: walking\nseed: 4\nsubjects: 1\ntrials: 1\nduration_s: 3\n"
@@ -49,7 +32,7 @@ class Hdf5Cli : public ::testing::Test {
   void SetUp() override {
     rfutest::WriteFile(dir_ / "w.yaml", kWalking);
     ASSERT_EQ(Rfulab("generate " + Path("w.yaml") + " --out " + Path("csv")).status, 0);
-    const CliRun r =
+    const rfutest::RfulabRun r =
         Rfulab("generate " + Path("w.yaml") + " --out " + Path("h5") + " --format hdf5");
     ASSERT_EQ(r.status, 0) << r.output;
   }
@@ -65,7 +48,7 @@ class Hdf5Cli : public ::testing::Test {
   }
   // The command fails with exit 2, one line containing `want`, and no output directory.
   void ExpectRefused(const std::string& args, const std::string& out, const std::string& want) {
-    const CliRun r = Rfulab(args + " --out " + Path(out));
+    const rfutest::RfulabRun r = Rfulab(args + " --out " + Path(out));
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_EQ(Lines(r.output), 1u) << r.output;
     EXPECT_THAT(r.output, HasSubstr(want));
@@ -77,7 +60,8 @@ class Hdf5Cli : public ::testing::Test {
 
 TEST_F(Hdf5Cli, EstimateAndScoreGiveTheCsvResultsByteForByte) {
   ASSERT_EQ(Rfulab("estimate " + Path("csv") + " --out " + Path("ec")).status, 0);
-  CliRun r = Rfulab("estimate " + Path("h5") + " --out " + Path("eh") + " --format hdf5");
+  rfutest::RfulabRun r =
+      Rfulab("estimate " + Path("h5") + " --out " + Path("eh") + " --format hdf5");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "eh" / "estimates.h5"));
   EXPECT_FALSE(fs::exists(dir_ / "eh" / "s01_t1" / "knee_yi2021.csv"));
@@ -94,7 +78,8 @@ TEST_F(Hdf5Cli, EstimateAndScoreGiveTheCsvResultsByteForByte) {
 }
 
 TEST_F(Hdf5Cli, StudyAndSweepResultsDoNotDependOnTheFormat) {
-  CliRun r = Rfulab("study " + Path("w.yaml") + " --out " + Path("rc") + " --no-figures --jobs 1");
+  rfutest::RfulabRun r =
+      Rfulab("study " + Path("w.yaml") + " --out " + Path("rc") + " --no-figures --jobs 1");
   ASSERT_EQ(r.status, 0) << r.output;
   r = Rfulab("study " + Path("w.yaml") + " --out " + Path("rh") +
              " --no-figures --jobs 1 --format hdf5 --keep-data");

@@ -27,6 +27,10 @@ struct StorageOptions {
   // HDF5 only: deflate level 0 (none) .. 9, with the byte-shuffle filter before it.
   int compression_level = 0;
 
+  // The options a command line (or a Python call) gives: `format` "csv" or "hdf5" (the name
+  // `format_flag` in the message otherwise), validated.
+  static StorageOptions FromFlags(const std::string& format, bool float32, int compression_level,
+                                  const std::string& format_flag = "--format");
   // Throws std::invalid_argument naming the field and value (float32 or compression with CSV, a
   // level outside 0..9).
   void Validate() const;
