@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace rfu {
 namespace {
@@ -18,45 +19,88 @@ void AxisFromAngles(const T& phi, const T& theta, T* j) {
   j[2] = sin(phi);
 }
 
-// Residual of one sample: |g1 x j1| - |g2 x j2|. Parameters: (phi1, theta1, phi2, theta2).
-struct HingeResidual {
-  HingeResidual(const Vec3& g1, const Vec3& g2) : g1_(g1), g2_(g2) {}
-  template <typename T>
-  bool operator()(const T* const p, T* residual) const {
-    T j1[3], j2[3];
-    AxisFromAngles(p[0], p[1], j1);
-    AxisFromAngles(p[2], p[3], j2);
-    const T c1[3] = {T(g1_.y()) * j1[2] - T(g1_.z()) * j1[1],
-                     T(g1_.z()) * j1[0] - T(g1_.x()) * j1[2],
-                     T(g1_.x()) * j1[1] - T(g1_.y()) * j1[0]};
-    const T c2[3] = {T(g2_.y()) * j2[2] - T(g2_.z()) * j2[1],
-                     T(g2_.z()) * j2[0] - T(g2_.x()) * j2[2],
-                     T(g2_.x()) * j2[1] - T(g2_.y()) * j2[0]};
-    // sqrt has an infinite derivative at 0: a tiny floor keeps the Jacobian finite for a rate along
-    // the axis.
-    const T n1 = sqrt(c1[0] * c1[0] + c1[1] * c1[1] + c1[2] * c1[2] + T(1e-12));
-    const T n2 = sqrt(c2[0] * c2[0] + c2[1] * c2[1] + c2[2] * c2[2] + T(1e-12));
-    residual[0] = n1 - n2;
-    return true;
-  }
-  Vec3 g1_, g2_;
-};
+// Residual of one sample, |g1 x j1| - |g2 x j2|, for the axes j1, j2.
+template <typename T>
+T HingeResidual(const Vec3& g1, const Vec3& g2, const T* j1, const T* j2) {
+  const T c1[3] = {T(g1.y()) * j1[2] - T(g1.z()) * j1[1], T(g1.z()) * j1[0] - T(g1.x()) * j1[2],
+                   T(g1.x()) * j1[1] - T(g1.y()) * j1[0]};
+  const T c2[3] = {T(g2.y()) * j2[2] - T(g2.z()) * j2[1], T(g2.z()) * j2[0] - T(g2.x()) * j2[2],
+                   T(g2.x()) * j2[1] - T(g2.y()) * j2[0]};
+  // sqrt has an infinite derivative at 0: a tiny floor keeps the Jacobian finite for a rate along
+  // the axis.
+  const T n1 = sqrt(c1[0] * c1[0] + c1[1] * c1[1] + c1[2] * c1[2] + T(1e-12));
+  const T n2 = sqrt(c2[0] * c2[0] + c2[1] * c2[1] + c2[2] * c2[2] + T(1e-12));
+  return n1 - n2;
+}
 
-// Accelerometer residual of one sample (Olsson et al. 2020 on joint-centre accelerations):
-// (a1.j1 - a2.j2) / scale. Parameters: (phi1, theta1, phi2, theta2).
-struct AccResidual {
-  AccResidual(const Vec3& a1, const Vec3& a2, double scale) : a1_(a1), a2_(a2), scale_(scale) {}
-  template <typename T>
-  bool operator()(const T* const p, T* residual) const {
-    T j1[3], j2[3];
-    AxisFromAngles(p[0], p[1], j1);
-    AxisFromAngles(p[2], p[3], j2);
-    const T d1 = T(a1_.x()) * j1[0] + T(a1_.y()) * j1[1] + T(a1_.z()) * j1[2];
-    const T d2 = T(a2_.x()) * j2[0] + T(a2_.y()) * j2[1] + T(a2_.z()) * j2[2];
-    residual[0] = (d1 - d2) / T(scale_);
+// Accelerometer residual of one sample (Olsson et al. 2020 on joint-centre accelerations),
+// (a1.j1 - a2.j2) / scale.
+template <typename T>
+T AccResidual(const Vec3& a1, const Vec3& a2, double scale, const T* j1, const T* j2) {
+  const T d1 = T(a1.x()) * j1[0] + T(a1.y()) * j1[1] + T(a1.z()) * j1[2];
+  const T d2 = T(a2.x()) * j2[0] + T(a2.y()) * j2[1] + T(a2.z()) * j2[2];
+  return (d1 - d2) / T(scale);
+}
+
+// The residuals of all the fit's samples as one block. Parameters: (phi1, theta1, phi2, theta2).
+// The axes and their derivatives are computed once per evaluation rather than once per sample (as
+// one block per sample would): the residuals and the Jacobian are those of per-sample automatic
+// differentiation, number for number.
+class AxisFitCost final : public ceres::CostFunction {
+ public:
+  AxisFitCost(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
+              const std::vector<std::size_t>& used, const std::vector<Vec3>* a1,
+              const std::vector<Vec3>* a2, const std::vector<std::size_t>& used_acc, double scale)
+      : g1_(g1), g2_(g2), used_(used), a1_(a1), a2_(a2), used_acc_(used_acc), scale_(scale) {
+    set_num_residuals(static_cast<int>(used.size() + (a1 ? used_acc.size() : 0)));
+    mutable_parameter_block_sizes()->push_back(4);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* p = parameters[0];
+    if (jacobians == nullptr || jacobians[0] == nullptr) {
+      Residuals(p, residuals);
+      return true;
+    }
+    using J = ceres::Jet<double, 4>;
+    const J x[4] = {J(p[0], 0), J(p[1], 1), J(p[2], 2), J(p[3], 3)};
+    double* jac = jacobians[0];
+    std::size_t row = 0;
+    const auto put = [&](const J& r) {
+      residuals[row] = r.a;
+      for (int k = 0; k < 4; ++k) jac[row * 4 + static_cast<std::size_t>(k)] = r.v[k];
+      ++row;
+    };
+    J j1[3], j2[3];
+    AxisFromAngles(x[0], x[1], j1);
+    AxisFromAngles(x[2], x[3], j2);
+    for (const std::size_t i : used_) put(HingeResidual(g1_[i], g2_[i], j1, j2));
+    if (a1_) {
+      for (const std::size_t i : used_acc_) put(AccResidual((*a1_)[i], (*a2_)[i], scale_, j1, j2));
+    }
     return true;
   }
-  Vec3 a1_, a2_;
+
+ private:
+  void Residuals(const double* p, double* residuals) const {
+    double j1[3], j2[3];
+    AxisFromAngles(p[0], p[1], j1);
+    AxisFromAngles(p[2], p[3], j2);
+    std::size_t row = 0;
+    for (const std::size_t i : used_) residuals[row++] = HingeResidual(g1_[i], g2_[i], j1, j2);
+    if (a1_) {
+      for (const std::size_t i : used_acc_)
+        residuals[row++] = AccResidual((*a1_)[i], (*a2_)[i], scale_, j1, j2);
+    }
+  }
+
+  const std::vector<Vec3>& g1_;
+  const std::vector<Vec3>& g2_;
+  const std::vector<std::size_t>& used_;
+  const std::vector<Vec3>* a1_;
+  const std::vector<Vec3>* a2_;
+  const std::vector<std::size_t>& used_acc_;
   double scale_;
 };
 
@@ -104,6 +148,15 @@ void JointAxisParams::Validate() const {
   if (starts < 1)
     throw std::invalid_argument("JointAxisParams.starts = " + std::to_string(starts) +
                                 ": must be >= 1");
+  for (const auto& [name, value] :
+       {std::pair<const char*, double>{"function_tolerance", function_tolerance},
+        {"gradient_tolerance", gradient_tolerance},
+        {"parameter_tolerance", parameter_tolerance}}) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      throw std::invalid_argument(std::string("JointAxisParams.") + name + " = " +
+                                  std::to_string(value) + ": must be > 0");
+    }
+  }
   if (max_iterations < 1) {
     throw std::invalid_argument(
         "JointAxisParams.max_iterations = " + std::to_string(max_iterations) + ": must be >= 1");
@@ -161,21 +214,14 @@ JointAxisResult Identify(const std::vector<Vec3>& g1, const std::vector<Vec3>& g
   opts.max_num_iterations = p.max_iterations;
   opts.logging_type = ceres::SILENT;
   opts.num_threads = 1;
+  opts.function_tolerance = p.function_tolerance;
+  opts.gradient_tolerance = p.gradient_tolerance;
+  opts.parameter_tolerance = p.parameter_tolerance;
   // One solve from x; returns whether it converged, with the final cost.
   const auto solve = [&](std::array<double, 4>& x, double* cost) {
     ceres::Problem problem;
-    for (const std::size_t i : used) {
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<HingeResidual, 1, 4>(new HingeResidual(g1[i], g2[i])),
-          nullptr, x.data());
-    }
-    if (with_acc) {
-      for (const std::size_t i : used_acc) {
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AccResidual, 1, 4>(
-                                     new AccResidual((*a1)[i], (*a2)[i], p.acc_scale_m_s2)),
-                                 nullptr, x.data());
-      }
-    }
+    problem.AddResidualBlock(new AxisFitCost(g1, g2, used, a1, a2, used_acc, p.acc_scale_m_s2),
+                             nullptr, x.data());
     ceres::Solver::Summary summary;
     ceres::Solve(opts, &problem, &summary);
     *cost = summary.final_cost;

@@ -4,7 +4,9 @@
 
 #include "rfu/joint_axis.h"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "test_util.h"
 
@@ -94,6 +96,11 @@ TEST(JointAxis, TooLittleRotationGivesAStatusAndTheHints) {
   rfu::JointAxisParams bad;
   bad.starts = 0;
   EXPECT_THROW(rfu::IdentifyJointAxis(g1, g2, bad), std::invalid_argument);
+  for (double* tol : {&bad.function_tolerance, &bad.gradient_tolerance, &bad.parameter_tolerance}) {
+    bad = {};
+    *tol = 0.0;
+    EXPECT_THROW(rfu::IdentifyJointAxis(g1, g2, bad), std::invalid_argument);
+  }
 }
 
 // The streaming form collects the samples it keeps (both rates at least min_rate_rad_s) and
@@ -129,6 +136,66 @@ TEST(JointAxis, WithAHintForEachSensorEachAxisTakesItsOwnSign) {
   EXPECT_LT(AngleDeg(r.j2_S2, h.j2), kExactDeg);
   const auto flipped = rfu::IdentifyJointAxis(h.g1, h.g2, {}, h.j1, -h.j2);
   EXPECT_LT(AngleDeg(flipped.j2_S2, -h.j2), kExactDeg);  // the caller's placement knowledge wins
+}
+
+// Seel's cost, sum over samples (both rates >= 0.5 rad/s, the default) of (|g1 x j1| - |g2 x
+// j2|)^2, at the axes of angles x = (phi1, theta1, phi2, theta2) (j = (cos phi cos theta, cos phi
+// sin theta, sin phi)), summed in long double: the test's own, independent of the fit's code.
+double SeelCost(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2, const double* x) {
+  const Vec3 j1(std::cos(x[0]) * std::cos(x[1]), std::cos(x[0]) * std::sin(x[1]), std::sin(x[0]));
+  const Vec3 j2(std::cos(x[2]) * std::cos(x[3]), std::cos(x[2]) * std::sin(x[3]), std::sin(x[2]));
+  long double sum = 0;
+  for (std::size_t i = 0; i < g1.size(); ++i) {
+    if (g1[i].norm() < 0.5 || g2[i].norm() < 0.5) continue;
+    const long double e = g1[i].cross(j1).norm() - g2[i].cross(j2).norm();
+    sum += e * e;
+  }
+  return static_cast<double>(sum);
+}
+
+// A joint that is not a hinge (segment 2 also turns about a second axis by as much as about the
+// first) with noisy rates has a flat valley of nearly equally good axes. The fit must stop at the
+// cost's minimum, where its gradient vanishes (central differences of the test's own cost), not
+// where a loose stopping rule left it: with Ceres' default tolerances |grad| / cost was 1.7e-3
+// here, with JointAxisParams' 1e-6 (December 2026).
+TEST(JointAxis, AFlatValleyIsFitToTheCostsMinimum) {
+  const Vec3 j2 = Vec3(0.2, -0.5, 0.84).normalized(), k2 = Vec3(1, 0.3, 0.1).normalized();
+  const Quat q0 = rfu::QuatFromAxisAngle(Vec3(0.3, 1, -0.2), 1.1);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.05);  // [rad/s]
+  const auto n3 = [&] { return Vec3(noise(rng), noise(rng), noise(rng)); };
+  std::vector<Vec3> g1, g2;
+  for (int i = 0; i < 2000; ++i) {
+    const double t = 0.01 * i;
+    const Vec3 w1(1.2 * std::sin(0.9 * t), 0.8 * std::cos(1.3 * t + 0.4),
+                  0.6 * std::sin(0.5 * t + 1.0));
+    const double a = 0.8 * std::sin(2.0 * t), a_dot = 1.6 * std::cos(2.0 * t);
+    const double b = 0.8 * std::sin(1.7 * t + 0.3), b_dot = 1.36 * std::cos(1.7 * t + 0.3);
+    // q_S1S2 = q0 exp(a j2) exp(b k2): the rate of S2 relative to S1, in S2, is
+    // exp(b k2)* (a' j2) + b' k2.
+    const Quat qb = rfu::QuatFromAxisAngle(k2, b);
+    const Quat q_S1S2 = q0 * rfu::QuatFromAxisAngle(j2, a) * qb;
+    g1.push_back(w1 + n3());
+    g2.push_back(q_S1S2.conjugate() * w1 + qb.conjugate() * (a_dot * j2) + b_dot * k2 + n3());
+  }
+  const auto r = rfu::IdentifyJointAxis(g1, g2, {}, q0 * j2);
+  ASSERT_EQ(r.status, rfu::JointAxisStatus::kOk);
+  EXPECT_GT(r.relative_residual, 0.3);  // far from a hinge: the valley is wide
+  const double x[4] = {std::asin(r.j1_S1.z()), std::atan2(r.j1_S1.y(), r.j1_S1.x()),
+                       std::asin(r.j2_S2.z()), std::atan2(r.j2_S2.y(), r.j2_S2.x())};
+  const double cost = SeelCost(g1, g2, x);
+  double grad_sq = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    constexpr double h = 1e-6;
+    double xp[4], xm[4];
+    std::copy(x, x + 4, xp);
+    std::copy(x, x + 4, xm);
+    xp[k] += h;
+    xm[k] -= h;
+    const double g = (SeelCost(g1, g2, xp) - SeelCost(g1, g2, xm)) / (2.0 * h);
+    grad_sq += g * g;
+  }
+  EXPECT_LT(std::sqrt(grad_sq), 1e-5 * cost);
 }
 
 }  // namespace
