@@ -592,6 +592,10 @@ TrialEstimates EstimateTrial(const dataset::Manifest& m, const dataset::TrialInf
   return EstimateResolved(m, trial, Resolve(m, options, m.dir));
 }
 
+DatasetEstimates EstimatesHeader(const dataset::Manifest& m, const EstimateOptions& options) {
+  return Header(m, Resolve(m, options, m.dir));
+}
+
 DatasetEstimates EstimateDataset(const dataset::Manifest& m, const EstimateOptions& options) {
   const EstimateOptions o = Resolve(m, options, m.dir);
   DatasetEstimates d = Header(m, o);

@@ -29,6 +29,10 @@ MethodStatus MethodStatusOf(rfu::RfuStatus status) {
   return MethodStatus::kOk;
 }
 
+rfu::Quat AsWritten(const rfu::Quat& q) {
+  return rfu::QuatFromWxyz(rfu::QuatToWxyz(rfu::Canonical(q)));
+}
+
 const OrientationEstimate* TrialEstimates::Orientation(const std::string& imu) const {
   for (const auto& o : orientations) {
     if (o.imu == imu) return &o;

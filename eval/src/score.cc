@@ -200,10 +200,6 @@ class FileSource : public TrialSource {
   std::string dir_;
 };
 
-// A quaternion as score reads it back from the files WriteEstimates writes: canonical, then
-// normalised (rfu::QuatFromWxyz), so that scores in memory and of the files are the same numbers.
-Quat AsWritten(const Quat& q) { return rfu::QuatFromWxyz(rfu::QuatToWxyz(rfu::Canonical(q))); }
-
 class MemorySource : public TrialSource {
  public:
   explicit MemorySource(const TrialEstimates& t) : t_(t) {}
@@ -634,15 +630,37 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
       o);
 }
 
+namespace {
+
+// The result's dataset-level part from the estimates' (methods, the heading's scoring) and the
+// methods not run per joint.
+ScoreResult HeaderResult(const DatasetEstimates& header,
+                         std::map<std::string, std::set<std::string>>* skipped) {
+  ScoreResult r;
+  r.heading_scored = !rfu::IsMagnetometerFree(header.filter);
+  r.methods = header.methods;
+  for (const EstimatesPair& p : header.pairs)
+    (*skipped)[p.joint].insert(p.skipped.begin(), p.skipped.end());
+  return r;
+}
+
+// A MemorySource that owns its trial's estimates.
+struct OwnedEstimates {
+  TrialEstimates estimates;
+};
+class OwningMemorySource : private OwnedEstimates, public MemorySource {
+ public:
+  explicit OwningMemorySource(TrialEstimates t)
+      : OwnedEstimates{std::move(t)}, MemorySource(OwnedEstimates::estimates) {}
+};
+
+}  // namespace
+
 ScoreResult ScoreEstimates(const dataset::Manifest& m, const DatasetEstimates& estimates,
                            const ScoreOptions& o) {
   const ScoredSpan span = SpanOf(m);
-  ScoreResult r;
-  r.heading_scored = !rfu::IsMagnetometerFree(estimates.filter);
-  r.methods = estimates.methods;
   std::map<std::string, std::set<std::string>> skipped;
-  for (const EstimatesPair& p : estimates.pairs)
-    skipped[p.joint].insert(p.skipped.begin(), p.skipped.end());
+  ScoreResult r = HeaderResult(estimates, &skipped);
   std::map<std::string, const TrialEstimates*> by_id;
   for (const TrialEstimates& t : estimates.trials) by_id[t.trial] = &t;
   for (const auto& info : m.trials) {
@@ -656,6 +674,26 @@ ScoreResult ScoreEstimates(const dataset::Manifest& m, const DatasetEstimates& e
       m, span, std::move(r), skipped,
       [&](const dataset::TrialInfo& info) {
         return std::make_unique<MemorySource>(*by_id.at(info.id));
+      },
+      o);
+}
+
+ScoreResult ScoreEstimates(const dataset::Manifest& m, const DatasetEstimates& header,
+                           const std::function<TrialEstimates(const dataset::TrialInfo&)>& estimate,
+                           const ScoreOptions& o) {
+  const ScoredSpan span = SpanOf(m);
+  std::map<std::string, std::set<std::string>> skipped;
+  ScoreResult r = HeaderResult(header, &skipped);
+  return ScoreAll(
+      m, span, std::move(r), skipped,
+      [&](const dataset::TrialInfo& info) -> std::unique_ptr<TrialSource> {
+        TrialEstimates t = estimate(info);
+        if (t.trial != info.id) {
+          throw dataset::FormatError(
+              fmt::format("estimates on demand: trial '{}' of {} was given the estimates of '{}'",
+                          info.id, m.file().string(), t.trial));
+        }
+        return std::make_unique<OwningMemorySource>(std::move(t));
       },
       o);
 }

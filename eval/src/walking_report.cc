@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <map>
 
 #include "dataset/dataset.h"
@@ -47,10 +48,26 @@ std::string Mean1(const std::vector<double>& v) {
 
 }  // namespace
 
-void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_dir,
-                        const std::string& trial_id, const fs::path& out_dir) {
-  const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
-  const json em = ReadEstimatesManifest(estimates_dir);
+namespace {
+
+// One method's series on a pair, as the curves read them: the joint angles about the three axes
+// and the correction.
+struct CurveSeries {
+  std::array<std::vector<double>, 3> angles_deg;
+  std::vector<Quat> q_E1E2;
+};
+
+// Where the example trial's estimates come from: an estimates directory, or memory (the study's).
+// Both give the numbers the files hold (quaternions canonical, normalised on reading).
+struct CurveSource {
+  std::vector<std::string> methods;
+  std::function<std::vector<Quat>(const std::string& imu)> orientation;
+  std::function<CurveSeries(const std::string& joint, const std::string& method)> series;
+  std::string where;  // for messages: the trial's estimates folder, or "estimates in memory"
+};
+
+void WriteCurves(const dataset::Manifest& m, const std::string& trial_id, const CurveSource& src,
+                 const fs::path& out_dir) {
   const dataset::TrialData td = dataset::ReadTrial(m, FindTrial(m, trial_id));
   const auto& t = td.angles.Col("t_s");
   double walk_start = t.front(), walk_end = t.back();
@@ -60,12 +77,8 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
   // Skip the start of walking (the ramp), stay inside the phase.
   const double t0 = std::max(walk_start, std::min(walk_start + 30.0, walk_end - kCurveWindowS));
   const double t1 = std::min(walk_end, t0 + kCurveWindowS);
-  std::vector<std::string> methods;
-  for (const auto& mth : em.at("methods")) methods.push_back(mth.get<std::string>());
   TidyCsv curves({"t_s", "joint", "method", "flexion_deg", "adduction_deg", "rotation_deg"});
   TidyCsv dev({"t_s", "joint", "method", "correction_error_deg"});
-  const fs::path edir = estimates_dir / trial_id;
-  const dataset::TableStore store = EstimatesTables(estimates_dir, em);
   const double period =
       t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1.0;
   const std::size_t stride = std::max<std::size_t>(
@@ -80,13 +93,13 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
       curves.Row({Num(t[i]), joint, "truth", Num(td.angles.Col(cols[0])[i]),
                   Num(td.angles.Col(cols[1])[i]), Num(td.angles.Col(cols[2])[i])});
     }
-    const auto q_E1S1 = ReadQuats(store, trial_id + "/orientation_" + prox, "q_ES");
-    const auto q_E2S2 = ReadQuats(store, trial_id + "/orientation_" + dist, "q_ES");
+    const auto q_E1S1 = src.orientation(prox);
+    const auto q_E2S2 = src.orientation(dist);
     const auto q_WS1 = QuatSeries(td.truth.at(prox), "q_WS");
     const auto q_WS2 = QuatSeries(td.truth.at(dist), "q_WS");
     if (q_E1S1.size() != t.size() || q_E2S2.size() != t.size()) {
       throw dataset::FormatError(fmt::format(
-          "{}: orientation files do not match the dataset's {} samples", edir.string(), t.size()));
+          "{}: orientation files do not match the dataset's {} samples", src.where, t.size()));
     }
     std::vector<Quat> ideal(t.size());
     for (std::size_t i = 0; i < t.size(); ++i)
@@ -94,22 +107,16 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
     for (std::size_t i = 0; i < t.size(); i += stride) {
       dev.Row({Num(t[i]), joint, "ideal", Num(rfu::RadToDeg(rfu::RotationAngle(ideal[i])))});
     }
-    for (const auto& method : methods) {
-      dataset::TableRules rules;
-      rules.required = {"t_s", cols[0], cols[1], cols[2]};
-      const dataset::Table e = store.Read(trial_id + "/" + joint + "_" + method, rules);
-      if (e.rows() != t.size()) {
-        throw dataset::FormatError(
-            fmt::format("{}: {} rows, the dataset has {}", e.path.string(), e.rows(), t.size()));
-      }
+    for (const auto& method : src.methods) {
+      const CurveSeries e = src.series(joint, method);
       for (std::size_t i = 0; i < t.size(); ++i) {
         if (t[i] < t0 || t[i] > t1) continue;
-        curves.Row({Num(t[i]), joint, method, Num(e.Col(cols[0])[i]), Num(e.Col(cols[1])[i]),
-                    Num(e.Col(cols[2])[i])});
+        curves.Row({Num(t[i]), joint, method, Num(e.angles_deg[0][i]), Num(e.angles_deg[1][i]),
+                    Num(e.angles_deg[2][i])});
       }
-      const auto q = QuatSeries(e, "q_E1E2");
       for (std::size_t i = 0; i < t.size(); i += stride) {
-        dev.Row({Num(t[i]), joint, method, Num(rfu::RadToDeg(rfu::AngleBetween(q[i], ideal[i])))});
+        dev.Row({Num(t[i]), joint, method,
+                 Num(rfu::RadToDeg(rfu::AngleBetween(e.q_E1E2[i], ideal[i])))});
       }
     }
   }
@@ -120,38 +127,156 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
   phases.Write(out_dir / "curves_phases.csv");
 }
 
-void WriteAlignmentSummary(const fs::path& dataset_dir, const fs::path& estimates_dir,
-                           const fs::path& out_dir) {
-  const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
+// One alignment row of alignment.csv.
+struct AlignmentRow {
+  std::string imu, method;
+  double error_deg = 0.0;
+};
+
+void WriteAlignmentRows(
+    const dataset::Manifest& m,
+    const std::function<std::vector<AlignmentRow>(const dataset::TrialInfo&)>& rows,
+    const fs::path& out_dir) {
   TidyCsv out({"subject", "trial", "segment", "method", "error_deg"});
   for (const auto& info : m.trials) {
-    const std::string& id = info.id;
-    const fs::path file = estimates_dir / id / "summary.json";
-    std::ifstream in(file);
-    if (!in) throw dataset::FormatError(fmt::format("{}: cannot open", file.string()));
-    const json s = dataset::ParseJson(in, file);
-    const auto bad = [&](const std::string& field, const json& v, const char* expected) {
-      throw dataset::FormatError(fmt::format("{}: field '{}': value {}: expected {}", file.string(),
-                                             field, dataset::JsonValueText(v), expected));
-    };
-    if (!s.is_object()) bad("(top level)", s, "an object");
-    if (!s.contains("alignments")) continue;
-    if (!s.at("alignments").is_object()) bad("alignments", s.at("alignments"), "an object of IMUs");
-    for (const auto& [imu, a] : s.at("alignments").items()) {
-      const std::string where = "alignments." + imu;
-      if (!a.is_object()) bad(where, a, "an object");
-      if (!a.contains("error_deg")) continue;
-      if (!a.at("error_deg").is_number()) bad(where + ".error_deg", a.at("error_deg"), "a number");
-      std::string how = "?";
-      if (a.contains("method")) {
-        if (!a.at("method").is_string()) bad(where + ".method", a.at("method"), "a string");
-        how = a.at("method").get<std::string>();
-      }
-      std::replace(how.begin(), how.end(), ',', ';');
-      out.Row({info.subject.value_or("s"), id, imu, how, Num(a.at("error_deg").get<double>())});
+    for (AlignmentRow a : rows(info)) {
+      std::replace(a.method.begin(), a.method.end(), ',', ';');
+      out.Row({info.subject.value_or("s"), info.id, a.imu, a.method, Num(a.error_deg)});
     }
   }
   out.Write(out_dir / "alignment.csv");
+}
+
+}  // namespace
+
+void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_dir,
+                        const std::string& trial_id, const fs::path& out_dir) {
+  const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
+  const json em = ReadEstimatesManifest(estimates_dir);
+  const dataset::TableStore store = EstimatesTables(estimates_dir, em);
+  CurveSource src;
+  for (const auto& mth : em.at("methods")) src.methods.push_back(mth.get<std::string>());
+  src.where = (estimates_dir / trial_id).string();
+  const std::size_t rows = dataset::ReadTrial(m, FindTrial(m, trial_id)).angles.rows();
+  src.orientation = [&](const std::string& imu) {
+    return ReadQuats(store, trial_id + "/orientation_" + imu, "q_ES");
+  };
+  src.series = [&](const std::string& joint, const std::string& method) {
+    std::array<std::string, 3> cols;
+    for (std::size_t a = 0; a < 3; ++a) cols[a] = fmt::format("{}_{}_deg", joint, kAxes[a]);
+    dataset::TableRules rules;
+    rules.required = {"t_s", cols[0], cols[1], cols[2]};
+    const dataset::Table e = store.Read(trial_id + "/" + joint + "_" + method, rules);
+    if (e.rows() != rows) {
+      throw dataset::FormatError(
+          fmt::format("{}: {} rows, the dataset has {}", e.path.string(), e.rows(), rows));
+    }
+    CurveSeries out;
+    for (std::size_t a = 0; a < 3; ++a) out.angles_deg[a] = e.Col(cols[a]);
+    out.q_E1E2 = QuatSeries(e, "q_E1E2");
+    return out;
+  };
+  WriteCurves(m, trial_id, src, out_dir);
+}
+
+void WriteExampleCurves(const dataset::Manifest& dataset, const TrialEstimates& trial,
+                        const std::vector<std::string>& methods, const fs::path& out_dir) {
+  CurveSource src;
+  src.methods = methods;
+  src.where = fmt::format("estimates in memory of trial '{}'", trial.trial);
+  src.orientation = [&](const std::string& imu) {
+    const OrientationEstimate* o = trial.Orientation(imu);
+    if (!o)
+      throw dataset::FormatError(fmt::format("{}: no orientation of IMU '{}'", src.where, imu));
+    std::vector<Quat> q(o->q_ES.size());
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = AsWritten(o->q_ES[i]);
+    return q;
+  };
+  src.series = [&](const std::string& joint, const std::string& method) {
+    const auto pe = std::find_if(trial.pairs.begin(), trial.pairs.end(),
+                                 [&](const PairEstimates& x) { return x.joint == joint; });
+    const MethodEstimate* me = nullptr;
+    if (pe != trial.pairs.end()) {
+      for (const MethodEstimate& x : pe->methods) {
+        if (x.method == method && x.run()) me = &x;
+      }
+    }
+    if (!me || !pe->angles || me->angles_deg.size() != me->q_E1E2.size()) {
+      throw dataset::FormatError(
+          fmt::format("{}: pair '{}': no joint angles of method '{}'", src.where, joint, method));
+    }
+    CurveSeries out;
+    for (std::size_t a = 0; a < 3; ++a) {
+      out.angles_deg[a].resize(me->angles_deg.size());
+      for (std::size_t i = 0; i < me->angles_deg.size(); ++i)
+        out.angles_deg[a][i] = me->angles_deg[i][a];
+    }
+    out.q_E1E2.resize(me->q_E1E2.size());
+    for (std::size_t i = 0; i < out.q_E1E2.size(); ++i) out.q_E1E2[i] = AsWritten(me->q_E1E2[i]);
+    return out;
+  };
+  WriteCurves(dataset, trial.trial, src, out_dir);
+}
+
+void WriteAlignmentSummary(const fs::path& dataset_dir, const fs::path& estimates_dir,
+                           const fs::path& out_dir) {
+  const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
+  WriteAlignmentRows(
+      m,
+      [&](const dataset::TrialInfo& info) {
+        std::vector<AlignmentRow> rows;
+        const fs::path file = estimates_dir / info.id / "summary.json";
+        std::ifstream in(file);
+        if (!in) throw dataset::FormatError(fmt::format("{}: cannot open", file.string()));
+        const json s = dataset::ParseJson(in, file);
+        const auto bad = [&](const std::string& field, const json& v, const char* expected) {
+          throw dataset::FormatError(fmt::format("{}: field '{}': value {}: expected {}",
+                                                 file.string(), field, dataset::JsonValueText(v),
+                                                 expected));
+        };
+        if (!s.is_object()) bad("(top level)", s, "an object");
+        if (!s.contains("alignments")) return rows;
+        if (!s.at("alignments").is_object())
+          bad("alignments", s.at("alignments"), "an object of IMUs");
+        for (const auto& [imu, a] : s.at("alignments").items()) {
+          const std::string where = "alignments." + imu;
+          if (!a.is_object()) bad(where, a, "an object");
+          if (!a.contains("error_deg")) continue;
+          if (!a.at("error_deg").is_number())
+            bad(where + ".error_deg", a.at("error_deg"), "a number");
+          std::string how = "?";
+          if (a.contains("method")) {
+            if (!a.at("method").is_string()) bad(where + ".method", a.at("method"), "a string");
+            how = a.at("method").get<std::string>();
+          }
+          rows.push_back({imu, how, a.at("error_deg").get<double>()});
+        }
+        return rows;
+      },
+      out_dir);
+}
+
+void WriteAlignmentSummary(const dataset::Manifest& dataset,
+                           const std::map<std::string, std::vector<AlignmentEstimate>>& alignments,
+                           const fs::path& out_dir) {
+  WriteAlignmentRows(
+      dataset,
+      [&](const dataset::TrialInfo& info) {
+        std::vector<AlignmentRow> rows;
+        const auto it = alignments.find(info.id);
+        if (it == alignments.end()) {
+          throw dataset::FormatError(
+              fmt::format("estimates in memory: no alignments of trial '{}'", info.id));
+        }
+        for (const AlignmentEstimate& a : it->second) {
+          if (a.error_deg) rows.push_back({a.imu, a.method, *a.error_deg});
+        }
+        // In the IMUs' name order, as summary.json lists them.
+        std::sort(rows.begin(), rows.end(),
+                  [](const AlignmentRow& x, const AlignmentRow& y) { return x.imu < y.imu; });
+        return rows;
+      },
+      out_dir);
 }
 
 std::string WalkingSummaryText(const ScoreResult& r) {

@@ -2,6 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <map>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
 #include "dataset/dataset.h"
 #include "eval/estimate.h"
 #include "eval/gimbal_study.h"
@@ -23,6 +29,12 @@ simgen::GenerateOptions GenerateOptionsFor(const StudyOptions& o) {
   return g;
 }
 
+// The walking and rig studies' dataset, estimates and scores. Kept (keep_data): the dataset and the
+// estimates are written in the storage asked for and scored from the files. Not kept: the dataset
+// is scratch in HDF5 (float64: the same numbers as CSV, written and read faster), and each trial is
+// estimated when its score needs it and dropped once scored, so no estimates are written (the
+// paper study's were 2 GB); `seen` gets each trial's estimates first (from several threads at
+// once). Either way the same results.
 eval::FilterConfig FilterFor(const simgen::Scenario& sc, const StudyOptions& o) {
   eval::FilterConfig f;
   f.name = o.filter.empty() ? sc.analysis.filter : o.filter;
@@ -43,22 +55,40 @@ std::string Gimbal(const simgen::Scenario& sc, const fs::path& out, const StudyO
   return eval::GimbalSummaryText(result, so.filter.name);
 }
 
-// generate -> estimate -> score into <dir>/dataset, <dir>/estimates and the score files in <dir>.
-eval::ScoreResult GenerateEstimateScore(const simgen::Scenario& sc, const StudyOptions& o,
-                                        eval::Alignment alignment, const fs::path& dir,
-                                        eval::EstimateOptions* eo) {
+// generate -> estimate -> score into <dir>/dataset (and <dir>/estimates where kept) and the score
+// files in <dir>.
+eval::ScoreResult GenerateEstimateScore(
+    const simgen::Scenario& sc, const StudyOptions& o, eval::Alignment alignment,
+    const fs::path& dir, eval::EstimateOptions* eo,
+    const std::function<void(const dataset::Manifest&, const eval::TrialEstimates&)>& seen = {}) {
   const fs::path data = dir / "dataset", est = dir / "estimates";
-  simgen::GenerateDataset(sc, data, GenerateOptionsFor(o));
+  simgen::GenerateOptions g = GenerateOptionsFor(o);
+  if (!o.keep_data) g.storage = dataset::StorageOptions{dataset::StorageFormat::kHdf5};
+  simgen::GenerateDataset(sc, data, g);
   eo->filter = FilterFor(sc, o);
   eo->alignment = alignment;
   eo->jobs = o.jobs;
   eo->storage = o.storage;
-  if (o.progress) eo->progress = [p = o.progress](int d, int t) { p("estimate", d, t); };
-  eval::RunEstimate(data, est, *eo);
   eval::ScoreOptions so;
   so.jobs = o.jobs;
-  if (o.progress) so.progress = [p = o.progress](int d, int t) { p("score", d, t); };
-  const eval::ScoreResult r = eval::ScoreEstimates(data, est, so);
+  eval::ScoreResult r;
+  if (o.keep_data) {
+    if (o.progress) eo->progress = [p = o.progress](int d, int t) { p("estimate", d, t); };
+    eval::RunEstimate(data, est, *eo);
+    if (o.progress) so.progress = [p = o.progress](int d, int t) { p("score", d, t); };
+    r = eval::ScoreEstimates(data, est, so);
+  } else {
+    if (o.progress) so.progress = [p = o.progress](int d, int t) { p("estimate, score", d, t); };
+    const dataset::Manifest m = dataset::ReadManifest(data);
+    r = eval::ScoreEstimates(
+        m, eval::EstimatesHeader(m, *eo),
+        [&](const dataset::TrialInfo& info) {
+          eval::TrialEstimates t = eval::EstimateTrial(m, info, *eo);
+          if (seen) seen(m, t);
+          return t;
+        },
+        so);
+  }
   eval::WriteScore(r, dir);
   return r;
 }
@@ -67,11 +97,28 @@ std::string Walking(const simgen::Scenario& sc, const fs::path& out, const Study
   dataset::StagedDir staged(out, o.overwrite);
   const fs::path data = staged.path() / "dataset", est = staged.path() / "estimates";
   eval::EstimateOptions eo;
+  // Not kept: what the report needs of the estimates, taken as they pass: the example trial's (the
+  // first) and every trial's alignments.
+  std::mutex seen_mutex;
+  std::optional<eval::TrialEstimates> example_estimates;
+  std::map<std::string, std::vector<eval::AlignmentEstimate>> alignments;
+  const auto seen = [&](const dataset::Manifest& m, const eval::TrialEstimates& t) {
+    const std::lock_guard<std::mutex> lock(seen_mutex);
+    alignments[t.trial] = t.alignments;
+    if (t.trial == m.trials.front().id) example_estimates = t;
+  };
   const eval::ScoreResult r =
-      GenerateEstimateScore(sc, o, eval::Alignment::kAuto, staged.path(), &eo);
-  const std::string example = dataset::ReadManifest(data).trials.front().id;
-  eval::WriteExampleCurves(data, est, example, staged.path());
-  eval::WriteAlignmentSummary(data, est, staged.path());
+      GenerateEstimateScore(sc, o, eval::Alignment::kAuto, staged.path(), &eo, seen);
+  const dataset::Manifest m = dataset::ReadManifest(data);
+  const std::string example = m.trials.front().id;
+  if (o.keep_data) {
+    eval::WriteExampleCurves(data, est, example, staged.path());
+    eval::WriteAlignmentSummary(data, est, staged.path());
+  } else {
+    if (!example_estimates) throw std::logic_error("study: the example trial was not estimated");
+    eval::WriteExampleCurves(m, *example_estimates, r.methods, staged.path());
+    eval::WriteAlignmentSummary(m, alignments, staged.path());
+  }
   eval::WalkingReportInfo info;
   info.scenario_name = sc.name;
   info.filter = eo.filter.name;

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
 
@@ -170,6 +171,20 @@ TEST(EstimateInMemory, ScoresAsTheFilesRunEstimateWritesAndTheSinkWritesTheSameB
   eval::WriteEstimates(est, dir / "e2", false);
   EXPECT_TRUE(rfutest::SameTree(dir / "e", dir / "e2"));
   ExpectSameScore(eval::ScoreEstimates(m, est), eval::ScoreEstimates(dir / "d", dir / "e"));
+  // Estimated on demand (each trial when its score needs it, two at once): the same scores, with
+  // each trial estimated once.
+  std::atomic<int> calls{0};
+  eval::ScoreOptions so;
+  so.jobs = 2;
+  const eval::ScoreResult on_demand = eval::ScoreEstimates(
+      m, eval::EstimatesHeader(m, o),
+      [&](const dataset::TrialInfo& info) {
+        ++calls;
+        return eval::EstimateTrial(m, info, o);
+      },
+      so);
+  EXPECT_EQ(calls.load(), 2);
+  ExpectSameScore(on_demand, eval::ScoreEstimates(dir / "d", dir / "e"));
 }
 
 TEST(EstimateInMemory, ExactAnglesScoreZeroAndAPlantedOffsetScoresItsSize) {
@@ -203,6 +218,31 @@ TEST(EstimateInMemory, ExactAnglesScoreZeroAndAPlantedOffsetScoresItsSize) {
     const bool planted = row.joint == m.pairs[1].joint && row.axis == m.pairs[1].axis_names[0];
     EXPECT_NEAR(row.rmse_deg, planted ? kOffsetDeg : 0.0, kExactTol)
         << row.joint << " " << row.axis;
+  }
+  // The same offset planted in estimates made on demand is scored as that offset.
+  const eval::ScoreResult planted_on_demand =
+      eval::ScoreEstimates(m, eval::EstimatesHeader(m, o), [&](const dataset::TrialInfo& info) {
+        eval::TrialEstimates t = eval::EstimateTrial(m, info, o);
+        for (auto& a : t.pairs[1].methods[0].angles_deg) a[0] += kOffsetDeg;
+        return t;
+      });
+  ASSERT_EQ(planted_on_demand.rmse.size(), 9u);
+  for (const auto& row : planted_on_demand.rmse) {
+    const bool planted = row.joint == m.pairs[1].joint && row.axis == m.pairs[1].axis_names[0];
+    EXPECT_NEAR(row.rmse_deg, planted ? kOffsetDeg : 0.0, kExactTol)
+        << row.joint << " " << row.axis;
+  }
+  // An estimator that answers with another trial's estimates is refused, naming both.
+  try {
+    eval::ScoreEstimates(m, eval::EstimatesHeader(m, o), [&](const dataset::TrialInfo& info) {
+      eval::TrialEstimates t = eval::EstimateTrial(m, info, o);
+      t.trial = "other";
+      return t;
+    });
+    ADD_FAILURE() << "no error";
+  } catch (const dataset::FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("trial 'trial01'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'other'"), std::string::npos) << e.what();
   }
   // Estimates of another dataset (a trial missing) are refused, naming the trial.
   est.trials.clear();

@@ -45,16 +45,19 @@ TEST(WalkingStudy, WritesTablesReportAndFiguresAndTheSameBytesForAnyThreads) {
   const std::string report = rfutest::ReadFile(dir / "r" / "report.md");
   EXPECT_THAT(report, HasSubstr("## Table 2"));
   EXPECT_THAT(report, HasSubstr("![joint angles](joint_angles.png)"));
-  // One thread, no figures, data kept: the tables are the same bytes.
+  // One thread, no figures, data kept (CSV files, the estimates written and read back, where the
+  // first run kept HDF5 scratch and its estimates in memory): the tables are the same bytes.
   o.jobs = 1;
   o.figures = false;
   o.keep_data = true;
   study::RunStudy(sc, dir / "r1", o);
-  for (const char* f : {"rmse.csv", "table1.csv", "anova.csv", "posthoc.csv", "dispersion.csv",
-                        "correction_error.csv", "curves.csv", "deviation_curves.csv"}) {
+  for (const char* f :
+       {"rmse.csv", "table1.csv", "anova.csv", "posthoc.csv", "dispersion.csv",
+        "correction_error.csv", "curves.csv", "deviation_curves.csv", "alignment.csv"}) {
     EXPECT_EQ(rfutest::ReadFile(dir / "r" / f), rfutest::ReadFile(dir / "r1" / f)) << f;
   }
   EXPECT_TRUE(fs::exists(dir / "r1" / "dataset" / "manifest.json"));
+  EXPECT_TRUE(fs::exists(dir / "r1" / "dataset" / "trials"));  // CSV, as asked
   EXPECT_TRUE(fs::exists(dir / "r1" / "estimates" / "manifest.json"));
   // An existing output is refused without overwrite.
   EXPECT_THROW(study::RunStudy(sc, dir / "r1", o), std::exception);

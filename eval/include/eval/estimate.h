@@ -80,6 +80,10 @@ struct EstimateOptions {
 TrialEstimates EstimateTrial(const dataset::Manifest& manifest, const dataset::TrialInfo& trial,
                              const EstimateOptions& options);
 
+// The dataset-level part of the estimates (filter, alignment, methods, pairs; `trials` empty), with
+// `options` checked and resolved as above: what EstimateDataset returns besides the trials.
+DatasetEstimates EstimatesHeader(const dataset::Manifest& manifest, const EstimateOptions& options);
+
 // Every trial's estimates, in memory (options.jobs trials in parallel, options.progress after
 // each). A dataset's estimates take about 60 bytes per sample, pair and method: for large datasets
 // RunEstimate, which holds one trial per job.

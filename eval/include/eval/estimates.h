@@ -94,6 +94,11 @@ struct AlignmentEstimate {
   std::optional<double> error_deg;    // against the true mounting, where the dataset has it
 };
 
+// A quaternion as the estimates files give it back (canonical hemisphere, then normalised on
+// reading, rfu::QuatFromWxyz): what a reader of estimates in memory uses to get the numbers of the
+// files.
+rfu::Quat AsWritten(const rfu::Quat& q);
+
 struct TrialEstimates {
   std::string trial;                              // the dataset's trial id
   std::string filter;                             // the orientation filter's name

@@ -164,6 +164,15 @@ ScoreResult ScoreEstimates(const std::filesystem::path& dataset_dir,
 ScoreResult ScoreEstimates(const dataset::Manifest& dataset, const DatasetEstimates& estimates,
                            const ScoreOptions& options = {});
 
+// Scores estimates made on demand: `estimate(trial)` gives each trial's estimates when its score
+// needs them (options.jobs trials at once, so `estimate` must be safe to call from several
+// threads), and they are dropped once scored: memory holds one trial's estimates per job, and no
+// estimates are written. `header` is the dataset-level part (eval/estimate.h, EstimatesHeader).
+// The same result as scoring EstimateDataset's estimates in memory.
+ScoreResult ScoreEstimates(const dataset::Manifest& dataset, const DatasetEstimates& header,
+                           const std::function<TrialEstimates(const dataset::TrialInfo&)>& estimate,
+                           const ScoreOptions& options = {});
+
 // Writes the files listed above into `out_dir` (which must exist).
 void WriteScore(const ScoreResult& result, const std::filesystem::path& out_dir);
 

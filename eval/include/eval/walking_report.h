@@ -5,8 +5,11 @@
 // (eval/plots/walking_study.py).
 
 #include <filesystem>
+#include <map>
 #include <string>
+#include <vector>
 
+#include "eval/estimates.h"
 #include "eval/score.h"
 
 namespace eval {
@@ -23,10 +26,20 @@ void WriteExampleCurves(const std::filesystem::path& dataset_dir,
                         const std::filesystem::path& estimates_dir, const std::string& trial_id,
                         const std::filesystem::path& out_dir);
 
+// The same from one trial's estimates in memory (`rfulab study`, which writes no estimates files);
+// `methods` are the methods to draw. The same files as from the estimates WriteEstimates writes.
+void WriteExampleCurves(const dataset::Manifest& dataset, const TrialEstimates& trial,
+                        const std::vector<std::string>& methods,
+                        const std::filesystem::path& out_dir);
+
 // alignment.csv: subject,trial,segment,method,error_deg from every trial's summary.json
 // (simulation: the alignment's angle to the true mounting).
 void WriteAlignmentSummary(const std::filesystem::path& dataset_dir,
                            const std::filesystem::path& estimates_dir,
+                           const std::filesystem::path& out_dir);
+// The same from the alignments in memory, by trial id (every trial of `dataset`).
+void WriteAlignmentSummary(const dataset::Manifest& dataset,
+                           const std::map<std::string, std::vector<AlignmentEstimate>>& alignments,
                            const std::filesystem::path& out_dir);
 
 struct WalkingReportInfo {

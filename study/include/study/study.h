@@ -23,8 +23,10 @@ struct StudyOptions {
       false;  // walking: keep dataset/ and estimates/ (GBs for the paper protocol) in the results
   bool overwrite = false;
   int jobs = 0;  // 0 = all cores; the results are byte-identical for any value
-  // How the dataset and the estimates are stored (scratch, or kept with keep_data): CSV or HDF5;
-  // the results do not depend on it.
+  // With keep_data, how the dataset and the estimates are stored: CSV or HDF5 (the results do not
+  // depend on it). Without, the walking and rig studies keep their dataset as scratch HDF5
+  // (float64) and write no estimates (each trial is estimated, scored and dropped), whatever this
+  // says.
   dataset::StorageOptions storage;
   StageProgress progress;  // may be empty
 };
