@@ -49,7 +49,40 @@ Quat WahbaSolve(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
   return RotationFromProfile(B, rank_ok);
 }
 
+namespace {
+
+// The orthogonal polar factor of B (det B > 0) by Newton's iteration X <- (g X + X^-T / g) / 2,
+// with Higham's scaling g = sqrt(|X^-1|_F / |X|_F) until the steps are small, then unscaled;
+// false where it did not converge (the caller falls back to the SVD).
+bool PolarFactor(const Mat3& B, Mat3* R) {
+  Mat3 X = B;
+  bool scaled = true;
+  for (int k = 0; k < 50; ++k) {
+    const Mat3 Y = X.inverse().transpose();
+    const double g = scaled ? std::sqrt(Y.norm() / X.norm()) : 1.0;
+    const Mat3 next = 0.5 * (g * X + Y / g);
+    const double step = (next - X).norm();
+    X = next;
+    if (step < 1e-3) scaled = false;
+    if (step < 1e-9) {
+      // Convergence is quadratic: one more step takes it to rounding.
+      *R = 0.5 * (X + Mat3(X.inverse().transpose()));
+      return R->allFinite();
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 Quat RotationFromProfile(const Mat3& B, bool* rank_ok) {
+  const double f = B.norm();
+  Mat3 R;
+  // det B = s0 s1 s2 <= s0^2 s1 and s0 <= |B|_F, so here s1 > 1e-6 s0: rank_ok.
+  if (B.allFinite() && f > 0.0 && B.determinant() > 1e-6 * f * f * f && PolarFactor(B, &R)) {
+    if (rank_ok) *rank_ok = true;
+    return QuatFromMatrix(R);
+  }
   const Eigen::JacobiSVD<Mat3> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Vector3d s = svd.singularValues();
   if (rank_ok) *rank_ok = s(0) > 0.0 && s(1) > 1e-6 * s(0);
