@@ -153,6 +153,30 @@ TEST(MultiVector, RotationFromProfileRecoversAKnownRotation) {
   EXPECT_FALSE(ok);
 }
 
+// B = R S with S symmetric positive definite is the profile of rotation R (its polar factor):
+// well conditioned (the polar iteration), nearly singular and improper (the SVD: B = R diag(a, b,
+// -c) with c < b still has the proper Wahba rotation R), and scaled by any positive factor.
+TEST(MultiVector, RotationFromProfileIsThePlantedRotationOfAnyProfile) {
+  const Quat q = (Rz(-2.1) * Rx(0.8) * Ry(0.4)).normalized();
+  const Mat3 R = q.toRotationMatrix();
+  const Mat3 V = (Rx(0.5) * Rz(1.3)).normalized().toRotationMatrix();
+  const Vec3 planted_diagonals[] = {
+      {3.0, 2.0, 1.0},    // well conditioned
+      {1.0, 1.0, 1.0},    // isotropic
+      {5.0, 0.3, 1e-7},   // det below 1e-6 |B|^3: the SVD
+      {2.0, 1.0, -0.25},  // improper: the SVD, R
+      {1e4, 2e3, 7e2},    // large weights
+  };
+  for (const Vec3& d : planted_diagonals) {
+    const Mat3 S = V * d.asDiagonal() * V.transpose();
+    bool ok = false;
+    const Quat got = RotationFromProfile(R * S, &ok);
+    EXPECT_LT(AngleBetween(got, q), 1e-12) << d.transpose();
+    EXPECT_TRUE(ok) << d.transpose();
+    EXPECT_NEAR(got.norm(), 1.0, 1e-15);
+  }
+}
+
 TEST(MultiVector, RecoversAPlantedConstantCorrection) {
   const StreamRun r = RunStream(Motion{}, {});
   // Exact, noise-free inputs: every observation agrees with the planted correction. The first
