@@ -125,9 +125,11 @@ int main(int argc, char** argv) {
   study->add_flag("--overwrite", overwrite, "replace an existing output directory");
   study->add_flag("--no-figures", no_figures, "skip the matplotlib figures");
   StorageFlags study_storage;
-  study_storage.Add(study, "dataset.h5 and estimates.h5");
+  study_storage.Add(study,
+                    "dataset.h5 and estimates.h5: walking and rig only with --keep-data; a "
+                    "gimbal study's dataset/ always");
   study->add_flag("--keep-data", keep_data,
-                  "walking: keep the dataset and estimates (dataset/, estimates/) in the "
+                  "walking and rig: keep the dataset and estimates (dataset/, estimates/) in the "
                   "results (GBs for the paper protocol; they can be regenerated from the seed)");
   study
       ->add_option("--jobs", jobs,

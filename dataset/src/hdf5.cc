@@ -27,8 +27,20 @@ constexpr std::size_t kChunkRows = 1024;
 constexpr hsize_t kMaxValues = hsize_t{1} << 31;
 
 // The library's own error stack is not printed (every failure becomes one exception); the setting
-// is per thread in a thread-safe build.
-void Quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+// is per thread in a thread-safe build. A library built without thread safety is refused: readers
+// and writers run on several threads at once (estimate, score and study by default).
+void Quiet() {
+  static const bool threadsafe = [] {
+    hbool_t ts = 0;
+    return H5is_library_threadsafe(&ts) >= 0 && ts > 0;
+  }();
+  if (!threadsafe) {
+    throw IoError(
+        "libhdf5: built without thread safety (H5_HAVE_THREADSAFE); rfulab needs a thread-safe "
+        "build, such as Debian's libhdf5-dev");
+  }
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 // An identifier closed by `close` when it goes out of scope.
 class Id {

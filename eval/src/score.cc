@@ -644,7 +644,8 @@ ScoreResult HeaderResult(const DatasetEstimates& header,
   return r;
 }
 
-// A MemorySource that owns its trial's estimates.
+// A MemorySource that owns its trial's estimates (base from member: OwnedEstimates is declared
+// first, so its estimates exist before MemorySource keeps a reference to them).
 struct OwnedEstimates {
   TrialEstimates estimates;
 };

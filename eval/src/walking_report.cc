@@ -109,6 +109,18 @@ void WriteCurves(const dataset::Manifest& m, const std::string& trial_id, const 
     }
     for (const auto& method : src.methods) {
       const CurveSeries e = src.series(joint, method);
+      for (const auto* series : {&e.angles_deg[0], &e.angles_deg[1], &e.angles_deg[2]}) {
+        if (series->size() != t.size()) {
+          throw dataset::FormatError(
+              fmt::format("{}: pair '{}' method '{}': {} samples, the dataset has {}", src.where,
+                          joint, method, series->size(), t.size()));
+        }
+      }
+      if (e.q_E1E2.size() != t.size()) {
+        throw dataset::FormatError(
+            fmt::format("{}: pair '{}' method '{}': {} corrections, the dataset has {}", src.where,
+                        joint, method, e.q_E1E2.size(), t.size()));
+      }
       for (std::size_t i = 0; i < t.size(); ++i) {
         if (t[i] < t0 || t[i] > t1) continue;
         curves.Row({Num(t[i]), joint, method, Num(e.angles_deg[0][i]), Num(e.angles_deg[1][i]),
@@ -157,7 +169,6 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
   CurveSource src;
   for (const auto& mth : em.at("methods")) src.methods.push_back(mth.get<std::string>());
   src.where = (estimates_dir / trial_id).string();
-  const std::size_t rows = dataset::ReadTrial(m, FindTrial(m, trial_id)).angles.rows();
   src.orientation = [&](const std::string& imu) {
     return ReadQuats(store, trial_id + "/orientation_" + imu, "q_ES");
   };
@@ -167,10 +178,6 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
     dataset::TableRules rules;
     rules.required = {"t_s", cols[0], cols[1], cols[2]};
     const dataset::Table e = store.Read(trial_id + "/" + joint + "_" + method, rules);
-    if (e.rows() != rows) {
-      throw dataset::FormatError(
-          fmt::format("{}: {} rows, the dataset has {}", e.path.string(), e.rows(), rows));
-    }
     CurveSeries out;
     for (std::size_t a = 0; a < 3; ++a) out.angles_deg[a] = e.Col(cols[a]);
     out.q_E1E2 = QuatSeries(e, "q_E1E2");
@@ -201,7 +208,7 @@ void WriteExampleCurves(const dataset::Manifest& dataset, const TrialEstimates& 
         if (x.method == method && x.run()) me = &x;
       }
     }
-    if (!me || !pe->angles || me->angles_deg.size() != me->q_E1E2.size()) {
+    if (!me || !pe->angles) {
       throw dataset::FormatError(
           fmt::format("{}: pair '{}': no joint angles of method '{}'", src.where, joint, method));
     }

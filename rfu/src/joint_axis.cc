@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -44,8 +45,9 @@ T AccResidual(const Vec3& a1, const Vec3& a2, double scale, const T* j1, const T
 
 // The residuals of all the fit's samples as one block. Parameters: (phi1, theta1, phi2, theta2).
 // The axes and their derivatives are computed once per evaluation rather than once per sample (as
-// one block per sample would): the residuals and the Jacobian are those of per-sample automatic
-// differentiation, number for number.
+// one block per sample would): the residuals and the Jacobian are the expressions of per-sample
+// automatic differentiation, equal to them up to rounding (the compiler may fuse multiply-adds
+// differently); the tight stopping rules make the fit insensitive to that rounding.
 class AxisFitCost final : public ceres::CostFunction {
  public:
   AxisFitCost(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
@@ -153,8 +155,9 @@ void JointAxisParams::Validate() const {
         {"gradient_tolerance", gradient_tolerance},
         {"parameter_tolerance", parameter_tolerance}}) {
     if (!(value > 0.0) || !std::isfinite(value)) {
-      throw std::invalid_argument(std::string("JointAxisParams.") + name + " = " +
-                                  std::to_string(value) + ": must be > 0");
+      std::ostringstream text;  // std::to_string would print 1e-14 as 0.000000
+      text << "JointAxisParams." << name << " = " << value << ": must be > 0";
+      throw std::invalid_argument(text.str());
     }
   }
   if (max_iterations < 1) {

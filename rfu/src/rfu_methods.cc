@@ -55,16 +55,23 @@ namespace {
 // with Higham's scaling g = sqrt(|X^-1|_F / |X|_F) until the steps are small, then unscaled;
 // false where it did not converge (the caller falls back to the SVD).
 bool PolarFactor(const Mat3& B, Mat3* R) {
+  // Scaled Newton takes about six steps for condition numbers up to 1e6 (the caller's bound); far
+  // more means something is wrong and the SVD decides.
+  constexpr int kMaxSteps = 50;
+  // Below this step (Frobenius) the iterate is near orthogonal and scaling no longer helps.
+  constexpr double kUnscaledBelow = 1e-3;
+  // Below this step, one more (quadratic) step takes the error to rounding: (1e-9)^2 << 1e-16.
+  constexpr double kConvergedBelow = 1e-9;
   Mat3 X = B;
   bool scaled = true;
-  for (int k = 0; k < 50; ++k) {
+  for (int k = 0; k < kMaxSteps; ++k) {
     const Mat3 Y = X.inverse().transpose();
     const double g = scaled ? std::sqrt(Y.norm() / X.norm()) : 1.0;
     const Mat3 next = 0.5 * (g * X + Y / g);
     const double step = (next - X).norm();
     X = next;
-    if (step < 1e-3) scaled = false;
-    if (step < 1e-9) {
+    if (step < kUnscaledBelow) scaled = false;
+    if (step < kConvergedBelow) {
       // Convergence is quadratic: one more step takes it to rounding.
       *R = 0.5 * (X + Mat3(X.inverse().transpose()));
       return R->allFinite();

@@ -29,12 +29,22 @@ simgen::GenerateOptions GenerateOptionsFor(const StudyOptions& o) {
   return g;
 }
 
-// The walking and rig studies' dataset, estimates and scores. Kept (keep_data): the dataset and the
-// estimates are written in the storage asked for and scored from the files. Not kept: the dataset
-// is scratch in HDF5 (float64: the same numbers as CSV, written and read faster), and each trial is
-// estimated when its score needs it and dropped once scored, so no estimates are written (the
-// paper study's were 2 GB); `seen` gets each trial's estimates first (from several threads at
-// once). Either way the same results.
+// The walking and rig studies store data only to keep it: without keep_data a storage other than
+// the default would be silently ignored (it used to choose the scratch's format, and --float32
+// changed the results).
+void RequireKeptForStorage(const StudyOptions& o) {
+  const dataset::StorageOptions plain;
+  if (o.keep_data || (o.storage.format == plain.format && o.storage.float32 == plain.float32 &&
+                      o.storage.compression_level == plain.compression_level)) {
+    return;
+  }
+  throw std::invalid_argument(fmt::format(
+      "--format {}{}{}: a walking or rig study stores its data only with --keep-data (without "
+      "it the dataset is scratch HDF5 and no estimates are written)",
+      dataset::ToString(o.storage.format), o.storage.float32 ? " --float32" : "",
+      o.storage.compression_level ? fmt::format(" --compression {}", o.storage.compression_level)
+                                  : ""));
+}
 eval::FilterConfig FilterFor(const simgen::Scenario& sc, const StudyOptions& o) {
   eval::FilterConfig f;
   f.name = o.filter.empty() ? sc.analysis.filter : o.filter;
@@ -56,11 +66,16 @@ std::string Gimbal(const simgen::Scenario& sc, const fs::path& out, const StudyO
 }
 
 // generate -> estimate -> score into <dir>/dataset (and <dir>/estimates where kept) and the score
-// files in <dir>.
+// files in <dir>. Kept (keep_data): the dataset and the estimates are written in the storage asked
+// for and scored from the files. Not kept: the dataset is scratch in HDF5 (float64: the same
+// numbers as CSV, written and read faster), and each trial is estimated when its score needs it
+// and dropped once scored, so no estimates are written (the paper study's were 2 GB); `seen` gets
+// each trial's estimates first (from several threads at once). Either way the same results.
 eval::ScoreResult GenerateEstimateScore(
     const simgen::Scenario& sc, const StudyOptions& o, eval::Alignment alignment,
     const fs::path& dir, eval::EstimateOptions* eo,
     const std::function<void(const dataset::Manifest&, const eval::TrialEstimates&)>& seen = {}) {
+  RequireKeptForStorage(o);
   const fs::path data = dir / "dataset", est = dir / "estimates";
   simgen::GenerateOptions g = GenerateOptionsFor(o);
   if (!o.keep_data) g.storage = dataset::StorageOptions{dataset::StorageFormat::kHdf5};

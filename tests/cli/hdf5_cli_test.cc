@@ -87,6 +87,13 @@ TEST_F(Hdf5Cli, StudyAndSweepResultsDoNotDependOnTheFormat) {
   EXPECT_EQ(rfutest::ReadFile(dir_ / "rh" / "rmse.csv"),
             rfutest::ReadFile(dir_ / "rc" / "rmse.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "rh" / "dataset" / "dataset.h5"));
+  // Without --keep-data a walking study stores nothing, so a storage flag is refused by name.
+  r = Rfulab("study " + Path("w.yaml") + " --out " + Path("rx") +
+             " --no-figures --format hdf5 --float32");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--format hdf5 --float32: a walking or rig study stores its "
+                                  "data only with --keep-data"));
+  EXPECT_FALSE(fs::exists(dir_ / "rx"));
   rfutest::WriteFile(dir_ / "s.yaml",
                      "base: w.yaml\nmethods: [none, gravity]\naxes:\n  - key: imu.preset\n"
                      "    values: [ideal, mpu9250]\n");

@@ -195,7 +195,9 @@ TEST(JointAxis, AFlatValleyIsFitToTheCostsMinimum) {
     const double g = (SeelCost(g1, g2, xp) - SeelCost(g1, g2, xm)) / (2.0 * h);
     grad_sq += g * g;
   }
-  EXPECT_LT(std::sqrt(grad_sq), 1e-5 * cost);
+  // Between the tight rules' 1e-6 and the loose ones' 1.7e-3 (the comment above).
+  constexpr double kStationaryRelative = 1e-5;
+  EXPECT_LT(std::sqrt(grad_sq), kStationaryRelative * cost);
 }
 
 }  // namespace

@@ -163,6 +163,7 @@ TEST(MultiVector, RotationFromProfileIsThePlantedRotationOfAnyProfile) {
   const Vec3 planted_diagonals[] = {
       {3.0, 2.0, 1.0},    // well conditioned
       {1.0, 1.0, 1.0},    // isotropic
+      {1.0, 1.0, 5e-6},   // det just above 1e-6 |B|^3: the polar iteration at condition 2e5
       {5.0, 0.3, 1e-7},   // det below 1e-6 |B|^3: the SVD
       {2.0, 1.0, -0.25},  // improper: the SVD, R
       {1e4, 2e3, 7e2},    // large weights

@@ -60,7 +60,9 @@ struct JointAxisParams {
   int max_samples = 3000;    // use at most this many samples (evenly spread) [-]
   int starts = 8;            // deterministic starting points spread over the sphere [-]
   int max_iterations = 100;  // per start
-  // Levenberg-Marquardt's stopping rules (Ceres' function, gradient and parameter tolerances [-]).
+  // Levenberg-Marquardt's stopping rules: Ceres' function tolerance (relative cost change [-]),
+  // gradient tolerance (max-norm of the projected gradient [cost/rad]) and parameter tolerance
+  // (relative step [-]).
   // Tight, so that the fit stops at its minimum: with Ceres' defaults (1e-6, 1e-10, 1e-8) it
   // stopped short in the hip's flat valley, where two roundings of the same residual sums gave
   // axes 0.37 deg apart (paper_walking, December 2026; with these, 0).

@@ -19,14 +19,14 @@ using StageProgress = std::function<void(const std::string&, int, int)>;
 struct StudyOptions {
   std::string filter;  // orientation filter; empty = the scenario's analysis.filter
   bool figures = true;
-  bool keep_data =
-      false;  // walking: keep dataset/ and estimates/ (GBs for the paper protocol) in the results
+  // Walking and rig: keep dataset/ and estimates/ (GBs for the paper protocol) in the results.
+  bool keep_data = false;
   bool overwrite = false;
   int jobs = 0;  // 0 = all cores; the results are byte-identical for any value
-  // With keep_data, how the dataset and the estimates are stored: CSV or HDF5 (the results do not
-  // depend on it). Without, the walking and rig studies keep their dataset as scratch HDF5
-  // (float64) and write no estimates (each trial is estimated, scored and dropped), whatever this
-  // says.
+  // How the dataset and the estimates are stored: CSV or HDF5 (the results do not depend on it).
+  // Walking and rig studies store data only with keep_data: without it they keep their dataset as
+  // scratch HDF5 (float64) and write no estimates (each trial is estimated, scored and dropped),
+  // and RunStudy refuses any other storage than the default (std::invalid_argument naming it).
   dataset::StorageOptions storage;
   StageProgress progress;  // may be empty
 };
