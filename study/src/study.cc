@@ -45,6 +45,7 @@ void RequireKeptForStorage(const StudyOptions& o) {
       o.storage.compression_level ? fmt::format(" --compression {}", o.storage.compression_level)
                                   : ""));
 }
+
 eval::FilterConfig FilterFor(const simgen::Scenario& sc, const StudyOptions& o) {
   eval::FilterConfig f;
   f.name = o.filter.empty() ? sc.analysis.filter : o.filter;
@@ -75,7 +76,6 @@ eval::ScoreResult GenerateEstimateScore(
     const simgen::Scenario& sc, const StudyOptions& o, eval::Alignment alignment,
     const fs::path& dir, eval::EstimateOptions* eo,
     const std::function<void(const dataset::Manifest&, const eval::TrialEstimates&)>& seen = {}) {
-  RequireKeptForStorage(o);
   const fs::path data = dir / "dataset", est = dir / "estimates";
   simgen::GenerateOptions g = GenerateOptionsFor(o);
   if (!o.keep_data) g.storage = dataset::StorageOptions{dataset::StorageFormat::kHdf5};
@@ -187,6 +187,8 @@ std::string Rig(const simgen::Scenario& sc, const fs::path& out, const StudyOpti
 }  // namespace
 
 std::string RunStudy(const simgen::Scenario& sc, const fs::path& out, const StudyOptions& o) {
+  // Before anything is staged: a refused run touches no output.
+  if (!sc.Is<simgen::GimbalSpec>()) RequireKeptForStorage(o);
   struct Run {
     const simgen::Scenario& sc;
     const fs::path& out;
