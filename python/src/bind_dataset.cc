@@ -69,6 +69,18 @@ py::dict TrialDict(const dataset::TrialData& t) {
     phases.append(pd);
   }
   d["phases"] = phases;
+  // Per-block calibration (docs/dataset_format.md, "Calibration recordings"): the recordings this
+  // trial is calibrated with, and where each recording started on its block's clock.
+  if (!t.info.calibration_pre.empty()) {
+    py::dict cal;
+    cal["pre"] = t.info.calibration_pre;
+    cal["post"] = t.info.calibration_post;
+    d["calibration"] = cal;
+  } else {
+    d["calibration"] = py::none();
+  }
+  d["block_start_s"] =
+      t.info.block_start_s ? py::object(py::float_(*t.info.block_start_s)) : py::object(py::none());
   return d;
 }
 
@@ -93,6 +105,21 @@ std::vector<const dataset::TrialInfo*> Selected(
   return out;
 }
 
+// The calibration recordings the selected trials are calibrated with (per block), each once, in
+// the manifest's `calibrations` order.
+std::vector<const dataset::TrialInfo*> CalibrationsOf(
+    const dataset::Manifest& m, const std::vector<const dataset::TrialInfo*>& trials) {
+  std::set<std::string> used;
+  for (const dataset::TrialInfo* t : trials) {
+    for (const std::string& id : {t->calibration_pre, t->calibration_post})
+      if (!id.empty()) used.insert(id);
+  }
+  std::vector<const dataset::TrialInfo*> out;
+  for (const dataset::TrialInfo& c : m.calibrations)
+    if (used.count(c.id)) out.push_back(&c);
+  return out;
+}
+
 }  // namespace
 
 void BindDataset(py::module_& m) {
@@ -100,12 +127,16 @@ void BindDataset(py::module_& m) {
       "load_dataset",
       [](const fs::path& path, const std::optional<std::vector<std::string>>& trials) {
         std::optional<dataset::Manifest> manifest;
-        std::vector<dataset::TrialData> data;
+        std::vector<dataset::TrialData> data, calibrations;
         {
           py::gil_scoped_release release;
           manifest = dataset::ReadManifest(path);
-          for (const dataset::TrialInfo* t : Selected(*manifest, trials)) {
+          const std::vector<const dataset::TrialInfo*> selected = Selected(*manifest, trials);
+          for (const dataset::TrialInfo* t : selected) {
             data.push_back(dataset::ReadTrial(*manifest, *t));
+          }
+          for (const dataset::TrialInfo* c : CalibrationsOf(*manifest, selected)) {
+            calibrations.push_back(dataset::ReadTrial(*manifest, *c));
           }
         }
         py::dict out;
@@ -114,6 +145,16 @@ void BindDataset(py::module_& m) {
         py::dict td;
         for (const dataset::TrialData& t : data) td[py::str(t.info.id)] = TrialDict(t);
         out["trials"] = td;
+        py::dict cd;
+        for (const dataset::TrialData& c : calibrations) {
+          py::dict d = TrialDict(c);
+          const nlohmann::json& cj = manifest->json.at("calibrations").at(c.info.index);
+          const bool named = cj.contains("kind") && cj.at("kind").is_string();
+          d["kind"] = named ? py::object(py::str(cj.at("kind").get<std::string>()))
+                            : py::object(py::none());
+          cd[py::str(c.info.id)] = d;
+        }
+        out["calibrations"] = cd;
         return out;
       },
       py::arg("path"), py::arg("trials") = py::none(),
@@ -123,7 +164,12 @@ void BindDataset(py::module_& m) {
       "{column: (N,) array}} with t_s [s], gyr_*_rad_s, acc_*_m_s2, mag_*_uT in S, truth {imu: "
       "{column: array}} (t_s, q_WS_qw..qz, p_WS_W_*_m, ...), angles {column: array} (t_s and "
       "<joint>_<axis>_deg), omc_angles (the same columns from the virtual optical reference, "
-      "empty without one), encoders, phases [{label, t_start_s, t_end_s}]. Raises "
+      "empty without one), encoders, phases [{label, t_start_s, t_end_s}], calibration "
+      "({pre, post}: the ids of the calibration recordings of its block, or None where the trial "
+      "holds its own calibration phases), block_start_s (the recording's start on its block's "
+      "clock [s], or None); calibrations {id: recording}: the calibration recordings the trials "
+      "read refer to (a per-block dataset; empty otherwise), each a dict like a trial plus kind "
+      "('pre', 'post', or None where the manifest names none). Raises "
       "rfulab.FormatError naming the file, field and value.");
   m.def(
       "load_estimates",
