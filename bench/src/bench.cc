@@ -198,6 +198,10 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
     }
   }
   for (auto& w : loads) w.floor_inner = InnerCount([&] { RunFloor(w.floor); });
+  // One more sampling instant's least work (walking, the first length), timed in the same repeats.
+  InstantInput instant_in = PrepareInstants(loads.front().sc);
+  const int instants_inner = InnerCount([&] { RunInstants(instant_in); });
+  Sampled instant_timed;
 
   // ---- Floor and simgen, interleaved: every repeat runs every variant of every length once.
   std::map<std::string, Sampled> timed;  // "<model><tag>/<floor|nowrite|write>"
@@ -205,6 +209,8 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
   simgen::DiscardTables discard;
   for (int r = 0; r < R; ++r) {
     progress << fmt::format("bench: floor and simgen, repeat {}/{}\n", r + 1, R) << std::flush;
+    AddTimed(
+        instant_timed, [&] { RunInstants(instant_in); }, instants_inner);
     for (auto& w : loads) {
       const std::string base = std::string(ModelName(w.model)) + LengthTag(w.length);
       AddTimed(
@@ -252,6 +258,31 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
           s.cpu_median() / (instants * floor_cpu_s), "x", R);
       if (std::string_view(v) != "nowrite")
         add("simgen", variant, "written_mb", megabytes[Key(base, v)], "MB", 0);
+    }
+  }
+
+  // ---- Realism's least cost: the realistic IMUs sample at instants of their own (realism's
+  // synchronisation skew), and each extra instant costs at least one instant's work, whatever the
+  // effects and the optical reference add: realistic / rigid >= (rigid + extra instants x samples
+  // x instant) / rigid.
+  {
+    const double n = static_cast<double>(instant_in.samples);
+    const double instant_s = instant_timed.wall_median() / n;
+    const double instant_cpu_s = instant_timed.cpu_median() / n;
+    add("instant", "walking", "samples", n, "count", 0);
+    add("instant", "walking", "ns_per_instant", 1e9 * instant_s, "ns", R);
+    add("instant", "walking", "cpu_ns_per_instant", 1e9 * instant_cpu_s, "ns", R);
+    const BenchRow* rigid_inst = report.Find("simgen", "walking_nowrite", "instants_per_sample");
+    const BenchRow* real_inst =
+        report.Find("simgen", "walking_realistic_nowrite", "instants_per_sample");
+    if (rigid_inst && real_inst) {
+      const double extra = real_inst->value - rigid_inst->value;
+      for (const char* v : kVariants) {
+        const BenchRow* rigid = report.Find("simgen", std::string("walking_") + v, "time_s");
+        if (!rigid) continue;
+        add("simgen", std::string("walking_realistic_") + v, "least_ratio_to_rigid",
+            (rigid->value + extra * n * instant_s) / rigid->value, "x", 0);
+      }
     }
   }
 
@@ -572,6 +603,20 @@ std::string FormatBenchTable(const BenchReport& report) {
       }
       out += line + "\n";
     }
+  }
+  const double instant_ns = val("instant", "walking", "ns_per_instant");
+  if (!std::isnan(instant_ns)) {
+    out += fmt::format(
+        "\none more sampling instant (walking: motion, MuJoCo's stages, one site): {} wall, {} "
+        "cpu; "
+        "realistic samples at {} instants per sample, rigid at {}:\n"
+        "realistic / rigid is at least {}x without writing, {}x writing CSV, before any effect or "
+        "the optical reference\n",
+        Si(1e-9 * instant_ns), Si(1e-9 * val("instant", "walking", "cpu_ns_per_instant")),
+        val("simgen", "walking_realistic_nowrite", "instants_per_sample"),
+        val("simgen", "walking_nowrite", "instants_per_sample"),
+        Num(val("simgen", "walking_realistic_nowrite", "least_ratio_to_rigid")),
+        Num(val("simgen", "walking_realistic_write", "least_ratio_to_rigid")));
   }
   out += "\ngoals\n";
   for (const auto& g : report.goals) {

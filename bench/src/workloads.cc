@@ -75,7 +75,8 @@ std::size_t TrialSamples(const simgen::Scenario& sc) {
 }
 
 std::size_t InstantsPerSample(const simgen::Scenario& sc) {
-  const bool own = sc.imu.errors.clock_ppm_sigma > 0.0 || sc.imu.errors.jitter_sigma_s > 0.0;
+  const bool own = sc.imu.errors.clock_ppm_sigma > 0.0 || sc.imu.errors.jitter_sigma_s > 0.0 ||
+                   sc.realism.imu_skew_ms > 0.0;
   return own ? 4 : 1;  // both models have four IMUs
 }
 
@@ -148,6 +149,43 @@ double RunFloor(FloorInput& in) {
     mj_sensorVel(m, d);
     mj_sensorAcc(m, d);
     sum += d->sensordata[0] + d->site_xpos[0];
+  }
+  return sum;
+}
+
+InstantInput PrepareInstants(const simgen::Scenario& sc) {
+  const auto* w = std::get_if<simgen::WalkingSpec>(&sc.spec);
+  if (!w) throw std::invalid_argument("bench: the instants stage needs a walking scenario");
+  InstantInput in;
+  const simgen::MjModelPtr model = simgen::LoadModel(sc.model);
+  in.layout = simgen::LimbQposLayout(model.get(), sc.model);
+  in.sensors = std::make_unique<simgen::KinematicSensors>(
+      model.get(), sc.model,
+      std::vector<std::string>{"pelvis_imu", "thigh_imu", "shank_imu", "foot_imu"});
+  const auto subjects =
+      simgen::MakePopulation(w->subjects, w->walking, simgen::DeriveSeed(sc.seed, "population"));
+  const std::uint64_t trial_seed = simgen::DeriveSeed(sc.seed, "s01_t1");
+  in.motion = std::make_unique<simgen::WalkingMotion>(subjects.front(), w->walking, sc.duration_s,
+                                                      simgen::DeriveSeed(trial_seed, "motion"));
+  in.samples = TrialSamples(sc);
+  in.period_s = sc.imu.sample_period_ms * 1e-3;
+  return in;
+}
+
+double RunInstants(InstantInput& in) {
+  constexpr std::size_t kN = simgen::kLimbDofs.size();
+  std::array<double, kN> q{}, qd{}, qdd{};
+  const auto nq = static_cast<std::size_t>(in.layout.nq);
+  std::vector<double> mq(nq, 0.0), mqd(nq, 0.0), mqdd(nq, 0.0);
+  double sum = 0.0;
+  for (std::size_t n = 0; n < in.samples; ++n) {
+    in.motion->Eval(static_cast<double>(n) * in.period_s, q.data(), qd.data(), qdd.data());
+    in.layout.Scatter(q.data(), 0.0, mq.data());
+    in.layout.Scatter(qd.data(), 0.0, mqd.data());
+    in.layout.Scatter(qdd.data(), 0.0, mqdd.data());
+    in.sensors->Evaluate(mq.data(), mqd.data(), mqdd.data());
+    const simgen::SiteState s = in.sensors->Site(n % 4);
+    sum += s.gyr.x() + s.acc.x() + s.p_WS_W.x();
   }
   return sum;
 }

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,8 @@
 #include "rfu/rfu_methods.h"
 #include "simgen/mujoco_model.h"
 #include "simgen/scenario.h"
+#include "simgen/walking.h"
+#include "simgen/walking_motion.h"
 
 namespace bench {
 
@@ -30,7 +33,8 @@ simgen::Scenario MakeScenario(Model model, double length, const std::filesystem:
 std::size_t TrialSamples(const simgen::Scenario& sc);
 
 // Distinct sampling instants per sample that the scenario's IMUs need: every IMU its own when
-// clocks drift or jitter, else one shared instant.
+// clocks drift or jitter, or when realism's synchronisation skews them against each other
+// (realism.imu_skew_ms), else one shared instant.
 std::size_t InstantsPerSample(const simgen::Scenario& sc);
 
 // The floor's input: the joint state of the scenario's first trial at every IMU sample time.
@@ -45,6 +49,21 @@ FloorInput PrepareFloor(const simgen::Scenario& sc);
 // One pass of the floor over every sample: MuJoCo's kinematics and sensor stages and nothing else.
 // Returns a sum of sensor values so that the work cannot be dropped.
 double RunFloor(FloorInput& in);
+
+// The least work one more sampling instant costs a walking trial, whatever else is simulated: the
+// motion's state there (simgen::WalkingMotion::Eval), MuJoCo's kinematic stages
+// (simgen::KinematicSensors::Evaluate) and one IMU site's readings (KinematicSensors::Site), at
+// the instants of the scenario's first trial, one IMU site per instant in turn.
+struct InstantInput {
+  std::unique_ptr<simgen::WalkingMotion> motion;
+  std::unique_ptr<simgen::KinematicSensors> sensors;
+  simgen::LimbLayout layout;
+  std::size_t samples = 0;
+  double period_s = 0.0;
+};
+InstantInput PrepareInstants(const simgen::Scenario& sc);
+// One pass over the trial's samples, one instant each; returns a sum of readings (kept).
+double RunInstants(InstantInput& in);
 
 // The knee pair (thigh, shank) of the first trial of a walking dataset, as `rfulab estimate` builds
 // it: complementary-filter estimates, the joint axis identified over the walking phase, the hip
