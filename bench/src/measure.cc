@@ -1,5 +1,6 @@
 #include "measure.h"
 
+#include <malloc.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -128,6 +129,10 @@ ChildMemory MeasureInChild(const std::function<void()>& work) {
     close(fds[0]);
     double out[4] = {0.0, 0.0, 0.0, 0.0};  // ok, hwm reset, start, peak
     try {
+      // The parent's freed heap is resident and inherited: allocations that reuse it would not
+      // raise the child's resident size, so a stage could grow by tens of MB unseen. Hand it back
+      // to the system first.
+      malloc_trim(0);
       out[1] = ResetPeakRss() ? 1.0 : 0.0;
       out[2] = StatusMb("VmRSS:");
       work();
