@@ -27,6 +27,7 @@ add_library(simgen
   src/damped_oscillation.cc
   src/gait_cycle_coefficients.cc
   src/omc.cc
+  src/zero_lag_filter.cc
 )
 target_include_directories(simgen PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(simgen PUBLIC rfu dataset mujoco::mujoco yaml-cpp fmt::fmt PRIVATE rfulab_warnings)

@@ -5,7 +5,9 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "rfu/euler.h"
@@ -101,41 +103,6 @@ void Require(bool ok, const std::string& field, double value, const char* expect
   if (!ok) {
     throw std::invalid_argument(
         fmt::format("OmcParams.{} = {}: must be {}", field, value, expected));
-  }
-}
-
-struct Biquad {
-  double b0, b1, b2, a1, a2;
-};
-
-// The per-pass cutoff (as tan(pi f / fs)) that makes `passes` forward-backward runs -3 dB at
-// cutoff_hz: (1 + (W / W_p)^4)^-passes = 1/sqrt(2).
-double PassOmega(double rate_hz, double cutoff_hz, int passes) {
-  const double w = std::tan(kPi * cutoff_hz / rate_hz);
-  return w / std::pow(std::pow(2.0, 1.0 / (2.0 * passes)) - 1.0, 0.25);
-}
-
-void CheckFilter(double rate_hz, double cutoff_hz, int passes, int reflected) {
-  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz) || !(cutoff_hz > 0.0) ||
-      !(cutoff_hz < rate_hz / 2.0)) {
-    throw std::invalid_argument(fmt::format(
-        "low-pass cutoff {} Hz at {} Hz: must be in (0, rate / 2)", cutoff_hz, rate_hz));
-  }
-  if (passes < 1) throw std::invalid_argument(fmt::format("passes = {}: must be >= 1", passes));
-  if (reflected < 0)
-    throw std::invalid_argument(fmt::format("reflected = {}: must be >= 0", reflected));
-}
-
-// One run of the biquad over x in place (direct form I, zero initial state).
-void RunBiquad(const Biquad& f, std::vector<double>* x) {
-  double x1 = 0, x2 = 0, y1 = 0, y2 = 0;
-  for (double& v : *x) {
-    const double y = f.b0 * v + f.b1 * x1 + f.b2 * x2 - f.a1 * y1 - f.a2 * y2;
-    x2 = x1;
-    x1 = v;
-    y2 = y1;
-    y1 = y;
-    v = y;
   }
 }
 
@@ -326,41 +293,6 @@ RigidFit FitRigidMotion(std::span<const Vec3> ref, std::span<const Vec3> meas) {
   return RigidFitter(ref).Fit(meas);
 }
 
-double ZeroLagButterworthGain(double f_hz, double rate_hz, double cutoff_hz, int passes) {
-  CheckFilter(rate_hz, cutoff_hz, passes, 0);
-  const double r = std::tan(kPi * f_hz / rate_hz) / PassOmega(rate_hz, cutoff_hz, passes);
-  return std::pow(1.0 + r * r * r * r, -passes);
-}
-
-void ZeroLagButterworth(std::vector<double>* x, double rate_hz, double cutoff_hz, int passes,
-                        int reflected) {
-  CheckFilter(rate_hz, cutoff_hz, passes, reflected);
-  const std::size_t n = x->size();
-  if (n < 2) return;
-  const double K = PassOmega(rate_hz, cutoff_hz, passes);
-  const double norm = 1.0 / (1.0 + std::numbers::sqrt2 * K + K * K);
-  const Biquad f{K * K * norm, 2.0 * K * K * norm, K * K * norm, 2.0 * (K * K - 1.0) * norm,
-                 (1.0 - std::numbers::sqrt2 * K + K * K) * norm};
-  // The line through the end samples out; what is left is zero at both ends and is reflected
-  // oddly about them.
-  const double x0 = x->front(), slope = (x->back() - x0) / static_cast<double>(n - 1);
-  const std::size_t r = std::min(static_cast<std::size_t>(reflected), n - 1);
-  std::vector<double> y(n + 2 * r);
-  auto line = [&](std::size_t i) { return x0 + slope * static_cast<double>(i); };
-  for (std::size_t i = 0; i < n; ++i) y[r + i] = (*x)[i] - line(i);
-  for (std::size_t k = 1; k <= r; ++k) {
-    y[r - k] = -y[r + k];
-    y[r + n - 1 + k] = -y[r + n - 1 - k];
-  }
-  for (int p = 0; p < passes; ++p) {
-    RunBiquad(f, &y);
-    std::reverse(y.begin(), y.end());
-    RunBiquad(f, &y);
-    std::reverse(y.begin(), y.end());
-  }
-  for (std::size_t i = 0; i < n; ++i) (*x)[i] = y[r + i] + line(i);
-}
-
 std::vector<std::string> OmcLandmarkNames(std::size_t segment) {
   switch (segment) {
     case 0:
@@ -478,7 +410,8 @@ OmcSubjectDraw DrawOmcSubject(const OmcParams& params, std::uint64_t subject_see
   return d;
 }
 
-OmcTrial SimulateOmc(const OmcParams& params, const OmcTrialSpec& spec) {
+OmcSummary StreamOmc(const OmcParams& params, const OmcTrialSpec& spec,
+                     const std::function<void(const OmcFrame&)>& row) {
   params.Validate();
   if (!spec.model) throw std::invalid_argument("OMC trial: no model");
   if (!spec.position) throw std::invalid_argument("OMC trial: no position callback");
@@ -501,14 +434,14 @@ OmcTrial SimulateOmc(const OmcParams& params, const OmcTrialSpec& spec) {
   const Leg leg = LegOf(m0, body[2], body[3]);
   const double scale = leg.scale;
 
-  OmcTrial out;
+  OmcSummary out;
   out.subject = spec.subject ? *spec.subject : DrawOmcSubject(params, spec.subject_seed);
+  const OmcSubjectDraw& d = out.subject;
   const auto nm = static_cast<std::size_t>(params.markers_per_cluster);
   std::array<std::vector<Vec3>, kOmcNumSegments> ref_B;  // the cluster in the standing posture
   std::array<Vec3, kOmcNumSegments> centre_B;
   std::array<Mat3, kOmcNumSegments> R_BA;
   for (std::size_t s = 0; s < kOmcNumSegments; ++s) {
-    const OmcSubjectDraw& d = out.subject;
     if (d.landmark_error_B[s].size() != OmcLandmarkNames(s).size() ||
         d.sta_rotation[s].size() != dof_adr[s].size() ||
         d.sta_translation[s].size() != dof_adr[s].size() ||
@@ -539,21 +472,16 @@ OmcTrial SimulateOmc(const OmcParams& params, const OmcTrialSpec& spec) {
   const MjModelPtr model = KinematicsOnlyModel(m0);
   const MjDataPtr data(mj_makeData(model.get()));
   std::vector<double> q(static_cast<std::size_t>(model->nq), 0.0);
-  // coords[(s * nm + k) * 3 + axis][sample]: every marker trajectory, for the zero-lag filter.
-  std::vector<std::vector<double>> coords(kOmcNumSegments * nm * 3, std::vector<double>(n));
-  Rng noise(DeriveSeed(spec.trial_seed, "omc/noise"));
   const double sigma_m = 1e-3 * params.marker_noise_mm;
-  out.t_s.resize(n);
-  out.truth_deg.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = static_cast<double>(i) / params.rate_hz;
-    out.t_s[i] = t;
-    spec.position(t, q.data());
+  const std::size_t channels = kOmcNumSegments * nm * 3;  // (s * nm + k) * 3 + axis
+  // The markers of frame i (channels values, noise added) and the hinge angles there.
+  auto frame_at = [&](std::size_t i, Rng& noise, double* coords, double* truth_deg) {
+    spec.position(static_cast<double>(i) / params.rate_hz, q.data());
     std::copy(q.begin(), q.end(), data->qpos);
     mj_kinematics(model.get(), data.get());
     for (std::size_t j = 0; j < kOmcNumAngles; ++j) {
       const double v = rfu::RadToDeg(q[static_cast<std::size_t>(angle_adr[j])]);
-      out.truth_deg[i][j] = j == kKneeFlexionColumn ? -v : v;
+      truth_deg[j] = j == kKneeFlexionColumn ? -v : v;
     }
     for (std::size_t s = 0; s < kOmcNumSegments; ++s) {
       const double* xm = data->xmat + 9 * body[s];
@@ -562,7 +490,6 @@ OmcTrial SimulateOmc(const OmcParams& params, const OmcTrialSpec& spec) {
           MatrixRow(xm, 2).transpose();
       const Vec3 p_WB(data->xpos[3 * body[s]], data->xpos[3 * body[s] + 1],
                       data->xpos[3 * body[s] + 2]);
-      const OmcSubjectDraw& d = out.subject;
       Vec3 r_D = Vec3::Zero(), d_B = Vec3::Zero();
       for (std::size_t j = 0; j < dof_adr[s].size(); ++j) {
         const double th = q[static_cast<std::size_t>(dof_adr[s][j])];
@@ -578,63 +505,107 @@ OmcTrial SimulateOmc(const OmcParams& params, const OmcTrialSpec& spec) {
         const Vec3 m_W = p_WB + R_WB * m_B;
         for (int a = 0; a < 3; ++a) {
           const double e = sigma_m > 0.0 ? sigma_m * noise.Normal() : 0.0;
-          coords[(s * nm + k) * 3 + static_cast<std::size_t>(a)][i] = m_W(a) + e;
+          coords[(s * nm + k) * 3 + static_cast<std::size_t>(a)] = m_W(a) + e;
         }
       }
     }
-  }
+  };
+  // The marker noise of frame i comes from the stream of its block of kOmcNoiseBlockFrames, so that
+  // any frame's noise can be drawn without drawing every frame before it.
+  auto noise_of_block = [&](std::size_t block) {
+    return Rng(DeriveSeed(spec.trial_seed, fmt::format("omc/noise/{}", block)));
+  };
+
+  std::vector<double> coords(channels), filtered(channels);
+  std::array<double, kOmcNumAngles> truth{};
+  std::optional<ZeroLagStream> lowpass;
   if (params.lowpass_hz > 0.0) {
-    for (auto& c : coords) {
-      ZeroLagButterworth(&c, params.rate_hz, params.lowpass_hz, params.lowpass_passes,
-                         params.reflected_frames);
+    // The filter's end line needs the last frame first: its block's stream, drawn up to it.
+    Rng tail = noise_of_block((n - 1) / kOmcNoiseBlockFrames);
+    if (sigma_m > 0.0) {
+      for (std::size_t k = 0; k < ((n - 1) % kOmcNoiseBlockFrames) * channels; ++k)
+        tail.SkipNormal();
     }
+    frame_at(n - 1, tail, coords.data(), truth.data());
+    lowpass.emplace(channels, n, coords, params.rate_hz, params.lowpass_hz, params.lowpass_passes,
+                    params.reflected_frames);
   }
-  out.angles_deg.resize(n);
+
   std::vector<Vec3> meas(nm);
   std::vector<RigidFitter> fitters;
   for (std::size_t s = 0; s < kOmcNumSegments; ++s) fitters.emplace_back(ref_B[s]);
   std::array<double, kOmcNumAngles> ss{};
-  for (std::size_t i = 0; i < n; ++i) {
+  std::deque<std::array<double, kOmcNumAngles>> truth_due;  // of the frames not yet fitted
+  OmcFrame f;
+  auto fit = [&](const double* markers) {
+    f.t_s = static_cast<double>(out.frames) / params.rate_hz;
+    f.truth_deg = truth_due.front();
+    truth_due.pop_front();
     std::array<Quat, kOmcNumSegments> q_WA;
     for (std::size_t s = 0; s < kOmcNumSegments; ++s) {
       for (std::size_t k = 0; k < nm; ++k) {
-        const std::size_t c = (s * nm + k) * 3;
-        meas[k] = Vec3(coords[c][i], coords[c + 1][i], coords[c + 2][i]);
+        const double* c = markers + (s * nm + k) * 3;
+        meas[k] = Vec3(c[0], c[1], c[2]);
       }
-      const RigidFit fit = fitters[s].Fit(meas);
+      const RigidFit r = fitters[s].Fit(meas);
       // The clusters are well conditioned by construction: a failed fit is a bug, not data.
-      if (!fit.ok) throw std::logic_error("OMC: rigid fit failed (non-finite markers?)");
-      out.max_fit_rms_mm[s] = std::max(out.max_fit_rms_mm[s], 1e3 * fit.rms_m);
-      q_WA[s] = rfu::QuatFromMatrix(fit.R * R_BA[s]);
+      if (!r.ok) throw std::logic_error("OMC: rigid fit failed (non-finite markers?)");
+      out.max_fit_rms_mm[s] = std::max(out.max_fit_rms_mm[s], 1e3 * r.rms_m);
+      q_WA[s] = rfu::QuatFromMatrix(r.R * R_BA[s]);
     }
-    double* a = out.angles_deg[i].data();
+    double* a = f.angles_deg.data();
     JointDeg(rfu::Joint::kHip, q_WA[0], q_WA[1], a);
     JointDeg(rfu::Joint::kKnee, q_WA[1], q_WA[2], a + 3);
     JointDeg(rfu::Joint::kAnkle, q_WA[2], q_WA[3], a + 6);
     for (std::size_t j = 0; j < kOmcNumAngles; ++j)
-      ss[j] += std::pow(WrapDeg(a[j] - out.truth_deg[i][j]), 2);
+      ss[j] += std::pow(WrapDeg(a[j] - f.truth_deg[j]), 2);
+    ++out.frames;
+    if (row) row(f);
+  };
+  Rng noise = noise_of_block(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0 && i % kOmcNoiseBlockFrames == 0) noise = noise_of_block(i / kOmcNoiseBlockFrames);
+    frame_at(i, noise, coords.data(), truth.data());
+    truth_due.push_back(truth);
+    if (!lowpass) {
+      fit(coords.data());
+      continue;
+    }
+    lowpass->Push(coords.data());
+    while (lowpass->Pop(filtered.data())) fit(filtered.data());
   }
+  if (out.frames != n) throw std::logic_error("OMC: the low-pass kept frames back");
   for (std::size_t j = 0; j < kOmcNumAngles; ++j)
     out.rmse_deg[j] = std::sqrt(ss[j] / static_cast<double>(n));
   return out;
 }
 
+OmcTrial SimulateOmc(const OmcParams& params, const OmcTrialSpec& spec) {
+  OmcTrial t;
+  static_cast<OmcSummary&>(t) = StreamOmc(params, spec, [&](const OmcFrame& f) {
+    t.t_s.push_back(f.t_s);
+    t.angles_deg.push_back(f.angles_deg);
+    t.truth_deg.push_back(f.truth_deg);
+  });
+  return t;
+}
+
 OmcTrialOutput WriteOmcTrial(const OmcParams& params, const OmcTrialSpec& spec,
                              const fs::path& trial_dir, TableOutput& tables) {
-  const OmcTrial trial = SimulateOmc(params, spec);
   std::vector<std::string> cols = {"t_s"};
   const std::vector<std::string> angle_cols = JointAngleColumns();
   cols.insert(cols.end(), angle_cols.begin(), angle_cols.end());
   const std::unique_ptr<TableSink> sink = tables.Open(trial_dir / "omc_angles.csv", cols);
   std::vector<double> row(cols.size());
-  for (std::size_t i = 0; i < trial.t_s.size(); ++i) {
-    row[0] = trial.t_s[i];
-    std::copy(trial.angles_deg[i].begin(), trial.angles_deg[i].end(), row.begin() + 1);
+  // Each frame's row goes to the table as soon as it is fitted (nothing of the trial is kept).
+  const OmcSummary trial = StreamOmc(params, spec, [&](const OmcFrame& f) {
+    row[0] = f.t_s;
+    std::copy(f.angles_deg.begin(), f.angles_deg.end(), row.begin() + 1);
     sink->Row(row);
-  }
+  });
   sink->Close();
   OmcTrialOutput out;
-  out.samples = trial.t_s.size();
+  out.samples = trial.frames;
   out.rmse_deg = trial.rmse_deg;
   nlohmann::json segments = nlohmann::json::object();
   for (std::size_t s = 0; s < kOmcNumSegments; ++s) {

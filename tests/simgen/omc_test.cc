@@ -1,7 +1,8 @@
 // The virtual optical reference (simgen/omc.h): the Soderkvist-Wedin fit recovers planted motions,
 // the zero-lag Butterworth has its closed-form gain, the anatomical frames are the ISB
 // constructions, an error-free OMC reproduces the hinge angles, a planted landmark error gives its
-// known angle offset, the seeds decide every draw, and Validate() names the field.
+// known angle offset, the seeds decide every draw, long trials filter in windows to the whole
+// trial's values, and Validate() names the field.
 
 #include "simgen/omc.h"
 
@@ -528,6 +529,50 @@ TEST_F(OmcTrialTest, RealisticOmcOfAWalkingTrialHasDegreeSizedErrors) {
     EXPECT_GT(t.rmse_deg[j], 0.05) << simgen::JointAngleColumns()[j];
     EXPECT_LT(t.rmse_deg[j], 15.0) << simgen::JointAngleColumns()[j];
   }
+}
+
+TEST_F(OmcTrialTest, LongTrialsAreFilteredInWindowsWithTheWholeTrialsValues) {
+  // The same subject and trial seeds, a 30-s and a 60-s trial (3,001 and 6,001 frames: two and
+  // four windows of the low-pass, three and six noise blocks): a frame's markers and noise do not
+  // depend on the trial's length, and the zero-lag filter is linear, so away from the ends (its
+  // transients die within its margin) both trials filter to the same markers whatever their end
+  // lines, windows and block boundaries, up to rounding.
+  const simgen::OmcParams p = simgen::OmcParams::Realistic();
+  std::vector<simgen::OmcFrame> rows;
+  const simgen::OmcSummary longer =
+      simgen::StreamOmc(p, Spec(model_, 60.0), [&](const simgen::OmcFrame& f) {
+        EXPECT_NEAR(f.t_s, static_cast<double>(rows.size()) / 100.0, 1e-12);
+        rows.push_back(f);
+      });
+  ASSERT_EQ(longer.frames, 6001u);
+  ASSERT_EQ(rows.size(), 6001u);
+  const simgen::OmcTrial shorter = simgen::SimulateOmc(p, Spec(model_, 30.0));
+  ASSERT_EQ(shorter.angles_deg.size(), 3001u);
+  const std::vector<double> last(3, 0.0);
+  const std::size_t margin = simgen::ZeroLagStream(3, 6001, last, p.rate_hz, p.lowpass_hz,
+                                                   p.lowpass_passes, p.reflected_frames)
+                                 .margin();
+  ASSERT_LT(2 * margin, 3001u);
+  double worst = 0;
+  for (std::size_t i = margin; i + margin < 3001; ++i) {
+    EXPECT_EQ(rows[i].truth_deg, shorter.truth_deg[i]);
+    for (std::size_t j = 0; j < simgen::kOmcNumAngles; ++j)
+      worst = std::max(worst, std::abs(rows[i].angles_deg[j] - shorter.angles_deg[i][j]));
+  }
+  EXPECT_LT(worst, 1e-9);
+  // Near the shorter trial's end its own end treatment shows: the filter is really applied.
+  double end_gap = 0;
+  for (std::size_t i = 2995; i < 3001; ++i) {
+    for (std::size_t j = 0; j < simgen::kOmcNumAngles; ++j)
+      end_gap = std::max(end_gap, std::abs(rows[i].angles_deg[j] - shorter.angles_deg[i][j]));
+  }
+  EXPECT_GT(end_gap, 1e-6);
+  // Without the low-pass every frame is the same in both, bit for bit (the noise by blocks).
+  simgen::OmcParams raw = p;
+  raw.lowpass_hz = 0.0;
+  const simgen::OmcTrial a = simgen::SimulateOmc(raw, Spec(model_, 12.0));
+  const simgen::OmcTrial b = simgen::SimulateOmc(raw, Spec(model_, 25.0));
+  for (std::size_t i = 0; i < a.angles_deg.size(); ++i) EXPECT_EQ(a.angles_deg[i], b.angles_deg[i]);
 }
 
 // ---------------------------------------------------------------- parameters

@@ -14,7 +14,8 @@
 //             Butterworth run forwards and backwards (4th order, zero lag) at lowpass_hz, the
 //             per-pass cutoff corrected so that the whole filter is -3 dB at lowpass_hz, the line
 //             through the end samples removed before and restored after, reflected_frames
-//             reflected about each end
+//             reflected about each end (simgen/zero_lag_filter.h: computed in overlapping
+//             windows, the whole-trial values up to rounding)
 //   pose      (R_WB, p_WB)^ = the least-squares rigid fit of the filtered markers to m_k_B
 //             (Soderkvist & Wedin 1993, SVD)
 //   frame     R_WA = R_WB^ R_BA, R_BA the constant anatomical-frame error from the subject's
@@ -24,7 +25,7 @@
 //             sequence and signs as angles.csv.
 // With every error zero and no filter (OmcParams::Exact()) the angles are those of angles.csv to
 // ~1e-12 deg. Per-subject draws (landmark errors, STA coefficients) come from the subject seed, the
-// same in every trial; the marker noise from the trial seed.
+// same in every trial; the marker noise from the trial seed (kOmcNoiseBlockFrames).
 
 #include <mujoco/mujoco.h>
 
@@ -41,6 +42,7 @@
 #include "rfu/quat.h"
 #include "simgen/omc_params.h"
 #include "simgen/table_sink.h"
+#include "simgen/zero_lag_filter.h"
 
 namespace simgen {
 
@@ -77,18 +79,6 @@ class RigidFitter {
   rfu::Vec3 mean_ = rfu::Vec3::Zero();
   bool ok_ = false;
 };
-
-// Zero-lag Butterworth low-pass (Visual3D's Lowpass_Filter): `passes` forward-backward runs of a
-// 2nd-order Butterworth (bilinear transform, prewarped) whose cutoff is chosen so that the whole
-// filter's gain at cutoff_hz is 1/sqrt(2); the line through the end samples is removed first and
-// restored after; `reflected` samples are reflected (odd, about the end sample) at each end.
-// Signals shorter than 2 samples are left alone. Throws std::invalid_argument for a cutoff not in
-// (0, rate_hz / 2), passes < 1 or reflected < 0.
-void ZeroLagButterworth(std::vector<double>* x, double rate_hz, double cutoff_hz, int passes = 1,
-                        int reflected = 6);
-// Its steady-state gain at f_hz: (1 + (tan(pi f / fs) / tan(pi f_p / fs))^4)^-passes, f_p the
-// corrected per-pass cutoff.
-double ZeroLagButterworthGain(double f_hz, double rate_hz, double cutoff_hz, int passes = 1);
 
 // The anatomical landmarks of each segment (names; positions in B for the nominal 1.75 m subject
 // scaled by the model's leg length), from which its anatomical frame is built:
@@ -133,21 +123,42 @@ struct OmcTrialSpec {
   std::function<void(double t, double* qpos)> position;  // qpos (model->nq) at time t
   double duration_s = 0.0;                  // samples at n / rate_hz for n / rate_hz <= duration_s
   std::uint64_t subject_seed = 0;           // landmark errors, STA coefficients
-  std::uint64_t trial_seed = 0;             // marker noise (stream "omc/noise")
+  std::uint64_t trial_seed = 0;             // marker noise (streams "omc/noise/<block>")
   const OmcSubjectDraw* subject = nullptr;  // a planted draw (tests); null: DrawOmcSubject
 };
 
-struct OmcTrial {
-  std::vector<double> t_s;
-  std::vector<std::array<double, kOmcNumAngles>> angles_deg;  // JointAngleColumns() order
-  std::vector<std::array<double, kOmcNumAngles>> truth_deg;   // the hinge angles at t_s
+// The marker noise of frame i is drawn from the stream "omc/noise/<i / kOmcNoiseBlockFrames>"
+// under the trial seed (a block's frames in order), so that the low-pass can have the last frame
+// before the others.
+inline constexpr std::size_t kOmcNoiseBlockFrames = 1024;
+
+// One frame of a trial's OMC.
+struct OmcFrame {
+  double t_s = 0.0;
+  std::array<double, kOmcNumAngles> angles_deg{};  // JointAngleColumns() order
+  std::array<double, kOmcNumAngles> truth_deg{};   // the hinge angles at t_s
+};
+// What a trial's OMC gives besides its frames.
+struct OmcSummary {
+  std::size_t frames = 0;
   std::array<double, kOmcNumAngles> rmse_deg{};  // OMC against truth over the whole trial
   OmcSubjectDraw subject;
   // Per segment: the anatomical frame error R_BA (its angle) and the fit's largest RMS residual.
   std::array<double, kOmcNumSegments> frame_error_deg{}, max_fit_rms_mm{};
 };
-// Simulates the OMC of one trial in memory. Throws ModelError (the model lacks a body or joint,
-// naming model_file) or std::invalid_argument (params, duration, no position callback).
+// Simulates the OMC of one trial, handing each frame to `row` in order as soon as it is fitted:
+// the markers are low-passed in overlapping windows (simgen::ZeroLagStream), so the memory it
+// needs does not grow with the trial. Throws ModelError (the model lacks a body or joint, naming
+// model_file) or std::invalid_argument (params, duration, no position callback).
+OmcSummary StreamOmc(const OmcParams& params, const OmcTrialSpec& spec,
+                     const std::function<void(const OmcFrame&)>& row);
+
+struct OmcTrial : OmcSummary {
+  std::vector<double> t_s;
+  std::vector<std::array<double, kOmcNumAngles>> angles_deg;  // JointAngleColumns() order
+  std::vector<std::array<double, kOmcNumAngles>> truth_deg;   // the hinge angles at t_s
+};
+// StreamOmc with every frame kept (tests, short trials).
 OmcTrial SimulateOmc(const OmcParams& params, const OmcTrialSpec& spec);
 
 struct OmcTrialOutput {
@@ -157,7 +168,7 @@ struct OmcTrialOutput {
   // max_fit_rms_mm, rmse_against_truth_deg per angle column.
   nlohmann::json record;
 };
-// SimulateOmc, then writes `<trial_dir>/omc_angles.csv` (t_s and JointAngleColumns(), [deg])
+// StreamOmc into `<trial_dir>/omc_angles.csv` (t_s and JointAngleColumns(), [deg])
 // through `tables` (CSV files or the dataset's HDF5 file).
 OmcTrialOutput WriteOmcTrial(const OmcParams& params, const OmcTrialSpec& spec,
                              const std::filesystem::path& trial_dir,
