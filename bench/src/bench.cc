@@ -607,9 +607,8 @@ std::string FormatBenchTable(const BenchReport& report) {
   const double instant_ns = val("instant", "walking", "ns_per_instant");
   if (!std::isnan(instant_ns)) {
     out += fmt::format(
-        "\none more sampling instant (walking: motion, MuJoCo's stages, one site): {} wall, {} "
-        "cpu; "
-        "realistic samples at {} instants per sample, rigid at {}:\n"
+        "\none more sampling instant (walking: motion, MuJoCo's stages, one site): {} wall, "
+        "{} cpu; realistic samples at {} instants per sample, rigid at {}:\n"
         "realistic / rigid is at least {}x without writing, {}x writing CSV, before any effect or "
         "the optical reference\n",
         Si(1e-9 * instant_ns), Si(1e-9 * val("instant", "walking", "cpu_ns_per_instant")),
