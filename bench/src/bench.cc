@@ -277,11 +277,13 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
         report.Find("simgen", "walking_realistic_nowrite", "instants_per_sample");
     if (rigid_inst && real_inst) {
       const double extra = real_inst->value - rigid_inst->value;
+      // From CPU times: the work, whatever else the machine runs (the wall figures of a loaded
+      // machine inflate the rigid run more than the short instant loop).
       for (const char* v : kVariants) {
-        const BenchRow* rigid = report.Find("simgen", std::string("walking_") + v, "time_s");
+        const BenchRow* rigid = report.Find("simgen", std::string("walking_") + v, "cpu_s");
         if (!rigid) continue;
         add("simgen", std::string("walking_realistic_") + v, "least_ratio_to_rigid",
-            (rigid->value + extra * n * instant_s) / rigid->value, "x", 0);
+            (rigid->value + extra * n * instant_cpu_s) / rigid->value, "x", 0);
       }
     }
   }
@@ -609,8 +611,8 @@ std::string FormatBenchTable(const BenchReport& report) {
     out += fmt::format(
         "\none more sampling instant (walking: motion, MuJoCo's stages, one site): {} wall, "
         "{} cpu; realistic samples at {} instants per sample, rigid at {}:\n"
-        "realistic / rigid is at least {}x without writing, {}x writing CSV, before any effect or "
-        "the optical reference\n",
+        "realistic / rigid is at least {}x without writing, {}x writing CSV (cpu), before any "
+        "effect or the optical reference\n",
         Si(1e-9 * instant_ns), Si(1e-9 * val("instant", "walking", "cpu_ns_per_instant")),
         val("simgen", "walking_realistic_nowrite", "instants_per_sample"),
         val("simgen", "walking_nowrite", "instants_per_sample"),
