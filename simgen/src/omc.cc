@@ -595,14 +595,18 @@ OmcTrialOutput WriteOmcTrial(const OmcParams& params, const OmcTrialSpec& spec,
   std::vector<std::string> cols = {"t_s"};
   const std::vector<std::string> angle_cols = JointAngleColumns();
   cols.insert(cols.end(), angle_cols.begin(), angle_cols.end());
-  const std::unique_ptr<TableSink> sink = tables.Open(trial_dir / "omc_angles.csv", cols);
+  std::unique_ptr<TableSink> sink;
   std::vector<double> row(cols.size());
-  // Each frame's row goes to the table as soon as it is fitted (nothing of the trial is kept).
+  // Each frame's row goes to the table as soon as it is fitted (nothing of the trial is kept). The
+  // table opens with the first frame, after the parameters, the model and the subject's draw have
+  // been checked: a refused trial leaves no file behind.
   const OmcSummary trial = StreamOmc(params, spec, [&](const OmcFrame& f) {
+    if (!sink) sink = tables.Open(trial_dir / "omc_angles.csv", cols);
     row[0] = f.t_s;
     std::copy(f.angles_deg.begin(), f.angles_deg.end(), row.begin() + 1);
     sink->Row(row);
   });
+  if (!sink) sink = tables.Open(trial_dir / "omc_angles.csv", cols);  // (every trial has a frame)
   sink->Close();
   OmcTrialOutput out;
   out.samples = trial.frames;

@@ -628,6 +628,18 @@ TEST(OmcParams, ATrialWithoutAModelOrCallbackIsRefused) {
   const simgen::MjModelPtr model = simgen::LoadModel(kModel);
   spec.model = model.get();
   EXPECT_THROW(simgen::SimulateOmc(simgen::OmcParams::Exact(), spec), std::invalid_argument);
+  // A refused trial writes nothing: no model body, no callback, a bad parameter.
+  rfutest::TempDir dir;
+  EXPECT_THROW(simgen::WriteOmcTrial(simgen::OmcParams::Exact(), spec, dir.path()),
+               std::invalid_argument);
+  simgen::OmcParams bad = simgen::OmcParams::Realistic();
+  bad.markers_per_cluster = 2;
+  spec.position = [](double, double* q) { std::fill(q, q + Layout().nq, 0.0); };
+  spec.duration_s = 1.0;
+  EXPECT_THROW(simgen::WriteOmcTrial(bad, spec, dir.path()), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(dir / "omc_angles.csv"));
+  simgen::WriteOmcTrial(simgen::OmcParams::Realistic(), spec, dir.path());
+  EXPECT_TRUE(fs::exists(dir / "omc_angles.csv"));
 }
 
 }  // namespace
