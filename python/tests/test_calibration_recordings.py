@@ -18,7 +18,7 @@ BLOCK_REST_S = 5.0
 def block_dataset(work):
     path = tiny_walking_scenario(str(work / "tiny_block.yaml"))
     text = open(path).read()
-    for old, new in [("subjects: 2", "subjects: 1"), ("trials: 1", "trials: 2"),
+    for old, new in [("trials: 1", "trials: 2"),
                      ("transition_s: 1", f"transition_s: 1\n  calibration: per_block\n  block_rest_s: {BLOCK_REST_S}")]:
         assert old in text, old
         text = text.replace(old, new)
@@ -37,11 +37,12 @@ def manifest_of(path):
 def test_calibration_recordings_are_read_as_the_files_say(block_dataset):
     m = manifest_of(block_dataset)
     d = rfulab.load_dataset(block_dataset)
-    assert list(d["calibrations"]) == [c["id"] for c in m["calibrations"]] == ["s01_cal_pre", "s01_cal_post"]
+    assert list(d["calibrations"]) == [c["id"] for c in m["calibrations"]]
+    assert sorted(d["calibrations"]) == ["s01_cal_post", "s01_cal_pre", "s02_cal_post", "s02_cal_pre"]
     for c in m["calibrations"]:
         rec = d["calibrations"][c["id"]]
         assert rec["kind"] == c["kind"]
-        assert rec["subject"] == c["subject"] == "s01"
+        assert rec["subject"] == c["subject"] == c["id"][:3]
         cdir = os.path.join(block_dataset, "calibrations", c["id"])
         for imu in m["imus"]:
             name = imu["name"] if isinstance(imu, dict) else imu
@@ -64,20 +65,25 @@ def test_trials_name_their_block_and_its_clock(block_dataset):
     d = rfulab.load_dataset(block_dataset)
     for t in m["trials"]:
         got = d["trials"][t["id"]]
-        assert got["calibration"] == {"pre": "s01_cal_pre", "post": "s01_cal_post"} == t["calibration"]
+        subject = t["id"][:3]
+        want = {"pre": subject + "_cal_pre", "post": subject + "_cal_post"}
+        assert got["calibration"] == want == t["calibration"]
         assert [p["label"] for p in got["phases"]] == ["rest", "walking"]
     # The block's clock, in closed form: the recordings follow one another with block_rest_s between them.
-    order = [d["calibrations"]["s01_cal_pre"], *d["trials"].values(), d["calibrations"]["s01_cal_post"]]
-    start = 0.0
-    for rec in order:
-        assert rec["block_start_s"] == pytest.approx(start, abs=1e-9), rec["id"]
-        start += rec["duration_s"] + BLOCK_REST_S
+    for subject in ("s01", "s02"):
+        trials = [t for tid, t in d["trials"].items() if tid.startswith(subject + "_")]
+        assert len(trials) == 2
+        order = [d["calibrations"][subject + "_cal_pre"], *trials, d["calibrations"][subject + "_cal_post"]]
+        start = 0.0
+        for rec in order:
+            assert rec["block_start_s"] == pytest.approx(start, abs=1e-9), rec["id"]
+            start += rec["duration_s"] + BLOCK_REST_S
 
 
 def test_reading_some_trials_reads_their_calibrations_only(block_dataset, cli_dataset):
-    one = rfulab.load_dataset(block_dataset, trials=["s01_t2"])
-    assert list(one["trials"]) == ["s01_t2"]
-    assert list(one["calibrations"]) == ["s01_cal_pre", "s01_cal_post"]
+    one = rfulab.load_dataset(block_dataset, trials=["s02_t2"])
+    assert list(one["trials"]) == ["s02_t2"]
+    assert list(one["calibrations"]) == ["s02_cal_pre", "s02_cal_post"]  # not the other subject's
     # A dataset whose trials hold their own calibration phases has none.
     plain = rfulab.load_dataset(cli_dataset)
     assert plain["calibrations"] == {}

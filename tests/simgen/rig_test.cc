@@ -181,6 +181,7 @@ TEST_F(RigMotionTest, SiteSignalsAreFiniteDifferencesOfTheSitePoseAndMatchMuJoCo
     for (int sn = 0; sn < m->nsensor; ++sn) {
       if (m->sensor_objtype[sn] != mjOBJ_SITE || m->sensor_objid[sn] != sensed_id) continue;
       const bool gyro = m->sensor_type[sn] == mjSENS_GYRO;
+      ASSERT_TRUE(gyro || m->sensor_type[sn] == mjSENS_ACCELEROMETER) << "sensor " << sn;
       const double* v = d->sensordata + m->sensor_adr[sn];
       EXPECT_TRUE(rfutest::VecNear(gyro ? sensed.gyr : sensed.acc, Vec3(v[0], v[1], v[2]), 1e-12))
           << (gyro ? "gyro" : "accelerometer") << " t " << t;
