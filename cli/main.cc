@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -15,7 +16,7 @@
 #include "dataset/dataset.h"
 #include "dataset/export.h"
 #include "dataset/interrupt.h"
-#include "eval/estimate.h"
+#include "estimate/estimate.h"
 #include "eval/filter_eval.h"
 #include "eval/gimbal_study.h"
 #include "eval/score.h"
@@ -24,9 +25,9 @@
 #include "rfu/joint_axis.h"
 #include "rfu/magnetometer_free_filter.h"
 #include "rfulab/version.h"
+#include "simgen/core/mujoco_model.h"
 #include "simgen/generate.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "study/study.h"
 #include "study/sweep.h"
 
@@ -85,6 +86,14 @@ std::string JoinNames(const std::vector<std::string>& names) {
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
   return s;
+}
+
+// The error for `name`, which is none of the subcommands `known`: the closest one where it is close
+// (simgen::ClosestName, as for scenario keys), else the list.
+std::string UnknownSubcommand(const std::string& name, const std::vector<std::string>& known) {
+  const std::string best = simgen::ClosestName(name, known);
+  if (!best.empty()) return fmt::format("unknown subcommand '{}'; did you mean '{}'?", name, best);
+  return fmt::format("unknown subcommand '{}'; expected one of: {}", name, JoinNames(known));
 }
 
 simgen::Scenario LoadWithSeed(const std::string& file, std::optional<long long> seed) {
@@ -284,6 +293,20 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--no-memory", no_memory,
                       "skip the peak-memory measurements (child processes)");
 
+  // The first word is the subcommand (the top level's own options are flags); CLI11 would call an
+  // unknown one missing.
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') continue;
+    std::vector<std::string> names;
+    for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+      names.push_back(c->get_name());
+    if (std::find(names.begin(), names.end(), word) == names.end()) {
+      std::cerr << "rfulab: error: " << UnknownSubcommand(word, names) << '\n';
+      return 2;
+    }
+    break;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -399,8 +422,12 @@ int main(int argc, char** argv) {
       so.progress = [](int d, int t) { Progress("sweep", d, t, "jobs"); };
       const study::SweepSpec spec = study::LoadSweep(sweep_file);
       const study::SweepOutcome r = study::RunSweep(spec, out_dir, so);
-      std::cout << fmt::format("sweep {}: {} jobs; ran {}, already done {}, not done {}\n",
-                               spec.name, r.total, r.ran, r.skipped, r.missing);
+      std::cout << fmt::format(
+          "sweep {}: {} jobs; ran {}{}, already done {}, not done {}\n", spec.name, r.total, r.ran,
+          r.redone > 0
+              ? fmt::format(" ({} redone: a result file without or against its record)", r.redone)
+              : "",
+          r.skipped, r.missing);
       if (r.merged) {
         std::cout << fmt::format("merged: {}/results.csv, summary.csv, report.md\n", out_dir);
       } else if (r.missing == 0) {

@@ -23,7 +23,7 @@ install(TARGETS ${RFULAB_LIBRARIES} rfulab_warnings EXPORT rfulabTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS rfulab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-foreach(dir IN ITEMS rfu dataset simgen eval study bench)
+foreach(dir IN ITEMS rfu dataset simgen eval estimate study bench)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 install(FILES ${CMAKE_BINARY_DIR}/generated/rfulab/version.h ${CMAKE_BINARY_DIR}/generated/rfulab/resources.h

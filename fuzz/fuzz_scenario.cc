@@ -1,11 +1,11 @@
-// libFuzzer target: simgen::LoadScenario (simgen/scenario.h). Bad input must be one of the errors
-// the CLI maps to exit status 2, with a one-line message; a scenario that loads must give a
+// libFuzzer target: simgen::LoadScenario (simgen/scenario/scenario.h). Bad input must be one of the
+// errors the CLI maps to exit status 2, with a one-line message; a scenario that loads must give a
 // manifest-ready JSON.
 
 #include "dataset/error.h"
 #include "fuzz_util.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/scenario.h"
+#include "simgen/core/mujoco_model.h"
+#include "simgen/scenario/scenario.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = fuzz::Dir() / "scenario.yaml";

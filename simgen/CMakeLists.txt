@@ -1,33 +1,39 @@
 # simgen: the simulator. The only part of rfulab that links MuJoCo.
 add_library(simgen
-  src/rng.cc
-  src/magnetic_field.cc
-  src/imu_error_model.cc
-  src/motion.cc
-  src/sampled_motion.cc
-  src/rig_motion.cc
-  src/rig.cc
-  src/bvh.cc
-  src/mujoco_model.cc
-  src/scenario.cc
-  src/scenario_fields.cc
-  src/table_sink.cc
-  src/hdf5_tables.cc
-  src/trial_writer.cc
-  src/gimbal.cc
-  src/gait_cycle.cc
-  src/walking_population.cc
-  src/walking_motion.cc
-  src/mot_file.cc
-  src/subject_model.cc
-  src/walking.cc
+  src/core/damped_oscillation.cc
+  src/core/mujoco_model.cc
+  src/core/realism.cc
+  src/core/rng.cc
+  src/core/zero_lag_filter.cc
+  src/kinds/gimbal.cc
+  src/kinds/rig.cc
+  src/kinds/rig_model.cc
+  src/kinds/trial_setup.cc
+  src/kinds/walking.cc
+  src/motion/bvh.cc
+  src/motion/gait_cycle.cc
+  src/motion/gait_cycle_coefficients.cc
+  src/motion/mot_file.cc
+  src/motion/motion.cc
+  src/motion/rig_motion.cc
+  src/motion/sampled_motion.cc
+  src/motion/subject_model.cc
+  src/motion/walking_motion.cc
+  src/motion/walking_population.cc
+  src/output/hdf5_tables.cc
+  src/output/omc.cc
+  src/output/table_sink.cc
+  src/output/trial_writer.cc
+  src/scenario/read_helpers.cc
+  src/scenario/rig_read.cc
+  src/scenario/scenario.cc
+  src/scenario/scenario_json.cc
+  src/scenario/scenario_fields.cc
+  src/sensors/imu_error_model.cc
+  src/sensors/magnetic_field.cc
+  src/sensors/soft_tissue.cc
   src/generate.cc
-  src/realism.cc
-  src/soft_tissue.cc
-  src/damped_oscillation.cc
-  src/gait_cycle_coefficients.cc
-  src/omc.cc
-  src/zero_lag_filter.cc
 )
-target_include_directories(simgen PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(simgen PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # private headers: "motion/subject_model.h"
 target_link_libraries(simgen PUBLIC rfu dataset mujoco::mujoco yaml-cpp fmt::fmt PRIVATE rfulab_warnings)

@@ -19,7 +19,13 @@ if(RFULAB_TEST_DIRS STREQUAL "rfu;dataset;simgen;eval;cli;study;robustness")
   set(RFULAB_TEST_DIRS "rfu;dataset;simgen;integration;eval;cli;study;robustness" CACHE STRING
       "test folders to build" FORCE)
 endif()
-set(RFULAB_TEST_DIRS rfu dataset simgen integration eval cli study robustness CACHE STRING "test folders to build")
+# A build directory configured before tests/estimate existed (December 2026) cached that default: add it.
+if(RFULAB_TEST_DIRS STREQUAL "rfu;dataset;simgen;integration;eval;cli;study;robustness")
+  set(RFULAB_TEST_DIRS "rfu;dataset;simgen;integration;eval;estimate;cli;study;robustness" CACHE STRING
+      "test folders to build" FORCE)
+endif()
+set(RFULAB_TEST_DIRS rfu dataset simgen integration eval estimate cli study robustness CACHE STRING
+    "test folders to build")
 foreach(dir IN LISTS RFULAB_TEST_DIRS)
   add_subdirectory(${dir})
 endforeach()
@@ -35,6 +41,10 @@ endif()
 # relative Markdown link and anchor exists (tests/docs/check_references.py; Debian's python3, standard library).
 add_test(NAME docs.references
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py ${PROJECT_SOURCE_DIR})
+# The include layering of docs/architecture.md: simgen's folders, each including only those below it; the libraries'
+# direction (tests/architecture/check_layers.py).
+add_test(NAME architecture.layers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py ${PROJECT_SOURCE_DIR})
 
 # scripts/signal-stats against planted answers: sinusoids of known power split, steps at known heel strikes, a field
 # of known norm and dip modulation (tests/scripts/signal_stats_test.py; Debian's python3 with numpy).

@@ -9,11 +9,11 @@
 
 #include "dataset/csv.h"
 #include "rfulab/version.h"
-#include "simgen/imu_error_model.h"
-#include "simgen/magnetic_field.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/rng.h"
-#include "simgen/walking.h"
+#include "simgen/core/mujoco_model.h"
+#include "simgen/core/rng.h"
+#include "simgen/kinds/walking.h"
+#include "simgen/sensors/imu_error_model.h"
+#include "simgen/sensors/magnetic_field.h"
 
 namespace {
 

@@ -16,7 +16,7 @@
 #include "rfu/filter.h"
 #include "rfu/rfu_methods.h"
 #include "simgen/generate.h"
-#include "simgen/table_sink.h"
+#include "simgen/output/table_sink.h"
 #include "workloads.h"
 
 #ifndef RFULAB_BENCH_BUILD_TYPE

@@ -10,9 +10,9 @@
 #include "dataset/dataset.h"
 #include "rfu/filter.h"
 #include "rfu/joint_axis.h"
-#include "simgen/gimbal.h"
-#include "simgen/rng.h"
-#include "simgen/walking.h"
+#include "simgen/core/rng.h"
+#include "simgen/kinds/gimbal.h"
+#include "simgen/kinds/walking.h"
 
 namespace bench {
 namespace fs = std::filesystem;

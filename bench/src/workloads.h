@@ -10,10 +10,10 @@
 
 #include "rfu/imu.h"
 #include "rfu/rfu_methods.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/scenario.h"
-#include "simgen/walking.h"
-#include "simgen/walking_motion.h"
+#include "simgen/core/mujoco_model.h"
+#include "simgen/kinds/walking.h"
+#include "simgen/motion/walking_motion.h"
+#include "simgen/scenario/scenario.h"
 
 namespace bench {
 

@@ -154,6 +154,29 @@ GimbalInfo ParseGimbal(const json& g, const fs::path& file, const std::set<std::
   return out;
 }
 
+}  // namespace
+
+const char* ToString(rfu::Joint role) {
+  switch (role) {
+    case rfu::Joint::kHip:
+      return "hip";
+    case rfu::Joint::kKnee:
+      return "knee";
+    case rfu::Joint::kAnkle:
+      return "ankle";
+  }
+  return "unknown";
+}
+
+std::optional<rfu::Joint> JointRoleFromName(const std::string& name) {
+  for (const rfu::Joint j : {rfu::Joint::kHip, rfu::Joint::kKnee, rfu::Joint::kAnkle}) {
+    if (name == ToString(j)) return j;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
 JointPair ParsePair(const json& p, const fs::path& file, const std::string& where,
                     const std::set<std::string>& imus) {
   if (!p.is_object()) Bad(file, where, fmt::format("value {} is not an object", JsonValueText(p)));
@@ -174,6 +197,23 @@ JointPair ParsePair(const json& p, const fs::path& file, const std::string& wher
           fmt::format("value {}: must be one of {}", JsonValueText(q), rfu::CardanSequenceNames()));
     }
     out.sequence = seq;
+  }
+  if (p.contains("role")) {
+    const json& r = p.at("role");
+    out.role = r.is_string() ? JointRoleFromName(r.get<std::string>()) : std::nullopt;
+    if (!out.role)
+      Bad(file, where + ".role",
+          fmt::format("value {}: must be hip, knee or ankle", JsonValueText(r)));
+  }
+  if (!out.sequence && !out.role) {
+    // A manifest from before the roles: the walking joints' names were their roles.
+    out.role = JointRoleFromName(out.joint);
+    if (!out.role) {
+      Bad(file, where + ".role",
+          fmt::format("missing: joint '{}' has no sequence, and its name is not a role (hip, knee, "
+                      "ankle)",
+                      out.joint));
+    }
   }
   if (p.contains("axis_names")) {
     const json& n = p.at("axis_names");

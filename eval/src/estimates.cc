@@ -1,32 +1,15 @@
 #include "eval/estimates.h"
 
+#include <algorithm>
+
 namespace eval {
 
-const char* ToString(MethodStatus status) {
-  if (status == MethodStatus::kNotHinge) return "not_hinge";
-  // The others are rfu's statuses (MethodStatusOf), named by rfu::ToString (views of literals).
-  for (const rfu::RfuStatus s :
-       {rfu::RfuStatus::kOk, rfu::RfuStatus::kNoCalibration, rfu::RfuStatus::kOneCalibration,
-        rfu::RfuStatus::kDegenerate, rfu::RfuStatus::kNoMagnetometer}) {
-    if (MethodStatusOf(s) == status) return rfu::ToString(s).data();
-  }
-  return "unknown";
+std::string MethodEstimate::StatusName() const {
+  return not_hinge ? kNotHingeStatus : std::string(rfu::ToString(status));
 }
 
-MethodStatus MethodStatusOf(rfu::RfuStatus status) {
-  switch (status) {
-    case rfu::RfuStatus::kOk:
-      return MethodStatus::kOk;
-    case rfu::RfuStatus::kNoCalibration:
-      return MethodStatus::kNoCalibration;
-    case rfu::RfuStatus::kOneCalibration:
-      return MethodStatus::kOneCalibration;
-    case rfu::RfuStatus::kDegenerate:
-      return MethodStatus::kDegenerate;
-    case rfu::RfuStatus::kNoMagnetometer:
-      return MethodStatus::kNoMagnetometer;
-  }
-  return MethodStatus::kOk;
+bool EstimatesPair::Skipped(const std::string& method) const {
+  return std::find(skipped.begin(), skipped.end(), method) != skipped.end();
 }
 
 rfu::Quat AsWritten(const rfu::Quat& q) {

@@ -11,6 +11,7 @@
 
 #include "dataset/dataset.h"
 #include "dataset/table_store.h"
+#include "eval/estimates_files.h"
 #include "eval/paper_figures.h"
 #include "eval/plotting.h"
 #include "eval/tidy_csv.h"
@@ -38,13 +39,6 @@ const dataset::TrialInfo& FindTrial(const dataset::Manifest& m, const std::strin
       fmt::format("{}: field 'trials': no trial '{}'", (m.dir / "manifest.json").string(), id));
 }
 
-std::vector<Quat> ReadQuats(const dataset::TableStore& store, const std::string& table,
-                            const std::string& stem) {
-  dataset::TableRules rules;
-  rules.required = {"t_s", stem + "_qw", stem + "_qx", stem + "_qy", stem + "_qz"};
-  return QuatSeries(store.Read(table, rules), stem);
-}
-
 std::string Mean1(const std::vector<double>& v) {
   return v.empty() ? "n/a" : fmt::format("{:.1f}", Mean(v));
 }
@@ -65,7 +59,7 @@ struct CurveSeries {
 struct CurveSource {
   std::vector<std::string> methods;
   std::function<std::vector<Quat>(const std::string& imu)> orientation;
-  std::function<CurveSeries(const std::string& joint, const std::string& method)> series;
+  std::function<CurveSeries(const dataset::JointPair& pair, const std::string& method)> series;
   std::string where;  // for messages: the trial's estimates folder, or "estimates in memory"
 };
 
@@ -90,7 +84,7 @@ void WriteCurves(const dataset::Manifest& m, const std::string& trial_id, const 
     const std::string& joint = p.joint;
     const std::string &prox = p.proximal, &dist = p.distal;
     std::array<std::string, 3> cols;
-    for (std::size_t a = 0; a < 3; ++a) cols[a] = fmt::format("{}_{}_deg", joint, kAxes[a]);
+    for (std::size_t a = 0; a < 3; ++a) cols[a] = AngleColumn(joint, p.axis_names[a]);
     for (std::size_t i = 0; i < t.size(); ++i) {
       if (t[i] < t0 || t[i] > t1) continue;
       curves.Row({Num(t[i]), joint, "truth", Num(td.angles.Col(cols[0])[i]),
@@ -111,7 +105,7 @@ void WriteCurves(const dataset::Manifest& m, const std::string& trial_id, const 
       dev.Row({Num(t[i]), joint, "ideal", Num(rfu::RadToDeg(rfu::RotationAngle(ideal[i])))});
     }
     for (const auto& method : src.methods) {
-      const CurveSeries e = src.series(joint, method);
+      const CurveSeries e = src.series(p, method);
       for (const auto* series : {&e.angles_deg[0], &e.angles_deg[1], &e.angles_deg[2]}) {
         if (series->size() != t.size()) {
           throw dataset::FormatError(
@@ -167,23 +161,28 @@ void WriteAlignmentRows(
 void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_dir,
                         const std::string& trial_id, const fs::path& out_dir) {
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
-  const json em = ReadEstimatesManifest(estimates_dir);
-  const dataset::TableStore store = EstimatesTables(estimates_dir, em);
+  const EstimatesDir e = OpenEstimates(estimates_dir);
   CurveSource src;
-  for (const auto& mth : em.at("methods")) src.methods.push_back(mth.get<std::string>());
+  src.methods = e.header.methods;
   src.where = (estimates_dir / trial_id).string();
-  src.orientation = [&](const std::string& imu) {
-    return ReadQuats(store, trial_id + "/orientation_" + imu, "q_ES");
-  };
-  src.series = [&](const std::string& joint, const std::string& method) {
-    std::array<std::string, 3> cols;
-    for (std::size_t a = 0; a < 3; ++a) cols[a] = fmt::format("{}_{}_deg", joint, kAxes[a]);
-    dataset::TableRules rules;
-    rules.required = {"t_s", cols[0], cols[1], cols[2]};
-    const dataset::Table e = store.Read(trial_id + "/" + joint + "_" + method, rules);
+  const EstimatesDir::Trial* trial = e.FindTrial(trial_id);
+  if (!trial) {
+    throw dataset::FormatError(fmt::format("{}: field 'trials': no trial '{}'",
+                                           (e.dir / "manifest.json").string(), trial_id));
+  }
+  src.orientation = [&](const std::string& imu) { return ReadOrientation(e, *trial, imu).q_ES; };
+  src.series = [&](const dataset::JointPair& pair, const std::string& method) {
+    const MethodEstimate me = ReadMethod(e, *trial, {pair, false, {}}, method, nullptr);
+    if (me.q_E1E2.empty()) {
+      throw dataset::FormatError(
+          fmt::format("{}: no q_E1E2 columns (the curves need the correction)",
+                      e.tables.Describe(trial->dir + "/" + MethodTableName(pair.joint, method))));
+    }
     CurveSeries out;
-    for (std::size_t a = 0; a < 3; ++a) out.angles_deg[a] = e.Col(cols[a]);
-    out.q_E1E2 = QuatSeries(e, "q_E1E2");
+    for (std::size_t a = 0; a < 3; ++a) {
+      for (const auto& row : me.angles_deg) out.angles_deg[a].push_back(row[a]);
+    }
+    out.q_E1E2 = me.q_E1E2;
     return out;
   };
   WriteCurves(m, trial_id, src, out_dir);
@@ -202,7 +201,8 @@ void WriteExampleCurves(const dataset::Manifest& dataset, const TrialEstimates& 
     for (std::size_t i = 0; i < q.size(); ++i) q[i] = AsWritten(o->q_ES[i]);
     return q;
   };
-  src.series = [&](const std::string& joint, const std::string& method) {
+  src.series = [&](const dataset::JointPair& pair, const std::string& method) {
+    const std::string& joint = pair.joint;
     const auto pe = std::find_if(trial.pairs.begin(), trial.pairs.end(),
                                  [&](const PairEstimates& x) { return x.joint == joint; });
     const MethodEstimate* me = nullptr;

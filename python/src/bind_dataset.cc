@@ -174,35 +174,23 @@ void BindDataset(py::module_& m) {
   m.def(
       "load_estimates",
       [](const fs::path& path) {
-        const nlohmann::json em = eval::ReadEstimatesManifest(path);
-        const std::string efile = (path / "manifest.json").string();
         struct Trial {
           std::string id;
           std::vector<std::pair<std::string, dataset::Table>> tables;  // by name
           std::optional<nlohmann::json> summary;
         };
         std::vector<Trial> trials;
+        nlohmann::json em;
         {
           py::gil_scoped_release release;
-          const dataset::TableStore store = eval::EstimatesTables(path, em);
-          for (std::size_t i = 0; i < em.at("trials").size(); ++i) {
-            const nlohmann::json& tj = em.at("trials")[i];
+          const eval::EstimatesDir e = eval::OpenEstimates(path);
+          em = e.manifest;
+          const std::string efile = (e.dir / "manifest.json").string();
+          for (std::size_t i = 0; i < e.trials.size(); ++i) {
             Trial t;
-            t.id = tj.at("id").get<std::string>();
-            fs::path rel = t.id;
-            if (tj.contains("dir")) {
-              const nlohmann::json& dj = tj.at("dir");
-              rel = dj.is_string() ? fs::path(dj.get<std::string>()) : fs::path();
-              const bool escapes =
-                  std::any_of(rel.begin(), rel.end(), [](const fs::path& c) { return c == ".."; });
-              if (!dj.is_string() || rel.empty() || rel.is_absolute() || escapes) {
-                throw dataset::FormatError(fmt::format(
-                    "{}: field 'trials[{}].dir': value {}: expected a relative folder inside the "
-                    "estimates directory",
-                    efile, i, dataset::JsonValueText(dj)));
-              }
-            }
-            const fs::path dir = path / rel;
+            t.id = e.trials[i].id;
+            const std::string& rel = e.trials[i].dir;
+            const fs::path dir = e.dir / rel;
             if (!fs::is_directory(dir)) {
               throw dataset::FormatError(
                   fmt::format("{}: field 'trials[{}]': folder {} missing", efile, i, dir.string()));
@@ -210,8 +198,8 @@ void BindDataset(py::module_& m) {
             dataset::TableRules rules;
             rules.allow_nan_everywhere_else = true;
             rules.check_units = false;
-            for (const std::string& name : store.List(rel.generic_string())) {
-              t.tables.emplace_back(name, store.Read(rel.generic_string() + "/" + name, rules));
+            for (const std::string& name : e.tables.List(rel)) {
+              t.tables.emplace_back(name, e.tables.Read(rel + "/" + name, rules));
             }
             if (fs::exists(dir / "summary.json")) {
               std::ifstream in(dir / "summary.json");

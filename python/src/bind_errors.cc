@@ -3,8 +3,8 @@
 
 #include "bind.h"
 #include "dataset/error.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/scenario.h"
+#include "simgen/core/mujoco_model.h"
+#include "simgen/scenario/scenario.h"
 
 namespace rfupy {
 

@@ -12,12 +12,12 @@
 #include "bind.h"
 #include "convert.h"
 #include "dataset/error.h"
-#include "eval/estimate.h"
+#include "estimate/estimate.h"
 #include "eval/score.h"
 #include "rfu/filter.h"
 #include "rfu/joint_axis.h"
 #include "simgen/generate.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 
 namespace rfupy {
 

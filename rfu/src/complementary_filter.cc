@@ -63,9 +63,7 @@ void ComplementaryFilter::Reset() {
 void ComplementaryFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT,
                                  double dt_s) {
   if (!initialized_) {
-    TriadStatus triad = TriadStatus::kOk;
-    q_ES_ = TriadInit(acc, mag_uT, &triad);
-    if (triad == TriadStatus::kNoGravity)
+    if (!StartFromTriad(acc, mag_uT, &q_ES_))
       return;  // no usable gravity: wait for one (docs/filters.md, "Edge cases")
     FieldReferences(params_, q_ES_ * mag_uT, &mag_ref_norm_uT_, &mag_ref_dip_rad_);
     initialized_ = true;

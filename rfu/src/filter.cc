@@ -1,6 +1,7 @@
 #include "rfu/filter.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -8,6 +9,19 @@
 #include "rfu/magnetometer_free_filter.h"
 
 namespace rfu {
+
+bool StartFromTriad(const Vec3& acc, const Vec3& mag_uT, Quat* q_ES) {
+  TriadStatus triad = TriadStatus::kOk;
+  *q_ES = TriadInit(acc, mag_uT, &triad);
+  return triad != TriadStatus::kNoGravity;
+}
+
+void RequireFiniteNonNegative(const char* params, const char* field, double value) {
+  if (!(value >= 0.0) || !std::isfinite(value)) {
+    throw std::invalid_argument(std::string(params) + "." + field + " = " + std::to_string(value) +
+                                ": must be finite and >= 0");
+  }
+}
 
 Quat TriadInit(const Vec3& acc, const Vec3& mag_uT, TriadStatus* status) {
   constexpr double kTiny = 1e-9;

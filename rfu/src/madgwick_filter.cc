@@ -6,12 +6,7 @@
 
 namespace rfu {
 
-void MadgwickParams::Validate() const {
-  if (!(beta >= 0.0) || !std::isfinite(beta)) {
-    throw std::invalid_argument("MadgwickParams.beta = " + std::to_string(beta) +
-                                ": must be finite and >= 0");
-  }
-}
+void MadgwickParams::Validate() const { RequireFiniteNonNegative("MadgwickParams", "beta", beta); }
 
 Eigen::Matrix<double, 3, 4> RotateInverseJacobian(const Quat& q, const Vec3& v) {
   // R^T v = (w^2 - u.u) v + 2 u (u.v) - 2 w (u x v), u = (x, y, z).
@@ -36,9 +31,7 @@ void MadgwickFilter::Reset() {
 
 void MadgwickFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, double dt_s) {
   if (!initialized_) {
-    TriadStatus triad = TriadStatus::kOk;
-    q_ES_ = TriadInit(acc, mag_uT, &triad);
-    initialized_ = triad != TriadStatus::kNoGravity;  // no usable gravity: wait for one
+    initialized_ = StartFromTriad(acc, mag_uT, &q_ES_);  // no usable gravity: wait for one
     return;
   }
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;

@@ -6,21 +6,12 @@
 #include <string>
 
 namespace rfu {
-namespace {
-void RequireNonNegative(const char* field, double v) {
-  if (!(v >= 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string("MahonyParams.") + field + " = " + std::to_string(v) +
-                                ": must be finite and >= 0");
-  }
-}
-}  // namespace
-
 void MahonyParams::Validate() const {
-  RequireNonNegative("kp", kp);
-  RequireNonNegative("k_acc", k_acc);
-  RequireNonNegative("k_mag", k_mag);
-  RequireNonNegative("ki", ki);
-  RequireNonNegative("max_bias", max_bias);
+  RequireFiniteNonNegative("MahonyParams", "kp", kp);
+  RequireFiniteNonNegative("MahonyParams", "k_acc", k_acc);
+  RequireFiniteNonNegative("MahonyParams", "k_mag", k_mag);
+  RequireFiniteNonNegative("MahonyParams", "ki", ki);
+  RequireFiniteNonNegative("MahonyParams", "max_bias", max_bias);
 }
 
 MahonyFilter::MahonyFilter(MahonyParams params) : params_(params) { params_.Validate(); }
@@ -34,9 +25,7 @@ void MahonyFilter::Reset() {
 
 void MahonyFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, double dt_s) {
   if (!initialized_) {
-    TriadStatus triad = TriadStatus::kOk;
-    q_ES_ = TriadInit(acc, mag_uT, &triad);
-    initialized_ = triad != TriadStatus::kNoGravity;  // no usable gravity: wait for one
+    initialized_ = StartFromTriad(acc, mag_uT, &q_ES_);  // no usable gravity: wait for one
     return;
   }
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;

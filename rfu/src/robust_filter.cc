@@ -187,9 +187,7 @@ void RobustFilter::Reset() { *this = RobustFilter(params_); }
 
 void RobustFilter::Update(const Vec3& gyr, const Vec3& acc, const Vec3& mag_uT, double dt_s) {
   if (!initialized_) {
-    TriadStatus triad = TriadStatus::kOk;
-    q_ES_ = TriadInit(acc, mag_uT, &triad);
-    if (triad == TriadStatus::kNoGravity)
+    if (!StartFromTriad(acc, mag_uT, &q_ES_))
       return;  // no usable gravity: wait for one (docs/filters.md, "Edge cases")
     const Vec3 m_E = q_ES_ * mag_uT;
     ref_norm_ = m_E.norm();

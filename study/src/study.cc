@@ -9,13 +9,13 @@
 #include <vector>
 
 #include "dataset/dataset.h"
-#include "eval/estimate.h"
+#include "estimate/estimate.h"
 #include "eval/gimbal_study.h"
 #include "eval/score.h"
 #include "eval/walking_report.h"
 #include "rfu/filter_registry.h"
 #include "simgen/generate.h"
-#include "simgen/gimbal.h"
+#include "simgen/kinds/gimbal.h"
 
 namespace study {
 namespace fs = std::filesystem;

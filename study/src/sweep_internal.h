@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -15,8 +16,8 @@
 
 #include "eval/tidy_csv.h"
 #include "rfu/rfu_methods.h"
-#include "simgen/field_table.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/field_table.h"
+#include "simgen/scenario/scenario.h"
 #include "study/sweep.h"
 
 namespace study::sweep_internal {
@@ -26,6 +27,50 @@ extern const std::vector<std::string> kResultColumns;
 
 // The result file's header: job, the axes' columns, then the rest of kResultColumns.
 std::vector<std::string> ResultHeader(const SweepSpec& spec);
+
+// One row of a job's result file (and of results.csv), typed: the columns of ResultHeader in
+// order.
+struct ResultRow {
+  std::string job;                       // "job00007"
+  std::vector<std::string> axis_labels;  // one per axis of the spec: the label of the job's value
+  int replicate = 0;
+  std::uint64_t seed = 0;
+  std::string subject, trial, joint, axis, method;
+  std::string metric;  // "rmse_deg", "rmse_omc_deg" or "correction_error_deg"
+  double value = 0.0;  // [deg]
+};
+// Appends `row` to `table` (columns: ResultHeader): integers in decimal, the value as eval::Num.
+void AddResultRow(eval::TidyCsv& table, const ResultRow& row);
+// The rows of `table`, read from `file` (a job's result file), each cell found by its column's name
+// (job, the spec's axis names, then kResultColumns). Throws dataset::FormatError "<file>: line
+// <n>: column '<c>': value '<v>': expected ..." for a missing column or a cell that is not of its
+// type.
+std::vector<ResultRow> ReadResultRows(const eval::TidyCsv& table, const SweepSpec& spec,
+                                      const std::filesystem::path& file);
+
+// A file's bytes (empty if it cannot be read).
+std::string ReadText(const std::filesystem::path& p);
+
+// The 64-bit hex text of a hash ("%016x").
+inline std::string Hex(std::uint64_t v) { return fmt::format("{:016x}", v); }
+
+// A job's result file jobs/<id>.csv and its record jobs/<id>.csv.json: how many rows the file holds
+// and the FNV-1a 64-bit hash of its bytes. A job is done only when both exist and agree; a file cut
+// at a row boundary or altered is then told from a complete one.
+std::filesystem::path JobFile(const std::filesystem::path& out, const std::string& id);
+std::filesystem::path JobRecordFile(const std::filesystem::path& out, const std::string& id);
+// Writes a job's record, then its result file (each atomically: temporary name, then rename), so
+// that the result file appearing stays the moment the job is done (what a count of jobs/*.csv, or
+// a run stopped at any point, sees).
+void WriteJobFile(const std::filesystem::path& out, const std::string& id,
+                  const eval::TidyCsv& rows);
+struct JobCheck {
+  enum class Status { kMissing, kDone, kBad } status = Status::kMissing;
+  std::string problem;  // kBad: one line naming the file and what disagrees, and what to do
+};
+// kMissing: no result file; kDone: the file and its record exist and agree; kBad otherwise (no
+// record, an unreadable record, other rows or other bytes than recorded).
+JobCheck CheckJobFile(const std::filesystem::path& out, const std::string& id);
 
 inline std::string Join(const std::vector<std::string>& v, const char* sep = ", ") {
   std::string out;
@@ -85,11 +130,12 @@ JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const std::filesystem
 // sweep.json: the sweep and its expanded jobs.
 nlohmann::json SpecJson(const SweepSpec& spec, bool complete);
 
-// Writes results.csv and summary.csv from the job results, then the report.
+// Checks every job's file against its record (dataset::FormatError naming the first that is
+// missing or disagrees, before anything is written), then writes results.csv and summary.csv from
+// the job results, then the report.
 void Merge(const SweepSpec& spec, const std::filesystem::path& out, bool figures);
-// report.md (and with `figures` the plots): `all` is results.csv's table, `keys` summary.csv's
-// groups in first-appearance order.
-void WriteReport(const SweepSpec& spec, const std::filesystem::path& out, const eval::TidyCsv& all,
-                 const std::vector<std::vector<std::string>>& keys, bool figures);
+// report.md (and with `figures` the plots) from results.csv's rows.
+void WriteReport(const SweepSpec& spec, const std::filesystem::path& out,
+                 const std::vector<ResultRow>& rows, bool figures);
 
 }  // namespace study::sweep_internal

@@ -15,47 +15,63 @@ namespace fs = std::filesystem;
 using eval::Num;
 using eval::TidyCsv;
 
+namespace {
+
+// One row of summary.csv before its statistics: a grid point (the axes' labels), joint, axis,
+// method and metric, and the values of its rows.
+struct SummaryGroup {
+  std::vector<std::string> axis_labels;
+  std::string joint, axis, method, metric;
+  std::vector<double> values;
+};
+
+}  // namespace
+
 void Merge(const SweepSpec& spec, const fs::path& out, bool figures) {
+  // Everything is read and checked before anything is written: a refused merge leaves no
+  // results.csv, summary.csv or report.md.
   const std::vector<std::string> header = ResultHeader(spec);
-  TidyCsv all(header);
+  TidyCsv all(header);  // results.csv: the job files' rows as they are (their records vouch)
+  std::vector<ResultRow> rows;
   for (const auto& job : spec.jobs) {
-    const TidyCsv t = eval::ReadTidyCsv(out / "jobs" / (job.id + ".csv"));
+    const fs::path file = JobFile(out, job.id);
+    const JobCheck check = CheckJobFile(out, job.id);
+    if (check.status == JobCheck::Status::kMissing)
+      throw dataset::FormatError(fmt::format("{}: missing (the job has no result)", file.string()));
+    if (check.status == JobCheck::Status::kBad) throw dataset::FormatError(check.problem);
+    const TidyCsv t = eval::ReadTidyCsv(file);
     if (t.columns() != header) {
       throw dataset::FormatError(fmt::format("{}: line 1: columns '{}', expected '{}'",
-                                             (out / "jobs" / (job.id + ".csv")).string(),
-                                             Join(t.columns(), ","), Join(header, ",")));
+                                             file.string(), Join(t.columns(), ","),
+                                             Join(header, ",")));
     }
+    for (ResultRow& r : ReadResultRows(t, spec, file)) rows.push_back(std::move(r));
     for (const auto& r : t.cells()) all.Row(r);
   }
-  all.Write(out / "results.csv");
   // summary.csv: mean, SD and count over replicates, subjects and trials, per grid point, joint,
   // axis, method and metric (in first-appearance order).
-  const std::size_t na = spec.axes.size();
-  std::vector<std::vector<std::string>> keys;
-  std::map<std::vector<std::string>, std::vector<double>> groups;
-  for (const auto& r : all.cells()) {
-    std::vector<std::string> k(r.begin() + 1, r.begin() + 1 + static_cast<std::ptrdiff_t>(na));
-    for (const std::size_t c : {na + 5, na + 6, na + 7, na + 8})
-      k.push_back(r[c]);  // joint, axis, method, metric
-    auto it = groups.find(k);
-    if (it == groups.end()) {
-      keys.push_back(k);
-      it = groups.emplace(k, std::vector<double>{}).first;
-    }
-    it->second.push_back(std::stod(r[na + 9]));
+  std::vector<SummaryGroup> groups;
+  std::map<std::vector<std::string>, std::size_t> group_of;
+  for (const ResultRow& r : rows) {
+    std::vector<std::string> key = r.axis_labels;
+    key.insert(key.end(), {r.joint, r.axis, r.method, r.metric});
+    const auto [it, added] = group_of.emplace(std::move(key), groups.size());
+    if (added) groups.push_back({r.axis_labels, r.joint, r.axis, r.method, r.metric, {}});
+    groups[it->second].values.push_back(r.value);
   }
   std::vector<std::string> sh;
   for (const auto& a : spec.axes) sh.push_back(a.name);
   for (const char* c : {"joint", "axis", "method", "metric", "mean", "sd", "n"}) sh.push_back(c);
   TidyCsv summary(sh);
-  for (const auto& k : keys) {
-    const auto& v = groups.at(k);
-    std::vector<std::string> row = k;
-    row.insert(row.end(), {Num(eval::Mean(v)), Num(eval::SampleSd(v)), std::to_string(v.size())});
+  for (const SummaryGroup& g : groups) {
+    std::vector<std::string> row = g.axis_labels;
+    row.insert(row.end(), {g.joint, g.axis, g.method, g.metric, Num(eval::Mean(g.values)),
+                           Num(eval::SampleSd(g.values)), std::to_string(g.values.size())});
     summary.Row(std::move(row));
   }
+  all.Write(out / "results.csv");
   summary.Write(out / "summary.csv");
-  WriteReport(spec, out, all, keys, figures);
+  WriteReport(spec, out, rows, figures);
 }
 
 }  // namespace study::sweep_internal

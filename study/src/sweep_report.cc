@@ -8,23 +8,21 @@
 #include "dataset/dataset.h"
 #include "eval/plotting.h"
 #include "eval/stats.h"
-#include "eval/tidy_csv.h"
 #include "rfulab/version.h"
 #include "sweep_internal.h"
 
 namespace study::sweep_internal {
 namespace fs = std::filesystem;
-using eval::TidyCsv;
 
-void WriteReport(const SweepSpec& spec, const fs::path& out, const TidyCsv& all,
-                 const std::vector<std::vector<std::string>>& keys, bool figures) {
+void WriteReport(const SweepSpec& spec, const fs::path& out, const std::vector<ResultRow>& rows,
+                 bool figures) {
   const std::size_t na = spec.axes.size();
   // report.md: per axis, the mean over everything else of the joint-angle RMSE (all joints and
-  // axes) and of the correction error, per method.
+  // axes) and of the correction error, per method (in first-appearance order).
   std::vector<std::string> methods;
-  for (const auto& k : keys) {
-    if (std::find(methods.begin(), methods.end(), k[na + 2]) == methods.end())
-      methods.push_back(k[na + 2]);
+  for (const ResultRow& r : rows) {
+    if (std::find(methods.begin(), methods.end(), r.method) == methods.end())
+      methods.push_back(r.method);
   }
   std::string md = fmt::format(
       "# Sweep `{}`\n\nBase scenario `{}`, {} jobs ({} replicate(s) per grid point, seed mode "
@@ -47,11 +45,11 @@ void WriteReport(const SweepSpec& spec, const fs::path& out, const TidyCsv& all,
       md += "| " + label + " |";
       for (const auto& m : methods) {
         std::vector<double> rmse, corr;
-        for (const auto& r : all.cells()) {
-          if (r[1 + a] != label || r[na + 7] != m) continue;
+        for (const ResultRow& r : rows) {
+          if (r.axis_labels[a] != label || r.method != m) continue;
           // (an optical reference's "rmse_omc_deg" rows are in results.csv only)
-          if (r[na + 8] == "rmse_deg") rmse.push_back(std::stod(r[na + 9]));
-          if (r[na + 8] == "correction_error_deg") corr.push_back(std::stod(r[na + 9]));
+          if (r.metric == "rmse_deg") rmse.push_back(r.value);
+          if (r.metric == "correction_error_deg") corr.push_back(r.value);
         }
         md += fmt::format(" {:.2f} / {:.2f} |", eval::Mean(rmse), eval::Mean(corr));
       }

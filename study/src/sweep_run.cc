@@ -1,7 +1,9 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -12,29 +14,35 @@
 
 #include "dataset/dataset.h"
 #include "dataset/error.h"
-#include "eval/estimate.h"
+#include "estimate/estimate.h"
 #include "eval/score.h"
 #include "eval/tidy_csv.h"
 #include "rfu/parallel.h"
 #include "rfu/rfu_methods.h"
 #include "rfulab/version.h"
 #include "simgen/generate.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "study/sweep.h"
 #include "sweep_internal.h"
 
 namespace study {
 namespace fs = std::filesystem;
-using eval::Num;
 using eval::TidyCsv;
 using nlohmann::json;
 using simgen::ScenarioError;
+using sweep_internal::AddResultRow;
+using sweep_internal::CheckJobFile;
+using sweep_internal::JobCheck;
+using sweep_internal::JobFile;
+using sweep_internal::JobRecordFile;
 using sweep_internal::JobSetup;
 using sweep_internal::Merge;
 using sweep_internal::ResultHeader;
+using sweep_internal::ResultRow;
 using sweep_internal::RfuFields;
 using sweep_internal::Setup;
 using sweep_internal::SpecJson;
+using sweep_internal::WriteJobFile;
 
 namespace sweep_internal {
 
@@ -146,6 +154,97 @@ JobSetup Setup(const SweepSpec& spec, const SweepJob& job, const fs::path& dir) 
   return js;
 }
 
+fs::path JobFile(const fs::path& out, const std::string& id) {
+  return out / "jobs" / (id + ".csv");
+}
+
+fs::path JobRecordFile(const fs::path& out, const std::string& id) {
+  return out / "jobs" / (id + ".csv.json");
+}
+
+namespace {
+
+// FNV-1a, 64 bits (Fowler, Noll, Vo): h = 0xcbf29ce484222325; per byte b: h = (h ^ b) *
+// 0x100000001b3 mod 2^64.
+std::uint64_t Fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+  return h;
+}
+
+// The data rows of a job file's text: its lines after the header (a last line without its '\n',
+// half a row, counts).
+std::size_t DataRows(const std::string& text) {
+  std::size_t lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  if (!text.empty() && text.back() != '\n') ++lines;
+  return lines == 0 ? 0 : lines - 1;
+}
+
+// What the record of the job `id` whose file holds `text` says.
+json RecordOf(const std::string& id, const std::string& text) {
+  return {{"format", "rfulab-sweep-job"},
+          {"format_version", 1},
+          {"job", id},
+          {"rows", DataRows(text)},
+          {"fnv1a64", Hex(Fnv1a64(text))}};
+}
+
+}  // namespace
+
+void WriteJobFile(const fs::path& out, const std::string& id, const TidyCsv& rows) {
+  const std::string text = rows.Text();
+  dataset::WriteJsonFile(JobRecordFile(out, id), RecordOf(id, text));
+  dataset::WriteTextFile(JobFile(out, id), text);
+}
+
+JobCheck CheckJobFile(const fs::path& out, const std::string& id) {
+  const fs::path file = JobFile(out, id), record_file = JobRecordFile(out, id);
+  if (!fs::is_regular_file(file)) return {};
+  const char* redo = "rerun its shard without --merge to redo the job";
+  auto bad = [](std::string problem) {
+    return JobCheck{JobCheck::Status::kBad, std::move(problem)};
+  };
+  if (!fs::is_regular_file(record_file)) {
+    return bad(fmt::format(
+        "{}: no record {} (a job file of an rfulab from before job records, or not written by "
+        "rfulab); {}",
+        file.string(), record_file.filename().string(), redo));
+  }
+  json record;
+  try {
+    std::ifstream in(record_file);
+    record = dataset::ParseJson(in, record_file);
+  } catch (const dataset::FormatError& e) {
+    return bad(fmt::format("{}; {}", e.what(), redo));
+  }
+  const std::string text = ReadText(file);
+  const json want = RecordOf(id, text);
+  auto shown = [](const json& v) {
+    return v.is_string() ? v.get<std::string>() : dataset::JsonValueText(v);
+  };
+  // The kind of file first, then the counts (a cut file says so), then the bytes.
+  for (const std::string key : {"format", "format_version", "job", "rows", "fnv1a64"}) {
+    const json& value = want.at(key);
+    const bool has = record.is_object() && record.contains(key);
+    if (has && record.at(key) == value) continue;
+    const std::string recorded = has ? shown(record.at(key)) : "(missing)";
+    if (has && key == "rows") {
+      return bad(fmt::format(
+          "{}: rows: {} found, {} recorded in {} (an incomplete or altered job file); {}",
+          file.string(), DataRows(text), recorded, record_file.filename().string(), redo));
+    }
+    if (has && key == "fnv1a64") {
+      return bad(fmt::format(
+          "{}: checksum (FNV-1a 64 of its bytes): {} found, {} recorded in {} (an altered job "
+          "file); {}",
+          file.string(), shown(value), recorded, record_file.filename().string(), redo));
+    }
+    return bad(fmt::format("{}: field '{}': value '{}': expected '{}'; {}", record_file.string(),
+                           key, recorded, shown(value), redo));
+  }
+  return {JobCheck::Status::kDone, {}};
+}
+
 json SpecJson(const SweepSpec& spec, bool complete) {
   json axes = json::array();
   for (const auto& a : spec.axes) {
@@ -206,15 +305,19 @@ void RunJob(const SweepSpec& spec, const SweepJob& job, const fs::path& out,
     r.correction_error.insert(r.correction_error.end(), t.correction_error.begin(),
                               t.correction_error.end());
   }
+  ResultRow base;
+  base.job = job.id;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a)
+    base.axis_labels.push_back(spec.axes[a].labels[job.value[a]]);
+  base.replicate = job.replicate;
+  base.seed = job.seed;
   TidyCsv rows(ResultHeader(spec));
   auto row = [&](const std::string& subject, const std::string& trial, const std::string& joint,
                  const std::string& axis, const std::string& method, const char* metric, double v) {
-    std::vector<std::string> c = {job.id};
-    for (std::size_t a = 0; a < spec.axes.size(); ++a)
-      c.push_back(spec.axes[a].labels[job.value[a]]);
-    c.insert(c.end(), {std::to_string(job.replicate), std::to_string(job.seed), subject, trial,
-                       joint, axis, method, metric, Num(v)});
-    rows.Row(std::move(c));
+    ResultRow x = base;
+    x.subject = subject, x.trial = trial, x.joint = joint, x.axis = axis, x.method = method;
+    x.metric = metric, x.value = v;
+    AddResultRow(rows, x);
   };
   // Against the truth "rmse_deg"; against an optical reference (a dataset with omc_angles.csv)
   // "rmse_omc_deg".
@@ -225,11 +328,19 @@ void RunJob(const SweepSpec& spec, const SweepJob& job, const fs::path& out,
   for (const auto& x : r.correction_error) {
     row(x.subject, x.trial, x.pair, "all", x.method, "correction_error_deg", x.rmse_deg);
   }
-  // The scratch goes first, then the result is committed (written under a temporary name and
-  // renamed): a job that reads as done never leaves its scratch behind, whenever the run is
-  // stopped.
+  // The scratch goes first, then the result is committed (its record, then its file, each written
+  // under a temporary name and renamed): a job that reads as done never leaves its scratch behind,
+  // whenever the run is stopped.
   fs::remove_all(tmp);
-  rows.Write(out / "jobs" / (job.id + ".csv"));
+  WriteJobFile(out, job.id, rows);
+}
+
+// Copies `src` to `dst` under a temporary name, then renames it: never half a file.
+void CopyIn(const fs::path& src, const fs::path& dst) {
+  fs::path part = dst;
+  part += ".partial";
+  fs::copy_file(src, part, fs::copy_options::overwrite_existing);
+  fs::rename(part, dst);
 }
 
 std::string FingerprintOf(const fs::path& dir) {
@@ -275,32 +386,38 @@ SweepOutcome RunSweep(const SweepSpec& spec, const fs::path& out, const SweepOpt
   if (FingerprintOf(out).empty()) dataset::WriteJsonFile(out / "sweep.json", SpecJson(spec, false));
   SweepOutcome r;
   r.total = static_cast<int>(spec.jobs.size());
-  auto done = [&](const SweepJob& j) {
-    return fs::is_regular_file(out / "jobs" / (j.id + ".csv"));
-  };
-  // Bring in other shards' results (copied under a temporary name, then renamed: never half a
-  // file).
+  // Done: the job's file and its record agree (sweep_internal::CheckJobFile).
+  auto check = [&](const SweepJob& j) { return CheckJobFile(out, j.id); };
+  auto done = [&](const SweepJob& j) { return check(j).status == JobCheck::Status::kDone; };
+  // Bring in other shards' results: the record, then the file, each copied under a temporary name
+  // and renamed (the file's rename commits the job, as in RunJob); a source that disagrees with
+  // its record is refused.
   for (const auto& from : o.merge_from) {
     CheckSameSweep(spec, from, true);
     for (const auto& j : spec.jobs) {
-      const fs::path src = from / "jobs" / (j.id + ".csv");
-      if (done(j) || !fs::is_regular_file(src)) continue;
-      const fs::path dst = out / "jobs" / (j.id + ".csv");
-      const fs::path part = out / "jobs" / (j.id + ".csv.partial");
-      fs::copy_file(src, part, fs::copy_options::overwrite_existing);
-      fs::rename(part, dst);
+      if (done(j)) continue;
+      const JobCheck src = CheckJobFile(from, j.id);
+      if (src.status == JobCheck::Status::kMissing) continue;
+      if (src.status == JobCheck::Status::kBad) throw dataset::FormatError(src.problem);
+      CopyIn(JobRecordFile(from, j.id), JobRecordFile(out, j.id));
+      CopyIn(JobFile(from, j.id), JobFile(out, j.id));
     }
   }
   std::vector<const SweepJob*> pending;
   for (const auto& j : spec.jobs) {
-    if (done(j)) {
+    const JobCheck c = check(j);
+    if (c.status == JobCheck::Status::kDone) {
       // The scratch of a done job is no one's (a run stopped by an older version between commit and
       // cleanup).
       std::error_code ignored;
       fs::remove_all(out / "tmp" / j.id, ignored);
       ++r.skipped;
-    } else if (!o.merge_only && j.index % o.shards == o.shard - 1)
+    } else if (o.merge_only && c.status == JobCheck::Status::kBad) {
+      throw dataset::FormatError(c.problem);  // before anything is merged
+    } else if (!o.merge_only && j.index % o.shards == o.shard - 1) {
       pending.push_back(&j);
+      if (c.status == JobCheck::Status::kBad) ++r.redone;
+    }
   }
   std::atomic<int> finished{0};
   std::mutex progress_mutex;

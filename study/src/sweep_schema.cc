@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -11,9 +12,9 @@
 #include "rfu/filter.h"
 #include "rfu/rfu_methods.h"
 #include "rfulab/version.h"
-#include "simgen/rng.h"
-#include "simgen/scenario.h"
-#include "simgen/scenario_fields.h"
+#include "simgen/core/rng.h"
+#include "simgen/scenario/scenario.h"
+#include "simgen/scenario/scenario_fields.h"
 #include "study/sweep.h"
 #include "sweep_internal.h"
 
@@ -22,9 +23,11 @@ namespace fs = std::filesystem;
 using simgen::ScenarioError;
 using sweep_internal::AxisColumn;
 using sweep_internal::Fail;
+using sweep_internal::Hex;
 using sweep_internal::JobParams;
 using sweep_internal::Join;
 using sweep_internal::kResultColumns;
+using sweep_internal::ReadText;
 using sweep_internal::RfuFields;
 using sweep_internal::Setup;
 
@@ -38,6 +41,74 @@ std::vector<std::string> ResultHeader(const SweepSpec& spec) {
   for (const auto& a : spec.axes) h.push_back(a.name);
   h.insert(h.end(), kResultColumns.begin() + 1, kResultColumns.end());
   return h;
+}
+
+void AddResultRow(eval::TidyCsv& table, const ResultRow& row) {
+  std::vector<std::string> c = {row.job};
+  c.insert(c.end(), row.axis_labels.begin(), row.axis_labels.end());
+  c.insert(c.end(), {std::to_string(row.replicate), std::to_string(row.seed), row.subject,
+                     row.trial, row.joint, row.axis, row.method, row.metric, eval::Num(row.value)});
+  table.Row(std::move(c));
+}
+
+namespace {
+// The whole of `text` as a T (std::from_chars: no blanks, no '+'; "nan" and "inf" for doubles).
+template <typename T>
+bool ParseCell(const std::string& text, T& v) {
+  const char* end = text.data() + text.size();
+  const auto [stop, ec] = std::from_chars(text.data(), end, v);
+  return !text.empty() && ec == std::errc() && stop == end;
+}
+}  // namespace
+
+std::vector<ResultRow> ReadResultRows(const eval::TidyCsv& table, const SweepSpec& spec,
+                                      const fs::path& file) {
+  const std::vector<std::string>& header = table.columns();
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) {
+      throw dataset::FormatError(fmt::format("{}: line 1: column '{}': missing (columns '{}')",
+                                             file.string(), name, Join(header, ",")));
+    }
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  std::vector<std::size_t> axis_columns;
+  for (const auto& a : spec.axes) axis_columns.push_back(column(a.name));
+  const std::size_t job = column("job"), replicate = column("replicate"), seed = column("seed"),
+                    subject = column("subject"), trial = column("trial"), joint = column("joint"),
+                    axis = column("axis"), method = column("method"), metric = column("metric"),
+                    value = column("value");
+  std::vector<ResultRow> rows(table.rows());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::vector<std::string>& cells = table.cells()[i];
+    ResultRow& r = rows[i];
+    auto number = [&](std::size_t c, auto& v, const char* expected) {
+      if (!ParseCell(cells[c], v)) {
+        throw dataset::FormatError(fmt::format("{}: line {}: column '{}': value '{}': expected {}",
+                                               file.string(), i + 2, header[c], cells[c],
+                                               expected));  // line 1 is the header
+      }
+    };
+    r.job = cells[job];
+    for (const std::size_t c : axis_columns) r.axis_labels.push_back(cells[c]);
+    number(replicate, r.replicate, "an integer");
+    number(seed, r.seed, "an unsigned integer");
+    r.subject = cells[subject];
+    r.trial = cells[trial];
+    r.joint = cells[joint];
+    r.axis = cells[axis];
+    r.method = cells[method];
+    r.metric = cells[metric];
+    number(value, r.value, "a number");
+  }
+  return rows;
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 const std::vector<RfuField>& RfuFields() {
@@ -143,15 +214,6 @@ void CheckKeys(const YAML::Node& map, const std::vector<std::string>& valid,
       fail(prefix + k, "", fmt::format("unknown key (did you mean '{}'?)", Closest(k, valid)));
     }
   }
-}
-
-std::string Hex(std::uint64_t v) { return fmt::format("{:016x}", v); }
-
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 }  // namespace

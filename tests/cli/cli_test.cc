@@ -40,6 +40,21 @@ TEST(Cli, UnknownOptionAndMissingArgumentsExitWith2) {
   EXPECT_EQ(Rfulab("--version").status, 0);
 }
 
+// An unknown subcommand is named, with the closest one where it is close, else with the list.
+TEST(Cli, UnknownSubcommandSuggestsTheClosestOrListsThem) {
+  auto r = Rfulab("genrate x.yaml --out o");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.output, "rfulab: error: unknown subcommand 'genrate'; did you mean 'generate'?\n");
+  r = Rfulab("swep s.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("unknown subcommand 'swep'; did you mean 'sweep'?"));
+  r = Rfulab("frobnicate");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("unknown subcommand 'frobnicate'; expected one of: generate, "
+                                  "study, filter-eval, estimate, score, sweep, export, bench"));
+}
+
 TEST(Cli, MissingScenarioFileNamesIt) {
   rfutest::TempDir dir;
   const auto r =
@@ -209,6 +224,24 @@ TEST(Cli, ScoreStudyAndSweepOnAWalkingScenarioAndQuietWhenNotOnATerminal) {
   r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string() +
              " --no-figures");
   EXPECT_THAT(r.output, HasSubstr("ran 0, already done 2"));
+  // A job file cut at a row boundary: --merge refuses it (exit 2, one line naming the file and
+  // the counts) and writes nothing; a normal run redoes the job.
+  const fs::path job = dir / "sw" / "jobs" / "job00001.csv";
+  const std::string text = rfutest::ReadFile(job);
+  rfutest::WriteFile(job, text.substr(0, text.find('\n', text.find('\n') + 1) + 1));
+  fs::remove(dir / "sw" / "results.csv");
+  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string() +
+             " --merge --no-figures");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_THAT(r.output,
+              HasSubstr(job.string() + ": rows: 1 found, 12 recorded in job00001.csv.json"));
+  EXPECT_FALSE(fs::exists(dir / "sw" / "results.csv"));
+  r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw").string() +
+             " --no-figures");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("ran 1 (1 redone: a result file without or against its record)"));
+  EXPECT_EQ(rfutest::ReadFile(job), text);
   r = Rfulab("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "sw2").string() +
              " --shard 3/2");
   EXPECT_EQ(r.status, 2);

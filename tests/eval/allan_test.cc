@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "simgen/imu_error_model.h"
+#include "simgen/sensors/imu_error_model.h"
 #include "test_util.h"
 
 namespace {

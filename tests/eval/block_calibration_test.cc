@@ -8,11 +8,11 @@
 #include <fstream>
 
 #include "dataset/dataset.h"
-#include "eval/estimate.h"
+#include "estimate/estimate.h"
 #include "rfu/rfu_methods.h"
 #include "rfu/rfu_params.h"
 #include "simgen/generate.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {
@@ -136,7 +136,8 @@ TEST(BlockCalibration, ASimulatedBlockIsAlignedAndCorrectedFromItsCalibrationRec
   ASSERT_EQ(knee1.joint, "knee");
   ASSERT_EQ(knee1.methods[0].method, "static");
   const Quat s1 = knee1.methods[0].q_E1E2.front();
-  EXPECT_EQ(knee1.methods[0].status, eval::MethodStatus::kOk);
+  EXPECT_EQ(knee1.methods[0].status, rfu::RfuStatus::kOk);
+  EXPECT_TRUE(knee1.methods[0].run());
   EXPECT_EQ(s1.coeffs(), knee1.methods[0].q_E1E2.back().coeffs());
   EXPECT_EQ(s1.coeffs(), knee2.methods[0].q_E1E2.front().coeffs());
   EXPECT_GT(rfu::AngleBetween(knee1.methods[1].q_E1E2.front(), knee2.methods[1].q_E1E2.front()),

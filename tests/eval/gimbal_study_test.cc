@@ -7,8 +7,8 @@
 #include <fstream>
 
 #include "dataset/dataset.h"
-#include "simgen/gimbal.h"
-#include "simgen/scenario.h"
+#include "simgen/kinds/gimbal.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

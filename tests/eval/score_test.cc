@@ -16,16 +16,16 @@
 #include <numbers>
 
 #include "dataset/dataset.h"
-#include "eval/estimate.h"
+#include "estimate/estimate.h"
 #include "eval/tidy_csv.h"
 #include "eval/walking_report.h"
 #include "rfu/rfu_methods.h"
 #include "rfulab/version.h"
+#include "simgen/core/mujoco_model.h"
 #include "simgen/generate.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/omc.h"
-#include "simgen/scenario.h"
-#include "simgen/walking.h"
+#include "simgen/kinds/walking.h"
+#include "simgen/output/omc.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

@@ -19,7 +19,7 @@ cmake --install "$build" --prefix "$work/first" > "$work/install.log"
 mv "$work/first" "$work/prefix"
 p=$work/prefix
 data=$p/share/rfulab
-for f in bin/rfulab include/rfu/quat.h include/dataset/dataset.h include/simgen/scenario.h include/eval/score.h \
+for f in bin/rfulab include/rfu/quat.h include/dataset/dataset.h include/simgen/scenario/scenario.h include/eval/score.h include/estimate/estimate.h \
          include/study/study.h include/rfulab/version.h include/rfulab/resources.h share/doc/rfulab/LICENSE \
          share/rfulab/models/gimbal.xml share/rfulab/simgen/scenarios/quick_gimbal.yaml \
          share/rfulab/study/sweeps/sensor_grade.yaml share/rfulab/eval/plots/sweep.py; do

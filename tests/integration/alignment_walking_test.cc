@@ -8,7 +8,7 @@
 #include "rfu/alignment.h"
 #include "rfu/euler.h"
 #include "simgen/generate.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

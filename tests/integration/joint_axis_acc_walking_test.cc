@@ -12,7 +12,7 @@
 #include "rfu/joint_axis.h"
 #include "rfu/joint_center.h"
 #include "simgen/generate.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

@@ -8,7 +8,7 @@
 #include "dataset/dataset.h"
 #include "rfu/joint_axis.h"
 #include "simgen/generate.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

@@ -10,7 +10,7 @@
 #include "dataset/dataset.h"
 #include "rfu/joint_center.h"
 #include "simgen/generate.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

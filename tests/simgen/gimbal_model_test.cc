@@ -6,9 +6,9 @@
 #include <fstream>
 
 #include "rfulab/version.h"
-#include "simgen/gimbal.h"
-#include "simgen/motion.h"
-#include "simgen/mujoco_model.h"
+#include "simgen/core/mujoco_model.h"
+#include "simgen/kinds/gimbal.h"
+#include "simgen/motion/motion.h"
 #include "test_util.h"
 
 namespace {

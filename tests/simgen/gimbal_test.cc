@@ -1,7 +1,7 @@
 // Generating gimbal datasets: determinism, the format on disk, and signals equal to the truth they
 // record.
 
-#include "simgen/gimbal.h"
+#include "simgen/kinds/gimbal.h"
 
 #include <fstream>
 #include <iterator>
@@ -9,8 +9,8 @@
 
 #include "dataset/dataset.h"
 #include "rfu/euler.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/scenario.h"
+#include "simgen/core/mujoco_model.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

@@ -1,6 +1,6 @@
-// Generation into HDF5 (simgen/hdf5_tables.h): the same scenario and seed give the same numbers as
-// the CSV dataset, bit for bit, for every table of every trial and each kind (gimbal, walking,
-// rig). The CSV files are shortest round-trip text and pinned by the golden hashes
+// Generation into HDF5 (simgen/output/hdf5_tables.h): the same scenario and seed give the same
+// numbers as the CSV dataset, bit for bit, for every table of every trial and each kind (gimbal,
+// walking, rig). The CSV files are shortest round-trip text and pinned by the golden hashes
 // (streaming_test.cc), so equality here means HDF5 stores the exact doubles. Also: float32 stores
 // each value rounded to float, the dataset has no trial folders, and the manifest says how the
 // tables are stored.
@@ -15,7 +15,7 @@
 #include "dataset/hdf5.h"
 #include "rfulab/version.h"
 #include "simgen/generate.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

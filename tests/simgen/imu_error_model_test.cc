@@ -2,7 +2,7 @@
 // match the continuous-time parameters, each effect alone changes only what it should, and streams
 // are independent.
 
-#include "simgen/imu_error_model.h"
+#include "simgen/sensors/imu_error_model.h"
 
 #include <cmath>
 #include <cstdint>
@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "simgen/rng.h"
+#include "simgen/core/rng.h"
 #include "test_util.h"
 
 namespace {

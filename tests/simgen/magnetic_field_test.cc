@@ -1,6 +1,6 @@
 // The magnetic field model against the closed-form dipole field.
 
-#include "simgen/magnetic_field.h"
+#include "simgen/sensors/magnetic_field.h"
 
 #include <algorithm>
 #include <cmath>
@@ -144,7 +144,7 @@ TEST(MagneticField, ASensorMovingPastADipoleSeesTheFieldInItsOwnFrame) {
 
 // de Vries, Veeger, Baten & van der Helm 2009, Gait & Posture 29:535-541 (abstract): the heading SD
 // of the Earth field in a motion lab was 29 deg at 5 cm above the floor and 3 deg at 100 cm and
-// above. The floor's two strengths (simgen/src/magnetic_field.cc: the mesh's and the beams'
+// above. The floor's two strengths (simgen/src/sensors/magnetic_field.cc: the mesh's and the beams'
 // remanence) are calibrated to these two figures over the walkway below; the ranges allow for the
 // grid and are the calibration's, not a measurement. The 30- and 55-cm values are not calibrated.
 TEST(MagneticField, SteelFloorHeadingSdDecaysWithHeightAsCalibratedToDeVries2009) {

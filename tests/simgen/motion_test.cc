@@ -1,6 +1,6 @@
 // Prescribed motion: derivatives are the derivatives (finite differences), continuous, and seeded.
 
-#include "simgen/motion.h"
+#include "simgen/motion/motion.h"
 
 #include <cmath>
 

@@ -1,10 +1,10 @@
-// The virtual optical reference (simgen/omc.h): the Soderkvist-Wedin fit recovers planted motions,
-// the zero-lag Butterworth has its closed-form gain, the anatomical frames are the ISB
+// The virtual optical reference (simgen/output/omc.h): the Soderkvist-Wedin fit recovers planted
+// motions, the zero-lag Butterworth has its closed-form gain, the anatomical frames are the ISB
 // constructions, an error-free OMC reproduces the hinge angles, a planted landmark error gives its
 // known angle offset, the seeds decide every draw, long trials filter in windows to the whole
 // trial's values, and Validate() names the field.
 
-#include "simgen/omc.h"
+#include "simgen/output/omc.h"
 
 #include <Eigen/SVD>
 #include <cmath>
@@ -14,12 +14,12 @@
 #include "dataset/table_store.h"
 #include "rfu/euler.h"
 #include "rfulab/version.h"
-#include "simgen/hdf5_tables.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/rng.h"
-#include "simgen/walking.h"
-#include "simgen/walking_motion.h"
-#include "simgen/walking_population.h"
+#include "simgen/core/mujoco_model.h"
+#include "simgen/core/rng.h"
+#include "simgen/kinds/walking.h"
+#include "simgen/motion/walking_motion.h"
+#include "simgen/motion/walking_population.h"
+#include "simgen/output/hdf5_tables.h"
 #include "test_util.h"
 
 namespace {

@@ -1,9 +1,9 @@
-// Realism (simgen/realism.h): the wobble's shape and SO(3) Jacobian against finite differences, an
-// attached IMU's signals against finite differences of its pose (soft tissue, wobble, impacts, a
-// non-hinge knee, imperfect calibration all on), and each effect, switched on alone, changing only
-// what it should in a generated dataset.
+// Realism (simgen/core/realism.h): the wobble's shape and SO(3) Jacobian against finite
+// differences, an attached IMU's signals against finite differences of its pose (soft tissue,
+// wobble, impacts, a non-hinge knee, imperfect calibration all on), and each effect, switched on
+// alone, changing only what it should in a generated dataset.
 
-#include "simgen/realism.h"
+#include "simgen/core/realism.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -14,12 +14,12 @@
 #include "dataset/imu_csv.h"
 #include "rfu/units.h"
 #include "rfulab/version.h"
-#include "simgen/damped_oscillation.h"
+#include "simgen/core/damped_oscillation.h"
 #include "simgen/generate.h"
-#include "simgen/scenario.h"
-#include "simgen/soft_tissue.h"
-#include "simgen/walking.h"
-#include "simgen/walking_motion.h"
+#include "simgen/kinds/walking.h"
+#include "simgen/motion/walking_motion.h"
+#include "simgen/scenario/scenario.h"
+#include "simgen/sensors/soft_tissue.h"
 #include "test_util.h"
 
 namespace {

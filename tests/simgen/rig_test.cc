@@ -4,7 +4,7 @@
 // sensorless signal path, the gimbal kind's analytic motion for the gimbal expressed as a rig, and
 // the motion file's own joint values for the truth angles.
 
-#include "simgen/rig.h"
+#include "simgen/kinds/rig.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -18,12 +18,12 @@
 #include "dataset/dataset.h"
 #include "rfu/units.h"
 #include "rfulab/version.h"
-#include "simgen/bvh.h"
+#include "simgen/core/mujoco_model.h"
+#include "simgen/core/rng.h"
 #include "simgen/generate.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/rig_motion.h"
-#include "simgen/rng.h"
-#include "simgen/scenario.h"
+#include "simgen/motion/bvh.h"
+#include "simgen/motion/rig_motion.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

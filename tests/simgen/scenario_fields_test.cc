@@ -1,9 +1,9 @@
-// The scenario's field tables (simgen/scenario_fields.h). Independent answers: values planted in a
-// YAML file come back in the struct and in ToJson; values beyond a row's range are refused naming
-// the field and the value; docs/scenarios.md holds the tables the code generates (set
-// RFULAB_UPDATE_DOCS=1 to rewrite them there).
+// The scenario's field tables (simgen/scenario/scenario_fields.h). Independent answers: values
+// planted in a YAML file come back in the struct and in ToJson; values beyond a row's range are
+// refused naming the field and the value; docs/scenarios.md holds the tables the code generates
+// (set RFULAB_UPDATE_DOCS=1 to rewrite them there).
 
-#include "simgen/scenario_fields.h"
+#include "simgen/scenario/scenario_fields.h"
 
 #include <fmt/format.h>
 

@@ -1,13 +1,13 @@
 // Scenario parsing: defaults, overrides, and one-line errors naming the file, field and value.
 
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 
 #include <algorithm>
 #include <fstream>
 
 #include "rfu/units.h"
 #include "rfulab/version.h"
-#include "simgen/magnetic_field.h"
+#include "simgen/sensors/magnetic_field.h"
 #include "test_util.h"
 
 namespace {

@@ -19,15 +19,15 @@
 #include "dataset/csv.h"
 #include "dataset/dataset.h"
 #include "rfulab/version.h"
-#include "simgen/gait_cycle.h"
+#include "simgen/core/mujoco_model.h"
+#include "simgen/core/rng.h"
 #include "simgen/generate.h"
-#include "simgen/imu_error_model.h"
-#include "simgen/motion.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/rng.h"
-#include "simgen/scenario.h"
-#include "simgen/table_sink.h"
-#include "simgen/walking.h"
+#include "simgen/kinds/walking.h"
+#include "simgen/motion/gait_cycle.h"
+#include "simgen/motion/motion.h"
+#include "simgen/output/table_sink.h"
+#include "simgen/scenario/scenario.h"
+#include "simgen/sensors/imu_error_model.h"
 #include "test_util.h"
 
 namespace {
@@ -423,8 +423,9 @@ TEST(ImuErrorModel, ProcessesWithZeroSigmaStayExactlyAtTheirStart) {
   }
 }
 
-// The stream's definition (simgen/rng.h): mt19937_64, Box-Muller on (0, 1] x [0, 1), the cosine
-// value first. Skipped draws leave every later value where it was, whichever of a pair is skipped.
+// The stream's definition (simgen/core/rng.h): mt19937_64, Box-Muller on (0, 1] x [0, 1), the
+// cosine value first. Skipped draws leave every later value where it was, whichever of a pair is
+// skipped.
 TEST(Rng, SkipNormalAdvancesTheStreamExactlyAsNormalDoes) {
   std::mt19937_64 engine(42);
   std::vector<double> reference;

@@ -2,7 +2,7 @@
 // the poses, the motion looks like gait, the population and protocol are the paper's, and a user's
 // .mot file drives it.
 
-#include "simgen/walking.h"
+#include "simgen/kinds/walking.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,9 +12,9 @@
 #include "dataset/dataset.h"
 #include "rfu/euler.h"
 #include "rfulab/version.h"
+#include "simgen/core/mujoco_model.h"
 #include "simgen/generate.h"
-#include "simgen/mujoco_model.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

@@ -3,7 +3,7 @@
 // and phase omc_test.cc checks against the closed form) up to rounding while holding a bounded
 // window; a series that fits one window gives them bit for bit; bad use is refused.
 
-#include "simgen/zero_lag_filter.h"
+#include "simgen/core/zero_lag_filter.h"
 
 #include <gtest/gtest.h>
 

@@ -10,7 +10,7 @@
 #include "dataset/imu_csv.h"
 #include "rfulab/version.h"
 #include "simgen/generate.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {

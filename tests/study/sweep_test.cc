@@ -4,14 +4,18 @@
 
 #include "study/sweep.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "dataset/dataset.h"
 #include "rfu/rfu_methods.h"
 #include "rfulab/version.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 #include "test_util.h"
 
 namespace {
@@ -132,6 +136,146 @@ TEST_F(SweepTest, ResumesWithoutRedoingAndRedoesOnlyWhatIsMissing) {
   } catch (const dataset::FormatError& e) {
     EXPECT_THAT(e.what(), HasSubstr("1 of 12 jobs have no result (first: job00007)"));
   }
+}
+
+// FNV-1a 64 (the FNV authors' definition: offset basis 14695981039346656037, prime
+// 1099511628211), as 16 hex digits: what a job's record holds of its file's bytes.
+std::string Fnv1a64Hex(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// The text of `study::RunSweep`'s refusal (dataset::FormatError), or "" if it merged.
+std::string MergeError(const study::SweepSpec& s, const fs::path& out,
+                       const std::vector<fs::path>& from = {}) {
+  study::SweepOptions m;
+  m.figures = false;
+  m.merge_only = true;
+  m.merge_from = from;
+  try {
+    study::RunSweep(s, out, m);
+  } catch (const dataset::FormatError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kTwoJobs =
+    "name: two\nbase: base.yaml\nmethods: [none]\naxes:\n  - {key: imu.preset, values: [ideal, "
+    "mpu9250]}\n";
+
+// Each job's file has a record (rows, FNV-1a 64 of its bytes); a file cut at a row boundary,
+// altered with the same rows, or without its record (an older rfulab's) is refused by --merge
+// naming the file and the counts or checksums, before anything is written; a normal run redoes such
+// a job, and the intact sweep merges to the same bytes as before.
+TEST_F(SweepTest, MergeRefusesAJobFileCutAlteredOrWithoutItsRecord) {
+  EXPECT_EQ(Fnv1a64Hex("a"), "af63dc4c8601ec8c");  // the FNV authors' test vector
+  rfutest::WriteFile(dir_ / "two.yaml", kTwoJobs);
+  const study::SweepSpec s = study::LoadSweep(dir_ / "two.yaml");
+  const fs::path o = dir_ / "o", job = o / "jobs" / "job00001.csv";
+  ASSERT_TRUE(study::RunSweep(s, o, Quiet()).merged);
+  const std::vector<std::string> outputs = {"results.csv", "summary.csv", "report.md",
+                                            "sweep.json"};
+  std::map<std::string, std::string> merged;
+  for (const auto& f : outputs) merged[f] = rfutest::ReadFile(o / f);
+  const std::string text = rfutest::ReadFile(job);
+  const std::size_t rows = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) - 1;
+  ASSERT_EQ(rows, 12u);  // 9 angle RMSEs and 3 correction errors
+  const auto record = nlohmann::json::parse(rfutest::ReadFile(o / "jobs" / "job00001.csv.json"));
+  EXPECT_EQ(record.at("rows"), rows);
+  EXPECT_EQ(record.at("fnv1a64"), Fnv1a64Hex(text));
+  EXPECT_EQ(record.at("job"), "job00001");
+  auto refused = [&](const std::string& want) {
+    for (const char* f : {"results.csv", "summary.csv", "report.md"}) fs::remove(o / f);
+    const std::string msg = MergeError(s, o);
+    EXPECT_THAT(msg, HasSubstr(want));
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    for (const char* f : {"results.csv", "summary.csv", "report.md"})
+      EXPECT_FALSE(fs::exists(o / f)) << f << " written by a refused merge";
+  };
+  // Cut after 6 of its 12 rows (the line boundary a copy stopped at).
+  std::size_t cut = 0;
+  for (int line = 0; line < 7; ++line) cut = text.find('\n', cut) + 1;
+  rfutest::WriteFile(job, text.substr(0, cut));
+  refused(job.string() + ": rows: 6 found, 12 recorded in job00001.csv.json");
+  // The same rows, one digit changed.
+  std::string altered = text;
+  const std::size_t digit = altered.find_last_of("0123456789");
+  altered[digit] = altered[digit] == '1' ? '2' : '1';
+  rfutest::WriteFile(job, altered);
+  refused(job.string() + ": checksum (FNV-1a 64 of its bytes): " + Fnv1a64Hex(altered) +
+          " found, " + Fnv1a64Hex(text) + " recorded in job00001.csv.json");
+  // A normal run redoes the job (deterministic: the same bytes).
+  auto r = study::RunSweep(s, o, Quiet());
+  EXPECT_EQ(r.ran, 1);
+  EXPECT_EQ(r.redone, 1);
+  EXPECT_TRUE(r.merged);
+  for (const auto& f : outputs) EXPECT_EQ(rfutest::ReadFile(o / f), merged[f]) << f;
+  // A job file without its record (an rfulab before records): refused by --merge, redone by a run.
+  fs::remove(o / "jobs" / "job00000.csv.json");
+  refused((o / "jobs" / "job00000.csv").string() + ": no record job00000.csv.json");
+  EXPECT_THAT(MergeError(s, o), HasSubstr("rerun its shard without --merge"));
+  r = study::RunSweep(s, o, Quiet());
+  EXPECT_EQ(r.ran, 1);
+  EXPECT_EQ(r.redone, 1);
+  // The intact sweep merges to the same bytes as before.
+  EXPECT_EQ(MergeError(s, o), "");
+  for (const auto& f : outputs) EXPECT_EQ(rfutest::ReadFile(o / f), merged[f]) << f;
+}
+
+// A job file whose record agrees but whose cell is not of its column's type: one line naming the
+// file, the line, the column and the value.
+TEST_F(SweepTest, MergeNamesFileLineColumnAndValueOfABadCell) {
+  rfutest::WriteFile(dir_ / "two.yaml", kTwoJobs);
+  const study::SweepSpec s = study::LoadSweep(dir_ / "two.yaml");
+  const fs::path o = dir_ / "o", job = o / "jobs" / "job00000.csv";
+  ASSERT_TRUE(study::RunSweep(s, o, Quiet()).merged);
+  fs::remove(o / "results.csv");
+  std::string text = rfutest::ReadFile(job);
+  const std::size_t row2 = text.find('\n', text.find('\n') + 1) + 1;  // line 3
+  const std::size_t end = text.find('\n', row2), value = text.rfind(',', end) + 1;
+  text.replace(value, end - value, "1.5x");
+  rfutest::WriteFile(job, text);
+  auto record = nlohmann::json::parse(rfutest::ReadFile(o / "jobs" / "job00000.csv.json"));
+  record["fnv1a64"] = Fnv1a64Hex(text);
+  rfutest::WriteFile(o / "jobs" / "job00000.csv.json", record.dump(2) + "\n");
+  EXPECT_THAT(MergeError(s, o), HasSubstr(job.string() + ": line 3: column 'value': value '1.5x': "
+                                                         "expected a number"));
+  EXPECT_FALSE(fs::exists(o / "results.csv"));
+}
+
+// --merge-from copies each job's file and then its record; a shard's cut file is refused naming it.
+TEST_F(SweepTest, MergeFromCopiesTheRecordsAndRefusesAShardsCutJobFile) {
+  rfutest::WriteFile(dir_ / "two.yaml", kTwoJobs);
+  const study::SweepSpec s = study::LoadSweep(dir_ / "two.yaml");
+  std::vector<fs::path> shards;
+  for (int i = 1; i <= 2; ++i) {
+    study::SweepOptions o = Quiet();
+    o.shard = i, o.shards = 2;
+    shards.push_back(dir_ / ("shard" + std::to_string(i)));
+    ASSERT_EQ(study::RunSweep(s, shards.back(), o).ran, 1);
+  }
+  const fs::path cut = shards[1] / "jobs" / "job00001.csv";
+  const std::string text = rfutest::ReadFile(cut);
+  rfutest::WriteFile(cut, text.substr(0, text.find('\n') + 1));  // the header alone
+  EXPECT_THAT(MergeError(s, dir_ / "m", shards),
+              HasSubstr(cut.string() + ": rows: 0 found, 12 recorded in job00001.csv.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "m" / "results.csv"));
+  rfutest::WriteFile(cut, text);
+  EXPECT_EQ(MergeError(s, dir_ / "m", shards), "");
+  for (int i = 0; i < 2; ++i) {
+    const std::string f = "jobs/job0000" + std::to_string(i) + ".csv.json";
+    EXPECT_EQ(rfutest::ReadFile(dir_ / "m" / f), rfutest::ReadFile(shards[i] / f)) << f;
+  }
+  EXPECT_EQ(rfutest::Listing(dir_ / "m" / "jobs"),
+            (std::vector<std::string>{"job00000.csv", "job00000.csv.json", "job00001.csv",
+                                      "job00001.csv.json"}));
 }
 
 TEST_F(SweepTest, RefusesADirectoryOfAnotherSweep) {

@@ -105,21 +105,36 @@ struct ImuInfo {
   std::optional<rfu::Vec3> lateral_hint_S;  // walking: the segment's lateral axis in S (nominal)
 };
 
-// A joint between two IMUs' segments (the manifest's `pairs`).
+// The angle columns of a walking joint (its ISB angles, rfu::JointAnglesFromEstimates), the default
+// of every pair's axis_names: the one place they are written.
+inline const std::array<std::string, 3> kIsbAxisNames = {"flexion", "adduction", "rotation"};
+
+// A joint between two IMUs' segments (the manifest's `pairs`): the one description of a joint pair
+// that the estimation (estimate/estimate.h), the estimates (eval/estimates.h, EstimatesPair) and
+// the scoring share.
 struct JointPair {
-  std::string joint;             // hip, knee, ankle (walking) or a rig's joint name
+  std::string joint;             // its name: hip, knee, ankle (walking) or a rig's joint name
   std::string proximal, distal;  // IMU names (checked against the manifest's imus)
+  // What the joint is anatomically, for the ISB angles of a walking joint
+  // (rfu::JointAnglesFromEstimates): the manifest's `role` ("hip", "knee", "ankle"). Absent for a
+  // pair with its own `sequence` (a rig). A manifest from before December 2026 has no role: a pair
+  // named hip, knee or ankle then has that role, any other such pair is refused (never guessed).
+  std::optional<rfu::Joint> role;
   // A rig's joint: q_BpBd is decomposed in this sequence, each angle times `signs`. Absent: the ISB
-  // angles of a walking joint (rfu::JointAnglesFromEstimates).
+  // angles of its role.
   std::optional<rfu::CardanSequence> sequence;
-  std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};  // angle columns
-  std::array<double, 3> signs = {1.0, 1.0, 1.0};                                 // each +1 or -1
+  std::array<std::string, 3> axis_names = kIsbAxisNames;  // angle columns
+  std::array<double, 3> signs = {1.0, 1.0, 1.0};          // each +1 or -1
   // Exactly one hinge between the segments (default true where the manifest does not say): false
   // rules out the methods that rest on a hinge constraint.
   bool hinge = true;
   std::string hinge_from;  // "scenario" or "model" where given, else empty
   std::string chain;       // "proximal_is_ancestor" or "not_a_chain" where given, else empty
 };
+
+// "hip", "knee", "ankle"; JointRoleFromName: the role of such a name, or none.
+const char* ToString(rfu::Joint role);
+std::optional<rfu::Joint> JointRoleFromName(const std::string& name);
 
 // The gimbal's geometry read off the model (the manifest's `gimbal` block;
 // eval/gimbal_deviation.h).
@@ -144,7 +159,7 @@ struct Subject {
 };
 
 // A static phase in which each IMU's segment pose is known (the manifest's `static_pose` block;
-// eval/estimate.h, Alignment::kStaticPose).
+// estimate/estimate.h, Alignment::kStaticPose).
 struct StaticPose {
   std::string phase;                              // its phase label, e.g. kPhaseStaticPre
   std::optional<double> t_s;                      // the instant the pose was taken at, where given

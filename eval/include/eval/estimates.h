@@ -1,7 +1,7 @@
 #pragma once
-// Estimates of one dataset in memory: what `rfulab estimate` computes (eval/estimate.h,
+// Estimates of one dataset in memory: what `rfulab estimate` computes (estimate/estimate.h,
 // EstimateDataset) and `score` scores (eval/score.h). The files of docs/cli.md "estimate" are one
-// way of storing them (eval/estimate.h, WriteEstimates); every figure here is what those files
+// way of storing them (estimate/estimate.h, WriteEstimates); every figure here is what those files
 // hold, before the text round trip.
 
 #include <array>
@@ -10,23 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "dataset/dataset.h"
 #include "rfu/quat.h"
 #include "rfu/rfu_methods.h"
 
 namespace eval {
 
-// What became of an RFU method on a pair (summary.json `methods.<method>.status`).
-enum class MethodStatus {
-  kOk,
-  kNoCalibration,   // rfu::RfuStatus::kNoCalibration
-  kOneCalibration,  // rfu::RfuStatus::kOneCalibration
-  kDegenerate,      // rfu::RfuStatus::kDegenerate
-  kNoMagnetometer,  // rfu::RfuStatus::kNoMagnetometer
-  kNotHinge,        // not run: the method rests on a hinge constraint and the joint is not a hinge
-};
-// "ok", "no_calibration", "one_calibration", "degenerate", "no_magnetometer", "not_hinge".
-const char* ToString(MethodStatus status);
-MethodStatus MethodStatusOf(rfu::RfuStatus status);
+// A method not run on a pair: it rests on a hinge constraint and the joint is not a hinge
+// (summary.json `methods.<method>.status`; the others are rfu::ToString(rfu::RfuStatus)).
+inline constexpr const char* kNotHingeStatus = "not_hinge";
 
 // One IMU's orientation estimate: q_ES(t), S in its own filter's reference frame E.
 struct OrientationEstimate {
@@ -37,15 +29,18 @@ struct OrientationEstimate {
 
 // One RFU method on one pair.
 struct MethodEstimate {
-  std::string method;  // an rfu::RfuMethodNames() name
-  MethodStatus status = MethodStatus::kOk;
-  // One per sample of the pair's t_s; empty where the method was not run (kNotHinge).
+  std::string method;                           // an rfu::RfuMethodNames() name
+  rfu::RfuStatus status = rfu::RfuStatus::kOk;  // where it ran
+  bool not_hinge = false;                       // not run (kNotHingeStatus)
+  // One per sample of the pair's t_s; empty where the method was not run.
   std::vector<rfu::Quat> q_E1E2;
   // The joint angles [deg] through the correction and both IMUs' alignments, in the pair's
   // axis_names order; one per sample where PairEstimates::angles, else empty.
   std::vector<std::array<double, 3>> angles_deg;
   std::vector<double> fusion_weight;  // yi2021: lambda at each sample; else empty
-  bool run() const { return status != MethodStatus::kNotHinge; }
+  bool run() const { return !not_hinge; }
+  // summary.json's status: kNotHingeStatus, or rfu::ToString(status).
+  std::string StatusName() const;
 };
 
 // The joint axis (Seel 2014; with Olsson 2020's accelerometer residual, rfu/joint_axis.h)
@@ -73,9 +68,9 @@ struct JointCentreEstimate {
 };
 
 struct PairEstimates {
-  std::string joint;  // the pair's name (EstimatesPair::joint)
+  std::string joint;  // the pair's name (EstimatesPair::pair.joint)
   std::string proximal, distal;
-  std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};
+  std::array<std::string, 3> axis_names = dataset::kIsbAxisNames;
   std::vector<double> t_s;  // both IMUs' sample times
   JointAxisEstimate axis;
   std::optional<JointCentreEstimate> centre;  // where a method that needs it ran
@@ -83,7 +78,7 @@ struct PairEstimates {
   std::vector<MethodEstimate> methods;  // in DatasetEstimates::methods order
 };
 
-// An IMU's mounting q_SB on its segment, as found (eval/estimate.h, Alignment).
+// An IMU's mounting q_SB on its segment, as found (estimate/estimate.h, Alignment).
 struct AlignmentEstimate {
   std::string imu;
   rfu::Quat q_SB = rfu::Quat::Identity();
@@ -113,12 +108,12 @@ struct TrialEstimates {
 
 // A pair as estimated: the dataset's pairs, or the gimbal's joint.
 struct EstimatesPair {
-  std::string joint, proximal, distal;
-  std::array<std::string, 3> axis_names = {"flexion", "adduction", "rotation"};
+  dataset::JointPair pair;  // joint, role, proximal, distal, axis_names, ...
   // A pair with its own sequence (a rig): the estimates manifest lists its axis_names and the
   // methods skipped on it.
   bool own_sequence = false;
-  std::vector<std::string> skipped;  // methods not run (kNotHinge), in method order
+  std::vector<std::string> skipped;  // methods not run (kNotHingeStatus), in method order
+  bool Skipped(const std::string& method) const;
 };
 
 struct DatasetEstimates {

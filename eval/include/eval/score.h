@@ -38,6 +38,7 @@
 #include "dataset/csv.h"
 #include "dataset/table_store.h"
 #include "eval/estimates.h"
+#include "eval/estimates_files.h"
 #include "eval/filter_eval.h"
 #include "eval/stats.h"
 #include "rfu/quat.h"
@@ -47,8 +48,6 @@ struct Manifest;
 }  // namespace dataset
 
 namespace eval {
-
-inline constexpr const char* kAxes[3] = {"flexion", "adduction", "rotation"};
 
 // The angles a method is scored against: the simulation's exact angles (angles.csv) or, where
 // the dataset has one, the virtual optical reference (omc_angles.csv; docs/omc.md), which is what
@@ -116,12 +115,11 @@ struct SkippedMethod {
 };
 
 struct ScoreResult {
-  std::vector<std::string> methods;  // as in the estimates, in order
-  std::vector<std::string> joints;   // pairs with joint angles, in dataset order
-  std::vector<std::vector<std::string>>
-      joint_axes;                             // per joint: its three axis names (walking: kAxes)
-  std::string scored = "the walking phases";  // the samples scored, in words
-  std::vector<SkippedMethod> skipped;         // methods the estimates did not run on a joint
+  std::vector<std::string> methods;                  // as in the estimates, in order
+  std::vector<std::string> joints;                   // pairs with joint angles, in dataset order
+  std::vector<std::vector<std::string>> joint_axes;  // per joint: its three axis names (its pair's)
+  std::string scored = "the walking phases";         // the samples scored, in words
+  std::vector<SkippedMethod> skipped;                // methods the estimates did not run on a joint
   // Metrics the estimates do not allow (no orientation files, no q_E1E2 columns: another program's
   // estimates), in words, in first-seen order; also under Table 2 in table1.md.
   std::vector<std::string> left_out;
@@ -162,27 +160,14 @@ rfu::Quat MarkleyMean(const std::vector<rfu::Quat>& q);
 // kFewerThanTwoCorrections for n < 2.
 Dispersion DispersionOf(const std::vector<std::vector<rfu::Quat>>& corrections);
 
-// Quaternion series from the four columns <stem>_qw.._qz of a table (e.g. "q_E1E2", "q_WS").
-std::vector<rfu::Quat> QuatSeries(const dataset::Table& t, const std::string& stem);
-
-// Reads and validates <dir>/manifest.json of estimates (format "rfulab-estimates" v1, methods,
-// trials; "complete" must be true where present): `rfulab estimate` output or any program's
-// (docs/dataset_format.md, "Estimates of other programs"). Throws dataset::FormatError naming the
-// file, field and value.
-nlohmann::json ReadEstimatesManifest(const std::filesystem::path& dir);
-// The tables of the estimates directory `dir` whose manifest is `manifest` (CSV files or
-// estimates.h5, the manifest's storage block): "<trial dir>/orientation_<imu>",
-// "<trial dir>/<joint>_<method>".
-dataset::TableStore EstimatesTables(const std::filesystem::path& dir,
-                                    const nlohmann::json& manifest);
-
-// Computes everything from a dataset and an estimates directory. Throws dataset::FormatError for a
+// Computes everything from a dataset and an estimates directory (or its estimates.h5; read through
+// eval/estimates_files.h). Throws dataset::FormatError for a
 // dataset without walking joint angles, estimates of another dataset, or missing/ill-formed files.
 ScoreResult ScoreEstimates(const std::filesystem::path& dataset_dir,
                            const std::filesystem::path& estimates_dir,
                            const ScoreOptions& options = {});
 
-// Scores estimates in memory (eval/estimate.h, EstimateDataset) against their dataset, without
+// Scores estimates in memory (estimate/estimate.h, EstimateDataset) against their dataset, without
 // files: the same result as scoring the files WriteEstimates writes of them (quaternions taken as
 // those files give them back: canonical hemisphere, normalised). Throws dataset::FormatError where
 // a trial of the dataset is missing, a series has other sample times, or a scored method has no
@@ -193,7 +178,7 @@ ScoreResult ScoreEstimates(const dataset::Manifest& dataset, const DatasetEstima
 // Scores estimates made on demand: `estimate(trial)` gives each trial's estimates when its score
 // needs them (options.jobs trials at once, so `estimate` must be safe to call from several
 // threads), and they are dropped once scored: memory holds one trial's estimates per job, and no
-// estimates are written. `header` is the dataset-level part (eval/estimate.h, EstimatesHeader).
+// estimates are written. `header` is the dataset-level part (estimate/estimate.h, EstimatesHeader).
 // The same result as scoring EstimateDataset's estimates in memory.
 ScoreResult ScoreEstimates(const dataset::Manifest& dataset, const DatasetEstimates& header,
                            const std::function<TrialEstimates(const dataset::TrialInfo&)>& estimate,

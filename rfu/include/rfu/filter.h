@@ -32,6 +32,15 @@ enum class TriadStatus {
 // (East).
 Quat TriadInit(const Vec3& acc, const Vec3& mag_uT, TriadStatus* status = nullptr);
 
+// The first step of a filter that starts from its first usable sample (madgwick, mahony,
+// complementary, robust): *q_ES = TriadInit(acc, mag_uT); false while the sample has no usable
+// gravity (the filter waits for one).
+bool StartFromTriad(const Vec3& acc, const Vec3& mag_uT, Quat* q_ES);
+
+// A filter parameter that must be finite and >= 0: std::invalid_argument
+// "<params>.<field> = <value>: must be finite and >= 0" otherwise.
+void RequireFiniteNonNegative(const char* params, const char* field, double value);
+
 class OrientationFilter {
  public:
   virtual ~OrientationFilter() = default;

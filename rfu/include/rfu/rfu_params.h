@@ -23,7 +23,7 @@ struct RfuParams {
   MultiVectorParams multi_vector;  // multi_vector and multi_vector_smooth
   // false for 6D orientations (a filter run without the magnetometer, "<filter>_6d"): the field is
   // never read; fixed_fusion and yi2021 then use gravity alone (q_acc) and report kNoMagnetometer.
-  // Set by the estimation pipeline from the filter's name (eval/estimate.h).
+  // Set by the estimation pipeline from the filter's name (estimate/estimate.h).
   bool use_magnetometer = true;
   void Validate() const;  // every method's Validate(): std::invalid_argument naming field and value
 };

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "dataset/storage.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 
 namespace study {
 

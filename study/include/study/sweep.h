@@ -2,10 +2,12 @@
 // `rfulab sweep`: ablations and stress tests (docs/sweeps.md). A sweep file names a base walking
 // scenario and axes to vary; the grid (the product of the axes) times `seeds` replicates expands
 // into independent, deterministic jobs (generate -> estimate -> score). Each job's result is
-// written atomically to <out>/jobs/<id>.csv, so an interrupted sweep resumes where it stopped, a
-// crashed job leaves nothing that looks complete, and `--shard I/N` runs one share of the jobs
-// (Slurm job arrays, GNU parallel). The merge writes results.csv (one tidy table of every job),
-// summary.csv, report.md and the figures; it gives the same bytes however the jobs were split.
+// written atomically to <out>/jobs/<id>.csv, after its record <id>.csv.json (its rows and
+// checksum), so an interrupted sweep resumes where it stopped, a crashed job leaves nothing that
+// looks complete, a cut or altered result file is told from a complete one, and `--shard I/N` runs
+// one share of the jobs (Slurm job arrays, GNU parallel). The merge writes results.csv (one tidy
+// table of every job), summary.csv, report.md and the figures; it gives the same bytes however the
+// jobs were split.
 
 #include <cstdint>
 #include <filesystem>
@@ -71,14 +73,18 @@ struct SweepOptions {
 struct SweepOutcome {
   int total = 0;        // jobs in the sweep
   int ran = 0;          // run by this invocation
+  int redone = 0;       // of `ran`: jobs whose result file had no record or disagreed with it
   int skipped = 0;      // already done (resumed) or copied from merge_from
   int missing = 0;      // not done yet (other shards)
   bool merged = false;  // results.csv and the rest were written
 };
 
 // Runs this invocation's share of the jobs into `out_dir` (created if needed) and, when every job
-// of the sweep is done (and this is not one shard of several), merges. Throws simgen::ScenarioError
-// if `out_dir` holds a different sweep, dataset::FormatError for bad shard results.
+// of the sweep is done (and this is not one shard of several), merges. A job is done when its
+// result file and its record agree; one that does not is run again (or, with merge_only, refused).
+// Throws simgen::ScenarioError if `out_dir` holds a different sweep, dataset::FormatError for bad
+// shard results (a job file cut, altered or without its record, named with the counts or the
+// checksums) before anything is merged.
 SweepOutcome RunSweep(const SweepSpec& spec, const std::filesystem::path& out_dir,
                       const SweepOptions& options);
 

@@ -12,7 +12,7 @@
 #include "rfu/complementary_filter.h"
 #include "rfu/quat.h"
 #include "rfulab/version.h"
-#include "simgen/scenario.h"
+#include "simgen/scenario/scenario.h"
 
 namespace fs = std::filesystem;
 

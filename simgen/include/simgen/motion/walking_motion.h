@@ -1,0 +1,70 @@
+#pragma once
+// Gait synthesis for the walking scenario: the paper's protocol (calibration before and after,
+// level walking in between) and the joint trajectories of one trial, from a parametric gait cycle
+// fitted to normative data (per-subject variation, stride-to-stride variability) or a user's
+// OpenSim .mot file.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "simgen/core/realism.h"
+#include "simgen/motion/walking_population.h"
+
+namespace simgen {
+
+// The ground-truth angle columns: <joint>_<axis>_deg (clinical signs, docs/conventions.md).
+std::vector<std::string> JointAngleColumns();
+
+// A knee that is not a hinge, its translation: the tibia's anterior translation relative to the
+// femur (the model's slide kKneeApJoint, along the tibia's X) linear in the knee's flexion f =
+// -q[knee_flexion]: x = 1e-3 knee_ap_translation_mm f / 60 deg, from the limb's q, qd, qdd
+// (kLimbDofs order, as WalkingMotion::Eval gives them) [m], [m/s], [m/s^2].
+struct KneeTranslation {
+  double x_m = 0.0, v_m_s = 0.0, a_m_s2 = 0.0;
+};
+KneeTranslation KneeApTranslation(const RealismParams& realism, const double* q, const double* qd,
+                                  const double* qdd);
+
+// Protocol phases of one walking trial: label, start, end [s].
+struct ProtocolPhase {
+  std::string label;
+  double t_start_s, t_end_s;
+};
+// Which part of the protocol one recording holds: all of it (walking.calibration per_trial), or,
+// per block, the calibrations before the block, one trial (a still start, labelled rest, then the
+// walking), or the calibrations after it.
+enum class WalkingRecording { kProtocol, kCalibrationPre, kTrial, kCalibrationPost };
+std::vector<ProtocolPhase> WalkingProtocol(
+    const WalkingParams& params, double walking_s,
+    WalkingRecording recording = WalkingRecording::kProtocol);
+
+// Joint trajectories of one trial: q, qd, qdd of every DoF (kLimbDofs order) at time t.
+class WalkingMotion {
+ public:
+  // `realism`: its motion effects (imperfect calibration movements, the
+  // knee's coupled ab/adduction and rotation), drawn from `realism_seed` (its own stream: the
+  // rigid motion's draws are unchanged). `recording`: the protocol's phases it holds.
+  WalkingMotion(const Subject& subject, const WalkingParams& params, double walking_s,
+                std::uint64_t seed, const RealismParams& realism = {},
+                std::uint64_t realism_seed = 0,
+                WalkingRecording recording = WalkingRecording::kProtocol);
+  void Eval(double t, double* q, double* qd, double* qdd) const;  // arrays of kLimbDofs.size()
+  // q alone: the same bits as Eval's q, without the rates' arithmetic (the optical reference, the
+  // angles at instants no IMU samples).
+  void Position(double t, double* q) const;
+  const std::vector<ProtocolPhase>& phases() const { return phases_; }
+  double duration_s() const { return phases_.back().t_end_s; }
+  // Right heel strikes of the parametric gait (stride phase 0, docs/walking.md) and the walking
+  // envelope's value at each (0..1: the gait ramps in and out); none for a motion file.
+  const std::vector<double>& heel_strikes_s() const;
+  const std::vector<double>& heel_strike_weights() const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+  std::vector<ProtocolPhase> phases_;
+};
+
+}  // namespace simgen
