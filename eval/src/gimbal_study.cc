@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "dataset/dataset.h"
+#include "eval/estimates_files.h"
 #include "eval/orientation.h"
 #include "eval/plotting.h"
 #include "rfu/units.h"
@@ -29,7 +30,9 @@ std::string PValue(double p) {
 
 void WriteEstimates(const fs::path& path, const std::vector<double>& t,
                     const std::vector<rfu::Quat>& q) {
-  dataset::CsvWriter w(path, {"t_s", "q_ES_qw", "q_ES_qx", "q_ES_qy", "q_ES_qz"});
+  std::vector<std::string> cols = {"t_s"};
+  for (const auto& c : QuatColumns(kOrientationStem)) cols.push_back(c);
+  dataset::CsvWriter w(path, cols);
   for (std::size_t i = 0; i < t.size(); ++i) {
     const auto c = rfu::QuatToWxyz(rfu::Canonical(q[i]));
     w.Row({t[i], c[0], c[1], c[2], c[3]});

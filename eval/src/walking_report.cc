@@ -74,7 +74,9 @@ void WriteCurves(const dataset::Manifest& m, const std::string& trial_id, const 
   // Skip the start of walking (the ramp), stay inside the phase.
   const double t0 = std::max(walk_start, std::min(walk_start + 30.0, walk_end - kCurveWindowS));
   const double t1 = std::min(walk_end, t0 + kCurveWindowS);
-  TidyCsv curves({"t_s", "joint", "method", "flexion_deg", "adduction_deg", "rotation_deg"});
+  std::vector<std::string> curve_cols = {"t_s", "joint", "method"};
+  for (const std::string& a : dataset::kIsbAxisNames) curve_cols.push_back(a + "_deg");
+  TidyCsv curves(curve_cols);  // the walking joints' ISB angles
   TidyCsv dev({"t_s", "joint", "method", "correction_error_deg"});
   const double period =
       t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1.0;

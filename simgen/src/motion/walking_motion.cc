@@ -115,7 +115,7 @@ struct Sines {                               // sum of w_i sin(omega_i t + psi_i
 std::vector<std::string> JointAngleColumns() {
   std::vector<std::string> out;
   for (const char* j : {"hip", "knee", "ankle"}) {
-    for (const char* a : {"flexion", "adduction", "rotation"})
+    for (const std::string& a : dataset::kIsbAxisNames)
       out.push_back(fmt::format("{}_{}_deg", j, a));
   }
   return out;
