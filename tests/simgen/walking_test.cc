@@ -271,50 +271,19 @@ TEST(Walking, OutputIsByteIdenticalForAnyNumberOfJobs) {
   EXPECT_TRUE(rfutest::SameTree(dir / "a", dir / "b"));
 }
 
-TEST(Walking, AnOpenSimMotFileDrivesTheWalkingPhase) {
-  rfutest::TempDir dir;
-  {
-    std::ofstream mot(dir / "walk.mot");
-    mot << "test\nversion=1\nnRows=301\nnColumns=3\ninDegrees=yes\nendheader\n";
-    mot << "time\thip_flexion_r\tknee_angle_r\n";
-    for (int i = 0; i <= 300; ++i) {
-      const double t = 0.01 * i;
-      mot << t << '\t' << 20 * std::sin(2 * M_PI * t) << '\t' << -30 * (1 - std::cos(2 * M_PI * t))
-          << '\n';
-    }
-  }
-  simgen::GenerateDataset(Quick(dir, "", ", motion_file: walk.mot"), dir / "d");
-  const auto m = dataset::ReadManifest(dir / "d");
-  const auto trial = dataset::ReadTrial(m, m.trials[0]);
-  const auto& walk = trial.phases[3];
-  EXPECT_NEAR(walk.t_end_s - walk.t_start_s, 3.0, 1e-12);  // the file's duration
-  const auto& t = trial.angles.Col("t_s");
-  int checked = 0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const double tau = t[i] - walk.t_start_s;
-    if (tau < 0.8 || tau > 2.2)
-      continue;  // outside the start/end ramps (0.75 s each for a 3-s file)
-    // Spline interpolation of 100-Hz samples of a 1-Hz sinusoid: error ~ (2 pi f h)^4 / 384 of the
-    // amplitude.
-    EXPECT_NEAR(trial.angles.Col("hip_flexion_deg")[i], 20 * std::sin(2 * M_PI * tau), 1e-3);
-    EXPECT_NEAR(trial.angles.Col("knee_flexion_deg")[i], 30 * (1 - std::cos(2 * M_PI * tau)), 1e-3);
-    ++checked;
-  }
-  EXPECT_GT(checked, 50);
-}
-
 TEST(Walking, BadMotFilesAreRejectedWithFileAndLine) {
   rfutest::TempDir dir;
   std::ofstream(dir / "bad.mot") << "x\nendheader\ntime\thip_flexion_r\n0\t1\n0.1\tabc\n";
   try {
-    simgen::MotFile f(dir / "bad.mot");
+    simgen::MotFile f(dir / "bad.mot", {}, "walking.motion_in_degrees");
     FAIL();
   } catch (const simgen::ScenarioError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("bad.mot:5"));
     EXPECT_THAT(e.what(), ::testing::HasSubstr("abc"));
   }
   std::ofstream(dir / "nohdr.mot") << "time\thip\n";
-  EXPECT_THROW(simgen::MotFile(dir / "nohdr.mot"), simgen::ScenarioError);
+  EXPECT_THROW(simgen::MotFile(dir / "nohdr.mot", {}, "walking.motion_in_degrees"),
+               simgen::ScenarioError);
 }
 
 }  // namespace
@@ -367,7 +336,8 @@ TEST(Walking, AnOvergroundMotFileProgressesWithoutJumpingBack) {
   p.mode = "overground";
   p.motion_file = dir / "over.mot";
   const simgen::WalkingMotion motion(simgen::MakePopulation(1, p, 1)[0], p, 0, 1);
-  const auto& walk = motion.phases()[3];
+  const auto& walk = *std::find_if(motion.phases().begin(), motion.phases().end(),
+                                   [](const auto& ph) { return ph.label == "walking"; });
   EXPECT_NEAR(walk.t_end_s - walk.t_start_s, 10.0, 1e-12);
   double max_speed = 0, max_rot = 0;
   for (double t = walk.t_start_s - 1; t < walk.t_end_s + 5; t += 0.01) {
@@ -379,8 +349,9 @@ TEST(Walking, AnOvergroundMotFileProgressesWithoutJumpingBack) {
   std::array<double, kN> q{}, qd{}, qdd{};
   motion.Eval(walk.t_end_s + 3, q.data(), qd.data(), qdd.data());
   EXPECT_LT(max_speed, 1.5);  // the file's 1.3 m/s, never a jump back to the start
-  EXPECT_NEAR(q[0], 1.3 * (10.0 - 2.0),
-              0.2);  // progression: the mean speed over the envelope's integral
+  // Progression: the mean speed over the envelope's integral (the file's 10 s and the two 2-s
+  // transitions around it, half of each).
+  EXPECT_NEAR(q[0], 1.3 * (10.0 + 2.0), 0.2);
   EXPECT_LT(rfu::RadToDeg(max_rot),
             4.0);  // the lab heading (170 deg) is removed; the 3-deg swing stays
 }

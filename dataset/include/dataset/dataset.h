@@ -75,6 +75,11 @@ inline constexpr const char* kPhaseStaticPre = "static_pre";
 inline constexpr const char* kPhaseFunctionalPre = "functional_pre";
 inline constexpr const char* kPhaseHipAbductionPre = "hip_abduction_pre";
 inline constexpr const char* kPhaseWalking = "walking";
+// A user's motion file (walking.motion_file): the limb moves from standing to the file's first
+// frame in to_motion and back to standing from its last in from_motion; `walking` is the file
+// itself, exactly (docs/walking.md, "Your own motion file"). Never scored.
+inline constexpr const char* kPhaseToMotion = "to_motion";
+inline constexpr const char* kPhaseFromMotion = "from_motion";
 inline constexpr const char* kPhaseStaticPost = "static_post";
 inline constexpr const char* kPhaseFunctionalPost = "functional_post";
 inline constexpr const char* kPhaseHipAbductionPost = "hip_abduction_post";

@@ -138,8 +138,12 @@ LimbLayout CheckLimbModel(const Scenario& sc, const mjModel* base) {
         "{}: realism.knee_ap_translation_mm {} needs the knee's slide '{}' (models/lower_limb.xml)",
         sc.model.string(), sc.realism.knee_ap_translation_mm, kKneeApJoint));
   }
-  if (!walking.walking.motion_file.empty())
-    MotFile check(walking.walking.motion_file);  // fail early, before any output
+  if (!walking.walking.motion_file.empty()) {
+    // Fail early, before any output (a scenario built in code never went through the reader).
+    const MotFile check(walking.walking.motion_file, WalkingMotConventions(walking.walking),
+                        "walking.motion_in_degrees");
+    CheckWalkingMotPlausible(check, walking.walking);
+  }
   return layout;
 }
 
@@ -414,6 +418,29 @@ nlohmann::json ImusJson(const Scenario& sc, const mjModel* base) {
   return imus;
 }
 
+// The motion file as it was read (docs/walking.md, "Your own motion file"): its units and who said
+// so, the signs applied, the columns the walking kind used and those it left out.
+nlohmann::json MotionFileJson(const WalkingParams& wp) {
+  const MotFile mf(wp.motion_file, WalkingMotConventions(wp), "walking.motion_in_degrees");
+  nlohmann::json used = nlohmann::json::array(), unused = nlohmann::json::array();
+  for (std::size_t c = 1; c < mf.columns().size(); ++c) {
+    const std::string& name = mf.columns()[c];
+    const auto& cols = WalkingMotColumns();
+    const bool reads = std::any_of(cols.begin(), cols.end(),
+                                   [&](const WalkingMotColumn& m) { return name == m.column; });
+    (reads ? used : unused).push_back(name);
+  }
+  return {{"file", wp.motion_file.filename().string()},
+          {"rows", mf.Values(mf.columns().front()).size()},
+          {"duration_s", mf.duration_s()},
+          {"in_degrees", mf.units().in_degrees},
+          {"in_degrees_from", mf.units().from},
+          {"signs", wp.motion_signs},
+          {"columns_used", used},
+          {"columns_not_used", unused},
+          {"transition_s", wp.motion_transition_s}};
+}
+
 }  // namespace
 
 void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
@@ -468,6 +495,8 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
       {{"joint", "knee"}, {"role", "knee"}, {"proximal", "thigh"}, {"distal", "shank"}},
       {{"joint", "ankle"}, {"role", "ankle"}, {"proximal", "shank"}, {"distal", "foot"}}};
   manifest["subjects"] = subj_json;
+  if (!walking.walking.motion_file.empty())
+    manifest["motion_file"] = MotionFileJson(walking.walking);
   nlohmann::json trial_json = nlohmann::json::array(), calibration_json = nlohmann::json::array();
   for (std::size_t k = 0; k < recordings.size(); ++k) {
     const bool trial = recordings[k].kind == WalkingRecording::kProtocol ||

@@ -10,6 +10,7 @@
 #include "dataset/dataset.h"
 #include "motion/walking_internal.h"
 #include "rfu/units.h"
+#include "simgen/core/error.h"
 #include "simgen/core/rng.h"
 #include "simgen/motion/gait_cycle.h"
 #include "simgen/motion/mot_file.h"
@@ -143,13 +144,119 @@ std::vector<ProtocolPhase> WalkingProtocol(const WalkingParams& p, double walkin
     add(dataset::kPhaseHipAbductionPre, p.hip_abduction_s);
   }
   if (recording == R::kTrial) add(dataset::kPhaseRest, p.static_s);  // the filters initialise
-  if (recording == R::kProtocol || recording == R::kTrial) add(dataset::kPhaseWalking, walking_s);
+  if (recording == R::kProtocol || recording == R::kTrial) {
+    if (p.motion_file.empty()) {
+      add(dataset::kPhaseWalking, walking_s);
+    } else {
+      // The file exactly, between the transitions from and to standing (contiguous with it).
+      const double r = p.motion_transition_s;
+      out.push_back({dataset::kPhaseToMotion, t, t + r});
+      out.push_back({dataset::kPhaseWalking, t + r, t + r + walking_s});
+      out.push_back({dataset::kPhaseFromMotion, t + r + walking_s, t + 2 * r + walking_s});
+      t += 2 * r + walking_s + p.transition_s;
+    }
+  }
   if (recording == R::kProtocol || recording == R::kCalibrationPost) {
     add(dataset::kPhaseStaticPost, p.static_s);
     add(dataset::kPhaseFunctionalPost, p.functional_s);
     add(dataset::kPhaseHipAbductionPost, p.hip_abduction_s);
   }
   return out;
+}
+
+const std::vector<WalkingMotColumn>& WalkingMotColumns() {
+  static const std::vector<WalkingMotColumn> k = {
+      {"pelvis_tilt", "pelvis_tilt", 1, false},
+      {"pelvis_list", "pelvis_list", 1, false},
+      {"pelvis_rotation", "pelvis_rotation", 1, false},
+      {"pelvis_tx", "pelvis_tx", 1, true},
+      {"pelvis_ty", "pelvis_tz", 1, true},
+      {"pelvis_tz", "pelvis_ty", -1, true},
+      {"hip_flexion_r", "hip_flexion", 1, false},
+      {"hip_adduction_r", "hip_adduction", 1, false},
+      {"hip_rotation_r", "hip_rotation", 1, false},
+      {"knee_angle_r", "knee_flexion", 1, false},
+      {"ankle_angle_r", "ankle_flexion", 1, false},
+      {"subtalar_angle_r", "ankle_adduction", 1, false},
+  };
+  return k;
+}
+
+MotConventions WalkingMotConventions(const WalkingParams& p) {
+  MotConventions c;
+  if (p.motion_in_degrees != "auto") c.in_degrees = p.motion_in_degrees == "yes";
+  c.signs = p.motion_signs;
+  return c;
+}
+
+void CheckWalkingMotPlausible(const MotFile& mot, const WalkingParams& p) {
+  if (p.allow_implausible == "yes") return;
+  const std::string file = mot.path().string();
+  const std::string escape = "; or set walking.allow_implausible: yes";
+  const std::string units = mot.units().in_degrees ? "degrees" : "radians";
+  const std::string units_from =
+      mot.units().from == "header" ? "its header's inDegrees" : "walking.motion_in_degrees";
+  // The limb's clinical angle of each checked column [deg], its plausible range and the cause of
+  // a value outside it.
+  struct Check {
+    const char* column;
+    double scale;  // clinical angle = scale * the DoF's value (the knee: flexion = -qpos)
+    double lo_deg, hi_deg;
+    const char* what;
+  };
+  static const Check kChecks[] = {
+      {"knee_angle_r", -1.0, -20.0, 170.0, "knee flexion"},
+      {"hip_flexion_r", 1.0, -150.0, 150.0, "hip flexion"},
+      {"hip_adduction_r", 1.0, -150.0, 150.0, "hip adduction"},
+      {"hip_rotation_r", 1.0, -150.0, 150.0, "hip rotation"},
+      {"ankle_angle_r", 1.0, -90.0, 90.0, "ankle flexion"},
+      {"subtalar_angle_r", 1.0, -90.0, 90.0, "ankle adduction"},
+      {"pelvis_tilt", 1.0, -90.0, 90.0, "pelvis tilt"},
+      {"pelvis_list", 1.0, -90.0, 90.0, "pelvis list"},
+  };
+  double largest_abs_deg = 0.0, knee_range_deg = -1.0;
+  bool any = false;
+  for (const Check& c : kChecks) {
+    if (!mot.Has(c.column)) continue;
+    const std::vector<double>& v = mot.Values(c.column);  // rad, signed
+    const auto [lo_it, hi_it] = std::minmax_element(v.begin(), v.end());
+    double lo = c.scale * rfu::RadToDeg(*lo_it), hi = c.scale * rfu::RadToDeg(*hi_it);
+    if (lo > hi) std::swap(lo, hi);
+    lo += 0.0, hi += 0.0;  // no -0.0 in messages
+    any = true;
+    largest_abs_deg = std::max({largest_abs_deg, std::abs(lo), std::abs(hi)});
+    if (std::string_view(c.column) == "knee_angle_r") knee_range_deg = hi - lo;
+    if (lo >= c.lo_deg && hi <= c.hi_deg) continue;
+    std::string cause;
+    if (std::string_view(c.column) == "knee_angle_r" && lo < c.lo_deg && -hi >= c.lo_deg) {
+      cause = fmt::format(
+          "likely cause: the sign (the walking kind reads gait2392's knee_angle_r, negative = "
+          "flexion; Rajagopal2015 and OpenCap's LaiUhlrich2022 write flexion positive): set "
+          "walking.motion_signs: {{{}: {}}}",
+          c.column, p.motion_signs.count(c.column) ? -p.motion_signs.at(c.column) : -1.0);
+    } else if (!mot.units().in_degrees &&
+               std::max(std::abs(lo), std::abs(hi)) / rfu::RadToDeg(1.0) <=
+                   std::max(std::abs(c.lo_deg), std::abs(c.hi_deg))) {
+      cause = fmt::format(
+          "likely cause: the units (read as radians by {}; as degrees its values would be "
+          "plausible): set walking.motion_in_degrees: yes",
+          units_from);
+    } else {
+      cause =
+          fmt::format("likely cause: the sign or the units (read as {} by {})", units, units_from);
+    }
+    throw ScenarioError(
+        fmt::format("{}: column '{}': {} from {:.1f} to {:.1f} deg, outside {} to {} "
+                    "deg: {}{}",
+                    file, c.column, c.what, lo, hi, c.lo_deg, c.hi_deg, cause, escape));
+  }
+  // Radians read as degrees: every angle within +-pi "degrees" while the knee still moves.
+  if (any && mot.units().in_degrees && largest_abs_deg <= rfu::kPi && knee_range_deg >= 0.5) {
+    throw ScenarioError(fmt::format(
+        "{}: every joint angle lies within +-{:.2f} deg while the knee moves {:.2f} deg: likely "
+        "cause: the units (radians read as degrees by {}): set walking.motion_in_degrees: no{}",
+        file, largest_abs_deg, knee_range_deg, units_from, escape));
+  }
 }
 
 struct WalkingMotion::Impl {
@@ -169,6 +276,8 @@ struct WalkingMotion::Impl {
   std::array<const GaitCurve*, kNumDofs> curve{};
   std::shared_ptr<MotFile> mot;
   double mot_rotation_mean = 0.0;  // mean pelvis_rotation of the file [rad]
+  double mot_start_s = 0.0;        // where the walking phase (the file's first row) starts [s]
+  double mot_blend_s = 0.25;       // w of the transitions' velocity term [s]
   // Realism (all zero: the rigid motion).
   RealismParams realism;
   std::vector<std::array<double, 3>> calib_extra;  // per calib_env: hip add, hip rot, knee [rad]
@@ -328,14 +437,14 @@ struct WalkingMotion::Impl {
     }
     // Walking.
     if (!walks) return;
+    if (mot) {
+      EvalMot<kRates>(t, q, qd, qdd);
+      return;
+    }
     double e, de, dde, ie;
     walk_env.Eval(t, &e, &de, &dde, &ie);
     if (e == 0.0 && de == 0.0 && dde == 0.0 && ie == 0.0) return;
     const double tau = t - walk_env.a;
-    if (mot) {
-      EvalMot<kRates>(tau, e, de, dde, ie, q, qd, qdd);
-      return;
-    }
     // Stride phase with slowly varying frequency: phi' = 2 pi f (1 + eps v(t)).
     const double eps = 0.01 * params.stride_variability_pct;
     double v, dv, ddv, iv;
@@ -403,33 +512,25 @@ struct WalkingMotion::Impl {
     }
   }
 
+  // The motion file (docs/walking.md, "Your own motion file"): in the walking phase the file
+  // exactly; in to_motion and from_motion its first and last frame continued along their velocity,
+  // g(u) = g_b + g'_b u exp(-(u/w)^2) (value, velocity and the natural spline's zero acceleration
+  // meet the file's at the boundary), scaled by the envelope from and to standing.
   template <bool kRates>
-  void EvalMot(double tau, double e, double de, double dde, double ie, double* q, double* qd,
-               double* qdd) const {
-    struct Map {
-      const char* column;
-      const char* dof;
-      double sign;
-      bool relative;  // translations relative to the first row
-    };
-    static const Map kMap[] = {
-        {"pelvis_tilt", "pelvis_tilt", 1, false},
-        {"pelvis_list", "pelvis_list", 1, false},
-        {"pelvis_rotation", "pelvis_rotation", 1, false},
-        {"pelvis_tx", "pelvis_tx", 1, true},
-        {"pelvis_ty", "pelvis_tz", 1, true},
-        {"pelvis_tz", "pelvis_ty", -1, true},
-        {"hip_flexion_r", "hip_flexion", 1, false},
-        {"hip_adduction_r", "hip_adduction", 1, false},
-        {"hip_rotation_r", "hip_rotation", 1, false},
-        {"knee_angle_r", "knee_flexion", 1, false},
-        {"ankle_angle_r", "ankle_flexion", 1, false},
-        {"subtalar_angle_r", "ankle_adduction", 1, false},
-    };
+  void EvalMot(double t, double* q, double* qd, double* qdd) const {
+    double e, de, dde, ie;
+    walk_env.Eval(t, &e, &de, &dde, &ie);
+    if (e == 0.0 && de == 0.0 && dde == 0.0 && ie == 0.0) return;
     const double T = mot->duration_s();
-    for (const auto& m : kMap) {
+    const double tau = t - mot_start_s;
+    const double tau_b = std::clamp(tau, 0.0, T);  // in a transition: the file's end it leaves from
+    const double u = tau - tau_b;                  // < 0 in to_motion, > 0 in from_motion
+    const double x = u / mot_blend_s, ex = std::exp(-x * x);
+    const double h = u * ex, dh = (1 - 2 * x * x) * ex,
+                 ddh = (4 * x * x * x - 6 * x) * ex / mot_blend_s;
+    for (const WalkingMotColumn& m : WalkingMotColumns()) {
       if (!mot->Has(m.column)) continue;
-      Kin1 k = mot->Eval(m.column, tau);
+      Kin1 k = mot->Eval(m.column, tau_b);
       double v_mean = 0.0;  // translations: the mean velocity over the file (progression)
       if (m.relative) {
         const double x0 = mot->Eval(m.column, 0.0).q;
@@ -437,11 +538,17 @@ struct WalkingMotion::Impl {
         // What the envelope scales is the oscillation about the mean progression; the progression
         // itself goes through the envelope's integral (as the parametric overground mode), so the
         // walker never jumps back.
-        k.q -= x0 + v_mean * tau;
+        k.q -= x0 + v_mean * tau_b;
         k.qd -= v_mean;
       } else if (std::string_view(m.column) == "pelvis_rotation") {
         k.q -= mot_rotation_mean;  // the file's lab heading is not the subject's: keep the swing
                                    // about it
+      }
+      if (u != 0.0) {
+        const double v_b = k.qd;
+        k.q += v_b * h;
+        k.qd = v_b * dh;
+        k.qdd = v_b * ddh;
       }
       const std::size_t d = Dof(m.dof);
       const double g = m.sign * k.q, dg = m.sign * k.qd, ddg = m.sign * k.qdd;
@@ -468,7 +575,8 @@ WalkingMotion::WalkingMotion(const Subject& subject, const WalkingParams& params
   impl->subject = subject;
   impl->params = params;
   if (!params.motion_file.empty()) {
-    impl->mot = std::make_shared<MotFile>(params.motion_file);
+    impl->mot = std::make_shared<MotFile>(params.motion_file, WalkingMotConventions(params),
+                                          "walking.motion_in_degrees");
     walking_s = impl->mot->duration_s();
     if (impl->mot->Has("pelvis_rotation")) {
       double sum = 0;
@@ -480,8 +588,16 @@ WalkingMotion::WalkingMotion(const Subject& subject, const WalkingParams& params
   phases_ = WalkingProtocol(params, walking_s, recording);
   impl->phases = phases_;
   for (const auto& p : phases_) {
-    if (p.label == dataset::kPhaseWalking) {
+    if (p.label == dataset::kPhaseWalking && !impl->mot) {
       impl->walk_env = {p.t_start_s, p.t_end_s, std::min(2.0, 0.25 * (p.t_end_s - p.t_start_s))};
+      impl->walks = true;
+    }
+    if (p.label == dataset::kPhaseWalking && impl->mot) {
+      // The envelope rises through to_motion and falls through from_motion, outside the file.
+      const double r = params.motion_transition_s;
+      impl->walk_env = {p.t_start_s - r, p.t_end_s + r, r};
+      impl->mot_start_s = p.t_start_s;
+      impl->mot_blend_s = std::min(r / 3.0, 0.25);
       impl->walks = true;
     }
     const bool functional =

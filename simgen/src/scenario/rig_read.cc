@@ -33,18 +33,39 @@ dataset::Table MappedMot(const Scenario& s, const RigModelView& model, const Fie
   std::vector<double> time = mt.values[0];
   for (auto& v : time) v -= t0;
   t.values.push_back(time);
+  const MotUnits units =
+      ResolveMotUnits(rig.mot_file, mt, {rig.mot_in_degrees, {}}, mot.Path("in_degrees"));
+  // Every column neither mapped nor ignored, at once, with the line that ignores them.
+  std::vector<std::string> unmapped;
+  for (std::size_t c = 1; c < mt.columns.size(); ++c) {
+    const std::string& col = mt.columns[c];
+    const bool ignored =
+        std::find(rig.mot_ignore.begin(), rig.mot_ignore.end(), col) != rig.mot_ignore.end();
+    if (!ignored && !rig.mot_columns.count(col)) unmapped.push_back(col);
+  }
+  if (!unmapped.empty()) {
+    std::vector<std::string> all = rig.mot_ignore;
+    all.insert(all.end(), unmapped.begin(), unmapped.end());
+    mot.Fail(
+        mot.Path("columns"), unmapped.front(),
+        fmt::format("{} of {} neither mapped to a joint nor listed in motion.ignore ({}); to "
+                    "leave them out: `ignore: [{}]`",
+                    unmapped.size() == 1 ? "a column" : fmt::format("{} columns", unmapped.size()),
+                    rig.mot_file.filename().string(), Names(unmapped), Names(all)));
+  }
+  for (std::size_t i = 0; i < rig.mot_ignore.size(); ++i) {
+    if (std::find(mt.columns.begin() + 1, mt.columns.end(), rig.mot_ignore[i]) ==
+        mt.columns.end()) {
+      mot.Fail(fmt::format("{}[{}]", mot.Path("ignore"), i), rig.mot_ignore[i],
+               fmt::format("{} has no such column", rig.mot_file.filename().string()));
+    }
+  }
   std::set<std::string> used;
   for (std::size_t c = 1; c < mt.columns.size(); ++c) {
     const std::string& col = mt.columns[c];
     if (std::find(rig.mot_ignore.begin(), rig.mot_ignore.end(), col) != rig.mot_ignore.end())
       continue;
     const auto it = rig.mot_columns.find(col);
-    if (it == rig.mot_columns.end()) {
-      mot.Fail(
-          mot.Path("columns"), col,
-          fmt::format("column '{}' of {} is neither mapped to a joint nor listed in motion.ignore",
-                      col, rig.mot_file.filename().string()));
-    }
     const RigJointType type = model.JointType(it->second);
     const std::string where = mot.Path("columns." + col);
     if (type == RigJointType::kNone)
@@ -56,7 +77,7 @@ dataset::Table MappedMot(const Scenario& s, const RigModelView& model, const Fie
     const double sign = rig.mot_signs.count(col) ? rig.mot_signs.at(col) : 1.0;
     std::vector<double> v = mt.values[c];
     for (auto& x : v)
-      x = sign * (type == RigJointType::kSlide || mt.in_degrees ? x : rfu::RadToDeg(x));
+      x = sign * (type == RigJointType::kSlide || units.in_degrees ? x : rfu::RadToDeg(x));
     t.columns.push_back(it->second + (type == RigJointType::kHinge ? "_deg" : "_m"));
     t.values.push_back(std::move(v));
   }
@@ -108,6 +129,8 @@ void ReadRig(Fields& top, Scenario& s) {
       rig.mot_signs[k] = v;
     }
     signs.Finish();
+    if (mot.Has("in_degrees"))
+      rig.mot_in_degrees = mot.String("in_degrees", "", {"yes", "no"}) == "yes";
     if (const YAML::Node ig = mot.Get("ignore")) {
       if (!ig.IsSequence()) mot.Fail(mot.Path("ignore"), "", "must be a list of .mot column names");
       for (const auto& v : ig) rig.mot_ignore.push_back(v.IsScalar() ? v.Scalar() : "");

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -13,6 +14,7 @@
 #include "rfulab/resources.h"
 #include "scenario/read_helpers.h"
 #include "simgen/motion/mot_file.h"
+#include "simgen/motion/walking_motion.h"
 #include "simgen/scenario/scenario_fields.h"
 
 namespace simgen {
@@ -55,10 +57,31 @@ void ReadKind(Fields& top, WalkingSpec& w, Scenario& s) {
     p.motion_file = mp.is_absolute() ? mp : fs::absolute(s.file).parent_path() / mp;
     if (!fs::exists(p.motion_file)) f.Fail(f.Path("motion_file"), mot, "file does not exist");
   }
+  {
+    Fields signs = f.Sub("motion_signs");
+    for (const auto& k : signs.Keys()) {
+      const double v = signs.Number(k, 1.0, -1.0, 1.0);
+      if (std::abs(v) != 1.0) signs.Fail(signs.Path(k), fmt::format("{}", v), "must be 1 or -1");
+      p.motion_signs[k] = v;
+    }
+    signs.Finish();
+  }
+  // A sign per column means nothing without a file (the table's motion_* keys are defaults).
+  if (p.motion_file.empty() && f.Has("motion_signs"))
+    f.Fail(f.Path("motion_signs"), "", "needs walking.motion_file");
   f.Finish();
-  // The walking phase lasts as long as the motion file (a malformed file is reported here, naming
-  // it).
-  if (!p.motion_file.empty()) s.duration_s = MotFile(p.motion_file).duration_s();
+  if (p.motion_file.empty()) return;
+  // The walking phase is the motion file, exactly: as long as it (a malformed or implausible file
+  // is reported here, naming it).
+  const MotFile m(p.motion_file, WalkingMotConventions(p), "walking.motion_in_degrees");
+  CheckWalkingMotPlausible(m, p);
+  if (top.Has("duration_s") && std::abs(s.duration_s - m.duration_s()) > 1e-9) {
+    top.Fail("duration_s", fmt::format("{}", s.duration_s),
+             fmt::format("walking.motion_file is the walking phase, {} s long ({}): leave "
+                         "duration_s out",
+                         m.duration_s(), p.motion_file.filename().string()));
+  }
+  s.duration_s = m.duration_s();
 }
 
 void ReadKind(Fields& top, RigSpec&, Scenario& s) { detail::ReadRig(top, s); }

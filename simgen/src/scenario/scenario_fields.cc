@@ -169,6 +169,30 @@ const FieldTable<WalkingParams>& WalkingFields() {
        {},
        "s",
        "`per_block`: rest between consecutive recordings (places them on the block's clock)"},
+      {"motion_in_degrees",
+       &W::motion_in_degrees,
+       0,
+       0,
+       {"auto", "yes", "no"},
+       "",
+       "`motion_file`: its rotational columns in degrees (`auto`: as its header's `inDegrees` "
+       "line says; a file without one is refused)"},
+      {"allow_implausible",
+       &W::allow_implausible,
+       0,
+       0,
+       {"no", "yes"},
+       "",
+       "`motion_file`: accept joint ranges no human right leg reaches (else refused, naming the "
+       "column and the likely sign or unit error)"},
+      {"motion_transition_s",
+       &W::motion_transition_s,
+       0.2,
+       10.0,
+       {},
+       "s",
+       "`motion_file`: from standing to the file's first frame (`to_motion`) and from its last "
+       "back (`from_motion`), outside the file"},
   };
   return t;
 }
@@ -673,6 +697,7 @@ std::optional<std::string> CheckScenarioKey(const std::string& kind, const std::
   if (block == "walking") {
     std::vector<std::string> valid = Keys(WalkingFields());
     valid.push_back("motion_file");
+    valid.push_back("motion_signs");
     return Unknown("walking.", sub, valid);
   }
   if (block == "encoders") return Unknown("encoders.", sub, Keys(EncoderFields()));

@@ -22,6 +22,7 @@ void KindJson(const WalkingSpec& w, nlohmann::json& j) {
   j.update(TableJson(WalkingSpecFields(), w));
   j["walking"] = TableJson(WalkingFields(), w.walking);
   j["walking"]["motion_file"] = w.walking.motion_file.string();
+  j["walking"]["motion_signs"] = w.walking.motion_signs;
 }
 
 void KindJson(const RigSpec& r, nlohmann::json& j) {
@@ -55,6 +56,7 @@ void KindJson(const RigSpec& r, nlohmann::json& j) {
                    {"columns", r.mot_columns},
                    {"signs", r.mot_signs},
                    {"ignore", r.mot_ignore}};
+    if (r.mot_in_degrees) j["motion"]["in_degrees"] = *r.mot_in_degrees ? "yes" : "no";
   } else {
     j["motion"] = {{"file", r.motion_file.filename().string()}};
   }

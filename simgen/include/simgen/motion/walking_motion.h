@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "simgen/core/realism.h"
+#include "simgen/motion/mot_file.h"
 #include "simgen/motion/walking_population.h"
 
 namespace simgen {
@@ -27,7 +28,27 @@ struct KneeTranslation {
 KneeTranslation KneeApTranslation(const RealismParams& realism, const double* q, const double* qd,
                                   const double* qdd);
 
-// Protocol phases of one walking trial: label, start, end [s].
+// A user's OpenSim .mot for the walking kind (walking.motion_file; docs/walking.md, "Your own
+// motion file"): the columns it reads (gait2392's right-leg names) and the limb DoF each drives,
+// times `sign`; translations relative to the first row.
+struct WalkingMotColumn {
+  const char* column;
+  const char* dof;
+  double sign;
+  bool relative;
+};
+const std::vector<WalkingMotColumn>& WalkingMotColumns();
+// The conventions the scenario gives its motion file (units, signs).
+MotConventions WalkingMotConventions(const WalkingParams& params);
+// Refuses a motion no human right leg performs, in the limb's conventions (knee flexion from -20 to
+// 170 deg, hip angles within +-150 deg, ankle within +-90 deg, pelvis tilt and list within +-90
+// deg) or rotations that look like radians read as degrees: ScenarioError naming the file, the
+// column, the range found and the likely cause (sign, units). Nothing where
+// params.allow_implausible.
+void CheckWalkingMotPlausible(const MotFile& mot, const WalkingParams& params);
+
+// Protocol phases of one walking trial: label, start, end [s]. With a motion file the walking phase
+// is the file, exactly, with to_motion before and from_motion after it (motion_transition_s each).
 struct ProtocolPhase {
   std::string label;
   double t_start_s, t_end_s;

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,15 @@ struct WalkingParams {
   std::string calibration = "per_trial";
   double block_rest_s = 60;  // per_block: rest between consecutive recordings of a block [s]
   std::filesystem::path motion_file;  // if set: an OpenSim .mot drives the walking phase
+  // The motion file's conventions (docs/walking.md, "Your own motion file"): its rotational columns
+  // in degrees ("auto": as its header's inDegrees line says; "yes"; "no"), a sign (+1 or -1) per
+  // column, and whether ranges no human right leg reaches are accepted ("no": refused, naming the
+  // column and the likely cause).
+  std::string motion_in_degrees = "auto";
+  std::map<std::string, double> motion_signs;
+  std::string allow_implausible = "no";
+  // From standing to the file's first frame (and from its last back), outside the file [s].
+  double motion_transition_s = 2;
 };
 
 struct Subject {

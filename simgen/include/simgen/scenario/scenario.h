@@ -115,6 +115,8 @@ struct RigSpec {
   std::map<std::string, std::string> mot_columns;  // .mot column -> MJCF hinge or slide joint
   std::map<std::string, double> mot_signs;  // .mot column -> -1 where the joint turns the other way
   std::vector<std::string> mot_ignore;      // .mot columns that drive nothing
+  // motion.in_degrees: the .mot's rotational columns in degrees (unset: as its header says).
+  std::optional<bool> mot_in_degrees;
   // The motion as a table in memory (a BVH's frames, a mapped .mot); null: motion_file.
   std::shared_ptr<const dataset::Table> motion_table;
   std::vector<RigPair> pairs;
