@@ -291,21 +291,21 @@ void WriteAlignmentSummary(const dataset::Manifest& dataset,
       out_dir);
 }
 
-std::string WalkingSummaryText(const ScoreResult& r) {
+std::string WalkingSummaryText(const ScoreResult& r, bool paper) {
   // With an optical reference the paper's figures sit beside the table against it (the paper
   // scored against Vicon + Visual3D), and the truth's table stands alone.
+  const std::string beside = paper ? ", simulated (paper)" : "";
   std::string s =
       r.has_omc ? "Table 1: joint angle RMSE over the walking phases against the truth [deg]\n\n" +
                       Table1Markdown(r, false) +
-                      "\nTable 1 against the optical reference (omc_angles.csv) [deg], simulated "
-                      "(paper)\n\n" +
-                      Table1Markdown(r, true, kReferenceOmc) +
+                      "\nTable 1 against the optical reference (omc_angles.csv) [deg]" + beside +
+                      "\n\n" + Table1Markdown(r, paper, kReferenceOmc) +
                       "\nThe optical reference's own RMSE against the truth [deg]\n\n" +
                       OmcErrorMarkdown(r)
-                : "Table 1: joint angle RMSE over the walking phases [deg], simulated (paper)\n\n" +
-                      Table1Markdown(r, true);
+                : "Table 1: joint angle RMSE over the walking phases [deg]" + beside + "\n\n" +
+                      Table1Markdown(r, paper);
   return s + "\nTable 2: dispersion of the correction quaternions [deg]\n\n" +
-         Table2Markdown(r, true);
+         Table2Markdown(r, paper);
 }
 
 std::string OrientationErrorMarkdown(const ScoreResult& r, bool heading_scored) {
@@ -357,16 +357,27 @@ std::string WriteWalkingReport(const ScoreResult& r, const WalkingReportInfo& in
   if (info.figures)
     figure_note = RunPlotScript("walking_study.py", {out.string()}, out / "plot.log");
 
-  std::string md = "# Walking study: reference frame unification on exact ground truth\n\n";
+  const bool paper = info.motion_file.empty();  // the paper's protocol: its figures beside ours
+  std::string md =
+      paper ? "# Walking study: reference frame unification on exact ground truth\n\n"
+            : fmt::format(
+                  "# Study of the motion file `{}`: reference frame unification on exact "
+                  "ground truth\n\n",
+                  info.motion_file);
   md += fmt::format(
       "Scenario `{}` (seed {}): {} subjects, {} trials; orientation filter `{}`; rfulab {}.\n\n",
       info.scenario_name, info.seed, r.subjects, r.trials, info.filter, rfulab::kVersion);
-  md +=
-      "Errors are against the simulated joint angles (ISB, docs/conventions.md) over the walking "
-      "phase of each "
-      "trial. The paper's figures (Yi et al. 2021, Tables 1–2, ten real subjects) are in "
-      "parentheses; the paper "
-      "has no `none`, `fixed_fusion` or `heading` column.\n\n";
+  md += paper ? "Errors are against the simulated joint angles (ISB, docs/conventions.md) over the "
+                "walking phase of each trial. The paper's figures (Yi et al. 2021, Tables 1–2, "
+                "ten real subjects) are in parentheses; the paper has no `none`, `fixed_fusion` or "
+                "`heading` column.\n\n"
+              : fmt::format(
+                    "The limb moved as `{}` says, exactly (the phase labelled walking is the file; "
+                    "the transitions from and to standing around it are not scored; "
+                    "docs/walking.md, \"Your own motion file\"). Errors are against the simulated "
+                    "joint angles (ISB, docs/conventions.md) over that phase. The paper's figures "
+                    "are for its level-walking protocol and are not shown beside these.\n\n",
+                    info.motion_file);
   md += "## Orientation filter\n\n" +
         fmt::format("Every IMU's orientation comes from `{}`.",
                     info.filter_description.empty() ? info.filter : info.filter_description);
@@ -390,11 +401,11 @@ std::string WriteWalkingReport(const ScoreResult& r, const WalkingReportInfo& in
         "beside the latter.\n\n";
     md += "## Table 1: joint angle RMSE against the truth [deg]\n\n" + Table1Markdown(r, false);
     md += "\n## Table 1 against the optical reference [deg]\n\n" +
-          Table1Markdown(r, true, kReferenceOmc);
+          Table1Markdown(r, paper, kReferenceOmc);
     md +=
         "\n## The optical reference's own error against the truth [deg]\n\n" + OmcErrorMarkdown(r);
   } else {
-    md += "## Table 1: joint angle RMSE [deg]\n\n" + Table1Markdown(r, true);
+    md += "## Table 1: joint angle RMSE [deg]\n\n" + Table1Markdown(r, paper);
   }
   md += "\n## Table 2: dispersion of the correction quaternions [deg]\n\n";
   md +=
@@ -403,7 +414,7 @@ std::string WriteWalkingReport(const ScoreResult& r, const WalkingReportInfo& in
       "trials; Δ = the angle between them; χ = sqrt(ΣΔ² / (n − 1)), pooled over the three joints "
       "(per joint in "
       "dispersion_pair.csv).\n\n" +
-      Table2Markdown(r, true);
+      Table2Markdown(r, paper);
   md += "\n## ANOVA across methods\n\n" + AnovaMarkdown(r);
   if (r.has_omc) md += "\n" + AnovaMarkdown(r, kReferenceOmc);
   md +=

@@ -151,6 +151,8 @@ std::string Walking(const simgen::Scenario& sc, const fs::path& out, const Study
   info.seed = sc.seed;
   info.example_trial = example;
   info.figures = o.figures;
+  if (const auto* w = std::get_if<simgen::WalkingSpec>(&sc.spec))
+    info.motion_file = w->walking.motion_file.filename().string();
   info.reproduce = fmt::format(
       "rfulab study {} --seed {} --filter {} --out R            # this study\n"
       "rfulab generate {} --seed {} --out D                     # or step by step:\n"
@@ -163,7 +165,7 @@ std::string Walking(const simgen::Scenario& sc, const fs::path& out, const Study
     fs::remove_all(est);
   }
   staged.Commit();
-  return eval::WalkingSummaryText(r);
+  return eval::WalkingSummaryText(r, info.motion_file.empty());
 }
 
 // A rig: generate, estimate with the true mountings (a rig has no calibration protocol), score over

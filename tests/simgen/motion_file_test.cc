@@ -292,4 +292,38 @@ TEST(MotionFile, TheTransitionsAreSmoothIntoAndOutOfTheFile) {
   EXPECT_LT(at(out1, 0).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// The activity's own figures: the progression speed from pelvis_tx, the stride from the period at
+// which the hip repeats; none where the file does not repeat. The manifest's subjects carry them.
+TEST(MotionFile, SpeedAndStrideComeFromTheFileItself) {
+  rfutest::TempDir dir;
+  auto write = [&](bool cyclic) {
+    std::ofstream mot(dir / "walk.mot");
+    mot << "w\nnRows=401\nnColumns=3\ninDegrees=yes\nendheader\ntime\tpelvis_tx\thip_flexion_r\n";
+    mot.precision(17);
+    for (int i = 0; i <= 400; ++i) {
+      const double t = 0.01 * i;  // 4 s
+      const double hip = cyclic
+                             ? 20 * std::sin(2 * M_PI * 1.25 * t) + 4 * std::sin(2 * M_PI * 2.5 * t)
+                             : 10 * t;  // a ramp: no period
+      mot << t << '\t' << 1.3 * t + 0.01 * std::sin(2 * M_PI * 2.5 * t) << '\t' << hip << '\n';
+    }
+  };
+  write(true);
+  const simgen::MotFile cyclic(dir / "walk.mot", {}, "walking.motion_in_degrees");
+  const simgen::MotActivity a = simgen::MotionActivity(cyclic);
+  ASSERT_TRUE(a.speed_m_s.has_value());
+  EXPECT_NEAR(*a.speed_m_s, 1.3, 1e-9);  // 10 full periods of the bob: the mean velocity exactly
+  ASSERT_TRUE(a.stride_hz.has_value());
+  EXPECT_NEAR(*a.stride_hz, 1.25, 0.02);  // the period to the 10-ms grid
+  simgen::GenerateDataset(simgen::LoadScenario(Scenario(dir.path())), dir / "d");
+  std::ifstream in(dir / "d" / "manifest.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_NEAR(j.at("subjects")[0].at("speed_m_s").get<double>(), 1.3, 1e-9);
+  EXPECT_NEAR(j.at("subjects")[0].at("stride_hz").get<double>(), 1.25, 0.02);
+  EXPECT_NEAR(j.at("motion_file").at("stride_hz").get<double>(), 1.25, 0.02);
+  write(false);
+  const simgen::MotFile ramp(dir / "walk.mot", {}, "walking.motion_in_degrees");
+  EXPECT_FALSE(simgen::MotionActivity(ramp).stride_hz.has_value());
+}
+
 }  // namespace

@@ -17,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const char* kTiny =
     "name: tiny_walk\nkind: walking\nseed: 8\nsubjects: 2\ntrials: 2\nduration_s: 3\n"
@@ -68,6 +69,34 @@ TEST(WalkingStudy, WritesTablesReportAndFiguresAndTheSameBytesForAnyThreads) {
 // (+-1) hold a field sample and the others nan; the field samples are exactly the full-rate
 // dataset's readings at those rows (the same seeds, the same error draws) and every other column is
 // the same bytes; estimate and the study run on it, with a 9D and a 6D filter.
+// A study driven by the user's motion file names it, and sets no paper figures beside its tables
+// (the paper's are for its level-walking protocol).
+TEST(WalkingStudy, AMotionFileStudyNamesTheFileAndShowsNoPaperFigures) {
+  rfutest::TempDir dir;
+  {
+    std::ofstream mot(dir / "squat.mot");
+    mot << "squat\nnRows=201\nnColumns=3\ninDegrees=yes\nendheader\ntime\thip_flexion_r\tknee_"
+           "angle_r\n";
+    for (int i = 0; i <= 200; ++i) {
+      const double t = 0.01 * i;
+      mot << t << '\t' << 40 * (1 - std::cos(M_PI * t)) << '\t' << -45 * (1 - std::cos(M_PI * t))
+          << '\n';
+    }
+  }
+  rfutest::WriteFile(dir / "w.yaml",
+                     "name: squats\nkind: walking\nseed: 8\nsubjects: 1\ntrials: 1\n"
+                     "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: "
+                     "0.5, motion_file: squat.mot}\n");
+  study::StudyOptions o;
+  o.figures = false;
+  const std::string text = study::RunStudy(simgen::LoadScenario(dir / "w.yaml"), dir / "r", o);
+  EXPECT_THAT(text, Not(HasSubstr("(paper)")));
+  EXPECT_THAT(text, Not(HasSubstr("(4.0 ± 0.5)")));  // the paper's knee flexion, static
+  const std::string report = rfutest::ReadFile(dir / "r" / "report.md");
+  EXPECT_THAT(report, HasSubstr("# Study of the motion file `squat.mot`"));
+  EXPECT_THAT(report, Not(HasSubstr("(4.0 ± 0.5)")));
+}
+
 TEST(MagnetometerRate, AQuarterRateMagnetometerWritesNanRowsAndTheStudyRunsOnIt) {
   rfutest::TempDir dir;
   rfutest::WriteFile(dir / "full.yaml", kTiny);

@@ -49,6 +49,10 @@ struct WalkingReportInfo {
   std::string example_trial;
   std::string reproduce;  // the command lines that regenerate the data (shown in the report)
   bool figures = true;
+  // The user's motion file that drove the walking phase (its name; walking.motion_file), empty for
+  // the parametric gait: the report then names it, and shows no paper figures (the paper's are for
+  // its level-walking protocol).
+  std::string motion_file;
 };
 
 // paper_table1.csv (the paper's Table 1 and 2 as tidy rows, for the figures), the figures, and
@@ -62,7 +66,8 @@ std::string WriteWalkingReport(const ScoreResult& r, const WalkingReportInfo& in
 // orientation_error.csv. Empty where the estimates hold no orientations.
 std::string OrientationErrorMarkdown(const ScoreResult& r, bool heading_scored = true);
 
-// The text `rfulab study` and ./scripts/demo print: Table 1 and Table 2 beside the paper's.
-std::string WalkingSummaryText(const ScoreResult& r);
+// The text `rfulab study` and ./scripts/demo print: Table 1 and Table 2, beside the paper's where
+// `paper` (the paper's protocol: not for a user's motion file).
+std::string WalkingSummaryText(const ScoreResult& r, bool paper = true);
 
 }  // namespace eval

@@ -376,7 +376,17 @@ RecordingResult SimulateRecording(const WalkingRun& w, const Recording& rec) {
 
 // Step 4: the manifest's subjects (with their true mountings) and IMUs.
 nlohmann::json SubjectsJson(const std::vector<Subject>& subjects,
-                            const std::vector<std::array<Quat, kLimbImus.size()>>& mountings) {
+                            const std::vector<std::array<Quat, kLimbImus.size()>>& mountings,
+                            const std::optional<MotActivity>& activity) {
+  auto or_null = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  auto speed = [&](const Subject& subj) {
+    return activity ? or_null(activity->speed_m_s) : nlohmann::json(subj.speed_m_s);
+  };
+  auto stride = [&](const Subject& subj) {
+    return activity ? or_null(activity->stride_hz) : nlohmann::json(subj.stride_hz);
+  };
   nlohmann::json subj_json = nlohmann::json::array();
   for (std::size_t i = 0; i < subjects.size(); ++i) {
     const Subject& s = subjects[i];
@@ -392,8 +402,10 @@ nlohmann::json SubjectsJson(const std::vector<Subject>& subjects,
                          {"age_years", s.age_years},
                          {"height_m", s.height_m},
                          {"mass_kg", s.mass_kg},
-                         {"speed_m_s", s.speed_m_s},
-                         {"stride_hz", s.stride_hz},
+                         // With a motion file the file's (null: it does not say), not the
+                         // population's parametric draws, which nothing then uses.
+                         {"speed_m_s", speed(s)},
+                         {"stride_hz", stride(s)},
                          {"thigh_m", s.thigh_m},
                          {"shank_m", s.shank_m},
                          {"foot_m", s.foot_m},
@@ -430,8 +442,15 @@ nlohmann::json MotionFileJson(const WalkingParams& wp) {
                                    [&](const WalkingMotColumn& m) { return name == m.column; });
     (reads ? used : unused).push_back(name);
   }
+  const MotActivity activity = MotionActivity(mf);
+  auto value_or_null = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
   return {{"file", wp.motion_file.filename().string()},
           {"rows", mf.Values(mf.columns().front()).size()},
+          // The activity's own figures (the subjects' speed_m_s and stride_hz say the same).
+          {"speed_m_s", value_or_null(activity.speed_m_s)},
+          {"stride_hz", value_or_null(activity.stride_hz)},
           {"duration_s", mf.duration_s()},
           {"in_degrees", mf.units().in_degrees},
           {"in_degrees_from", mf.units().from},
@@ -477,7 +496,13 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
     if (options.progress) options.progress(done, n_recordings);
   });
 
-  const nlohmann::json subj_json = SubjectsJson(subjects, mountings);
+  std::optional<MotActivity> activity;
+  if (!walking.walking.motion_file.empty()) {
+    activity =
+        MotionActivity(MotFile(walking.walking.motion_file, WalkingMotConventions(walking.walking),
+                               "walking.motion_in_degrees"));
+  }
+  const nlohmann::json subj_json = SubjectsJson(subjects, mountings, activity);
   const nlohmann::json imus = ImusJson(sc, base.get());
   nlohmann::json manifest =
       ManifestHeader(sc.ToJson(), sc.seed,

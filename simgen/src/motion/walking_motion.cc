@@ -259,6 +259,42 @@ void CheckWalkingMotPlausible(const MotFile& mot, const WalkingParams& p) {
   }
 }
 
+MotActivity MotionActivity(const MotFile& mot) {
+  MotActivity a;
+  const double T = mot.duration_s();
+  if (mot.Has("pelvis_tx"))
+    a.speed_m_s = (mot.Eval("pelvis_tx", T).q - mot.Eval("pelvis_tx", 0).q) / T;
+  if (!mot.Has("hip_flexion_r")) return a;
+  // The file resampled at 100 Hz, about its mean.
+  constexpr double kStep_s = 0.01;
+  std::vector<double> x;
+  for (double t = 0; t <= T + 1e-12; t += kStep_s) x.push_back(mot.Eval("hip_flexion_r", t).q);
+  double mean = 0;
+  for (const double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  for (double& v : x) v -= mean;
+  auto r = [&](std::size_t lag) {
+    double num = 0, den0 = 0, den1 = 0;
+    for (std::size_t i = 0; i + lag < x.size(); ++i) {
+      num += x[i] * x[i + lag];
+      den0 += x[i] * x[i];
+      den1 += x[i + lag] * x[i + lag];
+    }
+    return den0 > 0 && den1 > 0 ? num / std::sqrt(den0 * den1) : 0.0;
+  };
+  const auto lo = static_cast<std::size_t>(0.4 / kStep_s);
+  const auto hi = std::min(static_cast<std::size_t>(3.0 / kStep_s),
+                           static_cast<std::size_t>(T / 1.5 / kStep_s));
+  for (std::size_t lag = lo + 1; lag + 1 <= hi; ++lag) {
+    const double here = r(lag);
+    if (here > 0.7 && here >= r(lag - 1) && here >= r(lag + 1)) {
+      a.stride_hz = 1.0 / (static_cast<double>(lag) * kStep_s);
+      break;
+    }
+  }
+  return a;
+}
+
 struct WalkingMotion::Impl {
   Subject subject;
   WalkingParams params;

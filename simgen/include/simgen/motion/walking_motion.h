@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,16 @@ MotConventions WalkingMotConventions(const WalkingParams& params);
 // column, the range found and the likely cause (sign, units). Nothing where
 // params.allow_implausible.
 void CheckWalkingMotPlausible(const MotFile& mot, const WalkingParams& params);
+
+// What a motion file's own motion says of the activity, for honest manifests: the progression speed
+// (pelvis_tx's mean velocity, OpenSim X forward) and the stride frequency (the period at which
+// hip_flexion_r repeats: the first autocorrelation peak above 0.7 between 0.4 and 3 s, within
+// the file's first two thirds); unset where the file lacks the column or does not repeat.
+struct MotActivity {
+  std::optional<double> speed_m_s;
+  std::optional<double> stride_hz;
+};
+MotActivity MotionActivity(const MotFile& mot);
 
 // Protocol phases of one walking trial: label, start, end [s]. With a motion file the walking phase
 // is the file, exactly, with to_motion before and from_motion after it (motion_transition_s each).
