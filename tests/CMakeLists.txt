@@ -52,6 +52,13 @@ add_test(NAME scripts.signal_stats
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/signal_stats_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts.signal_stats PROPERTIES TIMEOUT 60)
 
+# scripts/make-activity-mot against its documented peaks and header, and the walking kind reproducing its files
+# (tests/scripts/activity_mot_test.py).
+add_test(NAME scripts.activity_mot
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/activity_mot_test.py ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:rfulab>)
+set_tests_properties(scripts.activity_mot PROPERTIES TIMEOUT 120)
+
 # The Python example that scores an algorithm of its own through the documented estimates layout
 # (examples/score_your_algorithm.py; Debian's python3 with numpy).
 add_test(NAME examples.score_your_algorithm

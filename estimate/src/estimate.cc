@@ -15,6 +15,7 @@
 #include "dataset/dataset.h"
 #include "dataset/hdf5.h"
 #include "dataset/json_values.h"
+#include "dataset/table_store.h"
 #include "estimates_write.h"
 #include "eval/block_calibration.h"
 #include "eval/estimates_files.h"
@@ -157,17 +158,45 @@ EstimateOptions Resolve(const dataset::Manifest& m, const EstimateOptions& optio
   return o;
 }
 
-// The dataset-level part of the estimates (the estimates manifest): `o` resolved, no trials.
+// Whether any recording of the dataset holds calibration movements for the methods that take
+// their correction from them (rfu::RfuMethodInfo::uses_calibration_movements: the hip abduction
+// phases, PairData::together), in a trial's own phases or in its block's calibration recordings.
+bool HasCalibrationMovements(const dataset::Manifest& m) {
+  const dataset::TableStore tables = dataset::DatasetTables(m);
+  for (const dataset::TrialInfo& t : m.trials) {
+    if (!t.calibration_pre.empty()) return true;
+    const std::string phases = dataset::TrialTable(t, "phases");
+    if (!tables.Has(phases)) continue;
+    for (const dataset::Phase& ph : tables.ReadPhases(phases)) {
+      if (dataset::IsHipAbductionPhase(ph.label)) return true;
+    }
+  }
+  return false;
+}
+
+// The dataset-level part of the estimates (the estimates manifest): `o` resolved, no trials. Its
+// pairs say which methods are not run on them, and why: the hinge methods on a joint that is not
+// a hinge; the calibration-movement methods where no recording has any (a status, not the identity
+// correction scored as if it were one).
 DatasetEstimates Header(const dataset::Manifest& m, const EstimateOptions& o) {
   DatasetEstimates d;
   d.dataset = m.dir;
   d.filter = o.filter.name;
   d.alignment = ToString(o.alignment);
   d.methods = o.methods;
+  const bool movements = std::none_of(o.methods.begin(), o.methods.end(),
+                                      [](const std::string& x) {
+                                        return rfu::FindRfuMethod(x).uses_calibration_movements;
+                                      }) ||
+                         HasCalibrationMovements(m);
   for (const Pair& p : PairsOf(m)) {
     EstimatesPair e{p.pair, p.pair.sequence.has_value(), {}};
     for (const auto& method : o.methods) {
-      if (!p.pair.hinge && NeedsHinge(method)) e.skipped.push_back(method);
+      if (!p.pair.hinge && NeedsHinge(method)) {
+        e.skipped.push_back({method, kNotHingeStatus});
+      } else if (!movements && rfu::FindRfuMethod(method).uses_calibration_movements) {
+        e.skipped.push_back({method, kNoCalibrationMovementsStatus});
+      }
     }
     d.pairs.push_back(e);
   }
@@ -348,7 +377,8 @@ void AlignImus(const dataset::Manifest& m, const dataset::TrialInfo& info, const
 }
 
 // Step 3: one pair's joint centre, joint axis, every method's correction and the joint angles.
-PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const TrialContext& ctx) {
+PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const EstimatesPair& header,
+                           const TrialContext& ctx) {
   const dataset::TrialData& trial = ctx.trial;
   const auto& pre = ctx.pre;
   const auto& post = ctx.post;
@@ -419,10 +449,10 @@ PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const TrialC
   for (const auto& method : o.methods) {
     MethodEstimate me;
     me.method = method;
-    if (!p.pair.hinge && NeedsHinge(method)) {
-      // Not run: a hinge constraint on a joint that is not a hinge would be a silent wrong
-      // answer.
-      me.not_hinge = true;
+    if (const std::string* why = header.SkipStatus(method)) {
+      // Not run (Header): a hinge constraint on a joint that is not a hinge, or a correction from
+      // calibration movements nobody recorded, would be a silent wrong answer.
+      me.not_run = *why;
       pe.methods.push_back(std::move(me));
       continue;
     }
@@ -472,7 +502,7 @@ PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const TrialC
 // EstimateTrial with `o` resolved: step 1, the trial's recordings and every IMU's orientation; then
 // AlignImus and EstimatePair.
 TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::TrialInfo& info,
-                                const EstimateOptions& o) {
+                                const EstimateOptions& o, const DatasetEstimates& header) {
   const std::vector<Pair> pairs = PairsOf(m);
   TrialContext c;
   c.trial = dataset::ReadTrial(m, info);
@@ -497,7 +527,8 @@ TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::Trial
   c.walking = std::any_of(trial.phases.begin(), trial.phases.end(),
                           [](const auto& p) { return p.label == dataset::kPhaseWalking; });
   AlignImus(m, info, o, pairs, c, &out);
-  for (const auto& p : pairs) out.pairs.push_back(EstimatePair(o, p, c));
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    out.pairs.push_back(EstimatePair(o, pairs[i], header.pairs.at(i), c));
   return out;
 }
 
@@ -544,7 +575,13 @@ Alignment AlignmentFromName(const std::string& name) {
 
 TrialEstimates EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& trial,
                              const EstimateOptions& options) {
-  return EstimateResolved(m, trial, Resolve(m, options, m.dir));
+  const EstimateOptions o = Resolve(m, options, m.dir);
+  return EstimateResolved(m, trial, o, Header(m, o));
+}
+
+TrialEstimates EstimateTrial(const dataset::Manifest& m, const dataset::TrialInfo& trial,
+                             const EstimateOptions& options, const DatasetEstimates& header) {
+  return EstimateResolved(m, trial, Resolve(m, options, m.dir), header);
 }
 
 DatasetEstimates EstimatesHeader(const dataset::Manifest& m, const EstimateOptions& options) {
@@ -555,7 +592,7 @@ DatasetEstimates EstimateDataset(const dataset::Manifest& m, const EstimateOptio
   const EstimateOptions o = Resolve(m, options, m.dir);
   DatasetEstimates d = Header(m, o);
   d.trials.resize(m.trials.size());
-  ForEachTrial(m, o, [&](std::size_t k) { d.trials[k] = EstimateResolved(m, m.trials[k], o); });
+  ForEachTrial(m, o, [&](std::size_t k) { d.trials[k] = EstimateResolved(m, m.trials[k], o, d); });
   return d;
 }
 
@@ -572,7 +609,8 @@ void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir,
   for (const auto& info : m.trials) ids.push_back(info.id);
   ForEachTrial(m, o, [&](std::size_t k) {
     const auto& info = m.trials[k];
-    WriteTrialEstimates(EstimateResolved(m, info, o), staged.path() / info.id, hdf5.get(), info.id);
+    WriteTrialEstimates(EstimateResolved(m, info, o, header), staged.path() / info.id, hdf5.get(),
+                        info.id);
   });
   estimate_detail::WriteEstimatesManifest(
       staged.path(), estimate_detail::EstimatesManifest(header, ids), o.storage, hdf5.get());

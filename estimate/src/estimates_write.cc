@@ -64,19 +64,20 @@ json SummaryJson(const TrialEstimates& t) {
   return summary;
 }
 
-// The estimates manifest of `d` with these trials (each in the folder named as its id).
 }  // namespace
 
 namespace estimate_detail {
 
+// The estimates manifest of `d` with these trials (each in the folder named as its id).
 json EstimatesManifest(const DatasetEstimates& d, const std::vector<std::string>& trial_ids) {
   json pj = json::array();
   for (const EstimatesPair& p : d.pairs) {
     json e = {{"joint", p.pair.joint}, {"proximal", p.pair.proximal}, {"distal", p.pair.distal}};
-    if (p.own_sequence) {
-      e["axis_names"] = p.pair.axis_names;
+    if (p.own_sequence) e["axis_names"] = p.pair.axis_names;
+    // A rig's pair always says what it skipped; any other pair where it skipped something.
+    if (p.own_sequence || !p.skipped.empty()) {
       json skipped = json::object();
-      for (const auto& method : p.skipped) skipped[method] = kNotHingeStatus;
+      for (const auto& k : p.skipped) skipped[k.method] = k.status;
       e["skipped"] = skipped;
     }
     pj.push_back(e);

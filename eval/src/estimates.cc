@@ -5,11 +5,14 @@
 namespace eval {
 
 std::string MethodEstimate::StatusName() const {
-  return not_hinge ? kNotHingeStatus : std::string(rfu::ToString(status));
+  return run() ? std::string(rfu::ToString(status)) : not_run;
 }
 
-bool EstimatesPair::Skipped(const std::string& method) const {
-  return std::find(skipped.begin(), skipped.end(), method) != skipped.end();
+const std::string* EstimatesPair::SkipStatus(const std::string& method) const {
+  for (const Skip& k : skipped) {
+    if (k.method == method) return &k.status;
+  }
+  return nullptr;
 }
 
 rfu::Quat AsWritten(const rfu::Quat& q) {

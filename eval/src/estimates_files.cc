@@ -149,7 +149,10 @@ std::vector<EstimatesPair> ManifestPairs(const json& em) {
       e.own_sequence = true;
     }
     if (p.contains("skipped") && p.at("skipped").is_object()) {
-      for (const auto& [method, status] : p.at("skipped").items()) e.skipped.push_back(method);
+      for (const auto& [method, status] : p.at("skipped").items()) {
+        e.skipped.push_back({method, status.is_string() ? status.get<std::string>()
+                                                        : std::string(kNotHingeStatus)});
+      }
     }
     out.push_back(std::move(e));
   }
@@ -263,10 +266,10 @@ TrialEstimates ReadTrialEstimates(const EstimatesDir& e, const EstimatesDir::Tri
     pe.angles = true;
     bool first = true;
     for (const auto& method : e.header.methods) {
-      if (p.Skipped(method)) {
+      if (const std::string* why = p.SkipStatus(method)) {
         MethodEstimate me;
         me.method = method;
-        me.not_hinge = true;
+        me.not_run = *why;
         pe.methods.push_back(std::move(me));
         continue;
       }

@@ -40,6 +40,8 @@ using score_detail::MethodSeries;
 using score_detail::OwningMemorySource;
 using score_detail::PairInfo;
 using score_detail::TrialSource;
+// Per joint, the methods the estimates did not run on it and why (in method-name order).
+using SkippedByJoint = std::map<std::string, std::map<std::string, std::string>>;
 
 namespace {
 
@@ -261,16 +263,18 @@ ScoredSpan SpanOf(const dataset::Manifest& m) {
 // heading_scored, `skipped` the methods not run per joint.
 ScoreResult ScoreAll(
     const dataset::Manifest& m, const ScoredSpan& span, ScoreResult r,
-    const std::map<std::string, std::set<std::string>>& skipped,
+    const SkippedByJoint& skipped,
     const std::function<std::unique_ptr<TrialSource>(const dataset::TrialInfo&)>& source,
     const ScoreOptions& o) {
   r.scored = span.Text();
   std::vector<PairInfo> pairs;
   for (const dataset::JointPair& p : m.pairs) {
     PairInfo info{p, false, {}};
-    if (skipped.count(p.joint))
-      info.skipped.assign(skipped.at(p.joint).begin(), skipped.at(p.joint).end());
-    for (const auto& s : info.skipped) r.skipped.push_back({p.joint, s, kNotHingeStatus});
+    if (skipped.count(p.joint)) {
+      for (const auto& [method, status] : skipped.at(p.joint))
+        info.skipped.push_back({method, status});
+    }
+    for (const auto& k : info.skipped) r.skipped.push_back({p.joint, k.method, k.status});
     pairs.push_back(info);
     r.joints.push_back(p.joint);
     r.joint_axes.push_back({p.axis_names.begin(), p.axis_names.end()});
@@ -405,13 +409,13 @@ namespace {
 
 // The result's dataset-level part from the estimates' (methods, the heading's scoring) and the
 // methods not run per joint.
-ScoreResult HeaderResult(const DatasetEstimates& header,
-                         std::map<std::string, std::set<std::string>>* skipped) {
+ScoreResult HeaderResult(const DatasetEstimates& header, SkippedByJoint* skipped) {
   ScoreResult r;
   r.heading_scored = !rfu::IsMagnetometerFree(header.filter);
   r.methods = header.methods;
-  for (const EstimatesPair& p : header.pairs)
-    (*skipped)[p.pair.joint].insert(p.skipped.begin(), p.skipped.end());
+  for (const EstimatesPair& p : header.pairs) {
+    for (const auto& k : p.skipped) (*skipped)[p.pair.joint].emplace(k.method, k.status);
+  }
   return r;
 }
 
@@ -422,7 +426,7 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
   const ScoredSpan span = SpanOf(m);
   const EstimatesDir e = OpenEstimates(estimates_dir);
-  std::map<std::string, std::set<std::string>> skipped;  // by joint, from the estimates
+  SkippedByJoint skipped;  // by joint, from the estimates
   ScoreResult r = HeaderResult(e.header, &skipped);
   r.per_block = std::any_of(m.trials.begin(), m.trials.end(),
                             [](const dataset::TrialInfo& t) { return !t.calibration_pre.empty(); });
@@ -445,7 +449,7 @@ ScoreResult ScoreEstimates(const fs::path& dataset_dir, const fs::path& estimate
 ScoreResult ScoreEstimates(const dataset::Manifest& m, const DatasetEstimates& estimates,
                            const ScoreOptions& o) {
   const ScoredSpan span = SpanOf(m);
-  std::map<std::string, std::set<std::string>> skipped;
+  SkippedByJoint skipped;
   ScoreResult r = HeaderResult(estimates, &skipped);
   std::map<std::string, const TrialEstimates*> by_id;
   for (const TrialEstimates& t : estimates.trials) by_id[t.trial] = &t;
@@ -468,7 +472,7 @@ ScoreResult ScoreEstimates(const dataset::Manifest& m, const DatasetEstimates& h
                            const std::function<TrialEstimates(const dataset::TrialInfo&)>& estimate,
                            const ScoreOptions& o) {
   const ScoredSpan span = SpanOf(m);
-  std::map<std::string, std::set<std::string>> skipped;
+  SkippedByJoint skipped;
   ScoreResult r = HeaderResult(header, &skipped);
   return ScoreAll(
       m, span, std::move(r), skipped,

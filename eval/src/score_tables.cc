@@ -136,11 +136,19 @@ std::string Table2Markdown(const ScoreResult& r, bool with_paper) {
     s += "\n";
   }
   for (const auto& note : r.left_out) s += "\nLeft out: " + note + ".\n";
-  if (!r.skipped.empty()) {
-    s += "\nNot run (the method needs a hinge joint):";
-    for (const auto& k : r.skipped) s += fmt::format(" {} on {};", k.method, k.joint);
-    s.back() = '.';
-    s += "\n";
+  // The methods not run, by why (the hinge methods' note as before December 2026).
+  for (const auto& [status, why] :
+       {std::pair<std::string, const char*>{kNotHingeStatus, "the method needs a hinge joint"},
+        {kNoCalibrationMovementsStatus,
+         "no recording of the dataset holds the calibration movements the method takes its "
+         "correction from"}}) {
+    std::string list;
+    for (const auto& k : r.skipped) {
+      if (k.status == status) list += fmt::format(" {} on {};", k.method, k.joint);
+    }
+    if (list.empty()) continue;
+    list.back() = '.';
+    s += fmt::format("\nNot run ({}):{}\n", why, list);
   }
   if (r.per_block) {
     s +=

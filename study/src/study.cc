@@ -105,10 +105,11 @@ eval::ScoreResult GenerateEstimateScore(
   } else {
     if (o.progress) so.progress = [p = o.progress](int d, int t) { p("estimate, score", d, t); };
     const dataset::Manifest m = dataset::ReadManifest(data);
+    const eval::DatasetEstimates header = eval::EstimatesHeader(m, *eo);
     r = eval::ScoreEstimates(
-        m, eval::EstimatesHeader(m, *eo),
+        m, header,
         [&](const dataset::TrialInfo& info) {
-          eval::TrialEstimates t = eval::EstimateTrial(m, info, *eo);
+          eval::TrialEstimates t = eval::EstimateTrial(m, info, *eo, header);
           if (seen) seen(m, t);
           return t;
         },

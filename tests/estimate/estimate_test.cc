@@ -108,12 +108,19 @@ TEST(Estimate, GimbalDatasetGivesCorrectionsForTheJ2PairWithStatuses) {
   eval::EstimateOptions o;
   eval::RunEstimate(dir / "d", dir / "e", o);
   const fs::path t = dir / "e" / "trial01";
-  for (const auto& method : rfu::RfuMethodNames())
-    EXPECT_TRUE(fs::exists(t / ("j2_" + method + ".csv"))) << method;
+  // No calibration movement on the gimbal: static and linear are not run (no files; the identity
+  // they would give is not a correction), and the summary and the manifest say why.
+  for (const auto& method : rfu::RfuMethodNames()) {
+    const bool calibration = rfu::FindRfuMethod(method).uses_calibration_movements;
+    EXPECT_EQ(fs::exists(t / ("j2_" + method + ".csv")), !calibration) << method;
+  }
   std::ifstream in(t / "summary.json");
   const auto summary = nlohmann::json::parse(in);
-  // No calibration movement on the gimbal: static and linear say so.
-  EXPECT_EQ(summary.at("pairs").at("j2").at("methods").at("static").at("status"), "no_calibration");
+  for (const char* method : {"static", "linear"})
+    EXPECT_EQ(summary.at("pairs").at("j2").at("methods").at(method).at("status"), "no_calibration");
+  std::ifstream mi(dir / "e" / "manifest.json");
+  const auto manifest = nlohmann::json::parse(mi);
+  EXPECT_EQ(manifest.at("pairs")[0].at("skipped").at("static"), "no_calibration");
   const auto yi = dataset::ReadTable(t / "j2_yi2021.csv");
   EXPECT_TRUE(yi.Has("fusion_weight"));
 }

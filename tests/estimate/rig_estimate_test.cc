@@ -87,6 +87,43 @@ TEST(RigEstimate, RealisticImusGiveErrorsThatTheScoreReports) {
   EXPECT_EQ(r.table1.size(), 9u * 2u);
 }
 
+// Static and linear take their correction from calibration movements (the hip abduction phases of
+// the walking protocol): a rig that records none gets a status for them, not the identity scored as
+// a number; one whose phases hold such a movement runs them.
+TEST(RigEstimate, CalibrationMethodsWithoutCalibrationMovementsAreNotRunAndSaySo) {
+  rfutest::TempDir dir;
+  simgen::GenerateDataset(Arm("ideal"), dir / "d");
+  eval::EstimateOptions o;
+  o.filter.name = "truth";
+  o.methods = {"none", "static", "linear"};
+  eval::RunEstimate(dir / "d", dir / "e", o);
+  EXPECT_FALSE(fs::exists(dir / "e/trial01/elbow_static.csv"));
+  EXPECT_FALSE(fs::exists(dir / "e/trial01/elbow_linear.csv"));
+  std::ifstream in(dir / "e/trial01/summary.json");
+  const auto summary = dataset::ParseJson(in, dir / "e/trial01/summary.json");
+  EXPECT_EQ(summary.at("pairs").at("elbow").at("methods").at("static").at("status"),
+            "no_calibration");
+  const eval::ScoreResult r = eval::ScoreEstimates(dir / "d", dir / "e");
+  EXPECT_EQ(r.skipped.size(), 3u * 2u);  // static and linear on every pair
+  for (const auto& k : r.skipped) EXPECT_EQ(k.status, "no_calibration") << k.method;
+  for (const auto& row : r.rmse) EXPECT_EQ(row.method, "none");
+  EXPECT_NE(eval::Table2Markdown(r, false).find("calibration movements"), std::string::npos);
+  // The same in memory.
+  const eval::DatasetEstimates mem = eval::EstimateDataset(dataset::ReadManifest(dir / "d"), o);
+  EXPECT_EQ(mem.pairs[1].SkipStatus("linear") ? *mem.pairs[1].SkipStatus("linear") : "",
+            "no_calibration");
+  EXPECT_FALSE(mem.trials[0].pairs[1].methods[1].run());
+
+  // A phase labelled as the protocol's hip abduction: a calibration movement, so they run.
+  simgen::Scenario sc = Arm("ideal");
+  sc.As<simgen::RigSpec>().phases = {
+      {"static_pre", 0, 3}, {"hip_abduction_pre", 3, 6}, {"activities", 6, 9}};
+  simgen::GenerateDataset(sc, dir / "d2");
+  eval::RunEstimate(dir / "d2", dir / "e2", o);
+  EXPECT_TRUE(fs::exists(dir / "e2/trial01/elbow_static.csv"));
+  EXPECT_TRUE(eval::ScoreEstimates(dir / "d2", dir / "e2").skipped.empty());
+}
+
 // OpenSense-style alignment from the static_pre pose: with the simulated orientations (E = W) the
 // mean static orientation and the known pose give the true mountings, and the angles are exact
 // again.

@@ -79,6 +79,10 @@ struct EstimateOptions {
 // Alignment::kTruth, no samples in the static_pose phase).
 TrialEstimates EstimateTrial(const dataset::Manifest& manifest, const dataset::TrialInfo& trial,
                              const EstimateOptions& options);
+// The same with the dataset-level part given (EstimatesHeader of the same manifest and options):
+// what a caller estimating trial after trial passes, so that it is worked out once.
+TrialEstimates EstimateTrial(const dataset::Manifest& manifest, const dataset::TrialInfo& trial,
+                             const EstimateOptions& options, const DatasetEstimates& header);
 
 // The dataset-level part of the estimates (filter, alignment, methods, pairs; `trials` empty), with
 // `options` checked and resolved as above: what EstimateDataset returns besides the trials.

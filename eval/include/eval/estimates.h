@@ -16,9 +16,13 @@
 
 namespace eval {
 
-// A method not run on a pair: it rests on a hinge constraint and the joint is not a hinge
-// (summary.json `methods.<method>.status`; the others are rfu::ToString(rfu::RfuStatus)).
+// Why a method was not run on a pair (summary.json `methods.<method>.status`, the estimates
+// manifest's `pairs[].skipped`; a method that ran has rfu::ToString(rfu::RfuStatus)): it rests on a
+// hinge constraint and the joint is not a hinge; or it takes its correction from calibration
+// movements and no recording of the dataset has any (a rig, the gimbal, a recording of an activity
+// alone: a status, not the identity dressed as a number).
 inline constexpr const char* kNotHingeStatus = "not_hinge";
+inline constexpr const char* kNoCalibrationMovementsStatus = "no_calibration";
 
 // One IMU's orientation estimate: q_ES(t), S in its own filter's reference frame E.
 struct OrientationEstimate {
@@ -31,15 +35,16 @@ struct OrientationEstimate {
 struct MethodEstimate {
   std::string method;                           // an rfu::RfuMethodNames() name
   rfu::RfuStatus status = rfu::RfuStatus::kOk;  // where it ran
-  bool not_hinge = false;                       // not run (kNotHingeStatus)
+  std::string
+      not_run;  // empty: it ran; else why not (kNotHingeStatus, kNoCalibrationMovementsStatus)
   // One per sample of the pair's t_s; empty where the method was not run.
   std::vector<rfu::Quat> q_E1E2;
   // The joint angles [deg] through the correction and both IMUs' alignments, in the pair's
   // axis_names order; one per sample where PairEstimates::angles, else empty.
   std::vector<std::array<double, 3>> angles_deg;
   std::vector<double> fusion_weight;  // yi2021: lambda at each sample; else empty
-  bool run() const { return !not_hinge; }
-  // summary.json's status: kNotHingeStatus, or rfu::ToString(status).
+  bool run() const { return not_run.empty(); }
+  // summary.json's status: why it was not run, or rfu::ToString(status).
   std::string StatusName() const;
 };
 
@@ -112,8 +117,13 @@ struct EstimatesPair {
   // A pair with its own sequence (a rig): the estimates manifest lists its axis_names and the
   // methods skipped on it.
   bool own_sequence = false;
-  std::vector<std::string> skipped;  // methods not run (kNotHingeStatus), in method order
-  bool Skipped(const std::string& method) const;
+  struct Skip {
+    std::string method, status;  // status: kNotHingeStatus or kNoCalibrationMovementsStatus
+  };
+  std::vector<Skip> skipped;  // methods not run, in method order
+  // Why `method` is not run on this pair, or nullptr where it is.
+  const std::string* SkipStatus(const std::string& method) const;
+  bool Skipped(const std::string& method) const { return SkipStatus(method) != nullptr; }
 };
 
 struct DatasetEstimates {

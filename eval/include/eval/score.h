@@ -111,7 +111,7 @@ struct OrientationRow {
 };
 
 struct SkippedMethod {
-  std::string joint, method, status;  // status: "not_hinge"
+  std::string joint, method, status;  // status: kNotHingeStatus or kNoCalibrationMovementsStatus
 };
 
 struct ScoreResult {
