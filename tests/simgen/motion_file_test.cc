@@ -326,4 +326,43 @@ TEST(MotionFile, SpeedAndStrideComeFromTheFileItself) {
   EXPECT_FALSE(simgen::MotionActivity(ramp).stride_hz.has_value());
 }
 
+// A rig's .mot translations are relative to the file's first row by default (an OpenSim pelvis
+// height does not lift the model), or as they are with motion.translations: absolute: the IMU's
+// simulated position then differs by exactly the first row's value.
+TEST(MotionFile, ARigsTranslationsAreRelativeToTheFirstRowUnlessAbsolute) {
+  rfutest::TempDir dir;
+  {
+    std::ofstream mot(dir / "leg.mot");
+    mot << "leg\nnRows=101\nnColumns=3\ninDegrees=yes\nendheader\ntime\tpelvis_tx\thip_flexion_r\n";
+    mot.precision(17);
+    for (int i = 0; i <= 100; ++i) {
+      const double t = 0.01 * i;
+      mot << t << '\t' << 0.5 + 0.2 * t << '\t' << 20 * std::sin(2 * M_PI * t) << '\n';
+    }
+  }
+  auto yaml = [&](const std::string& extra) {
+    return "kind: rig\nmodel: " + (fs::path(rfulab::kModelsDir) / "lower_limb.xml").string() +
+           "\ntrials: 1\nimu: {preset: ideal, sample_period_ms: 10}\n"
+           "motion:\n  mot: leg.mot\n  columns: {pelvis_tx: pelvis_tx, hip_flexion_r: "
+           "hip_flexion}\n" +
+           extra +
+           "imus:\n  - {name: pelvis, site: pelvis_imu}\n  - {name: thigh, site: thigh_imu}\n"
+           "pairs:\n  - {joint: hip, proximal: pelvis, distal: thigh, sequence: ZXY}\n";
+  };
+  auto positions = [&](const std::string& name, const std::string& extra) {
+    rfutest::WriteFile(dir / (name + ".yaml"), yaml(extra));
+    simgen::GenerateDataset(simgen::LoadScenario(dir / (name + ".yaml")), dir / name);
+    const auto m = dataset::ReadManifest(dir / name);
+    return dataset::ReadTrial(m, m.trials[0]).truth.at("pelvis").Col("p_WS_W_x_m");
+  };
+  const std::vector<double> rel = positions("rel", "");
+  const std::vector<double> abs = positions("abs", "  translations: absolute\n");
+  ASSERT_EQ(rel.size(), abs.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < rel.size(); ++i)
+    worst = std::max(worst, std::abs(abs[i] - rel[i] - 0.5));
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_NEAR(rel.back() - rel.front(), 0.2 * 1.0, 1e-6);  // the file's progression either way
+}
+
 }  // namespace

@@ -76,8 +76,11 @@ dataset::Table MappedMot(const Scenario& s, const RigModelView& model, const Fie
     if (!used.insert(it->second).second) mot.Fail(where, it->second, "is driven by two columns");
     const double sign = rig.mot_signs.count(col) ? rig.mot_signs.at(col) : 1.0;
     std::vector<double> v = mt.values[c];
+    // A slide relative to the file's first row unless the scenario says absolute.
+    const double x0 =
+        type == RigJointType::kSlide && rig.mot_translations == "relative" ? v.front() : 0.0;
     for (auto& x : v)
-      x = sign * (type == RigJointType::kSlide || units.in_degrees ? x : rfu::RadToDeg(x));
+      x = sign * (type == RigJointType::kSlide ? x - x0 : units.in_degrees ? x : rfu::RadToDeg(x));
     t.columns.push_back(it->second + (type == RigJointType::kHinge ? "_deg" : "_m"));
     t.values.push_back(std::move(v));
   }
@@ -131,6 +134,8 @@ void ReadRig(Fields& top, Scenario& s) {
     signs.Finish();
     if (mot.Has("in_degrees"))
       rig.mot_in_degrees = mot.String("in_degrees", "", {"yes", "no"}) == "yes";
+    rig.mot_translations =
+        mot.String("translations", rig.mot_translations, {"relative", "absolute"});
     if (const YAML::Node ig = mot.Get("ignore")) {
       if (!ig.IsSequence()) mot.Fail(mot.Path("ignore"), "", "must be a list of .mot column names");
       for (const auto& v : ig) rig.mot_ignore.push_back(v.IsScalar() ? v.Scalar() : "");

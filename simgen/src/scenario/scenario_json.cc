@@ -57,6 +57,7 @@ void KindJson(const RigSpec& r, nlohmann::json& j) {
                    {"signs", r.mot_signs},
                    {"ignore", r.mot_ignore}};
     if (r.mot_in_degrees) j["motion"]["in_degrees"] = *r.mot_in_degrees ? "yes" : "no";
+    j["motion"]["translations"] = r.mot_translations;
   } else {
     j["motion"] = {{"file", r.motion_file.filename().string()}};
   }
