@@ -115,8 +115,20 @@ TEST_F(EstimatesFiles, TheHdf5FileReadsAsTheDirectoryDoes) {
   const eval::DatasetEstimates b = eval::ReadEstimates(out / "e" / dataset::kEstimatesHdf5File);
   ASSERT_EQ(a.trials.size(), 1u);
   ASSERT_EQ(b.trials.size(), 1u);
-  EXPECT_EQ(a.trials[0].pairs[0].t_s, b.trials[0].pairs[0].t_s);
-  EXPECT_EQ(a.trials[0].orientations[0].t_s.size(), b.trials[0].orientations[0].t_s.size());
+  ASSERT_EQ(a.trials[0].pairs.size(), b.trials[0].pairs.size());
+  for (std::size_t p = 0; p < a.trials[0].pairs.size(); ++p) {
+    EXPECT_EQ(a.trials[0].pairs[p].t_s, b.trials[0].pairs[p].t_s);
+    EXPECT_EQ(a.trials[0].pairs[p].methods[0].angles_deg,
+              b.trials[0].pairs[p].methods[0].angles_deg);
+  }
+  ASSERT_EQ(a.trials[0].orientations.size(), b.trials[0].orientations.size());
+  for (std::size_t k = 0; k < a.trials[0].orientations.size(); ++k) {
+    const auto& qa = a.trials[0].orientations[k].q_ES;
+    const auto& qb = b.trials[0].orientations[k].q_ES;
+    ASSERT_EQ(qa.size(), qb.size());
+    for (std::size_t i = 0; i < qa.size(); ++i)
+      EXPECT_EQ(qa[i].coeffs(), qb[i].coeffs());  // float64, exact
+  }
 }
 
 TEST_F(EstimatesFiles, AnotherProgramsManifestWithoutPairsIsReadWithItsDataset) {

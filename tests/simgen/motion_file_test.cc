@@ -326,10 +326,10 @@ TEST(MotionFile, SpeedAndStrideComeFromTheFileItself) {
   EXPECT_FALSE(simgen::MotionActivity(ramp).stride_hz.has_value());
 }
 
-// A rig's .mot translations are relative to the file's first row by default (an OpenSim pelvis
-// height does not lift the model), or as they are with motion.translations: absolute: the IMU's
-// simulated position then differs by exactly the first row's value.
-TEST(MotionFile, ARigsTranslationsAreRelativeToTheFirstRowUnlessAbsolute) {
+// A rig's .mot translations are the file's own by default, or relative to its first row with
+// motion.translations: relative (an OpenSim pelvis height then does not lift the model): the IMU's
+// simulated position differs by exactly the first row's value.
+TEST(MotionFile, ARigsTranslationsAreAbsoluteOrRelativeToTheFirstRow) {
   rfutest::TempDir dir;
   {
     std::ofstream mot(dir / "leg.mot");
@@ -355,8 +355,8 @@ TEST(MotionFile, ARigsTranslationsAreRelativeToTheFirstRowUnlessAbsolute) {
     const auto m = dataset::ReadManifest(dir / name);
     return dataset::ReadTrial(m, m.trials[0]).truth.at("pelvis").Col("p_WS_W_x_m");
   };
-  const std::vector<double> rel = positions("rel", "");
-  const std::vector<double> abs = positions("abs", "  translations: absolute\n");
+  const std::vector<double> rel = positions("rel", "  translations: relative\n");
+  const std::vector<double> abs = positions("abs", "");
   ASSERT_EQ(rel.size(), abs.size());
   double worst = 0.0;
   for (std::size_t i = 0; i < rel.size(); ++i)

@@ -131,20 +131,26 @@ void CheckAttachedImus(const Scenario& sc) {
 }
 
 LimbLayout CheckLimbModel(const Scenario& sc, const mjModel* base) {
-  const WalkingSpec& walking = sc.As<WalkingSpec>();
   const LimbLayout layout = LimbQposLayout(base, sc.model);
   if (sc.realism.knee_ap_translation_mm != 0.0 && layout.knee_ap < 0) {
     throw ModelError(fmt::format(
         "{}: realism.knee_ap_translation_mm {} needs the knee's slide '{}' (models/lower_limb.xml)",
         sc.model.string(), sc.realism.knee_ap_translation_mm, kKneeApJoint));
   }
-  if (!walking.walking.motion_file.empty()) {
-    // Fail early, before any output (a scenario built in code never went through the reader).
-    const MotFile check(walking.walking.motion_file, WalkingMotConventions(walking.walking),
-                        "walking.motion_in_degrees");
-    CheckWalkingMotPlausible(check, walking.walking);
-  }
   return layout;
+}
+
+// The scenario's motion file, read once and checked before any output (a scenario built in code
+// never went through the reader); none for the parametric gait.
+std::optional<MotFile> ReadMotionFile(const WalkingParams& wp) {
+  if (wp.motion_file.empty()) return std::nullopt;
+  MotFile mot(wp.motion_file, WalkingMotConventions(wp), "walking.motion_in_degrees");
+  CheckWalkingMotPlausible(mot, wp);
+  return mot;
+}
+
+nlohmann::json OrNull(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
 // What is recorded: per trial the whole protocol, or per block (walking.calibration per_block) a
@@ -378,14 +384,11 @@ RecordingResult SimulateRecording(const WalkingRun& w, const Recording& rec) {
 nlohmann::json SubjectsJson(const std::vector<Subject>& subjects,
                             const std::vector<std::array<Quat, kLimbImus.size()>>& mountings,
                             const std::optional<MotActivity>& activity) {
-  auto or_null = [](const std::optional<double>& v) {
-    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-  };
   auto speed = [&](const Subject& subj) {
-    return activity ? or_null(activity->speed_m_s) : nlohmann::json(subj.speed_m_s);
+    return activity ? OrNull(activity->speed_m_s) : nlohmann::json(subj.speed_m_s);
   };
   auto stride = [&](const Subject& subj) {
-    return activity ? or_null(activity->stride_hz) : nlohmann::json(subj.stride_hz);
+    return activity ? OrNull(activity->stride_hz) : nlohmann::json(subj.stride_hz);
   };
   nlohmann::json subj_json = nlohmann::json::array();
   for (std::size_t i = 0; i < subjects.size(); ++i) {
@@ -432,8 +435,8 @@ nlohmann::json ImusJson(const Scenario& sc, const mjModel* base) {
 
 // The motion file as it was read (docs/walking.md, "Your own motion file"): its units and who said
 // so, the signs applied, the columns the walking kind used and those it left out.
-nlohmann::json MotionFileJson(const WalkingParams& wp) {
-  const MotFile mf(wp.motion_file, WalkingMotConventions(wp), "walking.motion_in_degrees");
+nlohmann::json MotionFileJson(const WalkingParams& wp, const MotFile& mf,
+                              const MotActivity& activity) {
   nlohmann::json used = nlohmann::json::array(), unused = nlohmann::json::array();
   for (std::size_t c = 1; c < mf.columns().size(); ++c) {
     const std::string& name = mf.columns()[c];
@@ -442,15 +445,11 @@ nlohmann::json MotionFileJson(const WalkingParams& wp) {
                                    [&](const WalkingMotColumn& m) { return name == m.column; });
     (reads ? used : unused).push_back(name);
   }
-  const MotActivity activity = MotionActivity(mf);
-  auto value_or_null = [](const std::optional<double>& v) {
-    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-  };
   return {{"file", wp.motion_file.filename().string()},
           {"rows", mf.Values(mf.columns().front()).size()},
           // The activity's own figures (the subjects' speed_m_s and stride_hz say the same).
-          {"speed_m_s", value_or_null(activity.speed_m_s)},
-          {"stride_hz", value_or_null(activity.stride_hz)},
+          {"speed_m_s", OrNull(activity.speed_m_s)},
+          {"stride_hz", OrNull(activity.stride_hz)},
           {"duration_s", mf.duration_s()},
           {"in_degrees", mf.units().in_degrees},
           {"in_degrees_from", mf.units().from},
@@ -468,6 +467,9 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
   CheckAttachedImus(sc);
   const MjModelPtr base = LoadModel(sc.model);
   const LimbLayout layout = CheckLimbModel(sc, base.get());
+  const std::optional<MotFile> mot = ReadMotionFile(walking.walking);
+  std::optional<MotActivity> activity;
+  if (mot) activity = MotionActivity(*mot);
   dataset::StagedDir staged(out_dir, options.overwrite);
   const std::unique_ptr<Hdf5Tables> hdf5 = Hdf5Output(staged.path(), options);
   TableOutput& tables = options.tables ? *options.tables : hdf5 ? *hdf5 : CsvFiles();
@@ -496,12 +498,6 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
     if (options.progress) options.progress(done, n_recordings);
   });
 
-  std::optional<MotActivity> activity;
-  if (!walking.walking.motion_file.empty()) {
-    activity =
-        MotionActivity(MotFile(walking.walking.motion_file, WalkingMotConventions(walking.walking),
-                               "walking.motion_in_degrees"));
-  }
   const nlohmann::json subj_json = SubjectsJson(subjects, mountings, activity);
   const nlohmann::json imus = ImusJson(sc, base.get());
   nlohmann::json manifest =
@@ -520,8 +516,7 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
       {{"joint", "knee"}, {"role", "knee"}, {"proximal", "thigh"}, {"distal", "shank"}},
       {{"joint", "ankle"}, {"role", "ankle"}, {"proximal", "shank"}, {"distal", "foot"}}};
   manifest["subjects"] = subj_json;
-  if (!walking.walking.motion_file.empty())
-    manifest["motion_file"] = MotionFileJson(walking.walking);
+  if (mot) manifest["motion_file"] = MotionFileJson(walking.walking, *mot, *activity);
   nlohmann::json trial_json = nlohmann::json::array(), calibration_json = nlohmann::json::array();
   for (std::size_t k = 0; k < recordings.size(); ++k) {
     const bool trial = recordings[k].kind == WalkingRecording::kProtocol ||

@@ -76,7 +76,7 @@ dataset::Table MappedMot(const Scenario& s, const RigModelView& model, const Fie
     if (!used.insert(it->second).second) mot.Fail(where, it->second, "is driven by two columns");
     const double sign = rig.mot_signs.count(col) ? rig.mot_signs.at(col) : 1.0;
     std::vector<double> v = mt.values[c];
-    // A slide relative to the file's first row unless the scenario says absolute.
+    // A slide as the file gives it, or relative to its first row where the scenario says so.
     const double x0 =
         type == RigJointType::kSlide && rig.mot_translations == "relative" ? v.front() : 0.0;
     for (auto& x : v)

@@ -117,10 +117,10 @@ struct RigSpec {
   std::vector<std::string> mot_ignore;      // .mot columns that drive nothing
   // motion.in_degrees: the .mot's rotational columns in degrees (unset: as its header says).
   std::optional<bool> mot_in_degrees;
-  // motion.translations: a slide's values relative to the file's first row ("relative", as the
-  // walking kind; an OpenSim pelvis_ty of 1 m then does not lift the model's feet 1 m off the
-  // floor) or as they are ("absolute").
-  std::string mot_translations = "relative";
+  // motion.translations: a slide's values as the file gives them ("absolute", the default: the
+  // bytes of earlier datasets), or relative to the file's first row ("relative", as the walking
+  // kind; an OpenSim pelvis_ty of about 1 m then does not lift the model's feet 1 m off the floor).
+  std::string mot_translations = "absolute";
   // The motion as a table in memory (a BVH's frames, a mapped .mot); null: motion_file.
   std::shared_ptr<const dataset::Table> motion_table;
   std::vector<RigPair> pairs;
