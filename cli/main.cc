@@ -211,11 +211,13 @@ int main(int argc, char** argv) {
                   "functional (walking protocol), static_pose (a known static pose, "
                   "OpenSense-style) or auto (rig: truth; else functional)")
       ->check(CLI::IsMember({"auto", "truth", "functional", "static_pose"}));
-  std::string joint_axis = "gyr_acc";
+  std::string joint_axis = "auto";
   est->add_option("--joint-axis", joint_axis,
-                  "joint axis residuals: gyr_acc (Seel's gyroscope and Olsson's accelerometer "
-                  "residual on joint-centre accelerations, default) or gyr (Seel 2014 alone)")
-      ->check(CLI::IsMember({"gyr", "gyr_acc"}));
+                  "joint axes: gyr_acc (fitted: Seel's gyroscope and Olsson's accelerometer "
+                  "residual on joint-centre accelerations), gyr (Seel 2014 alone), known (the "
+                  "dataset's design axes: a gimbal's) or auto (default: known on a gimbal, else "
+                  "gyr_acc)")
+      ->check(CLI::IsMember({"auto", "gyr", "gyr_acc", "known"}));
   est->add_flag("--overwrite", overwrite, "replace an existing output directory");
   est->add_option("--jobs", jobs,
                   "trials in parallel (default: all cores; the output is the same for any value)")
@@ -335,9 +337,11 @@ int main(int argc, char** argv) {
             "wrote dataset {} ({} subjects x {} trials, {} s of walking each)\n", out_dir,
             w->subjects, sc.trials, sc.duration_s);
       } else if (const auto* r = std::get_if<simgen::RigSpec>(&sc.spec)) {
-        std::cout << fmt::format("wrote dataset {} ({} trials of {} s; {} IMUs, {} joint pairs)\n",
-                                 out_dir, sc.trials, sc.duration_s, r->imus.size(),
-                                 r->pairs.size());
+        std::cout << fmt::format(
+            "wrote dataset {} ({} trials of {} s{}; {} IMUs, {} joint pairs)\n", out_dir, sc.trials,
+            sc.duration_s,
+            r->calibration.standard() ? " of motion, within the calibration protocol" : "",
+            r->imus.size(), r->pairs.size());
       } else {
         std::cout << fmt::format("wrote dataset {} ({} trials of {} s)\n", out_dir, sc.trials,
                                  sc.duration_s);
@@ -349,7 +353,12 @@ int main(int argc, char** argv) {
       eo.filter.name = est_filter;
       eo.filter.params = ApplyFilterParams({}, filter_params, est_filter);
       eo.alignment = eval::AlignmentFromName(alignment);
-      eo.joint_axis.residual = rfu::JointAxisResidualFromString(joint_axis);
+      if (joint_axis == "known") {
+        eo.axis_source = eval::AxisSource::kKnown;
+      } else if (joint_axis != "auto") {
+        eo.axis_source = eval::AxisSource::kIdentified;
+        eo.joint_axis.residual = rfu::JointAxisResidualFromString(joint_axis);
+      }
       if (!methods.empty()) eo.methods = methods;
       eo.overwrite = overwrite;
       eo.jobs = jobs;

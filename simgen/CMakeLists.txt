@@ -16,6 +16,7 @@ add_library(simgen
   src/motion/mot_file.cc
   src/motion/motion.cc
   src/motion/rig_motion.cc
+  src/motion/rig_protocol.cc
   src/motion/sampled_motion.cc
   src/motion/subject_model.cc
   src/motion/walking_motion.cc

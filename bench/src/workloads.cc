@@ -215,7 +215,7 @@ PairInput PreparePair(const fs::path& walking_dataset) {
   const rfu::PairData at_centre = rfu::AtJointCentre(d);
   std::vector<rfu::Vec3> g1, g2, a1, a2;
   for (const auto& ph : trial.phases) {
-    if (dataset::IsHipAbductionPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
+    if (dataset::IsTogetherPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
     if (ph.label != dataset::kPhaseWalking) continue;
     for (std::size_t i = 0; i < s1.size(); ++i) {
       if (s1.t_s[i] >= ph.t_start_s && s1.t_s[i] <= ph.t_end_s) {

@@ -670,7 +670,9 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
   return m;
 }
 
-bool IsHipAbductionPhase(const std::string& label) { return label.rfind("hip_abduction", 0) == 0; }
+bool IsTogetherPhase(const std::string& label) {
+  return label.rfind("hip_abduction", 0) == 0 || label.rfind("together", 0) == 0;
+}
 
 const char* ToString(ModelKind kind) {
   switch (kind) {

@@ -49,6 +49,8 @@ struct Pair {
   // knee, the gimbal's j2, a rig's hinge). Not the hip (a ball joint) or the ankle (two axes),
   // where a1_J.j1 = a2_J.j2 does not hold (docs/rfu.md): Seel's gyroscope fit of the dominant axis.
   bool axis_acc = true;
+  // The design's axes in each sensor, where the dataset declares them (the gimbal).
+  std::optional<Vec3> known1, known2;
   const std::string& name() const { return pair.joint; }
 };
 
@@ -84,6 +86,7 @@ std::vector<Pair> PairsOf(const dataset::Manifest& m) {
     q.pair.distal = g.distal_imu;
     q.hint2 = g.j2_S3;
     q.hint1 = g.q_S3S2_null.conjugate() * *q.hint2;
+    q.known1 = q.hint1, q.known2 = q.hint2;
     out.push_back(q);
   } else {
     throw dataset::FormatError(
@@ -126,7 +129,14 @@ EstimateOptions Resolve(const dataset::Manifest& m, const EstimateOptions& optio
   o.rfu.use_magnetometer = !rfu::IsMagnetometerFree(o.filter.name);
   o.joint_axis.Validate();
   CheckMethods(o.methods);
-  (void)PairsOf(m);  // a dataset without pairs is refused before anything runs
+  const std::vector<Pair> pairs = PairsOf(m);  // no pairs: refused before anything runs
+  if (o.axis_source == AxisSource::kKnown &&
+      std::any_of(pairs.begin(), pairs.end(), [](const Pair& p) { return !p.known1; })) {
+    throw std::invalid_argument(
+        fmt::format("--joint-axis known: {} declares no design axes (only a gimbal's manifest "
+                    "does: its `gimbal` block); use gyr_acc or gyr",
+                    (shown / "manifest.json").string()));
+  }
   if (o.alignment == Alignment::kAuto) {
     // Rigs: their true mountings (a rig has no calibration protocol); everything else: as before
     // (the walking protocol's functional calibration where it has one).
@@ -168,7 +178,7 @@ bool HasCalibrationMovements(const dataset::Manifest& m) {
     const std::string phases = dataset::TrialTable(t, "phases");
     if (!tables.Has(phases)) continue;
     for (const dataset::Phase& ph : tables.ReadPhases(phases)) {
-      if (dataset::IsHipAbductionPhase(ph.label)) return true;
+      if (dataset::IsTogetherPhase(ph.label)) return true;
     }
   }
   return false;
@@ -289,7 +299,7 @@ rfu::PairData PairDataOf(const dataset::TrialData& td,
   d.gyr1 = s1.gyr, d.gyr2 = s2.gyr, d.acc1 = s1.acc, d.acc2 = s2.acc, d.mag1_uT = s1.mag_uT,
   d.mag2_uT = s2.mag_uT;
   for (const auto& ph : td.phases) {
-    if (dataset::IsHipAbductionPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
+    if (dataset::IsTogetherPhase(ph.label)) d.together.push_back({ph.t_start_s, ph.t_end_s});
   }
   return d;
 }
@@ -376,25 +386,25 @@ void AlignImus(const dataset::Manifest& m, const dataset::TrialInfo& info, const
   }
 }
 
-// Step 3: one pair's joint centre, joint axis, every method's correction and the joint angles.
-PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const EstimatesPair& header,
-                           const TrialContext& ctx) {
-  const dataset::TrialData& trial = ctx.trial;
-  const auto& pre = ctx.pre;
-  const auto& post = ctx.post;
-  const double trial_start_s = ctx.trial_start_s;
-  const bool walking = ctx.walking;
-  const auto& q_ES = ctx.q_ES;
-  std::map<std::string, Quat> q_SB = ctx.q_SB;  // (operator[] below)
-  rfu::PairData d = PairDataOf(trial, q_ES, p);
+// The samples whose rates identify the joint axis: the walking (or motion file's) phase where the
+// trial has one, else every sample.
+std::vector<std::size_t> MovingSamples(const dataset::TrialData& trial, const Pair& p,
+                                       bool walking) {
   const auto& s1 = trial.imu.at(p.pair.proximal).imu;
-  const auto& s2 = trial.imu.at(p.pair.distal).imu;
   std::vector<std::size_t> moving =
       walking ? InPhase(s1.t_s, trial.phases, dataset::kPhaseWalking) : std::vector<std::size_t>{};
   if (moving.empty()) {
     for (std::size_t i = 0; i < s1.size(); ++i) moving.push_back(i);
   }
-  PairEstimates pe;
+  return moving;
+}
+
+PairAxisFit FitPairAxis(const EstimateOptions& o, const Pair& p, const rfu::PairData& data,
+                        const std::vector<std::size_t>& moving) {
+  PairAxisFit fit;
+  rfu::PairData d = data;
+  const bool known = o.axis_source == AxisSource::kKnown ||
+                     (o.axis_source == AxisSource::kAuto && p.known1 && p.known2);
   // The joint centre first, once per pair (from the whole series), where the joint axis fit
   // (gyr_acc) or a method compares joint-centre accelerations.
   const bool axis_acc = p.axis_acc && o.joint_axis.residual == rfu::JointAxisResidual::kGyrAcc;
@@ -403,7 +413,63 @@ PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const Estima
         return rfu::UsesJointCentre(method, o.rfu);
       });
   if (needs_centre && d.t_s.size() >= 3) {
-    const rfu::JointCenterResult c = rfu::PairJointCenter(d);
+    fit.centre = rfu::PairJointCenter(d);
+    if (fit.centre->status != rfu::JointCenterStatus::kTooFewSamples) {
+      d.r1_S1 = fit.centre->r1_S1;
+      d.r2_S2 = fit.centre->r2_S2;
+    }
+  }
+  if (known) {
+    fit.known = true;
+    fit.axis.j1_S1 = p.known1->normalized();
+    fit.axis.j2_S2 = p.known2->normalized();
+    fit.axis.status = rfu::JointAxisStatus::kOk;
+    return fit;
+  }
+  // The accelerometer residual holds at a point of the axis: only where the centre was found (ok,
+  // or hinge_like: any point of the axis line). A centre the solver did not find (the gimbal's
+  // proximal IMU turns about one axis only) or could not fit gives accelerations that pull the axis
+  // anywhere (the paper gimbal's combined fits, 44-86 deg off, before December 2026): Seel's
+  // gyroscope fit alone, whose identifiability then says what the movement determines.
+  const bool centre_found =
+      fit.centre && (fit.centre->status == rfu::JointCenterStatus::kOk ||
+                     fit.centre->status == rfu::JointCenterStatus::kHingeLike);
+  // Then the joint axis on the moving samples: rates, and with gyr_acc the accelerations at the
+  // centre (the raw ones where no centre was found).
+  std::vector<Vec3> g1, g2, a1_J, a2_J;
+  for (const std::size_t i : moving) {
+    g1.push_back(d.gyr1[i]);
+    g2.push_back(d.gyr2[i]);
+  }
+  if (axis_acc && centre_found) {
+    const rfu::PairData at = rfu::AtJointCentre(d);
+    for (const std::size_t i : moving) {
+      a1_J.push_back(at.acc1[i]);
+      a2_J.push_back(at.acc2[i]);
+    }
+    fit.axis = rfu::IdentifyJointAxis(g1, g2, a1_J, a2_J, o.joint_axis, p.hint1, p.hint2);
+  } else {
+    fit.axis = rfu::IdentifyJointAxis(g1, g2, o.joint_axis, p.hint1, p.hint2);
+  }
+  return fit;
+}
+
+// Step 3: one pair's joint centre, joint axis, every method's correction and the joint angles.
+// `fit`: the pair's centre and axis where already found (AxisFits), else found here.
+PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const EstimatesPair& header,
+                           const TrialContext& ctx, const PairAxisFit* known) {
+  const dataset::TrialData& trial = ctx.trial;
+  const auto& pre = ctx.pre;
+  const auto& post = ctx.post;
+  const double trial_start_s = ctx.trial_start_s;
+  const bool walking = ctx.walking;
+  const auto& q_ES = ctx.q_ES;
+  std::map<std::string, Quat> q_SB = ctx.q_SB;  // (operator[] below)
+  rfu::PairData d = PairDataOf(trial, q_ES, p);
+  const PairAxisFit fit = known ? *known : FitPairAxis(o, p, d, MovingSamples(trial, p, walking));
+  PairEstimates pe;
+  if (fit.centre) {
+    const rfu::JointCenterResult& c = *fit.centre;
     if (c.status != rfu::JointCenterStatus::kTooFewSamples) {
       d.r1_S1 = c.r1_S1;
       d.r2_S2 = c.r2_S2;
@@ -411,27 +477,11 @@ PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const Estima
     pe.centre = JointCentreEstimate{c.r1_S1, c.r2_S2, rfu::ToString(c.status), c.relative_residual,
                                     c.observability};
   }
-  // Then the joint axis on the moving samples: rates, and with gyr_acc the accelerations at the
-  // centre (the raw ones where no centre was found).
-  std::vector<Vec3> g1, g2, a1_J, a2_J;
-  for (const std::size_t i : moving) {
-    g1.push_back(s1.gyr[i]);
-    g2.push_back(s2.gyr[i]);
-  }
-  rfu::JointAxisResult axis;
-  if (axis_acc) {
-    const rfu::PairData at = rfu::AtJointCentre(d);
-    for (const std::size_t i : moving) {
-      a1_J.push_back(at.acc1[i]);
-      a2_J.push_back(at.acc2[i]);
-    }
-    axis = rfu::IdentifyJointAxis(g1, g2, a1_J, a2_J, o.joint_axis, p.hint1, p.hint2);
-  } else {
-    axis = rfu::IdentifyJointAxis(g1, g2, o.joint_axis, p.hint1, p.hint2);
-  }
+  const rfu::JointAxisResult& axis = fit.axis;
   d.j1_S1 = axis.j1_S1;
   d.j2_S2 = axis.j2_S2;
-  d.hinge = p.pair.hinge;
+  // A hinge whose axis the movement did not determine gives multi_vector no axis vector.
+  d.hinge = p.pair.hinge && fit.identified();
   pe.joint = p.name();
   pe.proximal = p.pair.proximal;
   pe.distal = p.pair.distal;
@@ -444,7 +494,9 @@ PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const Estima
              axis.samples_used,
              rfu::ToString(axis.residual),
              axis.rms_acc_residual_m_s2,
-             axis.gyr_residual_ratio};
+             axis.gyr_residual_ratio,
+             fit.known ? "known" : rfu::ToString(axis.status),
+             axis.identifiability};
   pe.angles = p.joint_angles && q_SB.count(p.pair.proximal) && q_SB.count(p.pair.distal);
   for (const auto& method : o.methods) {
     MethodEstimate me;
@@ -453,6 +505,12 @@ PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const Estima
       // Not run (Header): a hinge constraint on a joint that is not a hinge, or a correction from
       // calibration movements nobody recorded, would be a silent wrong answer.
       me.not_run = *why;
+      pe.methods.push_back(std::move(me));
+      continue;
+    }
+    if (NeedsHinge(method) && !fit.identified()) {
+      // A trial estimated on its own (EstimateTrial without AxisFits): the same status.
+      me.not_run = kAxisNotIdentifiedStatus;
       pe.methods.push_back(std::move(me));
       continue;
     }
@@ -503,6 +561,8 @@ PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const Estima
 // AlignImus and EstimatePair.
 TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::TrialInfo& info,
                                 const EstimateOptions& o, const DatasetEstimates& header) {
+  const auto found = header.axis_fits.find(info.id);
+  const std::vector<PairAxisFit>* fits = found == header.axis_fits.end() ? nullptr : &found->second;
   const std::vector<Pair> pairs = PairsOf(m);
   TrialContext c;
   c.trial = dataset::ReadTrial(m, info);
@@ -528,7 +588,8 @@ TrialEstimates EstimateResolved(const dataset::Manifest& m, const dataset::Trial
                           [](const auto& p) { return p.label == dataset::kPhaseWalking; });
   AlignImus(m, info, o, pairs, c, &out);
   for (std::size_t i = 0; i < pairs.size(); ++i)
-    out.pairs.push_back(EstimatePair(o, pairs[i], header.pairs.at(i), c));
+    out.pairs.push_back(
+        EstimatePair(o, pairs[i], header.pairs.at(i), c, fits ? &fits->at(i) : nullptr));
   return out;
 }
 
@@ -546,6 +607,44 @@ void ForEachTrial(const dataset::Manifest& m, const EstimateOptions& o,
       o.progress(n, total);
     }
   });
+}
+
+// Pass 1 over a dataset, where a method rests on the joint axis: every trial's pairs' centres and
+// axes into header->axis_fits (reused by pass 2), and in `header` those methods skipped
+// (kAxisNotIdentifiedStatus) on a hinge pair whose axis the movement of any trial does not
+// determine: one trial's arbitrary axis would otherwise be averaged into the tables beside the
+// others'. Nothing where no method needs it.
+void AxisFits(const dataset::Manifest& m, const EstimateOptions& o, DatasetEstimates* header) {
+  if (std::none_of(o.methods.begin(), o.methods.end(), NeedsHinge)) return;
+  const std::vector<Pair> pairs = PairsOf(m);
+  std::vector<std::vector<PairAxisFit>> fits(m.trials.size());
+  EstimateOptions quiet = o;
+  quiet.progress = nullptr;
+  ForEachTrial(m, quiet, [&](std::size_t k) {
+    const dataset::TrialData trial = dataset::ReadTrial(m, m.trials[k]);
+    std::map<std::string, std::vector<Quat>> q_ES;  // the axis fit reads no orientations
+    for (const auto& [imu, data] : trial.imu)
+      q_ES[imu].assign(data.imu.t_s.size(), Quat::Identity());
+    const bool walking = std::any_of(trial.phases.begin(), trial.phases.end(), [](const auto& p) {
+      return p.label == dataset::kPhaseWalking;
+    });
+    for (const Pair& p : pairs) {
+      fits[k].push_back(
+          FitPairAxis(o, p, PairDataOf(trial, q_ES, p), MovingSamples(trial, p, walking)));
+    }
+  });
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const bool identified =
+        std::all_of(fits.begin(), fits.end(), [&](const auto& f) { return f.at(i).identified(); });
+    if (identified || !pairs[i].pair.hinge) continue;
+    EstimatesPair& e = header->pairs.at(i);
+    for (const auto& method : o.methods) {
+      if (NeedsHinge(method) && !e.SkipStatus(method))
+        e.skipped.push_back({method, kAxisNotIdentifiedStatus});
+    }
+  }
+  for (std::size_t k = 0; k < m.trials.size(); ++k)
+    header->axis_fits[m.trials[k].id] = std::move(fits[k]);
 }
 
 }  // namespace
@@ -585,12 +684,16 @@ TrialEstimates EstimateTrial(const dataset::Manifest& m, const dataset::TrialInf
 }
 
 DatasetEstimates EstimatesHeader(const dataset::Manifest& m, const EstimateOptions& options) {
-  return Header(m, Resolve(m, options, m.dir));
+  const EstimateOptions o = Resolve(m, options, m.dir);
+  DatasetEstimates d = Header(m, o);
+  AxisFits(m, o, &d);
+  return d;
 }
 
 DatasetEstimates EstimateDataset(const dataset::Manifest& m, const EstimateOptions& options) {
   const EstimateOptions o = Resolve(m, options, m.dir);
   DatasetEstimates d = Header(m, o);
+  AxisFits(m, o, &d);
   d.trials.resize(m.trials.size());
   ForEachTrial(m, o, [&](std::size_t k) { d.trials[k] = EstimateResolved(m, m.trials[k], o, d); });
   return d;
@@ -601,8 +704,9 @@ void RunEstimate(const fs::path& dataset_dir, const fs::path& out_dir,
   CheckMethods(options.methods);
   const dataset::Manifest m = dataset::ReadManifest(dataset_dir);
   const EstimateOptions o = Resolve(m, options, dataset_dir);
-  const DatasetEstimates header = Header(m, o);
+  DatasetEstimates header = Header(m, o);
   o.storage.Validate();
+  AxisFits(m, o, &header);
   dataset::StagedDir staged(out_dir, o.overwrite);
   const auto hdf5 = estimate_detail::EstimatesHdf5(staged.path(), o.storage);
   std::vector<std::string> ids;

@@ -44,6 +44,8 @@ json SummaryJson(const TrialEstimates& t) {
                 {{"j1_S1", Vec3Json(p.axis.j1_S1)},
                  {"j2_S2", Vec3Json(p.axis.j2_S2)},
                  {"ok", p.axis.ok},
+                 {"status", p.axis.status},
+                 {"identifiability", p.axis.identifiability},
                  {"relative_residual", p.axis.relative_residual},
                  {"samples", p.axis.samples},
                  {"residual", p.axis.residual},

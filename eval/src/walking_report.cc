@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 
 #include "dataset/dataset.h"
 #include "dataset/table_store.h"
@@ -59,7 +60,11 @@ struct CurveSeries {
 struct CurveSource {
   std::vector<std::string> methods;
   std::function<std::vector<Quat>(const std::string& imu)> orientation;
-  std::function<CurveSeries(const dataset::JointPair& pair, const std::string& method)> series;
+  // Nothing where the method was not run on the pair (not_hinge, axis_not_identified, ...): the
+  // curves leave it out.
+  std::function<std::optional<CurveSeries>(const dataset::JointPair& pair,
+                                           const std::string& method)>
+      series;
   std::string where;  // for messages: the trial's estimates folder, or "estimates in memory"
 };
 
@@ -107,7 +112,9 @@ void WriteCurves(const dataset::Manifest& m, const std::string& trial_id, const 
       dev.Row({Num(t[i]), joint, "ideal", Num(rfu::RadToDeg(rfu::RotationAngle(ideal[i])))});
     }
     for (const auto& method : src.methods) {
-      const CurveSeries e = src.series(p, method);
+      const std::optional<CurveSeries> run = src.series(p, method);
+      if (!run) continue;
+      const CurveSeries& e = *run;
       for (const auto* series : {&e.angles_deg[0], &e.angles_deg[1], &e.angles_deg[2]}) {
         if (series->size() != t.size()) {
           throw dataset::FormatError(
@@ -173,7 +180,11 @@ void WriteExampleCurves(const fs::path& dataset_dir, const fs::path& estimates_d
                                            (e.dir / "manifest.json").string(), trial_id));
   }
   src.orientation = [&](const std::string& imu) { return ReadOrientation(e, *trial, imu).q_ES; };
-  src.series = [&](const dataset::JointPair& pair, const std::string& method) {
+  src.series = [&](const dataset::JointPair& pair,
+                   const std::string& method) -> std::optional<CurveSeries> {
+    for (const EstimatesPair& h : e.header.pairs) {
+      if (h.pair.joint == pair.joint && h.SkipStatus(method)) return std::nullopt;
+    }
     const MethodEstimate me = ReadMethod(e, *trial, {pair, false, {}}, method, nullptr);
     if (me.q_E1E2.empty()) {
       throw dataset::FormatError(
@@ -203,13 +214,15 @@ void WriteExampleCurves(const dataset::Manifest& dataset, const TrialEstimates& 
     for (std::size_t i = 0; i < q.size(); ++i) q[i] = AsWritten(o->q_ES[i]);
     return q;
   };
-  src.series = [&](const dataset::JointPair& pair, const std::string& method) {
+  src.series = [&](const dataset::JointPair& pair,
+                   const std::string& method) -> std::optional<CurveSeries> {
     const std::string& joint = pair.joint;
     const auto pe = std::find_if(trial.pairs.begin(), trial.pairs.end(),
                                  [&](const PairEstimates& x) { return x.joint == joint; });
     const MethodEstimate* me = nullptr;
     if (pe != trial.pairs.end()) {
       for (const MethodEstimate& x : pe->methods) {
+        if (x.method == method && !x.run()) return std::nullopt;  // its status says why
         if (x.method == method && x.run()) me = &x;
       }
     }

@@ -25,18 +25,6 @@ rfu::Joint JointFromName(const std::string& name) {
   throw std::invalid_argument(fmt::format("joint: value '{}': expected hip, knee or ankle", name));
 }
 
-const char* ToString(rfu::JointAxisStatus s) {
-  switch (s) {
-    case rfu::JointAxisStatus::kOk:
-      return "ok";
-    case rfu::JointAxisStatus::kTooFewSamples:
-      return "too_few_samples";
-    case rfu::JointAxisStatus::kNoConvergence:
-      return "no_convergence";
-  }
-  return "?";
-}
-
 const char* ToString(rfu::AlignmentStatus s) {
   switch (s) {
     case rfu::AlignmentStatus::kOk:
@@ -59,6 +47,7 @@ py::dict AxisDict(const rfu::JointAxisResult& r) {
   d["samples_used"] = r.samples_used;
   d["rms_residual_rad_s"] = r.rms_residual_rad_s;
   d["relative_residual"] = r.relative_residual;
+  d["identifiability"] = r.identifiability;
   d["residual"] = rfu::ToString(r.residual);
   d["rms_acc_residual_m_s2"] = r.rms_acc_residual_m_s2;
   d["gyr_residual_ratio"] = r.gyr_residual_ratio;
@@ -110,7 +99,8 @@ void BindJoint(py::module_& m) {
       "gyr2_S2 (N, 3) [rad/s] at the same instants (Seel 2014). With acc1_J_S1, acc2_J_S2 (N, 3) "
       "[m/s^2], the specific force at the joint centre in each sensor, Olsson 2020's "
       "accelerometer residual is added (gyr_acc). Hints (3,) fix the signs. Returns a dict: "
-      "j1_S1, j2_S2, status, samples_used, rms_residual_rad_s, relative_residual, residual, "
+      "j1_S1, j2_S2, status, samples_used, rms_residual_rad_s, relative_residual, identifiability, "
+      "residual, "
       "rms_acc_residual_m_s2, gyr_residual_ratio.");
   m.def(
       "angular_acceleration",

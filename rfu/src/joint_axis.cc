@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -160,10 +161,29 @@ void JointAxisParams::Validate() const {
       throw std::invalid_argument(text.str());
     }
   }
+  if (!(min_identifiability >= 0.0) || !std::isfinite(min_identifiability)) {
+    std::ostringstream text;
+    text << "JointAxisParams.min_identifiability = " << min_identifiability << ": must be >= 0";
+    throw std::invalid_argument(text.str());
+  }
   if (max_iterations < 1) {
     throw std::invalid_argument(
         "JointAxisParams.max_iterations = " + std::to_string(max_iterations) + ": must be >= 1");
   }
+}
+
+const char* ToString(JointAxisStatus status) {
+  switch (status) {
+    case JointAxisStatus::kOk:
+      return "ok";
+    case JointAxisStatus::kTooFewSamples:
+      return "too_few_samples";
+    case JointAxisStatus::kNoConvergence:
+      return "no_convergence";
+    case JointAxisStatus::kNotIdentifiable:
+      return "not_identifiable";
+  }
+  return "unknown";
 }
 
 const char* ToString(JointAxisResidual residual) {
@@ -177,6 +197,58 @@ JointAxisResidual JointAxisResidualFromString(const std::string& name) {
 }
 
 namespace {
+
+// A unit vector perpendicular to j.
+Vec3 Perpendicular(const Vec3& j) {
+  const Vec3 a = std::abs(j.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  return j.cross(a).normalized();
+}
+
+// JointAxisResult::identifiability of the axes (j1, j2) on the fit's rows.
+double Identifiability(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
+                       const std::vector<std::size_t>& used, const std::vector<Vec3>* a1,
+                       const std::vector<Vec3>* a2, const std::vector<std::size_t>& used_acc,
+                       double scale, const Vec3& j1, const Vec3& j2, double rms_g1) {
+  if (used.empty() || !(rms_g1 > 1e-12)) return 0.0;
+  const Vec3 t[4] = {Perpendicular(j1), j1.cross(Perpendicular(j1)), Perpendicular(j2),
+                     j2.cross(Perpendicular(j2))};
+  // The mean squared residual at the axes turned by x (radians along the four tangents).
+  const auto cost = [&](const std::array<double, 4>& x) {
+    const Vec3 k1 = (j1 + x[0] * t[0] + x[1] * t[1]).normalized();
+    const Vec3 k2 = (j2 + x[2] * t[2] + x[3] * t[3]).normalized();
+    double ss = 0.0;
+    for (const std::size_t i : used) {
+      const double e = g1[i].cross(k1).norm() - g2[i].cross(k2).norm();
+      ss += e * e;
+    }
+    std::size_t n = used.size();
+    if (a1) {
+      for (const std::size_t i : used_acc) {
+        const double e = ((*a1)[i].dot(k1) - (*a2)[i].dot(k2)) / scale;
+        ss += e * e;
+      }
+      n += used_acc.size();
+    }
+    return ss / static_cast<double>(n);
+  };
+  constexpr double d = 2.0 * 3.14159265358979323846 / 180.0;  // 2 deg
+  const double c0 = cost({0, 0, 0, 0});
+  Eigen::Matrix4d H;
+  for (int i = 0; i < 4; ++i) {
+    std::array<double, 4> p{}, m{};
+    p[static_cast<std::size_t>(i)] = d, m[static_cast<std::size_t>(i)] = -d;
+    H(i, i) = (cost(p) - 2.0 * c0 + cost(m)) / (d * d);
+    for (int k = 0; k < i; ++k) {
+      std::array<double, 4> pp{}, pm{}, mp{}, mm{};
+      const auto ui = static_cast<std::size_t>(i), uk = static_cast<std::size_t>(k);
+      pp[ui] = d, pp[uk] = d, pm[ui] = d, pm[uk] = -d, mp[ui] = -d, mp[uk] = d, mm[ui] = -d,
+      mm[uk] = -d;
+      H(i, k) = H(k, i) = (cost(pp) - cost(pm) - cost(mp) + cost(mm)) / (4.0 * d * d);
+    }
+  }
+  const double lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(H).eigenvalues()(0);
+  return std::sqrt(std::max(lambda, 0.0) / 2.0) / rms_g1;
+}
 
 // The fit on both overloads' behalf: a1, a2 null for the gyroscope residual alone.
 JointAxisResult Identify(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
@@ -302,7 +374,12 @@ JointAxisResult Identify(const std::vector<Vec3>& g1, const std::vector<Vec3>& g
   out.rms_residual_rad_s = std::sqrt(gyr_sq / static_cast<double>(used.size()));
   const double rms_g1 = std::sqrt(sum_g1sq / static_cast<double>(used.size()));
   out.relative_residual = rms_g1 > 1e-12 ? out.rms_residual_rad_s / rms_g1 : 0.0;
-  out.status = any_converged ? JointAxisStatus::kOk : JointAxisStatus::kNoConvergence;
+  out.identifiability =
+      Identifiability(g1, g2, used, a1, a2, used_acc, p.acc_scale_m_s2, j1, j2, rms_g1);
+  // A flat cost first: the solver's wandering in it is what it is, not a failure to converge.
+  out.status = out.identifiability < p.min_identifiability ? JointAxisStatus::kNotIdentifiable
+               : !any_converged                            ? JointAxisStatus::kNoConvergence
+                                                           : JointAxisStatus::kOk;
   return out;
 }
 

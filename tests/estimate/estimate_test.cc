@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "dataset/dataset.h"
 #include "eval/score.h"
@@ -123,6 +124,74 @@ TEST(Estimate, GimbalDatasetGivesCorrectionsForTheJ2PairWithStatuses) {
   EXPECT_EQ(manifest.at("pairs")[0].at("skipped").at("static"), "no_calibration");
   const auto yi = dataset::ReadTable(t / "j2_yi2021.csv");
   EXPECT_TRUE(yi.Has("fusion_weight"));
+  // The gimbal's axes are its design's (AxisSource::kAuto): the manifest's j2_S3 and, through the
+  // null pose, j2 in the proximal IMU.
+  const auto& axis = summary.at("pairs").at("j2").at("joint_axis");
+  EXPECT_EQ(axis.at("status"), "known");
+  const dataset::Manifest m = dataset::ReadManifest(dir / "d");
+  const rfu::Vec3 j2_S3 = m.gimbal->j2_S3.normalized();
+  const rfu::Vec3 j2_S2 = m.gimbal->q_S3S2_null.conjugate() * j2_S3;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(axis.at("j2_S2")[k].get<double>(), j2_S3[k], 1e-12);
+    EXPECT_NEAR(axis.at("j1_S1")[k].get<double>(), j2_S2[k], 1e-12);
+  }
+}
+
+// Identified on the gimbal instead, the axis is not determined: the proximal IMU turns about j1
+// alone, so Seel's residual sees only the angle between the axis and j1 (docs/rfu.md,
+// "Identifiability"); the methods that rest on it are not run and say why, for the whole dataset.
+// Known axes on a dataset that declares none are refused.
+TEST(Estimate, AnAxisTheMovementDoesNotDetermineIsAStatusNotANumber) {
+  rfutest::TempDir dir;
+  std::ofstream(dir / "g.yaml") << "seed: 2\ntrials: 2\nduration_s: 30\nanalysis: {subset_s: 10}\n";
+  simgen::GenerateDataset(simgen::LoadScenario(dir / "g.yaml"), dir / "d");
+  eval::EstimateOptions o;
+  o.axis_source = eval::AxisSource::kIdentified;
+  // Seel's residual alone: its valley is the movement's own. (With the accelerometer residual, the
+  // accelerations at a centre found this poorly (observability 1e-4) can pull the axis to a wrong
+  // point of the valley that then looks determined: docs/rfu.md, "Identifiability".)
+  o.joint_axis.residual = rfu::JointAxisResidual::kGyr;
+  o.methods = {"none", "joint_axis", "heading", "multi_vector"};
+  eval::RunEstimate(dir / "d", dir / "e", o);
+  std::ifstream mi(dir / "e" / "manifest.json");
+  const auto manifest = nlohmann::json::parse(mi);
+  EXPECT_EQ(manifest.at("pairs")[0].at("skipped").at("joint_axis"), "axis_not_identified");
+  EXPECT_EQ(manifest.at("pairs")[0].at("skipped").at("heading"), "axis_not_identified");
+  EXPECT_FALSE(manifest.at("pairs")[0].at("skipped").contains("multi_vector"));
+  for (const char* trial : {"trial01", "trial02"}) {
+    EXPECT_FALSE(fs::exists(dir / "e" / trial / "j2_joint_axis.csv"));
+    EXPECT_TRUE(fs::exists(dir / "e" / trial / "j2_multi_vector.csv"));
+    std::ifstream in(dir / "e" / trial / "summary.json");
+    const auto summary = nlohmann::json::parse(in);
+    EXPECT_EQ(summary.at("pairs").at("j2").at("methods").at("joint_axis").at("status"),
+              "axis_not_identified");
+    const auto& axis = summary.at("pairs").at("j2").at("joint_axis");
+    // Too few samples, or a flat cost.
+    EXPECT_NE(axis.at("status"), "ok") << trial;
+    EXPECT_LT(axis.at("identifiability").get<double>(), 0.05) << trial;
+  }
+  // The header in memory (what a caller estimating trial after trial passes) says the same, and
+  // one trial estimated on its own gives the same status.
+  const dataset::Manifest m = dataset::ReadManifest(dir / "d");
+  const eval::DatasetEstimates header = eval::EstimatesHeader(m, o);
+  std::set<std::string> skipped;
+  for (const auto& k : header.pairs[0].skipped) skipped.insert(k.method + ":" + k.status);
+  EXPECT_EQ(skipped, (std::set<std::string>{"heading:axis_not_identified",
+                                            "joint_axis:axis_not_identified"}));
+  const eval::TrialEstimates t = eval::EstimateTrial(m, m.trials[0], o);
+  EXPECT_EQ(t.pairs[0].methods[1].not_run, "axis_not_identified");
+
+  rfutest::TempDir w;
+  std::ofstream(w / "w.yaml") << "kind: walking\nseed: 3\nsubjects: 1\ntrials: 1\nduration_s: 10\n";
+  simgen::GenerateDataset(simgen::LoadScenario(w / "w.yaml"), w / "d");
+  o.axis_source = eval::AxisSource::kKnown;
+  try {
+    eval::RunEstimate(w / "d", w / "e", o);
+    ADD_FAILURE() << "known axes accepted on a walking dataset";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--joint-axis known"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(w / "e"));
 }
 
 // ---------------------------------------------------------------------------------------------------

@@ -124,6 +124,38 @@ TEST(RigEstimate, CalibrationMethodsWithoutCalibrationMovementsAreNotRunAndSaySo
   EXPECT_TRUE(eval::ScoreEstimates(dir / "d2", dir / "e2").skipped.empty());
 }
 
+// The calibration protocol (calibration.protocol: standard) gives a rig the movements static and
+// linear need: they run, and on exact orientations (--filter truth: every IMU's frame is the
+// world's, the ideal correction the identity) their corrections are the identity (within what the
+// accelerometers' lever arms add), from rates that the together movement turns about three axes.
+// The motion alone is scored.
+TEST(RigEstimate, TheCalibrationProtocolGivesStaticAndLinearTheirMovements) {
+  rfutest::TempDir dir;
+  simgen::Scenario sc = Arm("ideal");
+  sc.As<simgen::RigSpec>().phases.clear();
+  sc.As<simgen::RigSpec>().score_phases.clear();
+  sc.As<simgen::RigSpec>().calibration.protocol = "standard";
+  simgen::GenerateDataset(sc, dir / "d");
+  eval::EstimateOptions o;
+  o.filter.name = "truth";
+  o.methods = {"none", "static", "linear"};
+  eval::RunEstimate(dir / "d", dir / "e", o);
+  const eval::ScoreResult r = eval::ScoreEstimates(dir / "d", dir / "e");
+  EXPECT_TRUE(r.skipped.empty());
+  EXPECT_EQ(r.scored, "the scored phases (motion)");
+  int rows = 0;
+  for (const auto& row : r.correction_error) {
+    if (row.method == "none") continue;
+    // The rates of a pair agree in the world to 1e-15 rad/s in the together phases (checked on the
+    // dataset); the methods also pair the accelerometers' directions, which the movement's
+    // centripetal and tangential accelerations (sensors 0.1-0.3 m from the root, about 0.8 rad/s)
+    // tilt against each other: measured 0.02-0.08 deg.
+    EXPECT_LT(row.rmse_deg, 0.2) << row.pair << " " << row.method;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2 * 3 * 2);  // static, linear; three pairs; two trials
+}
+
 // OpenSense-style alignment from the static_pre pose: with the simulated orientations (E = W) the
 // mean static orientation and the known pose give the true mountings, and the angles are exact
 // again.

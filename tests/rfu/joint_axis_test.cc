@@ -201,3 +201,77 @@ TEST(JointAxis, AFlatValleyIsFitToTheCostsMinimum) {
 }
 
 }  // namespace
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------------------
+// Identifiability: whether the movement determines the axes. Independent answers: a planar movement
+// whose two segments turn about the axis at proportional rates, w2 = c w1, leaves a whole cone of
+// axes with zero residual (|w1| sin(a1) = c |w1| sin(a2) for any a1, a2 with sin(a1) = c sin(a2)),
+// so the cost is flat there; the same planar hinge with rates that are not proportional has one
+// solution, the true axes (a kink of the residual, not a flat valley); a rich movement (the hinge
+// above) is determined in every direction.
+
+// Both segments turn about the hinge only: w1 = a(t) j1, w2 = b(t) j2.
+Hinge PlanarHinge(const Vec3& j1, const Vec3& j2, bool proportional) {
+  Hinge h;
+  h.j1 = j1.normalized();
+  h.j2 = j2.normalized();
+  for (int i = 0; i < 2000; ++i) {
+    const double t = 0.01 * i;
+    const double a = 1.5 * std::sin(1.6 * t) + 0.2 * std::sin(4.1 * t);
+    const double b = proportional ? -0.7 * a : 1.1 * std::cos(0.7 * t + 0.3) - 0.4 * a;
+    h.g1.push_back(a * h.j1);
+    h.g2.push_back(b * h.j2);
+  }
+  return h;
+}
+
+TEST(JointAxisIdentifiability, ProportionalPlanarRatesLeaveTheAxesUndetermined) {
+  const Vec3 j1(0.1, 0.2, 0.97), j2(-0.3, 0.9, 0.2);
+  const Hinge h = PlanarHinge(j1, j2, true);
+  rfu::JointAxisParams p;
+  p.min_rate_rad_s = 0.1;  // (the planar rates pass through zero)
+  const auto r = rfu::IdentifyJointAxis(h.g1, h.g2, p);
+  EXPECT_LT(r.identifiability, 0.01);
+  EXPECT_EQ(r.status, rfu::JointAxisStatus::kNotIdentifiable);
+  EXPECT_STREQ(rfu::ToString(r.status), "not_identifiable");
+  // The check can be switched off: the (arbitrary) fit is then called ok.
+  p.min_identifiability = 0.0;
+  EXPECT_EQ(rfu::IdentifyJointAxis(h.g1, h.g2, p).status, rfu::JointAxisStatus::kOk);
+}
+
+TEST(JointAxisIdentifiability, PlanarRatesThatAreNotProportionalDetermineTheAxes) {
+  const Vec3 j1(0.1, 0.2, 0.97), j2(-0.3, 0.9, 0.2);
+  const Hinge h = PlanarHinge(j1, j2, false);
+  rfu::JointAxisParams p;
+  p.min_rate_rad_s = 0.1;
+  const auto r = rfu::IdentifyJointAxis(h.g1, h.g2, p, j1, j2);
+  // The figure is a secant over 2 deg, so the residual's kink at the true axes (|gyr x j| = 0 on an
+  // exact planar hinge) reads as determined, not flat, whereas a derivative there would be zero.
+  EXPECT_GT(r.identifiability, 0.1);
+  EXPECT_NE(r.status, rfu::JointAxisStatus::kNotIdentifiable);
+  // (Levenberg-Marquardt does not converge onto that kink: with exact, noise-free planar rates it
+  // stops a few degrees short (here 5 and 7 deg) with kNoConvergence. Noise or any out-of-plane
+  // rotation smooths the residual; the other tests recover the axes to 0.01 deg.)
+}
+
+TEST(JointAxisIdentifiability, ARichMovementIsDeterminedInEveryDirection) {
+  const Hinge h = MakeHinge(rfu::QuatFromAxisAngle(Vec3(0.3, 1, -0.2), 1.1), Vec3(0.2, -0.5, 0.84));
+  const auto r = rfu::IdentifyJointAxis(h.g1, h.g2, {}, h.j1);
+  EXPECT_EQ(r.status, rfu::JointAxisStatus::kOk);
+  EXPECT_GT(r.identifiability, 0.1);
+  // The figure is a property of the movement: the same at either sign of the axes.
+  const auto f = rfu::IdentifyJointAxis(h.g1, h.g2, {}, -h.j1);
+  EXPECT_NEAR(f.identifiability, r.identifiability, 1e-9 + 1e-6 * r.identifiability);
+}
+
+TEST(JointAxisIdentifiability, NegativeOrNonFiniteThresholdsAreRefused) {
+  rfu::JointAxisParams p;
+  p.min_identifiability = -0.1;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  p.min_identifiability = std::nan("");
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+}
+
+}  // namespace

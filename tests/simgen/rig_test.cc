@@ -389,6 +389,30 @@ TEST(RigScenario, BadInputNamesTheFileFieldAndValue) {
                       {"g.yaml", "score_phases[0]", "walking"});
   ExpectScenarioError(write("h.yaml", base + imus + "encoders: {rate_hz: 100}\n"),
                       {"h.yaml", "encoders"});
+  // The calibration protocol (simgen/motion/rig_protocol.h).
+  ExpectScenarioError(write("p1.yaml", base + imus + "calibration: {protocol: standrd}\n"),
+                      {"p1.yaml", "calibration.protocol", "standrd"});
+  ExpectScenarioError(
+      write("p2.yaml",
+            base + imus + "calibration: {protocol: standard, functional: {elbow: 40}}\n"),
+      {"p2.yaml", "calibration.functional.elbow", "names no joint"});
+  ExpectScenarioError(
+      write("p3.yaml",
+            base + imus + "calibration: {protocol: standard, functional: {elbow_flexion: 0}}\n"),
+      {"p3.yaml", "calibration.functional.elbow_flexion", "not 0"});
+  ExpectScenarioError(write("p4.yaml", base + imus + "calibration: {together: {thorax: 20}}\n"),
+                      {"p4.yaml", "calibration.protocol", "need protocol: standard"});
+  ExpectScenarioError(
+      write("p5.yaml", base + imus +
+                           "calibration: {protocol: standard}\n"
+                           "phases:\n  - {phase: static_pre, t_start_s: 0, t_end_s: 3}\n"),
+      {"p5.yaml", "phases[0].phase", "static_pre", "calibration.protocol"});
+  ExpectScenarioError(
+      write("p6.yaml", base + imus + "calibration: {protocol: standard, static_s: 0.1}\n"),
+      {"p6.yaml", "calibration.static_s", "0.1"});
+  ExpectScenarioError(
+      write("p7.yaml", base + imus + "calibration: {protocol: standard, frequncy_hz: 1}\n"),
+      {"p7.yaml", "calibration.frequncy_hz", "frequency_hz"});
   rfutest::WriteFile(dir / "bad_motion.csv", "t_s,elbow_flexion_deg,elbow_deg\n0,0,0\n1,1,1\n");
   const fs::path bad =
       write("i.yaml",

@@ -388,7 +388,7 @@ TEST_F(SweepTest, RunsRigScenarios) {
   rfutest::WriteFile(
       dir_ / "rig" / "arm.yaml",
       "kind: rig\nmodel: " + (fs::path(rfulab::kModelsDir) / "arm.xml").string() +
-          "\ntrials: 1\nduration_s: 6\nmotion: {file: motion.csv}\n"
+          "\ntrials: 1\nduration_s: 30\nmotion: {file: motion.csv}\n"
           "imus:\n  - {name: upper, site: imu_upper}\n  - {name: fore, site: imu_fore}\n"
           "  - {name: hand, site: imu_hand}\n"
           "pairs:\n  - {joint: elbow, proximal: upper, distal: fore}\n"
@@ -402,6 +402,8 @@ TEST_F(SweepTest, RunsRigScenarios) {
   EXPECT_TRUE(r.merged);
   EXPECT_EQ(r.ran, 2);
   const std::string results = rfutest::ReadFile(dir_ / "out" / "results.csv");
+  // (30 s: the first 6 s of the arm's motion turn the elbow with the upper arm still, which leaves
+  // its axis unidentified: joint_axis is then not run, status axis_not_identified.)
   EXPECT_THAT(results, HasSubstr(",elbow,flexion,joint_axis,rmse_deg,"));
   EXPECT_THAT(results, HasSubstr(",wrist,pronation,none,rmse_deg,"));
   EXPECT_EQ(results.find(",wrist,pronation,joint_axis,"), std::string::npos);

@@ -83,8 +83,16 @@ inline constexpr const char* kPhaseFromMotion = "from_motion";
 inline constexpr const char* kPhaseStaticPost = "static_post";
 inline constexpr const char* kPhaseFunctionalPost = "functional_post";
 inline constexpr const char* kPhaseHipAbductionPost = "hip_abduction_post";
-// hip_abduction_pre or hip_abduction_post (the label starts with "hip_abduction").
-bool IsHipAbductionPhase(const std::string& label);
+// A rig's calibration protocol (calibration.protocol: standard, docs/scenarios.md): static_pre,
+// functional_pre, together_pre, to_motion, `motion` (the rig's motion itself), from_motion, then
+// the _post phases. In `together` the pairs' joints are locked while the rig moves them as one.
+inline constexpr const char* kPhaseTogetherPre = "together_pre";
+inline constexpr const char* kPhaseTogetherPost = "together_post";
+inline constexpr const char* kPhaseMotion = "motion";
+// A calibration movement in which the segments of a pair rotate together, for the corrections from
+// calibration movements (rfu::PairData::together): hip_abduction_pre/_post (the walking kind) or
+// together_pre/_post (a rig's protocol); the label starts with "hip_abduction" or "together".
+bool IsTogetherPhase(const std::string& label);
 
 // What a dataset holds, from the manifest's blocks.
 enum class ModelKind {

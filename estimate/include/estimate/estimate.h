@@ -53,6 +53,16 @@ const char* ToString(Alignment alignment);  // "auto", "truth", "functional", "s
 // Throws std::invalid_argument "--alignment: value '...'" for anything else.
 Alignment AlignmentFromName(const std::string& name);
 
+// Where each pair's joint axis comes from.
+enum class AxisSource {
+  kAuto,  // kKnown where the dataset declares its design's axes (the gimbal), else kIdentified
+  kIdentified,  // fitted on the trial (rfu::IdentifyJointAxis with EstimateOptions::joint_axis)
+  // The dataset's design axes (the gimbal's manifest block `gimbal`: j2_S3 and q_S3S2_null, read
+  // off the model: the paper's IMUs were aligned with the gimbal's known axes, Yi et al. 2021
+  // Section 3.1); refused on a dataset that declares none.
+  kKnown,
+};
+
 struct EstimateOptions {
   FilterConfig filter;
   Alignment alignment = Alignment::kAuto;
@@ -62,6 +72,11 @@ struct EstimateOptions {
   // centre's accelerations; residual kGyr: Seel 2014's gyroscope residual alone, as before
   // December 2026).
   rfu::JointAxisParams joint_axis;
+  // kAuto: the gimbal's axes are its design's. Identifying them there does not work: the proximal
+  // IMU turns about j1 alone, so Seel's residual cannot tell the axis apart from any other
+  // perpendicular to j1 (identifiability below 0.01 on the paper gimbal; the fits were 44-86 deg
+  // off in 3 of its 5 trials before December 2026, and no samples at all in a fourth).
+  AxisSource axis_source = AxisSource::kAuto;
   bool overwrite = false;  // RunEstimate, WriteEstimates: replace an existing output
   int jobs = 0;            // trials in parallel; the output is byte-identical for any value
   // RunEstimate: CSV files (default) or one HDF5 file, estimates.h5 (docs/dataset_format.md).
@@ -85,7 +100,11 @@ TrialEstimates EstimateTrial(const dataset::Manifest& manifest, const dataset::T
                              const EstimateOptions& options, const DatasetEstimates& header);
 
 // The dataset-level part of the estimates (filter, alignment, methods, pairs; `trials` empty), with
-// `options` checked and resolved as above: what EstimateDataset returns besides the trials.
+// `options` checked and resolved as above: what EstimateDataset returns besides the trials. Where a
+// method rests on the joint axis it reads every trial once to fit each pair's axis (kept in
+// axis_fits for EstimateTrial): a hinge pair whose axis some trial's movement does not determine
+// has those methods skipped (kAxisNotIdentifiedStatus). EstimateTrial without a header gives the
+// same status for its own trial alone.
 DatasetEstimates EstimatesHeader(const dataset::Manifest& manifest, const EstimateOptions& options);
 
 // Every trial's estimates, in memory (options.jobs trials in parallel, options.progress after

@@ -6,11 +6,14 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "dataset/dataset.h"
+#include "rfu/joint_axis.h"
+#include "rfu/joint_center.h"
 #include "rfu/quat.h"
 #include "rfu/rfu_methods.h"
 
@@ -23,6 +26,27 @@ namespace eval {
 // alone: a status, not the identity dressed as a number).
 inline constexpr const char* kNotHingeStatus = "not_hinge";
 inline constexpr const char* kNoCalibrationMovementsStatus = "no_calibration";
+// ... or it rests on the joint axis, and the movement of some trial of the dataset does not
+// determine it (PairAxisFit::identified: too few samples with enough rotation, or a flat cost,
+// e.g. both segments turning about the axis at proportional rates): the method's correction would
+// be the placement hints' axis, or an arbitrary one, dressed as a number.
+inline constexpr const char* kAxisNotIdentifiedStatus = "axis_not_identified";
+
+// One pair's joint centre (where the axis fit or a method needs it) and joint axis, as found on the
+// moving samples of a trial.
+struct PairAxisFit {
+  std::optional<rfu::JointCenterResult> centre;
+  rfu::JointAxisResult axis;
+  bool known = false;  // the dataset's design axes (estimate's AxisSource::kKnown), not fitted
+  // Whether the methods that rest on the axis can use it: the movement determined it (not
+  // kTooFewSamples, where the axes are the placement hints, nor kNotIdentifiable). kNoConvergence
+  // (Levenberg-Marquardt stopped at its iteration limit in a determined cost) keeps its axis, as
+  // before: summary.json reports the status and the identifiability beside it.
+  bool identified() const {
+    return known || (axis.status != rfu::JointAxisStatus::kTooFewSamples &&
+                     axis.status != rfu::JointAxisStatus::kNotIdentifiable);
+  }
+};
 
 // One IMU's orientation estimate: q_ES(t), S in its own filter's reference frame E.
 struct OrientationEstimate {
@@ -60,6 +84,8 @@ struct JointAxisEstimate {
   double rms_acc_residual_m_s2 = 0.0;  // gyr_acc: RMS of a1_J.j1 - a2_J.j2 [m/s^2]
   double gyr_residual_ratio =
       0.0;  // gyr_acc: relative residual over the gyr fit's (rfu/joint_axis.h)
+  std::string status = "too_few_samples";  // rfu::ToString(rfu::JointAxisStatus), or "known"
+  double identifiability = 0.0;            // rfu::JointAxisResult::identifiability [-]
 };
 
 // The joint centre (rfu/joint_center.h) found on a pair, for the methods on joint-centre
@@ -133,6 +159,10 @@ struct DatasetEstimates {
   std::vector<std::string> methods;
   std::vector<EstimatesPair> pairs;
   std::vector<TrialEstimates> trials;  // in the dataset's order
+  // Pass 1 over the dataset (estimate/estimate.h, EstimatesHeader), where a method rests on the
+  // joint axis: each trial's pairs' joint centre and axis, by trial id, in the pairs' order, which
+  // the trials' estimates reuse; empty otherwise. Never written: the trials' summary.json holds it.
+  std::map<std::string, std::vector<PairAxisFit>> axis_fits;
 };
 
 }  // namespace eval

@@ -69,14 +69,29 @@ struct JointAxisParams {
   double function_tolerance = 1e-12;
   double gradient_tolerance = 1e-14;
   double parameter_tolerance = 1e-12;
+  // Below this identifiability (JointAxisResult::identifiability) the movement does not determine
+  // the axes: status kNotIdentifiable. 0.05: turning the axes by 10 deg in their least-determined
+  // direction raises the fit's RMS residual by less than 0.9 % of the RMS rate, below a real knee's
+  // own departure from a hinge (relative residuals of 0.02-0.1, docs/rfu.md). Chosen from the
+  // movements' physics, then checked (not tuned): simulated knees in walking, running, stairs and
+  // sit-to-stand 0.42-1.38, ankles 0.10-0.92 but one of 0.000; the paper gimbal's j2 below 0.01
+  // (docs/rfu.md, "Identifiability") [-]. 0: never.
+  double min_identifiability = 0.05;
   void Validate() const;  // throws std::invalid_argument naming the field and value
 };
 
 enum class JointAxisStatus {
   kOk,
   kTooFewSamples,  // fewer than 20 samples with enough rotation: axes are the hints or +x
-  kNoConvergence,  // every start failed to converge: best result returned
+  kNoConvergence,  // every start failed to converge (the cost is determined): best result returned
+  // The movement does not determine the axes (identifiability below min_identifiability): the
+  // cost is flat along some direction of the four angles, e.g. a segment turning about one axis
+  // only (the gimbal's proximal IMU), or both turning about the hinge alone at proportional rates:
+  // best result returned, not to be trusted.
+  kNotIdentifiable,
 };
+// "ok", "too_few_samples", "no_convergence", "not_identifiable".
+const char* ToString(JointAxisStatus status);
 
 struct JointAxisResult {
   Vec3 j1_S1 = Vec3::UnitX();
@@ -93,6 +108,13 @@ struct JointAxisResult {
   // relative residual over the gyroscope-only fit's (floored, whether or not it was kept) [-].
   double rms_acc_residual_m_s2 = 0.0;
   double gyr_residual_ratio = 0.0;
+  // How well the movement determines the axes [-]: sqrt(lambda_min / 2) / RMS |gyr1|, lambda_min
+  // the least eigenvalue of the secant Hessian (steps of 2 deg) of the fit's mean squared residual
+  // over the four axis angles (two tangent directions per axis) at the solution, i.e. the RMS
+  // residual gained per radian of the least-determined direction, relative to the rate. A secant,
+  // not the Jacobian at the solution: an exact hinge's residual has a kink there (|gyr x j| = 0),
+  // where a derivative would call a well-determined axis flat. 0 where no fit was made.
+  double identifiability = 0.0;
 };
 
 // gyr1, gyr2: rates of the two sensors at the same instants [rad/s]. Hints (optional) fix the

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -13,6 +14,7 @@
 #include "simgen/core/mujoco_model.h"
 #include "simgen/core/rng.h"
 #include "simgen/motion/rig_motion.h"
+#include "simgen/motion/rig_protocol.h"
 #include "simgen/output/hdf5_tables.h"
 #include "simgen/output/trial_writer.h"
 
@@ -82,18 +84,20 @@ struct PairBodies {
 // motion holds it), and for the base IMU (the first pair's proximal one) the sensor axis nearest to
 // its segment's most horizontal axis, the prior that OpenSense-style alignment needs to fix the
 // heading (estimate/estimate.h, Alignment::kStaticPose).
-std::optional<nlohmann::json> StaticPose(const Scenario& sc, const mjModel* m,
-                                         const RigMotion& motion) {
+// `phases` are the trial's; `state` its nominal motion (a protocol's without realism).
+std::optional<nlohmann::json> StaticPose(
+    const Scenario& sc, const mjModel* m, const std::vector<dataset::Phase>& phases,
+    const std::function<void(double, double*, double*, double*)>& state) {
   const RigSpec& rig = sc.As<RigSpec>();
-  const auto phase = std::find_if(rig.phases.begin(), rig.phases.end(), [](const RigPhase& p) {
+  const auto phase = std::find_if(phases.begin(), phases.end(), [](const dataset::Phase& p) {
     return p.label == dataset::kPhaseStaticPre;
   });
-  if (phase == rig.phases.end() || rig.pairs.empty()) return std::nullopt;
+  if (phase == phases.end() || rig.pairs.empty()) return std::nullopt;
   const MjModelPtr kin = KinematicsOnlyModel(m);
   const MjDataPtr data(mj_makeData(kin.get()));
   std::vector<double> q(static_cast<std::size_t>(m->nq)), qd(static_cast<std::size_t>(m->nv)),
       qdd(qd.size());
-  motion.Eval(0.5 * (phase->t_start_s + phase->t_end_s), q.data(), qd.data(), qdd.data());
+  state(0.5 * (phase->t_start_s + phase->t_end_s), q.data(), qd.data(), qdd.data());
   for (int i = 0; i < m->nq; ++i) data->qpos[i] = q[static_cast<std::size_t>(i)];
   mj_kinematics(kin.get(), data.get());
   nlohmann::json q_WB = nlohmann::json::object();
@@ -154,12 +158,14 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
          Vec3Json(Vec3(m->site_pos[3 * sid], m->site_pos[3 * sid + 1], m->site_pos[3 * sid + 2]))}};
   }
   std::vector<PairBodies> bodies;
+  std::vector<std::vector<int>> chains;  // the joints between each pair's bodies
   std::vector<std::string> angle_cols;
   nlohmann::json pairs = nlohmann::json::array();
   for (const RigPair& p : rig.pairs) {
     const PairBodies pb{body_of.at(p.proximal), body_of.at(p.distal)};
     bodies.push_back(pb);
     const JointPath path = JointsBetween(m, pb.proximal, pb.distal);
+    chains.push_back(path.joints);
     nlohmann::json joints = nlohmann::json::array();
     for (const int j : path.joints) {
       const char* n = mj_id2name(m, mjOBJ_JOINT, j);
@@ -178,6 +184,25 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
                      {"dofs_between", path.dofs}});
     for (const auto& a : p.axis_names) angle_cols.push_back(fmt::format("{}_{}_deg", p.joint, a));
   }
+  // The calibration protocol around the motion (simgen/motion/rig_protocol.h), or the motion alone.
+  const bool protocol = rig.calibration.standard();
+  std::vector<int> imu_bodies;
+  for (const auto& [name, body] : body_of) imu_bodies.push_back(body);
+  const RigProtocolJoints protocol_joints =
+      ResolveProtocolJoints(rig.calibration, m, chains, imu_bodies);
+  const RigProtocol nominal(rig.calibration, protocol_joints, RealismParams{}, 0, m, motion,
+                            sc.duration_s);
+  std::vector<dataset::Phase> phases;  // the trial's (user phases after the protocol's)
+  if (protocol) phases = nominal.phases();
+  const double offset_s = protocol ? nominal.motion_start_s() : 0.0;
+  for (const auto& p : rig.phases)
+    phases.push_back({p.label, p.t_start_s + offset_s, p.t_end_s + offset_s});
+  if (protocol) {
+    std::stable_sort(phases.begin(), phases.end(),
+                     [](const auto& a, const auto& b) { return a.t_start_s < b.t_start_s; });
+  }
+  std::vector<std::string> score_phases = rig.score_phases;
+  if (protocol && score_phases.empty()) score_phases = {dataset::kPhaseMotion};
   dataset::StagedDir staged(out_dir, options.overwrite);
   const std::unique_ptr<Hdf5Tables> hdf5 = Hdf5Output(staged.path(), options);
   TableOutput& tables = options.tables ? *options.tables : hdf5 ? *hdf5 : CsvFiles();
@@ -196,7 +221,19 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
     }
     nlohmann::json realism_json = nlohmann::json::object();
     ApplyTrialVariation(sc.realism, trial_seed, spec, realism_json);
-    spec.state = [&](double t, double* q, double* qd, double* qdd) { motion.Eval(t, q, qd, qdd); };
+    std::optional<RigProtocol> trial_protocol;
+    if (protocol) {
+      trial_protocol.emplace(rig.calibration, protocol_joints, sc.realism,
+                             DeriveSeed(trial_seed, "calibration"), m, motion, sc.duration_s);
+      spec.duration_s = trial_protocol->duration_s();
+      spec.state = [&](double t, double* q, double* qd, double* qdd) {
+        trial_protocol->Eval(t, q, qd, qdd);
+      };
+    } else {
+      spec.state = [&](double t, double* q, double* qd, double* qdd) {
+        motion.Eval(t, q, qd, qdd);
+      };
+    }
     // Truth angles from the body frames at the nominal instants (forward kinematics of its own).
     const MjModelPtr kin = KinematicsOnlyModel(m);
     const MjDataPtr data(mj_makeData(kin.get()));
@@ -218,14 +255,12 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
     };
     const fs::path dir = staged.path() / "trials" / id;
     const TrialOutput written = WriteTrial(spec, dir, tables);
-    std::vector<dataset::Phase> phases;
-    for (const auto& p : rig.phases) phases.push_back({p.label, p.t_start_s, p.t_end_s});
     tables.WritePhases(dir / "phases.csv", phases);
     trial_json[static_cast<std::size_t>(k)] = {{"id", id},
                                                {"subject", "rig"},
                                                {"index", k},
                                                {"seed", trial_seed},
-                                               {"duration_s", sc.duration_s},
+                                               {"duration_s", spec.duration_s},
                                                {"imu_samples", written.imu_samples},
                                                {"imu_sample_period_s", spec.period_s},
                                                {"devices", written.devices}};
@@ -253,8 +288,33 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
   }
   manifest["imus"] = imus;
   manifest["pairs"] = pairs;
-  manifest["score_phases"] = rig.score_phases;
-  if (const auto pose = StaticPose(sc, m, motion)) manifest["static_pose"] = *pose;
+  manifest["score_phases"] = score_phases;
+  if (protocol) {
+    const auto moves = [&](const std::vector<RigProtocolJoints::Move>& list) {
+      nlohmann::json out = nlohmann::json::array();
+      for (const auto& mv : list) {
+        out.push_back({{"joint", mj_id2name(m, mjOBJ_JOINT, mv.joint)},
+                       {"type", JointTypeName(m->jnt_type[mv.joint])},
+                       {"peak_deg", rfu::RadToDeg(mv.peak_rad)}});
+      }
+      return out;
+    };
+    manifest["calibration"] = {
+        {"protocol", rig.calibration.protocol},
+        {"motion_start_s", nominal.motion_start_s()},
+        {"functional", moves(protocol_joints.functional)},
+        {"together", moves(protocol_joints.together)},
+        {"note",
+         "phases.csv holds the protocol's phases; the motion's own phases are shifted by "
+         "motion_start_s; a ball or free joint's peak_deg is its circumduction's amplitude"}};
+  }
+  const auto nominal_state = [&](double t, double* q, double* qd, double* qdd) {
+    if (protocol)
+      nominal.Eval(t, q, qd, qdd);
+    else
+      motion.Eval(t, q, qd, qdd);
+  };
+  if (const auto pose = StaticPose(sc, m, phases, nominal_state)) manifest["static_pose"] = *pose;
   manifest["subjects"] = nlohmann::json::array({{{"id", "rig"}, {"mountings", mountings}}});
   manifest["trials"] = trial_json;
   if (hdf5) hdf5->Finish(&manifest);

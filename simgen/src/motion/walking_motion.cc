@@ -638,7 +638,7 @@ WalkingMotion::WalkingMotion(const Subject& subject, const WalkingParams& params
     }
     const bool functional =
         p.label == dataset::kPhaseFunctionalPre || p.label == dataset::kPhaseFunctionalPost;
-    const bool abduction = dataset::IsHipAbductionPhase(p.label);
+    const bool abduction = dataset::IsTogetherPhase(p.label);
     if (functional || abduction) {
       impl->calib_env.push_back(
           {p.t_start_s, p.t_end_s, std::min(1.0, 0.25 * (p.t_end_s - p.t_start_s))});

@@ -15,6 +15,7 @@
 #include "simgen/motion/bvh.h"
 #include "simgen/motion/mot_file.h"
 #include "simgen/scenario/rig_model.h"
+#include "simgen/scenario/scenario_fields.h"
 
 namespace simgen::detail {
 namespace fs = std::filesystem;
@@ -311,6 +312,41 @@ void ReadRig(Fields& top, Scenario& s) {
     f.Finish();
     labels.push_back(ph.label);
     rig.phases.push_back(ph);
+  }
+  // The calibration protocol: its fields, its joints on the model, and labels it owns.
+  Fields cal = top.Sub("calibration");
+  ReadTable(cal, RigCalibrationFields(), rig.calibration);
+  for (const char* block : {"functional", "together"}) {
+    Fields f = cal.Sub(block);
+    std::map<std::string, double>& map =
+        std::string(block) == "functional" ? rig.calibration.functional : rig.calibration.together;
+    for (const auto& k : f.Keys()) {
+      const double v = f.Number(k, 0.0, -180.0, 180.0);
+      if (v == 0.0) f.Fail(f.Path(k), "0", "must be a peak in degrees, not 0");
+      const RigJointType type = model->JointType(k);
+      if (type == RigJointType::kNone) f.Fail(f.Path(k), "", "names no joint of the model");
+      if (type == RigJointType::kSlide)
+        f.Fail(f.Path(k), "", "is a slide joint: the protocol turns hinge, ball and free joints");
+      map[k] = v;
+    }
+    f.Finish();
+  }
+  cal.Finish();
+  if (rig.calibration.standard()) {
+    const std::vector<std::string> own = {
+        dataset::kPhaseStaticPre,  dataset::kPhaseFunctionalPre,  dataset::kPhaseTogetherPre,
+        dataset::kPhaseToMotion,   dataset::kPhaseMotion,         dataset::kPhaseFromMotion,
+        dataset::kPhaseStaticPost, dataset::kPhaseFunctionalPost, dataset::kPhaseTogetherPost};
+    for (std::size_t i = 0; i < rig.phases.size(); ++i) {
+      if (std::find(own.begin(), own.end(), rig.phases[i].label) != own.end()) {
+        top.Fail(fmt::format("phases[{}].phase", i), rig.phases[i].label,
+                 "is a phase of calibration.protocol: standard (choose another label)");
+      }
+    }
+    labels.push_back(dataset::kPhaseMotion);
+  } else if (!rig.calibration.functional.empty() || !rig.calibration.together.empty()) {
+    top.Fail("calibration.protocol", rig.calibration.protocol,
+             "calibration.functional and calibration.together need protocol: standard");
   }
   if (const YAML::Node n = top.Get("score_phases")) {
     if (!n.IsSequence()) top.Fail("score_phases", "", "must be a list of phase labels");

@@ -59,7 +59,7 @@ const std::map<std::string, std::vector<std::string>>& KindKeys() {
   static const std::map<std::string, std::vector<std::string>> keys = {
       {GimbalSpec::kKind, {"encoders", "motion"}},
       {WalkingSpec::kKind, {"subjects", "walking"}},
-      {RigSpec::kKind, {"imus", "motion", "pairs", "phases", "score_phases"}}};
+      {RigSpec::kKind, {"imus", "motion", "pairs", "phases", "score_phases", "calibration"}}};
   return keys;
 }
 const std::vector<std::string> kCommonKeys = {"name",       "kind", "model", "seed",     "trials",
@@ -98,6 +98,46 @@ const FieldTable<WalkingSpec>& WalkingSpecFields() {
        {},
        "",
        "kind `walking`: number of virtual subjects (70 % male)"},
+  };
+  return t;
+}
+
+const FieldTable<RigCalibrationParams>& RigCalibrationFields() {
+  using C = RigCalibrationParams;
+  static const FieldTable<C> t = {
+      {"protocol",
+       &C::protocol,
+       0,
+       0,
+       {"none", "standard"},
+       "",
+       "`none` (the motion alone) or `standard`: static posture, functional movement and together "
+       "movement before and after the motion"},
+      {"where",
+       &C::where,
+       0,
+       0,
+       {"both", "before", "after"},
+       "",
+       "which calibrations are recorded"},
+      {"static_s", &C::static_s, 0.5, 600.0, {}, "s", "each static posture (the model's qpos0)"},
+      {"functional_s", &C::functional_s, 2.0, 600.0, {}, "s", "each functional movement"},
+      {"together_s", &C::together_s, 2.0, 600.0, {}, "s", "each together movement"},
+      {"transition_s",
+       &C::transition_s,
+       0.5,
+       600.0,
+       {},
+       "s",
+       "posture between phases, and `to_motion`, `from_motion`"},
+      {"frequency_hz", &C::frequency_hz, 0.05, 5.0, {}, "Hz", "of the movements"},
+      {"amplitude_deg",
+       &C::amplitude_deg,
+       1.0,
+       90.0,
+       {},
+       "°",
+       "default peak of a functional joint; amplitude of the default together circumduction"},
   };
   return t;
 }
@@ -623,7 +663,7 @@ std::string FilterDocTable() {
 }
 
 std::vector<std::string> FieldDocBlocks() {
-  return {"common", "walking", "encoders", "motion", "field", "analysis", "realism"};
+  return {"common", "walking", "encoders", "motion", "field", "analysis", "realism", "calibration"};
 }
 
 std::string FieldDocTable(const std::string& block) {
@@ -635,6 +675,8 @@ std::string FieldDocTable(const std::string& block) {
     md += Rows(WalkingSpecFields(), "", walking);
   } else if (block == "walking") {
     md += Rows(WalkingFields(), "walking.", WalkingParams{});
+  } else if (block == "calibration") {
+    md += Rows(RigCalibrationFields(), "calibration.", RigCalibrationParams{});
   } else if (block == "encoders") {
     md += Rows(EncoderFields(), "encoders.", EncoderParams{});
   } else if (block == "motion") {

@@ -64,6 +64,11 @@ void KindJson(const RigSpec& r, nlohmann::json& j) {
   j["pairs"] = pairs;
   j["phases"] = phases;
   j["score_phases"] = r.score_phases;
+  if (r.calibration.standard()) {  // (absent otherwise: a rig's manifests as before)
+    j["calibration"] = TableJson(RigCalibrationFields(), r.calibration);
+    j["calibration"]["functional"] = r.calibration.functional;
+    j["calibration"]["together"] = r.calibration.together;
+  }
 }
 
 }  // namespace

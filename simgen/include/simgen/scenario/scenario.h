@@ -21,6 +21,7 @@
 #include "simgen/core/error.h"
 #include "simgen/core/realism.h"
 #include "simgen/motion/motion.h"
+#include "simgen/motion/rig_protocol.h"
 #include "simgen/motion/walking_population.h"
 #include "simgen/sensors/imu_error_model.h"
 #include "simgen/sensors/magnetic_field.h"
@@ -124,8 +125,10 @@ struct RigSpec {
   // The motion as a table in memory (a BVH's frames, a mapped .mot); null: motion_file.
   std::shared_ptr<const dataset::Table> motion_table;
   std::vector<RigPair> pairs;
-  std::vector<RigPhase> phases;
-  std::vector<std::string> score_phases;  // empty: score the whole trial
+  std::vector<RigPhase> phases;  // with a calibration protocol: relative to the motion's start
+  std::vector<std::string> score_phases;  // empty: score the whole trial (with a protocol: motion)
+  // calibration: the protocol recorded before and after the motion (simgen/motion/rig_protocol.h).
+  RigCalibrationParams calibration;
 };
 
 // kind: gimbal (the paper's 3-DoF gimbal).

@@ -23,16 +23,17 @@
 
 namespace simgen {
 
-const FieldTable<Scenario>& CommonFields();                  // seed, trials
-const FieldTable<WalkingSpec>& WalkingSpecFields();          // subjects
-const FieldTable<WalkingParams>& WalkingFields();            // walking.*
-const FieldTable<EncoderParams>& EncoderFields();            // encoders.*
-const FieldTable<ManualMotionParams>& ManualMotionFields();  // motion.j1.* (gimbal)
-const FieldTable<EarthFieldParams>& EarthFieldFields();      // field.earth_*
-const FieldTable<AnalysisScenario>& AnalysisFields();        // analysis.*
-const FieldTable<RealismParams>& RealismFields();            // realism.*
-const FieldTable<OmcParams>& OmcFields();                    // realism.omc.*
-const FieldTable<OmcSegmentParams>& OmcSegmentFields();      // realism.omc.<segment>.*
+const FieldTable<Scenario>& CommonFields();                      // seed, trials
+const FieldTable<WalkingSpec>& WalkingSpecFields();              // subjects
+const FieldTable<WalkingParams>& WalkingFields();                // walking.*
+const FieldTable<RigCalibrationParams>& RigCalibrationFields();  // calibration.* (rig)
+const FieldTable<EncoderParams>& EncoderFields();                // encoders.*
+const FieldTable<ManualMotionParams>& ManualMotionFields();      // motion.j1.* (gimbal)
+const FieldTable<EarthFieldParams>& EarthFieldFields();          // field.earth_*
+const FieldTable<AnalysisScenario>& AnalysisFields();            // analysis.*
+const FieldTable<RealismParams>& RealismFields();                // realism.*
+const FieldTable<OmcParams>& OmcFields();                        // realism.omc.*
+const FieldTable<OmcSegmentParams>& OmcSegmentFields();          // realism.omc.<segment>.*
 
 // The generated docs blocks: their names ("common", "walking", ...) and each one's Markdown table.
 std::vector<std::string> FieldDocBlocks();
