@@ -761,6 +761,11 @@ std::vector<Phase> ReadPhases(const fs::path& path) {
 }
 
 TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial) {
+  return ReadTrial(manifest, trial, TrialParts::kAll);
+}
+
+TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial, TrialParts parts) {
+  const bool all = parts == TrialParts::kAll;
   TrialData d;
   d.info = trial;
   const fs::path manifest_file = manifest.dir / "manifest.json";
@@ -772,7 +777,7 @@ TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial) {
     d.imu[name] = tables.ReadImu(table);
     CheckImuTimes(manifest_file, trial, tables.Describe(table), csv, d.imu[name].imu.t_s);
     const std::string truth = TrialTable(trial, "truth_" + name);
-    if (tables.Has(truth)) {
+    if (all && tables.Has(truth)) {
       TableRules rules;
       rules.required = TruthColumns();
       d.truth.emplace(name, tables.Read(truth, rules));
@@ -782,9 +787,9 @@ TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial) {
   const std::string omc_angles = TrialTable(trial, "omc_angles");
   const std::string encoders = TrialTable(trial, "encoders");
   const std::string phases = TrialTable(trial, "phases");
-  if (tables.Has(angles)) d.angles = tables.Read(angles);
-  if (tables.Has(omc_angles)) d.omc_angles = tables.Read(omc_angles);
-  if (tables.Has(encoders)) d.encoders = tables.Read(encoders);
+  if (all && tables.Has(angles)) d.angles = tables.Read(angles);
+  if (all && tables.Has(omc_angles)) d.omc_angles = tables.Read(omc_angles);
+  if (all && tables.Has(encoders)) d.encoders = tables.Read(encoders);
   if (tables.Has(phases)) d.phases = tables.ReadPhases(phases);
   return d;
 }

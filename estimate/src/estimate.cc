@@ -621,7 +621,8 @@ void AxisFits(const dataset::Manifest& m, const EstimateOptions& o, DatasetEstim
   EstimateOptions quiet = o;
   quiet.progress = nullptr;
   ForEachTrial(m, quiet, [&](std::size_t k) {
-    const dataset::TrialData trial = dataset::ReadTrial(m, m.trials[k]);
+    const dataset::TrialData trial =
+        dataset::ReadTrial(m, m.trials[k], dataset::TrialParts::kSignals);
     std::map<std::string, std::vector<Quat>> q_ES;  // the axis fit reads no orientations
     for (const auto& [imu, data] : trial.imu)
       q_ES[imu].assign(data.imu.t_s.size(), Quat::Identity());

@@ -138,6 +138,26 @@ TEST(ReadManifest, ReadTrialOfMinimalDataset) {
   EXPECT_EQ(d.phases[0].label, "still");
 }
 
+// The signals alone (estimate's pass over the joint axes): the IMU recordings and phases as in
+// the whole trial, nothing of the truth, angles or encoders read (here not even present and valid:
+// a broken angles.csv is not touched).
+TEST(ReadManifest, ReadTrialSignalsReadsTheImusAndPhasesAlone) {
+  DatasetDir ds;
+  ds.WriteManifest(MinimalManifest());
+  const fs::path t = ds.dir() / "trials" / "trial_001";
+  dataset::WritePhases(t / "phases.csv", {{"still", 0.0, 0.005}});
+  WriteFile(t / "angles.csv", "not,a\ntable");
+  WriteFile(t / "truth_imu_outer.csv", "not a truth file\n");
+  const dataset::Manifest m = dataset::ReadManifest(ds.dir());
+  const dataset::TrialData d = dataset::ReadTrial(m, m.trials[0], dataset::TrialParts::kSignals);
+  ASSERT_EQ(d.imu.count("imu_outer"), 1u);
+  EXPECT_EQ(d.imu.at("imu_outer").imu.acc[1].z(), 9.81);
+  EXPECT_TRUE(d.truth.empty());
+  EXPECT_EQ(d.angles.rows(), 0u);
+  ASSERT_EQ(d.phases.size(), 1u);
+  EXPECT_THROW(dataset::ReadTrial(m, m.trials[0]), dataset::FormatError);  // the whole trial
+}
+
 TEST(ReadManifestError, FormatVersion2) {
   DatasetDir ds;
   json j = MinimalManifest();

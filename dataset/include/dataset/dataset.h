@@ -275,6 +275,10 @@ struct TrialData {
 // imu_samples rows and no step of t_s longer than kMaxStepInPeriods sample periods (a gap);
 // FormatError otherwise.
 TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial);
+// What of a trial to read: everything, or the IMU recordings and phases alone (a pass over the
+// signals, e.g. estimate's joint-axis fits before estimating: no truth, angles or encoders).
+enum class TrialParts { kAll, kSignals };
+TrialData ReadTrial(const Manifest& manifest, const TrialInfo& trial, TrialParts parts);
 
 // Column names of a truth file.
 std::vector<std::string> TruthColumns();

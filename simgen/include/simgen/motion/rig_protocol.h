@@ -9,8 +9,8 @@
 // - static: the model's reference posture (qpos0, every hinge at 0) held;
 // - functional: the functional joints flexed and back, (1 - cos(2 pi f t)) / 2 times each one's
 //   peak (a ball joint: a circumduction, rotation vector (A/2)(sin wt, sin(wt + 2pi/3),
-//   sin(wt + 4pi/3)) in its parent); Palermo et al. 2014's functional calibration, as the walking
-//   kind's (docs/walking.md);
+//   sin(wt + 4pi/3)) in the joint's rest frame); Palermo et al. 2014's functional calibration, as
+//   the walking kind's (docs/walking.md);
 // - together: the joints of the pairs locked while the together joints move them as one (the
 //   walking kind's hip ab/adduction with the knee locked; by default a free root turned by a
 //   circumduction in the world), for the corrections from calibration movements (`static`,
