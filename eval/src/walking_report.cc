@@ -451,6 +451,35 @@ std::string WriteWalkingReport(const ScoreResult& r, const WalkingReportInfo& in
     }
     md += "\n";
   }
+  if (info.identity) {
+    md += fmt::format(
+        "\n## Identity test: the methods on exact orientations\n\nThe same methods fed the "
+        "simulated orientations (filter `truth`: every IMU's frame is the world's, so the right "
+        "correction is the identity and any correction is the method's own error), on {}: mean "
+        "RMS correction angle over the scored samples [deg] (identity_test.csv). A method that "
+        "moves correct frames here moves real ones by as much, on top of what it corrects.\n\n",
+        info.identity_trials);
+    md += "| method |";
+    for (const auto& j : info.identity->joints) md += " " + j + " |";
+    md += "\n|---|";
+    for (std::size_t i = 0; i < info.identity->joints.size(); ++i) md += "---|";
+    md += "\n";
+    for (const auto& mth : info.identity->methods) {
+      md += "| " + mth + " |";
+      for (const auto& j : info.identity->joints) {
+        std::vector<double> v;
+        for (const auto& c : info.identity->correction_error) {
+          if (c.method == mth && c.pair == j) v.push_back(c.rmse_deg);
+        }
+        std::string why;
+        for (const auto& k : info.identity->skipped) {
+          if (k.method == mth && k.joint == j) why = k.status;
+        }
+        md += " " + (v.empty() && !why.empty() ? "not run (" + why + ")" : Mean1(v)) + " |";
+      }
+      md += "\n";
+    }
+  }
   if (fs::exists(out / "alignment.csv")) {
     const TidyCsv al = ReadTidyCsv(out / "alignment.csv");
     std::map<std::string, std::vector<double>> by_segment;
@@ -487,6 +516,7 @@ std::string WriteWalkingReport(const ScoreResult& r, const WalkingReportInfo& in
       "\n## Files\n\n`rmse.csv`, `table1.csv`, `anova.csv`, `posthoc.csv`, `dispersion.csv`, "
       "`dispersion_pair.csv`, "
       "`correction_error.csv`, " +
+      std::string(info.identity ? "`identity_test.csv`, " : "") +
       std::string(r.has_omc ? "`omc_error.csv`, " : "") +
       "`alignment.csv`, `curves.csv`, `deviation_curves.csv` (docs/cli.md, "
       "\"score\" and "
@@ -494,6 +524,24 @@ std::string WriteWalkingReport(const ScoreResult& r, const WalkingReportInfo& in
   if (!info.reproduce.empty()) md += "\n## Reproduce\n\n```sh\n" + info.reproduce + "```\n";
   dataset::WriteTextFile(out / "report.md", md);
   return figure_note;
+}
+
+void WriteIdentityTest(const ScoreResult& identity, const fs::path& file) {
+  TidyCsv t({"method", "joint", "trials", "correction_error_deg", "status"});
+  for (const auto& mth : identity.methods) {
+    for (const auto& j : identity.joints) {
+      std::vector<double> v;
+      for (const auto& c : identity.correction_error) {
+        if (c.method == mth && c.pair == j) v.push_back(c.rmse_deg);
+      }
+      std::string status = "ok";
+      for (const auto& k : identity.skipped) {
+        if (k.method == mth && k.joint == j) status = k.status;
+      }
+      t.Row({mth, j, std::to_string(v.size()), v.empty() ? "" : Num(Mean(v)), status});
+    }
+  }
+  t.Write(file);
 }
 
 }  // namespace eval

@@ -5,6 +5,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -145,7 +146,33 @@ std::string Walking(const simgen::Scenario& sc, const fs::path& out, const Study
     eval::WriteExampleCurves(m, *example_estimates, r.methods, staged.path());
     eval::WriteAlignmentSummary(m, alignments, staged.path());
   }
+  // The identity test (issue #30) on the first trial of each subject: the methods on exact
+  // orientations, scored as above.
+  dataset::Manifest firsts = m;
+  firsts.trials.clear();
+  std::set<std::string> subjects;
+  for (const dataset::TrialInfo& t : m.trials) {
+    if (subjects.insert(t.subject.value_or(t.id)).second) firsts.trials.push_back(t);
+  }
+  eval::EstimateOptions exact = eo;
+  exact.filter = eval::FilterConfig{"truth", {}};
+  exact.progress = nullptr;
+  const eval::DatasetEstimates exact_header = eval::EstimatesHeader(firsts, exact);
+  eval::ScoreOptions exact_score;
+  exact_score.jobs = o.jobs;
+  if (o.progress)
+    exact_score.progress = [p = o.progress](int d, int t) { p("identity test", d, t); };
+  const eval::ScoreResult identity = eval::ScoreEstimates(
+      firsts, exact_header,
+      [&](const dataset::TrialInfo& t) {
+        return eval::EstimateTrial(firsts, t, exact, exact_header);
+      },
+      exact_score);
+  eval::WriteIdentityTest(identity, staged.path() / "identity_test.csv");
   eval::WalkingReportInfo info;
+  info.identity = &identity;
+  info.identity_trials =
+      fmt::format("the first trial of each of the {} subjects", firsts.trials.size());
   info.scenario_name = sc.name;
   info.filter = eo.filter.name;
   info.filter_description = rfu::DescribeFilter(eo.filter.name, eo.filter.params);

@@ -8,6 +8,9 @@
 
 #include "dataset/dataset.h"
 #include "dataset/imu_csv.h"
+#include "estimate/estimate.h"
+#include "eval/score.h"
+#include "eval/tidy_csv.h"
 #include "rfulab/version.h"
 #include "simgen/generate.h"
 #include "simgen/scenario/scenario.h"
@@ -62,6 +65,54 @@ TEST(WalkingStudy, WritesTablesReportAndFiguresAndTheSameBytesForAnyThreads) {
   EXPECT_TRUE(fs::exists(dir / "r1" / "estimates" / "manifest.json"));
   // An existing output is refused without overwrite.
   EXPECT_THROW(study::RunStudy(sc, dir / "r1", o), std::exception);
+}
+
+// The identity test (issue #30): the methods on exact orientations, first trial of each subject.
+// Independent answers: `none` is the identity, so its correction is 0; and every figure equals
+// what `estimate --filter truth` and `score` give on those trials, where score measures the angle
+// to the ideal correction it computes from the simulated orientations (not assumed the identity).
+TEST(WalkingStudy, TheIdentityTestIsEachMethodsCorrectionOnExactOrientations) {
+  rfutest::TempDir dir;
+  rfutest::WriteFile(dir / "w.yaml", kTiny);
+  const simgen::Scenario sc = simgen::LoadScenario(dir / "w.yaml");
+  study::StudyOptions o;
+  o.figures = false;
+  o.keep_data = true;
+  study::RunStudy(sc, dir / "r", o);
+  EXPECT_THAT(rfutest::ReadFile(dir / "r" / "report.md"), HasSubstr("## Identity test"));
+  const eval::TidyCsv t = eval::ReadTidyCsv(dir / "r" / "identity_test.csv");
+  ASSERT_EQ(t.columns(), (std::vector<std::string>{"method", "joint", "trials",
+                                                   "correction_error_deg", "status"}));
+  const dataset::Manifest m = dataset::ReadManifest(dir / "r" / "dataset");
+  dataset::Manifest firsts = m;
+  firsts.trials.clear();
+  std::set<std::string> subjects;
+  for (const auto& info : m.trials) {
+    if (subjects.insert(*info.subject).second) firsts.trials.push_back(info);
+  }
+  ASSERT_GE(firsts.trials.size(), 2u);
+  ASSERT_LT(firsts.trials.size(), m.trials.size());  // the test uses a subset
+  eval::EstimateOptions e;
+  e.filter.name = "truth";
+  const eval::ScoreResult r = eval::ScoreEstimates(firsts, eval::EstimateDataset(firsts, e));
+  int rows = 0;
+  for (const auto& row : t.cells()) {
+    const std::string &method = row[0], &joint = row[1];
+    if (row[4] != "ok") continue;
+    const double got = std::stod(row[3]);
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& c : r.correction_error) {
+      if (c.method == method && c.pair == joint) sum += c.rmse_deg, ++n;
+    }
+    ASSERT_EQ(n, static_cast<int>(firsts.trials.size())) << method << " " << joint;
+    EXPECT_NEAR(got, sum / n, 1e-9 * (1.0 + got)) << method << " " << joint;
+    if (method == "none") {
+      EXPECT_LT(got, 1e-9) << joint;
+    }
+    ++rows;
+  }
+  EXPECT_GE(rows, 3 * 5);
 }
 
 // A magnetometer at a quarter of the IMU rate (imu.mag_sample_period_ms = 4 x 13.5 ms): a quarter

@@ -53,7 +53,17 @@ struct WalkingReportInfo {
   // the parametric gait: the report then names it, and shows no paper figures (the paper's are for
   // its level-walking protocol).
   std::string motion_file;
+  // The identity test (issue #30), where run: the same methods on exact orientations (filter
+  // `truth`: every IMU's frame is the world's, so the right correction is the identity and any
+  // correction is the method's own error), scored as `r` is, on the trials named in
+  // identity_trials. The report shows its correction errors beside the realistic ones.
+  const ScoreResult* identity = nullptr;
+  std::string identity_trials;  // in words, e.g. "the first trial of each of the 10 subjects"
 };
+
+// identity_test.csv of an identity test's score: method, joint, trials, the mean over them of each
+// trial's RMS correction angle [deg].
+void WriteIdentityTest(const ScoreResult& identity, const std::filesystem::path& file);
 
 // paper_table1.csv (the paper's Table 1 and 2 as tidy rows, for the figures), the figures, and
 // report.md. Returns a note on the figures (empty when they were drawn).
