@@ -141,7 +141,10 @@ std::string Table2Markdown(const ScoreResult& r, bool with_paper) {
        {std::pair<std::string, const char*>{kNotHingeStatus, "the method needs a hinge joint"},
         {kNoCalibrationMovementsStatus,
          "no recording of the dataset holds the calibration movements the method takes its "
-         "correction from"}}) {
+         "correction from"},
+        {kAxisNotIdentifiedStatus,
+         "the movement of at least one trial does not determine the joint axis the method rests "
+         "on; summary.json's joint_axis gives each trial's status and identifiability"}}) {
     std::string list;
     for (const auto& k : r.skipped) {
       if (k.status == status) list += fmt::format(" {} on {};", k.method, k.joint);

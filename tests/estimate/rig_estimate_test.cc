@@ -156,6 +156,34 @@ TEST(RigEstimate, TheCalibrationProtocolGivesStaticAndLinearTheirMovements) {
   EXPECT_EQ(rows, 2 * 3 * 2);  // static, linear; three pairs; two trials
 }
 
+// The arm's first 6 s turn the elbow while the upper arm is still (no sample has both rates above
+// the axis fit's 0.5 rad/s): the elbow's axis is not identified, so the hinge methods are not run
+// on it, and score says why instead of scoring the placement hints' axis.
+TEST(RigEstimate, AnElbowAxisTheMovementDoesNotDetermineGivesAStatus) {
+  rfutest::TempDir dir;
+  simgen::Scenario sc = Arm("ideal");
+  sc.duration_s = 6.0;
+  sc.As<simgen::RigSpec>().phases = {{"static_pre", 0, 3}, {"activities", 3, 6}};
+  simgen::GenerateDataset(sc, dir / "d");
+  eval::EstimateOptions o;
+  o.filter.name = "truth";
+  o.methods = {"none", "joint_axis", "multi_vector"};
+  eval::RunEstimate(dir / "d", dir / "e", o);
+  EXPECT_FALSE(fs::exists(dir / "e/trial01/elbow_joint_axis.csv"));
+  EXPECT_TRUE(fs::exists(dir / "e/trial01/elbow_multi_vector.csv"));
+  std::ifstream in(dir / "e/trial01/summary.json");
+  const auto summary = dataset::ParseJson(in, dir / "e/trial01/summary.json");
+  EXPECT_EQ(summary.at("pairs").at("elbow").at("joint_axis").at("status"), "too_few_samples");
+  EXPECT_EQ(summary.at("pairs").at("elbow").at("methods").at("joint_axis").at("status"),
+            "axis_not_identified");
+  const eval::ScoreResult r = eval::ScoreEstimates(dir / "d", dir / "e");
+  bool elbow = false;
+  for (const auto& k : r.skipped) elbow |= k.joint == "elbow" && k.status == "axis_not_identified";
+  EXPECT_TRUE(elbow);
+  EXPECT_NE(eval::Table2Markdown(r, false).find("does not determine the joint axis"),
+            std::string::npos);
+}
+
 // OpenSense-style alignment from the static_pre pose: with the simulated orientations (E = W) the
 // mean static orientation and the known pose give the true mountings, and the angles are exact
 // again.
