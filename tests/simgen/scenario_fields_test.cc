@@ -223,6 +223,13 @@ TEST(ScenarioFields, SweepKeysAreCheckedAgainstTheTables) {
               HasSubstr("belongs to kind 'gimbal'"));
   EXPECT_THAT(CheckScenarioKey("rig", "subjects").value_or(""),
               HasSubstr("belongs to kind 'walking'"));
+  // A rig's calibration protocol (a sweep axis over its timing).
+  EXPECT_FALSE(CheckScenarioKey("rig", "calibration.static_s"));
+  EXPECT_FALSE(CheckScenarioKey("rig", "calibration.functional.elbow_flexion"));
+  EXPECT_EQ(CheckScenarioKey("rig", "calibration.frequncy_hz").value_or(""),
+            "unknown key (did you mean 'calibration.frequency_hz'?)");
+  EXPECT_THAT(CheckScenarioKey("walking", "calibration.static_s").value_or(""),
+              HasSubstr("belongs to kind 'rig'"));
 }
 
 // docs/scenarios.md holds every generated table between `<!-- fields: NAME -->` and

@@ -743,6 +743,12 @@ std::optional<std::string> CheckScenarioKey(const std::string& kind, const std::
     return Unknown("walking.", sub, valid);
   }
   if (block == "encoders") return Unknown("encoders.", sub, Keys(EncoderFields()));
+  if (block == "calibration") {
+    std::vector<std::string> valid = Keys(RigCalibrationFields());
+    valid.push_back("functional");
+    valid.push_back("together");
+    return Unknown("calibration.", sub, valid);
+  }
   if (block == "motion" && kind == GimbalSpec::kKind) {
     if (auto e = Unknown("motion.", sub, {"j1", "j2", "j3"})) return e;
     if (names.size() > 2)
