@@ -671,7 +671,8 @@ Manifest ReadManifest(const fs::path& dir, bool accept_export) {
 }
 
 bool IsTogetherPhase(const std::string& label) {
-  return label.rfind("hip_abduction", 0) == 0 || label.rfind("together", 0) == 0;
+  return label.rfind("hip_abduction", 0) == 0 || label == kPhaseTogetherPre ||
+         label == kPhaseTogetherPost;
 }
 
 const char* ToString(ModelKind kind) {

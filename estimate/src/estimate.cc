@@ -138,8 +138,9 @@ EstimateOptions Resolve(const dataset::Manifest& m, const EstimateOptions& optio
                     (shown / "manifest.json").string()));
   }
   if (o.alignment == Alignment::kAuto) {
-    // Rigs: their true mountings (a rig has no calibration protocol); everything else: as before
-    // (the walking protocol's functional calibration where it has one).
+    // Rigs: their true mountings (a rig's functional alignment would need placement hints it does
+    // not have, with or without its calibration protocol); everything else: as before (the walking
+    // protocol's functional calibration where it has one).
     o.alignment = IsRig(m) ? Alignment::kTruth : Alignment::kFunctional;
   }
   if (o.alignment == Alignment::kStaticPose) {
@@ -386,8 +387,9 @@ void AlignImus(const dataset::Manifest& m, const dataset::TrialInfo& info, const
   }
 }
 
-// The samples whose rates identify the joint axis: the walking (or motion file's) phase where the
-// trial has one, else every sample.
+// The samples whose rates identify the joint axis: the walking phase where the trial has one (with
+// a motion file: the file's motion), else every sample (a rig: its whole recording, the calibration
+// protocol's functional and together movements included where it has one).
 std::vector<std::size_t> MovingSamples(const dataset::TrialData& trial, const Pair& p,
                                        bool walking) {
   const auto& s1 = trial.imu.at(p.pair.proximal).imu;

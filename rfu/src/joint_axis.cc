@@ -204,7 +204,8 @@ Vec3 Perpendicular(const Vec3& j) {
   return j.cross(a).normalized();
 }
 
-// JointAxisResult::identifiability of the axes (j1, j2) on the fit's rows.
+// JointAxisResult::identifiability of the axes (j1, j2) on the fit's rows, signed by the least
+// eigenvalue (negative: not a minimum).
 double Identifiability(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
                        const std::vector<std::size_t>& used, const std::vector<Vec3>* a1,
                        const std::vector<Vec3>* a2, const std::vector<std::size_t>& used_acc,
@@ -247,7 +248,8 @@ double Identifiability(const std::vector<Vec3>& g1, const std::vector<Vec3>& g2,
     }
   }
   const double lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(H).eigenvalues()(0);
-  return std::sqrt(std::max(lambda, 0.0) / 2.0) / rms_g1;
+  // Signed: negative where the point is no minimum (negative curvature), for the caller.
+  return (lambda < 0.0 ? -1.0 : 1.0) * std::sqrt(std::abs(lambda) / 2.0) / rms_g1;
 }
 
 // The fit on both overloads' behalf: a1, a2 null for the gyroscope residual alone.
@@ -374,12 +376,17 @@ JointAxisResult Identify(const std::vector<Vec3>& g1, const std::vector<Vec3>& g
   out.rms_residual_rad_s = std::sqrt(gyr_sq / static_cast<double>(used.size()));
   const double rms_g1 = std::sqrt(sum_g1sq / static_cast<double>(used.size()));
   out.relative_residual = rms_g1 > 1e-12 ? out.rms_residual_rad_s / rms_g1 : 0.0;
-  out.identifiability =
+  const double signed_id =
       Identifiability(g1, g2, used, a1, a2, used_acc, p.acc_scale_m_s2, j1, j2, rms_g1);
-  // A flat cost first: the solver's wandering in it is what it is, not a failure to converge.
-  out.status = out.identifiability < p.min_identifiability ? JointAxisStatus::kNotIdentifiable
-               : !any_converged                            ? JointAxisStatus::kNoConvergence
-                                                           : JointAxisStatus::kOk;
+  out.identifiability = std::max(signed_id, 0.0);
+  // A flat cost first: the solver's wandering in it is what it is, not a failure to converge. But
+  // where no start converged and the point is clearly no minimum (negative curvature at least as
+  // large as the threshold), the failure to converge is what it is.
+  const bool not_a_minimum = !any_converged && signed_id < -p.min_identifiability;
+  out.status = not_a_minimum                                 ? JointAxisStatus::kNoConvergence
+               : out.identifiability < p.min_identifiability ? JointAxisStatus::kNotIdentifiable
+               : !any_converged                              ? JointAxisStatus::kNoConvergence
+                                                             : JointAxisStatus::kOk;
   return out;
 }
 

@@ -157,7 +157,15 @@ std::string Walking(const simgen::Scenario& sc, const fs::path& out, const Study
   eval::EstimateOptions exact = eo;
   exact.filter = eval::FilterConfig{"truth", {}};
   exact.progress = nullptr;
-  const eval::DatasetEstimates exact_header = eval::EstimatesHeader(firsts, exact);
+  eval::DatasetEstimates exact_header = eval::EstimatesHeader(firsts, exact);
+  // What the study did not run (an axis some later trial does not determine) is not run here
+  // either: the identity test covers the methods as the study scored them.
+  for (eval::EstimatesPair& e : exact_header.pairs) {
+    for (const eval::SkippedMethod& k : r.skipped) {
+      if (k.joint == e.pair.joint && !e.SkipStatus(k.method))
+        e.skipped.push_back({k.method, k.status});
+    }
+  }
   eval::ScoreOptions exact_score;
   exact_score.jobs = o.jobs;
   if (o.progress)

@@ -117,27 +117,39 @@ TEST(RigProtocol, MovementsAreTheirClosedForms) {
     EXPECT_EQ(q[static_cast<std::size_t>(a.Qadr("wrist_flexion"))], 0.0);
   }
   // The together movement: the thorax turned in the world by the circumduction's rotation vector
-  // about its own origin, every joint locked at rest.
+  // about its own origin, every joint locked at rest. The root's pose is the motion's first frame's
+  // (the posture keeps a free joint where the motion begins).
   const dataset::Phase& g = a.Phase("together_pre");
   const int root = a.Qadr("thorax");
+  std::vector<double> first(q.size()), v0(qd.size()), a0(qd.size());
+  a.motion->Eval(0.0, first.data(), v0.data(), a0.data());
   for (double tau = 1.5; tau < 8.5; tau += 0.41) {
     a.protocol->Position(g.t_start_s + tau, q.data());
     const Vec3 v =
         0.5 * peak *
         Vec3(std::sin(w * tau), std::sin(w * tau + 2 * M_PI / 3), std::sin(w * tau + 4 * M_PI / 3));
-    const Quat q0(m->qpos0[root + 3], m->qpos0[root + 4], m->qpos0[root + 5], m->qpos0[root + 6]);
+    const auto r = static_cast<std::size_t>(root);
+    const Quat q0(first[r + 3], first[r + 4], first[r + 5], first[r + 6]);
     const Quat expect = Quat(Eigen::AngleAxisd(v.norm(), v.normalized())) * q0;
     const Quat got(q[static_cast<std::size_t>(root) + 3], q[static_cast<std::size_t>(root) + 4],
                    q[static_cast<std::size_t>(root) + 5], q[static_cast<std::size_t>(root) + 6]);
     EXPECT_LT(got.angularDistance(expect), 1e-12);
-    for (int k = 0; k < 3; ++k)
-      EXPECT_EQ(q[static_cast<std::size_t>(root + k)], m->qpos0[root + k]);
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(q[r + k], first[r + k]);
     EXPECT_EQ(q[static_cast<std::size_t>(a.Qadr("elbow_flexion"))], 0.0);
   }
-  // The static posture: qpos0, at rest.
+  // The static posture after the motion: qpos0 for every hinge and ball joint, the free thorax
+  // where the motion ends (10 s: the arm has turned and moved it), at rest.
+  std::vector<double> last(q.size()), v1(qd.size()), a1(qd.size());
+  a.motion->Eval(10.0, last.data(), v1.data(), a1.data());
   a.protocol->Eval(a.Phase("static_post").t_start_s + 2.5, q.data(), qd.data(), qdd.data());
-  for (int i = 0; i < m->nq; ++i) EXPECT_NEAR(q[static_cast<std::size_t>(i)], m->qpos0[i], 1e-15);
+  for (int i = 0; i < m->nq; ++i) {
+    const bool in_root = i >= root && i < root + 7;
+    EXPECT_NEAR(q[static_cast<std::size_t>(i)],
+                in_root ? last[static_cast<std::size_t>(i)] : m->qpos0[i], 1e-15)
+        << i;
+  }
   for (int i = 0; i < m->nv; ++i) EXPECT_NEAR(qd[static_cast<std::size_t>(i)], 0.0, 1e-9);
+  EXPECT_GT(std::abs(last[static_cast<std::size_t>(root) + 3] - m->qpos0[root + 3]), 1e-3);
 }
 
 TEST(RigProtocol, TheMotionIsJoinedWithContinuousVelocityAndAcceleration) {
@@ -222,6 +234,39 @@ TEST(RigProtocol, TheDatasetHoldsTheProtocolsPhasesAndTheMotionUnchanged) {
     for (const char* c : {"elbow_flexion_deg", "shoulder_flexion_deg", "wrist_pronation_deg"})
       EXPECT_NEAR(b.Col(c)[r + 3300], a.Col(c)[r], 1e-9) << c << " row " << r;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// A model whose root is an unnamed <freejoint/>: the default together joint has no name, and the
+// manifest names it by its id.
+TEST(RigProtocol, AnUnnamedFreeRootIsTheTogetherJointAndNamedByItsId) {
+  rfutest::TempDir dir;
+  rfutest::WriteFile(dir / "m.xml", R"(<mujoco model="two">
+  <worldbody>
+    <body name="a" pos="0 0 1"><freejoint/><geom size="0.05"/><site name="s1"/>
+      <body name="b" pos="0 0 -0.3"><joint name="h" type="hinge" axis="0 1 0"/>
+        <geom size="0.05"/><site name="s2" pos="0 0 -0.1"/></body></body>
+  </worldbody>
+</mujoco>
+)");
+  std::string csv = "t_s,h_deg\n";
+  for (int i = 0; i <= 40; ++i) csv += fmt::format("{},{}\n", 0.05 * i, 30.0 * std::sin(0.15 * i));
+  rfutest::WriteFile(dir / "h.csv", csv);
+  rfutest::WriteFile(dir / "r.yaml",
+                     "kind: rig\nmodel: m.xml\ntrials: 1\nmotion: {file: h.csv}\n"
+                     "imus:\n  - {name: upper, site: s1}\n  - {name: lower, site: s2}\n"
+                     "pairs:\n  - {joint: h, proximal: upper, distal: lower}\n"
+                     "calibration: {protocol: standard}\nimu: {preset: ideal}\n");
+  simgen::GenerateDataset(simgen::LoadScenario(dir / "r.yaml"), dir / "d");
+  const dataset::Manifest man = dataset::ReadManifest(dir / "d");
+  const auto& cal = man.json.at("calibration");
+  ASSERT_EQ(cal.at("together").size(), 1u);
+  EXPECT_EQ(cal.at("together")[0].at("joint"), "joint0");
+  EXPECT_EQ(cal.at("together")[0].at("type"), "free");
+  EXPECT_EQ(cal.at("functional")[0].at("joint"), "h");
 }
 
 }  // namespace

@@ -91,7 +91,8 @@ inline constexpr const char* kPhaseTogetherPost = "together_post";
 inline constexpr const char* kPhaseMotion = "motion";
 // A calibration movement in which the segments of a pair rotate together, for the corrections from
 // calibration movements (rfu::PairData::together): hip_abduction_pre/_post (the walking kind) or
-// together_pre/_post (a rig's protocol); the label starts with "hip_abduction" or "together".
+// together_pre/_post (a rig's protocol): a label that starts with "hip_abduction", or one of those
+// two.
 bool IsTogetherPhase(const std::string& label);
 
 // What a dataset holds, from the manifest's blocks.

@@ -89,9 +89,15 @@ std::optional<nlohmann::json> StaticPose(
     const Scenario& sc, const mjModel* m, const std::vector<dataset::Phase>& phases,
     const std::function<void(double, double*, double*, double*)>& state) {
   const RigSpec& rig = sc.As<RigSpec>();
-  const auto phase = std::find_if(phases.begin(), phases.end(), [](const dataset::Phase& p) {
+  // The static posture before the motion, else the one after it (calibration.where: after).
+  auto phase = std::find_if(phases.begin(), phases.end(), [](const dataset::Phase& p) {
     return p.label == dataset::kPhaseStaticPre;
   });
+  if (phase == phases.end()) {
+    phase = std::find_if(phases.begin(), phases.end(), [](const dataset::Phase& p) {
+      return p.label == dataset::kPhaseStaticPost;
+    });
+  }
   if (phase == phases.end() || rig.pairs.empty()) return std::nullopt;
   const MjModelPtr kin = KinematicsOnlyModel(m);
   const MjDataPtr data(mj_makeData(kin.get()));
@@ -293,7 +299,8 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
     const auto moves = [&](const std::vector<RigProtocolJoints::Move>& list) {
       nlohmann::json out = nlohmann::json::array();
       for (const auto& mv : list) {
-        out.push_back({{"joint", mj_id2name(m, mjOBJ_JOINT, mv.joint)},
+        const char* name = mj_id2name(m, mjOBJ_JOINT, mv.joint);  // null: an unnamed <freejoint/>
+        out.push_back({{"joint", name ? std::string(name) : fmt::format("joint{}", mv.joint)},
                        {"type", JointTypeName(m->jnt_type[mv.joint])},
                        {"peak_deg", rfu::RadToDeg(mv.peak_rad)}});
       }

@@ -161,7 +161,18 @@ RigProtocol::RigProtocol(const RigCalibrationParams& params, const RigProtocolJo
                          const RigMotion& motion, double motion_s)
     : p_(params), joints_(joints), m_(m), motion_(motion), motion_s_(motion_s) {
   p_.Validate();
-  qpos0_.assign(m->qpos0, m->qpos0 + m->nq);
+  for (int rep = 0; rep < 2; ++rep) {
+    std::vector<double>& q = posture_q_[rep];
+    q.assign(m->qpos0, m->qpos0 + m->nq);
+    std::vector<double> qm(q.size()), vm(static_cast<std::size_t>(m->nv)), am(vm.size());
+    motion.Eval(rep == 0 ? 0.0 : motion_s, qm.data(), vm.data(), am.data());
+    for (int j = 0; j < m->njnt; ++j) {
+      const int adr = m->jnt_qposadr[j];
+      const int n = m->jnt_type[j] == mjJNT_FREE ? 7 : m->jnt_type[j] == mjJNT_SLIDE ? 1 : 0;
+      for (int k = 0; k < n; ++k)
+        q[static_cast<std::size_t>(adr + k)] = qm[static_cast<std::size_t>(adr + k)];
+    }
+  }
   const double T = p_.transition_s;
   double t = 0.0;
   const auto calibration = [&](int rep) {
@@ -209,7 +220,16 @@ RigProtocol::RigProtocol(const RigCalibrationParams& params, const RigProtocolJo
         v = rfu::DegToRad(
             rng.Uniform(-realism.functional_out_of_plane_deg, realism.functional_out_of_plane_deg));
       }
-      if (n == 1) un[0] = rfu::DegToRad(rng.Uniform(0.0, realism.knee_unlock_deg));
+      if (n == 1) {
+        un[0] = rfu::DegToRad(rng.Uniform(0.0, realism.knee_unlock_deg));
+        if (m->jnt_limited[j]) {
+          // Into the range: towards its larger side from the posture; the posture's offset folded
+          // back where it would leave it.
+          const double q0 = m->qpos0[adr], lo = m->jnt_range[2 * j], hi = m->jnt_range[2 * j + 1];
+          if (hi - q0 < q0 - lo) un[0] = -un[0];
+          if (q0 + off[0] > hi || q0 + off[0] < lo) off[0] = -off[0];
+        }
+      }
       if (realism.posture_sd_deg > 0) posture_[rep][adr] = off;
       if (realism.functional_out_of_plane_deg > 0) out_of_plane_[rep][adr] = oop;
       if (realism.knee_unlock_deg > 0) unlock_[rep][adr] = un;
@@ -226,7 +246,8 @@ void RigProtocol::Position(double t, double* q) const {
     motion_.Eval(t - motion_start_s_, q, qd.data(), qdd.data());
     return;
   }
-  for (int i = 0; i < nq; ++i) q[i] = qpos0_[static_cast<std::size_t>(i)];
+  const std::vector<double>& posture = posture_q_[t < motion_start_s_ ? 0 : 1];
+  for (int i = 0; i < nq; ++i) q[i] = posture[static_cast<std::size_t>(i)];
   const double w = 2.0 * kPi * p_.frequency_hz;
   const auto add_hinge = [&](int adr, double v) { q[adr] += v; };
   const auto add_rotation = [&](int adr, const Vec3& v, bool world) {

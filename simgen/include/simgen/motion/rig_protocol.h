@@ -27,11 +27,18 @@
 // (mj_differentiatePos at h = 0.2 ms, relative accuracy about 1e-8: far below any IMU's noise); in
 // the motion phase they are the motion's own, exact.
 //
+// The posture is qpos0 for every hinge and ball joint; slides and free joints keep the position
+// (and a free joint the orientation) of the motion's first frame before it and of its last after
+// it.
+//
 // Realism (simgen/core/realism.h) reaches the protocol as it reaches the walking kind's: each
 // static repetition holds every hinge of the pairs' chains off by N(0, posture_sd_deg) (a ball
-// joint: each component of a rotation vector); each functional repetition moves the chains' other
-// hinges and ball joints by amplitudes uniform in +-functional_out_of_plane_deg; each together
-// repetition bends the "locked" hinges of the chains by amplitudes uniform in [0, knee_unlock_deg].
+// joint: each component of a rotation vector; a limited hinge's offset folded back into its range);
+// each functional repetition moves the chains' other hinges and ball joints by amplitudes uniform
+// in
+// +-functional_out_of_plane_deg; each together repetition bends the "locked" hinges of the chains
+// by amplitudes uniform in [0, knee_unlock_deg], towards the larger side of a limited hinge's
+// range.
 
 #include <mujoco/mujoco.h>
 
@@ -115,7 +122,10 @@ class RigProtocol {
   RigProtocolJoints joints_;
   const mjModel* m_;
   const RigMotion& motion_;
-  std::vector<double> qpos0_;
+  // The posture of each repetition (0 before, 1 after): qpos0, but each slide and free joint's
+  // position and a free joint's orientation where the motion begins (0) and ends (1), so that a
+  // motion that travels (overground, a turned root) is not pulled back to the model's origin.
+  std::vector<double> posture_q_[2];
   std::vector<dataset::Phase> phases_;
   std::vector<Span> spans_;
   double motion_s_ = 0.0;  // the motion's length used
