@@ -290,8 +290,9 @@ void RigProtocol::Position(double t, double* q) const {
     const auto& extra = s.kind == 1 ? out_of_plane_[static_cast<std::size_t>(s.rep)]
                                     : unlock_[static_cast<std::size_t>(s.rep)];
     for (const auto& [adr, amp] : extra) {
+      const int qadr = adr;  // (clang 14 cannot capture a structured binding)
       const bool moved = std::any_of(moves.begin(), moves.end(), [&](const auto& mv) {
-        return m_->jnt_qposadr[mv.joint] == adr;
+        return m_->jnt_qposadr[mv.joint] == qadr;
       });
       if (moved) continue;
       if (amp.size() == 1)
