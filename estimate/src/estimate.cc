@@ -457,9 +457,9 @@ PairAxisFit FitPairAxis(const EstimateOptions& o, const Pair& p, const rfu::Pair
 }
 
 // Step 3: one pair's joint centre, joint axis, every method's correction and the joint angles.
-// `fit`: the pair's centre and axis where already found (AxisFits), else found here.
+// `found`: the pair's centre and axis where already found (AxisFits), else found here.
 PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const EstimatesPair& header,
-                           const TrialContext& ctx, const PairAxisFit* known) {
+                           const TrialContext& ctx, const PairAxisFit* found) {
   const dataset::TrialData& trial = ctx.trial;
   const auto& pre = ctx.pre;
   const auto& post = ctx.post;
@@ -468,7 +468,7 @@ PairEstimates EstimatePair(const EstimateOptions& o, const Pair& p, const Estima
   const auto& q_ES = ctx.q_ES;
   std::map<std::string, Quat> q_SB = ctx.q_SB;  // (operator[] below)
   rfu::PairData d = PairDataOf(trial, q_ES, p);
-  const PairAxisFit fit = known ? *known : FitPairAxis(o, p, d, MovingSamples(trial, p, walking));
+  const PairAxisFit fit = found ? *found : FitPairAxis(o, p, d, MovingSamples(trial, p, walking));
   PairEstimates pe;
   if (fit.centre) {
     const rfu::JointCenterResult& c = *fit.centre;

@@ -250,13 +250,11 @@ void RigProtocol::Position(double t, double* q) const {
   for (int i = 0; i < nq; ++i) q[i] = posture[static_cast<std::size_t>(i)];
   const double w = 2.0 * kPi * p_.frequency_hz;
   const auto add_hinge = [&](int adr, double v) { q[adr] += v; };
+  // A ball joint's qpos is q_PC (its child body C in its parent P), a free joint's q_WB: turned by
+  // the rotation vector v in C's own rest frame (q_PC Exp(v)) or in the world (Exp(v) q_WB).
   const auto add_rotation = [&](int adr, const Vec3& v, bool world) {
-    const Quat q0 = QposQuat(q + adr);
-    SetQposQuat((world ? ExpMap(v) * q0 : q0 * ExpMap(v)).normalized(), q + adr);
-  };
-  const auto move = [&](int j, double amount) {  // amount: the movement's peak times its profile
-    const int adr = m_->jnt_qposadr[j];
-    if (m_->jnt_type[j] == mjJNT_HINGE || m_->jnt_type[j] == mjJNT_SLIDE) add_hinge(adr, amount);
+    const Quat q_PC = QposQuat(q + adr);
+    SetQposQuat((world ? ExpMap(v) * q_PC : q_PC * ExpMap(v)).normalized(), q + adr);
   };
   for (const Span& s : spans_) {
     const double ramp = s.kind == 0 ? 0.5 * T : std::min(1.0, 0.25 * (s.b - s.a));
@@ -284,7 +282,7 @@ void RigProtocol::Position(double t, double* q) const {
       } else if (type == mjJNT_FREE) {
         add_rotation(adr + 3, e * Circumduction(mv.peak_rad, w * tau), true);
       } else {
-        move(mv.joint, e * mv.peak_rad * profile);
+        add_hinge(adr, e * mv.peak_rad * profile);  // a hinge (slides are refused by the reader)
       }
     }
     const auto& extra = s.kind == 1 ? out_of_plane_[static_cast<std::size_t>(s.rep)]
@@ -328,9 +326,13 @@ void RigProtocol::Position(double t, double* q) const {
                     vb[static_cast<std::size_t>(vi) + 2]);
       const Vec3 al(ab[static_cast<std::size_t>(vi)], ab[static_cast<std::size_t>(vi) + 1],
                     ab[static_cast<std::size_t>(vi) + 2]);
-      const Quat c = QposQuat(qb.data() + qi) * ExpMap((om * u + 0.5 * al * u * u) * ex);
-      const Quat q0 = QposQuat(q + qi);
-      SetQposQuat((q0 * ExpMap(e * LogMap(q0.conjugate() * c))).normalized(), q + qi);
+      // q_PC (q_WB for a free joint): the motion's end frame continued along its angular velocity
+      // and acceleration in C (MuJoCo's qvel of a ball or free joint), and the posture's.
+      const Quat q_PC_motion = QposQuat(qb.data() + qi) * ExpMap((om * u + 0.5 * al * u * u) * ex);
+      const Quat q_PC_posture = QposQuat(q + qi);
+      SetQposQuat(
+          (q_PC_posture * ExpMap(e * LogMap(q_PC_posture.conjugate() * q_PC_motion))).normalized(),
+          q + qi);
     };
     if (type == mjJNT_FREE) {
       for (int k = 0; k < 3; ++k) scalar(qa + k, va + k);
