@@ -37,4 +37,4 @@ add_library(simgen
 )
 target_include_directories(simgen PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # private headers: "motion/subject_model.h"
-target_link_libraries(simgen PUBLIC rfu dataset mujoco::mujoco yaml-cpp fmt::fmt PRIVATE rfulab_warnings)
+target_link_libraries(simgen PUBLIC rfu dataset mujoco::mujoco yaml-cpp fmt::fmt PRIVATE Boost::headers rfulab_warnings)

@@ -4,6 +4,7 @@
 
 #include "simgen/sensors/imu_error_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -37,6 +38,34 @@ TEST(Rng, NormalHasZeroMeanUnitVarianceAndIsReproducible) {
   // Standard errors: mean 1/sqrt(n) = 0.0022, variance sqrt(2/n) = 0.0032; bounds are ~4.5 sigma.
   EXPECT_NEAR(s / n, 0.0, 0.01);
   EXPECT_NEAR(s2 / n, 1.0, 0.015);
+}
+
+// The ziggurat's layers, wedges and tail against the normal distribution itself: the empirical CDF
+// at 41 points in [-5, 5] against 0.5 erfc(-x / sqrt 2) (the Kolmogorov-Smirnov bound 1.95 / sqrt n
+// is the 0.1 % level), and the two-sided tail shares beyond 1, 2, 3 and 4 sigma within 4 binomial
+// standard errors. A wrong table entry, a lost sign or a missing tail fails one of them.
+TEST(Rng, NormalFollowsTheNormalCdfThroughItsTails) {
+  simgen::Rng rng(2026);
+  constexpr int n = 1'000'000;
+  std::vector<double> x(n);
+  for (double& v : x) v = rng.Normal();
+  std::sort(x.begin(), x.end());
+  double ks = 0.0;
+  for (int k = -20; k <= 20; ++k) {
+    const double at = 0.25 * k;
+    const double empirical =
+        static_cast<double>(std::upper_bound(x.begin(), x.end(), at) - x.begin()) / n;
+    ks = std::max(ks, std::abs(empirical - 0.5 * std::erfc(-at / std::sqrt(2.0))));
+  }
+  EXPECT_LT(ks, 1.95 / std::sqrt(static_cast<double>(n)));
+  for (const double sigma : {1.0, 2.0, 3.0, 4.0}) {
+    const double p = std::erfc(sigma / std::sqrt(2.0));
+    const auto beyond = static_cast<double>(
+        std::count_if(x.begin(), x.end(), [&](double v) { return std::abs(v) > sigma; }));
+    EXPECT_NEAR(beyond / n, p, 4.0 * std::sqrt(p * (1 - p) / n)) << sigma << " sigma";
+  }
+  EXPECT_GT(x.back(), 4.4);  // 1e6 draws reach beyond 4.4 sigma with probability 0.99
+  EXPECT_LT(x.front(), -4.4);
 }
 
 TEST(Rng, DerivedSeedsDifferPerName) {

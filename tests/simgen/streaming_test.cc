@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <boost/random/normal_distribution.hpp>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -89,9 +90,10 @@ CsvHash HashCsvFiles(const fs::path& root) {
   return h;
 }
 
-// The figures of the code before the performance work (commit ea5ab59, `rfulab generate --jobs 1`):
-// the datasets must stay byte for byte what they were. A change that means to alter the output
-// updates them.
+// The datasets of generator version 2 (simgen/output/trial_writer.h; `rfulab generate --jobs 1`),
+// regenerated once, in the commit that made version 2, from version 1's figures (those of commit
+// ea5ab59, before the performance work): the datasets must stay byte for byte what they are. A
+// change that means to alter the output raises the generator version and updates them.
 TEST(SimgenEquivalence, DatasetsAreByteForByteThoseOfTheReferenceCodeForAnyJobs) {
   rfutest::TempDir dir;
   const struct {
@@ -99,9 +101,9 @@ TEST(SimgenEquivalence, DatasetsAreByteForByteThoseOfTheReferenceCodeForAnyJobs)
     const char* yaml;
     std::uint64_t hash;
     std::size_t files;
-  } cases[] = {{"gimbal", kGoldenGimbal, 0x5c8834ee62c89a30ull, 22},
-               {"walking", kGoldenWalking, 0xe4bc658b3035ade8ull, 10},
-               {"overground", kGoldenOverground, 0xe88dce5e13a9174eull, 20}};
+  } cases[] = {{"gimbal", kGoldenGimbal, 0x5a15fe2e93f5b963ull, 22},
+               {"walking", kGoldenWalking, 0x5b1ae8f654a38824ull, 10},
+               {"overground", kGoldenOverground, 0xa94295421fe753efull, 20}};
   for (const auto& c : cases) {
     const simgen::Scenario sc = Load(dir, c.name, c.yaml);
     for (const int jobs : {1, 2}) {
@@ -385,11 +387,28 @@ TEST(ActivityEnvelope, FindsTheKnotByBinarySearchWithExactlyTheValuesOfTheWalk) 
   }
 }
 
-TEST(GaitCycle, SharedHarmonicsGiveExactlyTheCurveValues) {
+// The harmonics by angle addition (generator version 2) against cos(k phase) and sin(k phase) from
+// the C library, and the curve through them against the curve evaluated with those. The bound: each
+// addition step rounds by about an ulp, and the library's reference has k phase's own rounding, an
+// ulp of k phase (3.6e-15 at k phase = 30, 5.7e-14 at 240).
+TEST(GaitCycle, SharedHarmonicsGiveTheCurveValuesToRounding) {
+  for (double phase = -7.0; phase < 40.0; phase += 0.731) {
+    const simgen::GaitHarmonics h(phase);
+    for (std::size_t k = 1; k <= simgen::kGaitHarmonics; ++k) {
+      const double kp = static_cast<double>(k) * phase;
+      const double tol =
+          8 * std::numeric_limits<double>::epsilon() * (static_cast<double>(k) + std::abs(kp));
+      ASSERT_NEAR(h.cos_k[k - 1], std::cos(kp), tol) << "k " << k << " phase " << phase;
+      ASSERT_NEAR(h.sin_k[k - 1], std::sin(kp), tol) << "k " << k << " phase " << phase;
+    }
+  }
   for (const auto& curve : simgen::NormativeGaitCurves()) {
+    double scale = std::abs(curve.coef_deg[0]);
+    for (std::size_t k = 1; k <= simgen::kGaitHarmonics; ++k)
+      scale += static_cast<double>(k * k) *
+               (std::abs(curve.coef_deg[2 * k - 1]) + std::abs(curve.coef_deg[2 * k]));
     for (double phase = -7.0; phase < 40.0; phase += 0.731) {
       const simgen::CurveValue a = simgen::EvalCurve(curve, simgen::GaitHarmonics(phase));
-      // The harmonics are cos(k phase), sin(k phase) themselves.
       simgen::CurveValue b;
       b.f = curve.coef_deg[0];
       for (std::size_t k = 1; k <= simgen::kGaitHarmonics; ++k) {
@@ -400,9 +419,43 @@ TEST(GaitCycle, SharedHarmonicsGiveExactlyTheCurveValues) {
         b.df += kd * (-ak * s + bk * c);
         b.ddf += -kd * kd * (ak * c + bk * s);
       }
-      ASSERT_EQ(a.f, b.f);
-      ASSERT_EQ(a.df, b.df);
-      ASSERT_EQ(a.ddf, b.ddf);
+      const double tol = 1e-13 * scale * (1 + std::abs(phase));
+      ASSERT_NEAR(a.f, b.f, tol) << curve.name;
+      ASSERT_NEAR(a.df, b.df, tol) << curve.name;
+      ASSERT_NEAR(a.ddf, b.ddf, tol) << curve.name;
+    }
+  }
+}
+
+// The modulations' angle addition holds one grid cell's sines (walking_motion.cc, Sines): the state
+// at an instant must still be a function of the instant alone, bit for bit, whatever was evaluated
+// before (the IMUs that share an instant share its evaluation). Forward, backward and shuffled
+// across cells, in one object and in a fresh one; with stride and amplitude variation on.
+TEST(WalkingMotion, StateAtAnInstantDoesNotDependOnTheInstantsBefore) {
+  simgen::WalkingParams p;
+  p.stride_variability_pct = 3.0;
+  const auto subjects = simgen::MakePopulation(1, p, 3);
+  const simgen::WalkingMotion a(subjects[0], p, 30, 5);
+  constexpr std::size_t kN = simgen::kLimbDofs.size();
+  std::vector<double> times;
+  for (double t = 0.0; t < a.duration_s(); t += 0.0137) times.push_back(t);
+  auto eval = [&](const simgen::WalkingMotion& m, double t) {
+    std::array<double, 3 * kN> out{};
+    m.Eval(t, out.data(), out.data() + kN, out.data() + 2 * kN);
+    return out;
+  };
+  std::vector<std::array<double, 3 * kN>> forward;
+  for (const double t : times) forward.push_back(eval(a, t));
+  std::vector<std::size_t> order(times.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(1));
+  const simgen::WalkingMotion b(subjects[0], p, 30, 5);
+  for (const std::size_t i : order) {
+    const auto x = eval(a, times[i]), y = eval(b, times[i]);
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(x[j]), std::bit_cast<std::uint64_t>(forward[i][j]))
+          << "t " << times[i] << " value " << j;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(y[j]), std::bit_cast<std::uint64_t>(forward[i][j]));
     }
   }
 }
@@ -423,20 +476,14 @@ TEST(ImuErrorModel, ProcessesWithZeroSigmaStayExactlyAtTheirStart) {
   }
 }
 
-// The stream's definition (simgen/core/rng.h): mt19937_64, Box-Muller on (0, 1] x [0, 1), the
-// cosine value first. Skipped draws leave every later value where it was, whichever of a pair is
-// skipped.
+// The stream's definition (simgen/core/rng.h): mt19937_64 and Boost.Random's ziggurat on it.
+// Skipped draws leave every later value where it was. (The distribution itself is checked against
+// the normal CDF in imu_error_model_test.cc.)
 TEST(Rng, SkipNormalAdvancesTheStreamExactlyAsNormalDoes) {
   std::mt19937_64 engine(42);
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
   std::vector<double> reference;
-  for (int i = 0; i < 500; ++i) {
-    const double u1 = 1.0 - static_cast<double>(engine() >> 11) * 0x1.0p-53;
-    const double u2 = static_cast<double>(engine() >> 11) * 0x1.0p-53;
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 2.0 * 3.14159265358979323846 * u2;
-    reference.push_back(r * std::cos(a));
-    reference.push_back(r * std::sin(a));
-  }
+  for (int i = 0; i < 1000; ++i) reference.push_back(normal(engine));
   simgen::Rng rng(42);
   std::mt19937_64 pattern(7);
   for (std::size_t k = 0; k < reference.size(); ++k) {

@@ -1,5 +1,6 @@
 #include "simgen/core/rng.h"
 
+#include <boost/random/normal_distribution.hpp>
 #include <cmath>
 
 namespace simgen {
@@ -26,6 +27,15 @@ double Rng::Uniform() {
   return static_cast<double>(static_cast<std::int64_t>(engine_() >> 11)) * 0x1.0p-53;
 }
 
+// Boost.Random's ziggurat (Marsaglia & Tsang 2000 in Boost's 128-layer form, since Boost 1.56): one
+// engine step and a table look-up for about 99 % of the draws; the wedges and the tail (exp, log)
+// take more steps. Its tables are in the header, so the values depend only on the engine's
+// sequence, Boost's version (Debian 12: 1.74) and, in the rare wedge and tail draws, the C
+// library's exp and log. Generator version 2 (docs/dataset_format.md, "Generator version").
+double Rng::Normal() { return boost::random::normal_distribution<double>(0.0, 1.0)(engine_); }
+
+void Rng::SkipNormal() { static_cast<void>(Normal()); }
+
 namespace {
 
 // GCC's noipa (no inlining, cloning or interprocedural propagation); clang, which builds only the
@@ -48,33 +58,17 @@ RFULAB_NO_IPA void BoxMuller(double u1, double u2, double* first, double* second
 
 }  // namespace
 
-double Rng::Normal() {
+double Rng::BoxMullerNormal() {
   if (have_spare_) {
     have_spare_ = false;
-    if (!spare_ready_) {
-      double first = 0.0;
-      BoxMuller(u1_, u2_, &first, &spare_);
-    }
     return spare_;
   }
-  u1_ = 1.0 - Uniform();
-  u2_ = Uniform();
+  const double u1 = 1.0 - Uniform();
+  const double u2 = Uniform();
   double first = 0.0;
-  BoxMuller(u1_, u2_, &first, &spare_);
+  BoxMuller(u1, u2, &first, &spare_);
   have_spare_ = true;
-  spare_ready_ = true;
   return first;
-}
-
-void Rng::SkipNormal() {
-  if (have_spare_) {
-    have_spare_ = false;
-    return;
-  }
-  u1_ = 1.0 - Uniform();
-  u2_ = Uniform();
-  have_spare_ = true;
-  spare_ready_ = false;
 }
 
 }  // namespace simgen

@@ -30,7 +30,7 @@ void ApplyTrialVariation(const RealismParams& realism, std::uint64_t trial_seed,
                          nlohmann::json& record) {
   if (realism.sync_offset_sd_ms > 0 || realism.imu_skew_ms > 0) {
     Rng rng(DeriveSeed(trial_seed, "realism/sync"));
-    const double offset_s = 1e-3 * realism.sync_offset_sd_ms * rng.Normal();
+    const double offset_s = 1e-3 * realism.sync_offset_sd_ms * rng.BoxMullerNormal();
     for (auto& imu : spec.imus) {
       imu.time_offset_s = offset_s + 1e-3 * rng.Uniform(-realism.imu_skew_ms, realism.imu_skew_ms);
       record["imu_time_offset_s"][imu.name] = imu.time_offset_s;

@@ -13,11 +13,16 @@ const GaitCurve& NormativeGaitCurve(std::string_view name) {
   throw std::invalid_argument("no normative gait curve '" + std::string(name) + "'");
 }
 
+// One sincos, then angle addition: cos((k+1) p) = cos(k p) cos p - sin(k p) sin p, sin((k+1) p) =
+// sin(k p) cos p + cos(k p) sin p. The rounding grows by about one unit in the last place per step
+// (tests/simgen/gait_test.cc bounds it against sin and cos of k p); generator version 2.
 GaitHarmonics::GaitHarmonics(double phase) {
-  for (std::size_t k = 1; k <= kGaitHarmonics; ++k) {
-    const double kd = static_cast<double>(k);
-    cos_k[k - 1] = std::cos(kd * phase);
-    sin_k[k - 1] = std::sin(kd * phase);
+  const double c1 = std::cos(phase), s1 = std::sin(phase);
+  cos_k[0] = c1;
+  sin_k[0] = s1;
+  for (std::size_t k = 1; k < kGaitHarmonics; ++k) {
+    cos_k[k] = cos_k[k - 1] * c1 - sin_k[k - 1] * s1;
+    sin_k[k] = sin_k[k - 1] * c1 + cos_k[k - 1] * s1;
   }
 }
 

@@ -215,7 +215,7 @@ RigProtocol::RigProtocol(const RigCalibrationParams& params, const RigProtocolJo
       const int adr = m->jnt_qposadr[j];
       const std::size_t n = m->jnt_type[j] == mjJNT_BALL ? 3 : 1;
       std::vector<double> off(n), oop(n), un(n, 0.0);
-      for (auto& v : off) v = rfu::DegToRad(realism.posture_sd_deg) * rng.Normal();
+      for (auto& v : off) v = rfu::DegToRad(realism.posture_sd_deg) * rng.BoxMullerNormal();
       for (auto& v : oop) {
         v = rfu::DegToRad(
             rng.Uniform(-realism.functional_out_of_plane_deg, realism.functional_out_of_plane_deg));

@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <string_view>
+#include <vector>
 
 #include "dataset/dataset.h"
 #include "motion/walking_internal.h"
@@ -78,9 +81,26 @@ struct Envelope {
   }
 };
 
-struct Sines {                               // sum of w_i sin(omega_i t + psi_i)
-  std::vector<std::array<double, 4>> terms;  // w, omega, psi, cos(psi)
+// Sum of w_i sin(omega_i t + psi_i), by angle addition from a grid (generator version 2): with
+// t = T + r, T = k / 16 s the grid point below t, sin(omega t + psi) = sin(omega T + psi) cos(omega
+// r)
+// + cos(omega T + psi) sin(omega r), the grid point's sines and cosines from the C library
+// (computed when t enters its cell, held for the cell) and those of omega r, at most 2 pi f_hi / 16
+// = 0.118 rad, by their Taylor series to the 9th and 10th power (truncation below 2e-18). A value
+// is a function of t alone, whichever instants came before; the cell's cache makes an object serve
+// one thread at a time (one WalkingMotion per recording).
+struct Sines {
+  static constexpr double kCellS = 1.0 / 16;     // a power of 2: k kCellS and t - k kCellS exact
+  static constexpr double kMaxArgInCell = 0.12;  // [rad] the Taylor series' range
+  std::vector<std::array<double, 4>> terms;      // w, omega, psi, cos(psi)
+  struct Cell {
+    double k = std::numeric_limits<double>::quiet_NaN();
+    std::vector<double> sin_at, cos_at;  // of omega_i k kCellS + psi_i
+  };
+  mutable Cell cell;
   static Sines Draw(Rng& rng, int n, double f_lo_hz, double f_hi_hz) {
+    if (2 * rfu::kPi * f_hi_hz * kCellS > kMaxArgInCell)
+      throw std::logic_error("Sines: frequency above the angle addition's range");
     Sines s;
     double sum2 = 0;
     for (int i = 0; i < n; ++i) {
@@ -98,9 +118,28 @@ struct Sines {                               // sum of w_i sin(omega_i t + psi_i
   template <bool kRates = true>
   void Eval(double t, double* v, double* dv, double* ddv, double* integral_from0) const {
     *v = *dv = *ddv = *integral_from0 = 0;
-    for (const auto& [w, om, ps, cos_ps] : terms) {
-      const double arg = om * t + ps;
-      const double sn = std::sin(arg), cs = std::cos(arg);
+    const double k = std::floor(t / kCellS);
+    if (!(k == cell.k)) {
+      cell.k = k;
+      cell.sin_at.resize(terms.size());
+      cell.cos_at.resize(terms.size());
+      for (std::size_t i = 0; i < terms.size(); ++i) {
+        const double arg = terms[i][1] * (k * kCellS) + terms[i][2];
+        cell.sin_at[i] = std::sin(arg);
+        cell.cos_at[i] = std::cos(arg);
+      }
+    }
+    const double r = t - k * kCellS;
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      const auto& [w, om, ps, cos_ps] = terms[i];
+      const double x = om * r, x2 = x * x;
+      const double sx =
+          x * (1 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880)))));
+      const double cx =
+          1 + x2 * (-0.5 + x2 * (1.0 / 24 +
+                                 x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800)))));
+      const double sn = cell.sin_at[i] * cx + cell.cos_at[i] * sx;
+      const double cs = cell.cos_at[i] * cx - cell.sin_at[i] * sx;
       *v += w * sn;
       if constexpr (kRates) {
         *dv += w * om * cs;
@@ -357,7 +396,7 @@ struct WalkingMotion::Impl {
         if (p.label != dataset::kPhaseStaticPre && p.label != dataset::kPhaseStaticPost) continue;
         StaticOffset so{{p.t_start_s - r, p.t_end_s + r, r}, {}};
         for (std::size_t d = kRootDofs; d < kNumDofs; ++d)
-          so.offset_rad[d] = DegToRad(realism.posture_sd_deg) * rng.Normal();
+          so.offset_rad[d] = DegToRad(realism.posture_sd_deg) * rng.BoxMullerNormal();
         static_offsets.push_back(so);
       }
     }
@@ -525,15 +564,26 @@ struct WalkingMotion::Impl {
                        {kPelvisTy, 0.02, 1, 0.5 * rfu::kPi, 0.0},
                        {kPelvisTx, 0.01, 2, 1.0, 0.0}};
     const double scale = subject.height_m / kNominalHeight;
-    for (const auto& o : osc) {
-      const double arg = o.harmonic * phi + o.phase;
-      const double g = scale * (o.mean_m + o.amp_m * std::cos(arg));
+    static const std::array<std::array<double, 2>, std::size(osc)> kCosSinPhase = [&] {
+      std::array<std::array<double, 2>, std::size(osc)> cs{};
+      for (std::size_t i = 0; i < cs.size(); ++i)
+        cs[i] = {std::cos(osc[i].phase), std::sin(osc[i].phase)};
+      return cs;
+    }();
+    for (std::size_t i = 0; i < std::size(osc); ++i) {
+      const Osc& o = osc[i];
+      // cos and sin of harmonic phi + phase, by angle addition from the gait's harmonics.
+      const auto h = static_cast<std::size_t>(o.harmonic) - 1;
+      const double cos_p = kCosSinPhase[i][0], sin_p = kCosSinPhase[i][1];
+      const double cos_arg = harmonics.cos_k[h] * cos_p - harmonics.sin_k[h] * sin_p;
+      const double sin_arg = harmonics.sin_k[h] * cos_p + harmonics.cos_k[h] * sin_p;
+      const double g = scale * (o.mean_m + o.amp_m * cos_arg);
       q[o.dof] += e * g;
       if constexpr (kRates) {
-        const double dg = -scale * o.amp_m * std::sin(arg) * o.harmonic * dphi;
-        const double ddg = -scale * o.amp_m *
-                           (std::cos(arg) * o.harmonic * o.harmonic * dphi * dphi +
-                            std::sin(arg) * o.harmonic * ddphi);
+        const double dg = -scale * o.amp_m * sin_arg * o.harmonic * dphi;
+        const double ddg =
+            -scale * o.amp_m *
+            (cos_arg * o.harmonic * o.harmonic * dphi * dphi + sin_arg * o.harmonic * ddphi);
         qd[o.dof] += de * g + e * dg;
         qdd[o.dof] += dde * g + 2 * de * dg + e * ddg;
       }

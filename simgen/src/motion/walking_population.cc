@@ -28,7 +28,7 @@ std::vector<Subject> MakePopulation(int n, const WalkingParams& p, std::uint64_t
     // 50-90 kg.
     s.height_m = s.sex == "male" ? rng.Uniform(1.65, 1.84) : rng.Uniform(1.55, 1.72);
     s.mass_kg = std::clamp(rng.Uniform(19.0, 26.5) * s.height_m * s.height_m, 50.0, 90.0);
-    s.speed_m_s = std::max(0.6, p.speed_m_s + p.speed_sd_m_s * rng.Normal());
+    s.speed_m_s = std::max(0.6, p.speed_m_s + p.speed_sd_m_s * rng.BoxMullerNormal());
     // Cadence from speed and stature: stride frequency ~ 1.0 Hz (120 steps/min) at 1.3 m/s for 1.75
     // m, growing with sqrt(speed) and falling with sqrt(height) (Froude scaling of natural
     // cadence).
@@ -39,12 +39,12 @@ std::vector<Subject> MakePopulation(int n, const WalkingParams& p, std::uint64_t
     s.shank_m = (m ? 0.2493 : 0.2492) * s.height_m;
     s.foot_m = (m ? 0.1482 : 0.1316) * s.height_m;
     for (std::size_t d = 0; d < kNumDofs; ++d) {
-      s.offset_deg[d] = d < 3 ? 0.0 : p.offset_sd_deg * rng.Normal();
-      s.amplitude[d] = std::max(0.5, 1.0 + 0.01 * p.amplitude_sd_pct * rng.Normal());
+      s.offset_deg[d] = d < 3 ? 0.0 : p.offset_sd_deg * rng.BoxMullerNormal();
+      s.amplitude[d] = std::max(0.5, 1.0 + 0.01 * p.amplitude_sd_pct * rng.BoxMullerNormal());
     }
     for (std::size_t k = 0; k < kLimbImus.size(); ++k) {
-      const double ax = rng.Normal(), ay = rng.Normal(),
-                   az = rng.Normal();  // sequenced: same draws everywhere
+      const double ax = rng.BoxMullerNormal(), ay = rng.BoxMullerNormal(),
+                   az = rng.BoxMullerNormal();  // sequenced: same draws everywhere
       const Vec3 axis(ax, ay, az);
       const double angle = DegToRad(rng.Uniform(p.misalignment_min_deg, p.misalignment_max_deg));
       s.misalignment[k] =

@@ -88,7 +88,7 @@ Vec3 MarkerOffset(const Cluster& c, double radius_m, int k, int n) {
 
 Vec3 UniformUnitVector(Rng& rng) {
   for (;;) {
-    const Vec3 v(rng.Normal(), rng.Normal(), rng.Normal());
+    const Vec3 v(rng.BoxMullerNormal(), rng.BoxMullerNormal(), rng.BoxMullerNormal());
     const double n = v.norm();
     if (n > 1e-12) return v / n;
   }

@@ -22,8 +22,16 @@ void RequireFiniteNonNegative(const std::string& field, double v) {
   }
 }
 
+// Per-sample streams (noise, bias processes): the ziggurat.
 rfu::Vec3 Normal3(Rng& rng) {
   const double x = rng.Normal(), y = rng.Normal(), z = rng.Normal();
+  return {x, y, z};
+}
+
+// The device's own draws, once (biases, turn-on, matrices, clock): Box-Muller, generator version
+// 1's values (simgen/core/rng.h).
+rfu::Vec3 DeviceNormal3(Rng& rng) {
+  const double x = rng.BoxMullerNormal(), y = rng.BoxMullerNormal(), z = rng.BoxMullerNormal();
   return {x, y, z};
 }
 
@@ -32,7 +40,7 @@ rfu::Mat3 DrawMatrix(Rng& rng, double scale_sigma, double cross_sigma, bool symm
   rfu::Mat3 M = rfu::Mat3::Identity();
   // Always draw 9 numbers so the stream never depends on which sigmas are zero.
   double draws[9];
-  for (double& d : draws) d = rng.Normal();
+  for (double& d : draws) d = rng.BoxMullerNormal();
   for (int i = 0; i < 3; ++i) M(i, i) += scale_sigma * draws[i];
   int k = 3;
   for (int i = 0; i < 3; ++i) {
@@ -221,16 +229,16 @@ ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_
   Rng gyr_bias(DeriveSeed(device_seed, "gyr_bias"));
   Rng acc_bias(DeriveSeed(device_seed, "acc_bias"));
   Rng mag_bias(DeriveSeed(device_seed, "mag_hard_iron"));
-  device_.gyr_bias0 = params_.gyr.bias_sigma.cwiseProduct(Normal3(gyr_bias));
-  device_.acc_bias0 = params_.acc.bias_sigma.cwiseProduct(Normal3(acc_bias));
-  device_.mag_bias_uT = params_.mag.bias_sigma.cwiseProduct(Normal3(mag_bias));
+  device_.gyr_bias0 = params_.gyr.bias_sigma.cwiseProduct(DeviceNormal3(gyr_bias));
+  device_.acc_bias0 = params_.acc.bias_sigma.cwiseProduct(DeviceNormal3(acc_bias));
+  device_.mag_bias_uT = params_.mag.bias_sigma.cwiseProduct(DeviceNormal3(mag_bias));
   // Power-up repeatability (trial seed).
   Rng gyr_on(DeriveSeed(seed, "gyr_turn_on"));
   Rng acc_on(DeriveSeed(seed, "acc_turn_on"));
   Rng mag_on(DeriveSeed(seed, "mag_turn_on"));
-  device_.gyr_bias0 += params_.gyr.turn_on_sigma.cwiseProduct(Normal3(gyr_on));
-  device_.acc_bias0 += params_.acc.turn_on_sigma.cwiseProduct(Normal3(acc_on));
-  device_.mag_bias_uT += params_.mag.turn_on_sigma.cwiseProduct(Normal3(mag_on));
+  device_.gyr_bias0 += params_.gyr.turn_on_sigma.cwiseProduct(DeviceNormal3(gyr_on));
+  device_.acc_bias0 += params_.acc.turn_on_sigma.cwiseProduct(DeviceNormal3(acc_on));
+  device_.mag_bias_uT += params_.mag.turn_on_sigma.cwiseProduct(DeviceNormal3(mag_on));
   Rng gyr_m(DeriveSeed(device_seed, "gyr_scale_cross_axis"));
   Rng acc_m(DeriveSeed(device_seed, "acc_scale_cross_axis"));
   Rng mag_m(DeriveSeed(device_seed, "mag_soft_iron"));
@@ -243,10 +251,10 @@ ImuErrorModel::ImuErrorModel(const ImuErrorParams& params, double sample_period_
   Rng gsens(DeriveSeed(device_seed, "gyr_g_sensitivity"));
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j)
-      device_.g_sensitivity(i, j) = params_.g_sensitivity_sigma * gsens.Normal();
+      device_.g_sensitivity(i, j) = params_.g_sensitivity_sigma * gsens.BoxMullerNormal();
   }
   Rng clock(DeriveSeed(device_seed, "clock"));
-  device_.clock_ppm = params_.clock_ppm_sigma * clock.Normal();
+  device_.clock_ppm = params_.clock_ppm_sigma * clock.BoxMullerNormal();
   // Gauss-Markov processes start in their stationary distribution.
   gyr_bias_.gm = params_.gyr.bias_instability * Normal3(gyr_gm_);
   acc_bias_.gm = params_.acc.bias_instability * Normal3(acc_gm_);

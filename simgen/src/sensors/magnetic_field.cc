@@ -138,10 +138,10 @@ std::vector<Dipole> FloorDipoles(const FloorFieldParams& floor, const EarthField
         Rng rng(DeriveSeed(floor.pattern_seed,
                            fmt::format("{}/{}/{}", name, axis == 0 ? "x" : "y", j)));
         const double induced =
-            L.induced_Am_per_uT * (1.0 + L.induced_sd * rng.Normal()) * e.dot(m_earth_W);
-        double r = rng.Normal();  // stationary start
+            L.induced_Am_per_uT * (1.0 + L.induced_sd * rng.BoxMullerNormal()) * e.dot(m_earth_W);
+        double r = rng.BoxMullerNormal();  // stationary start
         for (int k = 0; k < n_segments; ++k) {
-          if (k > 0) r = rho * r + innovation * rng.Normal();
+          if (k > 0) r = rho * r + innovation * rng.BoxMullerNormal();
           const double a = a0 + (k + 0.5) * segment;
           const rfu::Vec3 p = axis == 0 ? rfu::Vec3(a, b, z) : rfu::Vec3(b, a, z);
           if (p.x() < L.keep_x_min_m || p.x() > L.keep_x_max_m || p.y() < L.keep_y_min_m ||

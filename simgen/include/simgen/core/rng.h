@@ -4,8 +4,9 @@
 // and the same seed gives the same bytes on every platform and thread count.
 //
 // The engine is std::mt19937_64, whose output sequence the C++ standard fixes; normal deviates come
-// from our own Box-Muller transform because std::normal_distribution differs between standard
-// libraries.
+// from Boost.Random's ziggurat (rng.cc), not std::normal_distribution, whose algorithm differs
+// between standard libraries. Generator version 1 (datasets before 2026-12-25) drew them by
+// Box-Muller.
 
 #include <cstdint>
 #include <random>
@@ -24,18 +25,24 @@ class Rng {
   // Uniform in [0, 1) with 53 random bits.
   double Uniform();
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
-  // Standard normal N(0, 1).
+  // Standard normal N(0, 1): Boost.Random's ziggurat (generator version 2), for the streams drawn
+  // per sample or frame (sensor noise, bias processes, jitter, encoder and marker noise).
   double Normal();
-  // Advances the stream past one Normal() without computing it: the draws after it are those that
-  // follow a Normal(). (Box-Muller gives two values per pair of uniforms; a pair whose both values
-  // are skipped costs two engine steps, nothing more.)
+  // Standard normal N(0, 1) by Box-Muller (generator version 1's draws, unchanged), for the draws
+  // that make a scenario's realisation once: devices, subjects, postures, offsets, placements,
+  // markers and the field's random patterns. They keep the values their calibrations rest on (the
+  // floor fields' de Vries 2009 strengths were fitted on these patterns). A stream uses one of the
+  // two, not both.
+  double BoxMullerNormal();
+  // Advances the stream past one Normal(): the draws after it are those that follow a Normal().
+  // (The ziggurat takes a varying number of engine steps per value, so this draws it and discards
+  // it; one engine step for most values.)
   void SkipNormal();
 
  private:
   std::mt19937_64 engine_;
-  bool have_spare_ = false;   // the second value of the current pair is next
-  bool spare_ready_ = false;  // and spare_ holds it (else it is computed from u1_, u2_)
-  double u1_ = 0.0, u2_ = 0.0, spare_ = 0.0;
+  bool have_spare_ = false;  // BoxMullerNormal: the pair's second value, spare_, is next
+  double spare_ = 0.0;
 };
 
 }  // namespace simgen

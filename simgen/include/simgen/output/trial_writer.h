@@ -79,6 +79,13 @@ struct TrialOutput {
 TrialOutput WriteTrial(const TrialSpec& spec, const std::filesystem::path& trial_dir,
                        TableOutput& tables = CsvFiles());
 
+// The version of the simulation's numerical recipe, in the manifest's `software.generator_version`:
+// the same scenario and seed give the same bytes within a version and statistically the same data
+// across versions (docs/dataset_format.md, "Generator version"). 1: Box-Muller normals, every gait
+// harmonic and modulation from sin and cos (datasets before 2026-12-25, whose manifests lack the
+// field); 2: Boost.Random's ziggurat, harmonics and modulations by angle addition.
+inline constexpr int kGeneratorVersion = 2;
+
 // The fields every dataset manifest starts with: format, version, completeness, software,
 // conventions, units, the resolved scenario and the scenario seed with `seed_derivation` (how trial
 // and device seeds follow).
