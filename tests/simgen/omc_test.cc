@@ -161,6 +161,16 @@ TEST(OmcFit, OneReferenceFitterGivesTheSvdRotationForNoisyMirroredAndPlanarMarke
     const simgen::RigidFit once = simgen::FitRigidMotion(ref, meas);
     EXPECT_EQ(once.R, fit.R);  // the one-shot function is the fitter
     EXPECT_EQ(once.p, fit.p);
+    // From a nearby rotation (the previous frame's, 2 degrees off) and from a far one (130 degrees,
+    // where Newton's method may not reach the maximum and the fitter must fall back): the same.
+    for (const double off_rad : {0.035, 2.27}) {
+      const rfu::Quat near_R =
+          rfu::Quat(R) * rfu::QuatFromRotationVector(off_rad * Vec3(0.6, -0.8, 0.0));
+      const simgen::RigidFit hinted = fitter.Fit(meas, near_R);
+      ASSERT_TRUE(hinted.ok);
+      EXPECT_LT((hinted.R - want).norm(), kExactTol) << trial << " hint " << off_rad;
+      EXPECT_LT((hinted.p - fit.p).norm(), kExactTol) << trial;
+    }
   }
   const std::vector<Vec3> line = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};
   EXPECT_FALSE(simgen::RigidFitter(line).ok());

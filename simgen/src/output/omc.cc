@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "rfu/euler.h"
+#include "rfu/rfu_methods.h"
 #include "rfu/units.h"
 #include "simgen/core/mujoco_model.h"
 #include "simgen/core/rng.h"
@@ -267,7 +268,13 @@ RigidFitter::RigidFitter(std::span<const Vec3> ref) : ref_(ref.begin(), ref.end(
   ok_ = sa.singularValues()(1) > 1e-12 * sa.singularValues()(0);
 }
 
-RigidFit RigidFitter::Fit(std::span<const Vec3> meas) const {
+RigidFit RigidFitter::Fit(std::span<const Vec3> meas) const { return Solve(meas, nullptr); }
+
+RigidFit RigidFitter::Fit(std::span<const Vec3> meas, const Quat& near_R) const {
+  return Solve(meas, &near_R);
+}
+
+RigidFit RigidFitter::Solve(std::span<const Vec3> meas, const Quat* near_R) const {
   RigidFit fit;
   const std::size_t n = ref_.size();
   if (!ok_ || meas.size() != n) return fit;
@@ -279,7 +286,11 @@ RigidFit RigidFitter::Fit(std::span<const Vec3> meas) const {
   b_mean /= static_cast<double>(n);
   Mat3 C = Mat3::Zero();  // cross-covariance
   for (std::size_t k = 0; k < n; ++k) C += (meas[k] - b_mean) * centred_[k].transpose();
-  if (!PolarRotation(C, &fit.R)) fit.R = SvdRotation(C);
+  if (near_R) {
+    fit.R = rfu::RotationFromProfile(C, *near_R).toRotationMatrix();
+  } else if (!PolarRotation(C, &fit.R)) {
+    fit.R = SvdRotation(C);
+  }
   fit.p = b_mean - fit.R * mean_;
   double ss = 0.0;
   for (std::size_t k = 0; k < n; ++k) ss += (meas[k] - (fit.R * ref_[k] + fit.p)).squaredNorm();
@@ -536,6 +547,7 @@ OmcSummary StreamOmc(const OmcParams& params, const OmcTrialSpec& spec,
   for (std::size_t s = 0; s < kOmcNumSegments; ++s) fitters.emplace_back(ref_B[s]);
   std::array<double, kOmcNumAngles> ss{};
   std::deque<std::array<double, kOmcNumAngles>> truth_due;  // of the frames not yet fitted
+  std::array<Quat, kOmcNumSegments> q_WB_prev;  // each cluster's fitted rotation, last frame
   OmcFrame f;
   auto fit = [&](const double* markers) {
     f.t_s = static_cast<double>(out.frames) / params.rate_hz;
@@ -547,10 +559,12 @@ OmcSummary StreamOmc(const OmcParams& params, const OmcTrialSpec& spec,
         const double* c = markers + (s * nm + k) * 3;
         meas[k] = Vec3(c[0], c[1], c[2]);
       }
-      const RigidFit r = fitters[s].Fit(meas);
+      // From the previous frame's rotation (the first frame from scratch).
+      const RigidFit r = out.frames > 0 ? fitters[s].Fit(meas, q_WB_prev[s]) : fitters[s].Fit(meas);
       // The clusters are well conditioned by construction: a failed fit is a bug, not data.
       if (!r.ok) throw std::logic_error("OMC: rigid fit failed (non-finite markers?)");
       out.max_fit_rms_mm[s] = std::max(out.max_fit_rms_mm[s], 1e3 * r.rms_m);
+      q_WB_prev[s] = rfu::QuatFromMatrix(r.R);
       q_WA[s] = rfu::QuatFromMatrix(r.R * R_BA[s]);
     }
     double* a = f.angles_deg.data();

@@ -72,8 +72,14 @@ class RigidFitter {
   // As FitRigidMotion(ref, meas); `ok` false for a reference that cannot be fitted, a different
   // count or non-finite measurements.
   RigidFit Fit(std::span<const rfu::Vec3> meas) const;
+  // The same fit from a nearby rotation (`near_R`, the previous frame's): Newton's method on SO(3)
+  // from it (rfu::RotationFromProfile with a hint, which falls back to the solve above where it
+  // does not converge to the maximum); the same rotation to rounding, in a fraction of the time.
+  RigidFit Fit(std::span<const rfu::Vec3> meas, const rfu::Quat& near_R) const;
 
  private:
+  RigidFit Solve(std::span<const rfu::Vec3> meas, const rfu::Quat* near_R) const;
+
   std::vector<rfu::Vec3> ref_;
   std::vector<rfu::Vec3> centred_;  // ref_ minus its mean
   rfu::Vec3 mean_ = rfu::Vec3::Zero();
