@@ -21,6 +21,7 @@ add_library(simgen
   src/motion/subject_model.cc
   src/motion/walking_motion.cc
   src/motion/walking_population.cc
+  src/output/async_tables.cc
   src/output/hdf5_tables.cc
   src/output/omc.cc
   src/output/table_sink.cc

@@ -15,9 +15,12 @@
 namespace bench {
 namespace {
 
-double ThreadCpuSeconds() {
+// The process's CPU time: the bench runs its work on one thread, and a generation's tables are
+// written on a thread of their own (GenerateOptions::write_thread), whose time is part of the
+// cost (the calling thread's clock alone would leave the writing out).
+double ProcessCpuSeconds() {
   timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
@@ -57,9 +60,9 @@ bool ReadAll(int fd, char* data, std::size_t n) {
 
 Timing TimeCall(const std::function<void()>& work) {
   const auto w0 = std::chrono::steady_clock::now();
-  const double c0 = ThreadCpuSeconds();
+  const double c0 = ProcessCpuSeconds();
   work();
-  const double c1 = ThreadCpuSeconds();
+  const double c1 = ProcessCpuSeconds();
   const auto w1 = std::chrono::steady_clock::now();
   return {std::chrono::duration<double>(w1 - w0).count(), c1 - c0};
 }

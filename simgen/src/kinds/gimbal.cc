@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "dataset/dataset.h"
@@ -14,6 +15,7 @@
 #include "rfulab/version.h"
 #include "simgen/core/mujoco_model.h"
 #include "simgen/core/rng.h"
+#include "simgen/output/async_tables.h"
 #include "simgen/output/hdf5_tables.h"
 #include "simgen/output/trial_writer.h"
 
@@ -170,8 +172,12 @@ void GenerateGimbalDataset(const Scenario& sc, const fs::path& out_dir,
   ParallelFor(sc.trials, options.jobs, [&](int k) {
     const std::string id = fmt::format("trial{:02d}", k + 1);
     const std::uint64_t trial_seed = DeriveSeed(sc.seed, id);
+    std::optional<AsyncTables> async;  // the tables written beside the simulation
+    if (UsesWriterThreads(options)) async.emplace(tables);
     per_trial[static_cast<std::size_t>(k)] =
-        SimulateTrial(sc, m, staged.path() / "trials" / id, k, trial_seed, tables).json;
+        SimulateTrial(sc, m, staged.path() / "trials" / id, k, trial_seed,
+                      async ? static_cast<TableOutput&>(*async) : tables)
+            .json;
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;
     if (options.progress) options.progress(done, sc.trials);

@@ -15,6 +15,7 @@
 #include "simgen/core/rng.h"
 #include "simgen/motion/rig_motion.h"
 #include "simgen/motion/rig_protocol.h"
+#include "simgen/output/async_tables.h"
 #include "simgen/output/hdf5_tables.h"
 #include "simgen/output/trial_writer.h"
 
@@ -260,7 +261,10 @@ void GenerateRigDataset(const Scenario& sc, const fs::path& out_dir,
       }
     };
     const fs::path dir = staged.path() / "trials" / id;
-    const TrialOutput written = WriteTrial(spec, dir, tables);
+    std::optional<AsyncTables> async;  // the tables written beside the simulation
+    if (UsesWriterThreads(options)) async.emplace(tables);
+    const TrialOutput written =
+        WriteTrial(spec, dir, async ? static_cast<TableOutput&>(*async) : tables);
     tables.WritePhases(dir / "phases.csv", phases);
     trial_json[static_cast<std::size_t>(k)] = {{"id", id},
                                                {"subject", "rig"},

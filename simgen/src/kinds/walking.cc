@@ -18,6 +18,7 @@
 #include "simgen/core/mujoco_model.h"
 #include "simgen/core/rng.h"
 #include "simgen/kinds/trial_setup.h"
+#include "simgen/output/async_tables.h"
 #include "simgen/output/hdf5_tables.h"
 #include "simgen/output/omc.h"
 #include "simgen/output/trial_writer.h"
@@ -228,6 +229,7 @@ struct WalkingRun {
   const fs::path& root;  // the staged dataset
   TableOutput& tables;
   bool per_block = false;
+  bool write_thread = false;  // GenerateOptions::write_thread, for the dataset's own tables
 };
 
 // What one recording gives back: its manifest record and, for a subject's first trial, the IMUs'
@@ -252,7 +254,9 @@ RecordingResult SimulateRecording(const WalkingRun& w, const Recording& rec) {
   const bool soft_tissue = AnyAttachment(realism);
   const std::vector<std::string>& angle_cols = w.angle_cols;
   const fs::path& root = w.root;
-  TableOutput& tables = w.tables;
+  std::optional<AsyncTables> async;  // the tables written beside the simulation
+  if (w.write_thread) async.emplace(w.tables);
+  TableOutput& tables = async ? static_cast<TableOutput&>(*async) : w.tables;
   const bool per_block = w.per_block;
   RecordingResult result;
   const std::size_t si = rec.subject;
@@ -484,8 +488,17 @@ void GenerateWalkingDataset(const Scenario& sc, const fs::path& out_dir,
   std::vector<std::array<Quat, kLimbImus.size()>> mountings(subjects.size());
   const LimbConstants limb = MakeLimbConstants(sc, base.get());
   const std::vector<std::string> angle_cols = JointAngleColumns();
-  const WalkingRun run{sc,   subjects,   field,         base,   layout,
-                       limb, angle_cols, staged.path(), tables, per_block};
+  const WalkingRun run{sc,
+                       subjects,
+                       field,
+                       base,
+                       layout,
+                       limb,
+                       angle_cols,
+                       staged.path(),
+                       tables,
+                       per_block,
+                       UsesWriterThreads(options)};
   std::mutex progress_mutex;
   int done = 0;
   ParallelFor(n_recordings, options.jobs, [&](int k) {
