@@ -7,7 +7,8 @@
 
 namespace bench {
 
-// Wall-clock and this thread's CPU time of one call [s].
+// Wall-clock and the process's CPU time of one call [s] (the work runs on this thread and the
+// threads it starts: a generation's CSV writer).
 struct Timing {
   double wall_s = 0.0;
   double cpu_s = 0.0;
