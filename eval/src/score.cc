@@ -71,7 +71,8 @@ struct TrialScore {
   std::vector<RmseRow> omc_error;  // the OMC against the truth
 };
 
-double WrapDeg(double d) { return std::remainder(d, 360.0); }
+// In [-180, 180] already, remainder returns d itself (its quotient rounds to 0, to even at +-180).
+double WrapDeg(double d) { return d >= -180.0 && d <= 180.0 ? d : std::remainder(d, 360.0); }
 
 TrialScore ScoreTrial(const dataset::Manifest& m, const dataset::TrialInfo& info,
                       const std::string& subject, const std::vector<PairInfo>& pairs,

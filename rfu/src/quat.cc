@@ -9,6 +9,9 @@
 namespace rfu {
 
 double WrapPi(double angle_rad) {
+  // Already in (-pi, pi]: remainder would return it unchanged (its quotient rounds to 0), without
+  // the division's cost.
+  if (angle_rad > -kPi && angle_rad <= kPi) return angle_rad;
   double a = std::remainder(angle_rad, 2.0 * kPi);  // in [-pi, pi]
   if (a <= -kPi) a += 2.0 * kPi;
   return a;

@@ -9,8 +9,12 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "rfu/units.h"
 #include "test_util.h"
@@ -40,6 +44,43 @@ bool AllFinite(const Quat& q) { return q.coeffs().allFinite(); }
 // ---------------------------------------------------------------------------------------------------------
 // [w, x, y, z] I/O order
 // ---------------------------------------------------------------------------------------------------------
+
+// WrapPi's fast path for angles already in range against its definition (remainder by 2 pi, then
+// -pi moved to pi), bit for bit: the boundaries and their neighbours, multiples of pi, and random
+// angles near and far.
+TEST(WrapPi, IsRemainderByTwoPiWithMinusPiMovedToPi) {
+  auto definition = [](double a) {
+    double r = std::remainder(a, 2.0 * rfu::kPi);
+    if (r <= -rfu::kPi) r += 2.0 * rfu::kPi;
+    return r;
+  };
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            rfu::kPi,
+                            -rfu::kPi,
+                            2 * rfu::kPi,
+                            -2 * rfu::kPi,
+                            3 * rfu::kPi,
+                            1e300,
+                            -1e-300,
+                            std::numeric_limits<double>::infinity(),
+                            std::numeric_limits<double>::quiet_NaN()};
+  for (const double b : {rfu::kPi, -rfu::kPi, 3 * rfu::kPi}) {
+    xs.push_back(std::nextafter(b, 0.0));
+    xs.push_back(std::nextafter(b, 10.0 * b));
+  }
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> near(-4.0, 4.0), far(-1e4, 1e4);
+  for (int i = 0; i < 20000; ++i) xs.push_back(i % 2 ? near(rng) : far(rng));
+  for (const double x : xs) {
+    const double got = rfu::WrapPi(x), want = definition(x);
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got)) << x;
+    } else {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want)) << x;
+    }
+  }
+}
 
 TEST(QuatIo, WxyzNinetyDegreesAboutZRotatesXToY) {
   // [cos45, 0, 0, sin45] is +90 deg about z: x_B -> y_A.

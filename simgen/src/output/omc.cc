@@ -107,7 +107,8 @@ void Require(bool ok, const std::string& field, double value, const char* expect
   }
 }
 
-double WrapDeg(double d) { return std::remainder(d, 360.0); }
+// In [-180, 180] already, remainder returns d itself (its quotient rounds to 0, to even at +-180).
+double WrapDeg(double d) { return d >= -180.0 && d <= 180.0 ? d : std::remainder(d, 360.0); }
 
 // The clinical angles of one joint from the two anatomical frames, in degrees.
 void JointDeg(rfu::Joint joint, const Quat& q_WAp, const Quat& q_WAd, double* out) {
