@@ -49,7 +49,9 @@ void Yi2021Method::Refit() {
   for (const YiState::Sample& w : state_.window)
     window_cost->terms.emplace_back(w.q_acc, methods::SameHemisphere(w.q_mag, w.q_acc), w.a1_E1,
                                     w.a2_E2);
-  auto* cost = new ceres::DynamicAutoDiffCostFunction<methods::YiWindowCost, 4>(window_cost);
+  // Stride 1: one parameter, so the dual numbers carry one derivative (a stride of 4 computed
+  // three unused ones; the values and the derivative are the same).
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<methods::YiWindowCost, 1>(window_cost);
   cost->AddParameterBlock(1);
   cost->SetNumResiduals(static_cast<int>(3 * state_.window.size()));
   problem.AddResidualBlock(cost, nullptr, &x);
