@@ -399,7 +399,8 @@ BenchReport RunBench(const BenchOptions& options, std::ostream& progress) {
           rfu_t[m], [&] { rfu::EstimateCorrection(m, pair.pair); }, rfu_inner[m]);
     }
   }
-  // Wall and CPU time: the goals are about compute (one core), so they are judged on CPU time; on a
+  // Wall and CPU time: the goals are about compute, so they are judged on CPU time (the process's,
+  // a CSV generation's writer thread included); on a
   // shared machine the wall time also holds the time other processes had the core.
   for (const auto& f : filters) {
     add("filter", f, "samples", pair_n, "count", 0);
@@ -530,9 +531,10 @@ std::string FormatBenchTable(const BenchReport& report) {
     const BenchRow* r = report.Find(s, v, m);
     return r ? r->value : std::nan("");
   };
-  std::string out =
-      fmt::format("rfulab bench: {} build, medians of {} repeats, trial length x{}, one thread\n\n",
-                  report.build_type, o.repeats, o.scale);
+  std::string out = fmt::format(
+      "rfulab bench: {} build, medians of {} repeats, trial length x{}, one thread (CSV: and its "
+      "writer; cpu = the process's)\n\n",
+      report.build_type, o.repeats, o.scale);
   out += fmt::format("{:<9} {:<18} {:>8} {:>10} {:>10} {:>10} {:>9} {:>9} {:>10}\n", "stage",
                      "variant", "samples", "wall", "wall/smp", "cpu/smp", "wall/flr", "cpu/flr",
                      "cpu/f.inst");

@@ -139,7 +139,7 @@ TEST(AsyncTables, AWriteErrorComesBackFromCloseAndFromLaterRows) {
   EXPECT_EQ(rec.table("bad").closes, 0);  // the failed table is not closed as if complete
 }
 
-TEST(AsyncTables, ARowOfTheWrongLengthIsRefusedAtOnceAndAnAbandonedTableIsNotClosed) {
+TEST(AsyncTables, AWrongRowIsRefusedAtOnceAndAnAbandonedTableIsNotClosed) {
   Recorder rec;
   simgen::AsyncTables out(rec);
   {
@@ -148,6 +148,13 @@ TEST(AsyncTables, ARowOfTheWrongLengthIsRefusedAtOnceAndAnAbandonedTableIsNotClo
     EXPECT_THROW(sink->Row({1.0, 2.0}), std::logic_error);
   }  // abandoned: the writer is done with it before it goes
   EXPECT_EQ(rec.table("short").closes, 0);
+  {
+    auto sink = out.Open("closed", {"a"});
+    sink->Row({1.0});
+    sink->Close();
+    EXPECT_THROW(sink->Row({2.0}), std::logic_error);  // not lost in a block nobody writes
+    EXPECT_EQ(rec.table("closed").rows.size(), 1u);
+  }
   EXPECT_THROW(simgen::AsyncTablesParams({0, 1}).Validate(), std::invalid_argument);
   EXPECT_THROW(simgen::AsyncTablesParams({1, 0}).Validate(), std::invalid_argument);
 }

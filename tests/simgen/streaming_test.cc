@@ -50,6 +50,12 @@ constexpr const char* kGoldenWalking =
     "name: golden_walking\nkind: walking\nseed: 9\nsubjects: 1\ntrials: 1\nduration_s: 3\n"
     "imu: {preset: trigno_avanti}\nfield: {preset: plates_treadmill}\n"
     "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n";
+// Every realistic effect and the optical reference (omc_angles.csv), which the others leave out.
+constexpr const char* kGoldenRealistic =
+    "name: golden_realistic\nkind: walking\nseed: 12\nsubjects: 1\ntrials: 1\nduration_s: 3\n"
+    "imu: {preset: xsens_mtw}\n"
+    "walking: {static_s: 1, functional_s: 2, hip_abduction_s: 2, transition_s: 0.5}\n"
+    "realism: {preset: realistic}\n";
 constexpr const char* kGoldenOverground =
     "name: golden_overground\nkind: walking\nseed: 10\nsubjects: 2\ntrials: 1\nduration_s: 2\n"
     "imu: {preset: xsens_mtw, jitter_sigma_us: 100}\nfield: {preset: plates_walkway}\n"
@@ -103,7 +109,8 @@ TEST(SimgenEquivalence, DatasetsAreByteForByteThoseOfTheReferenceCodeForAnyJobs)
     std::size_t files;
   } cases[] = {{"gimbal", kGoldenGimbal, 0x5a15fe2e93f5b963ull, 22},
                {"walking", kGoldenWalking, 0x5b1ae8f654a38824ull, 10},
-               {"overground", kGoldenOverground, 0xa94295421fe753efull, 20}};
+               {"overground", kGoldenOverground, 0xa94295421fe753efull, 20},
+               {"realistic", kGoldenRealistic, 0xabec7a630319e63eull, 11}};
   for (const auto& c : cases) {
     const simgen::Scenario sc = Load(dir, c.name, c.yaml);
     for (const int jobs : {1, 2}) {

@@ -90,7 +90,10 @@ struct Envelope {
 // is a function of t alone, whichever instants came before; the cell's cache makes an object serve
 // one thread at a time (one WalkingMotion per recording).
 struct Sines {
-  static constexpr double kCellS = 1.0 / 16;     // a power of 2: k kCellS and t - k kCellS exact
+  // A power of 2: k kCellS is exact, and so is t - k kCellS for t >= 0 (Sterbenz) and k <= -2; for
+  // t in
+  // (-1/16, 0) it rounds (by at most 2^-57 s), deterministically.
+  static constexpr double kCellS = 1.0 / 16;
   static constexpr double kMaxArgInCell = 0.12;  // [rad] the Taylor series' range
   std::vector<std::array<double, 4>> terms;      // w, omega, psi, cos(psi)
   struct Cell {

@@ -49,6 +49,8 @@ class AsyncTables::Sink final : public TableSink {
 
  private:
   void Write(std::span<const double> values) override {
+    if (closed_)
+      throw std::logic_error(fmt::format("{}: row after the table was closed", s_->path));
     if (values.size() != s_->ncols) {
       throw std::logic_error(
           fmt::format("{}: row with {} values for {} columns", s_->path, values.size(), s_->ncols));
@@ -89,6 +91,9 @@ std::unique_ptr<TableSink> AsyncTables::Open(const std::filesystem::path& path,
   s->inner = inner_.Open(path, columns);
   s->path = path.string();
   s->ncols = columns.size();
+  // Room for every block that can be out at once (queued, being written, the one filling), so that
+  // the writer returning a block never allocates.
+  s->spare.reserve(params_.queue_blocks + 2);
   return std::make_unique<Sink>(*this, std::move(s));
 }
 

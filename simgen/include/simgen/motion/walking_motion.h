@@ -73,6 +73,10 @@ std::vector<ProtocolPhase> WalkingProtocol(
     WalkingRecording recording = WalkingRecording::kProtocol);
 
 // Joint trajectories of one trial: q, qd, qdd of every DoF (kLimbDofs order) at time t.
+// One thread at a time: the modulations' angle addition caches the sines of the current 1/16-s cell
+// (walking_motion.cc, Sines), and copies share it, so Eval and Position, although const, must not
+// run concurrently on one object or its copies (generation makes one per recording). The values
+// are a function of t alone whatever was evaluated before (tested).
 class WalkingMotion {
  public:
   // `realism`: its motion effects (imperfect calibration movements, the
