@@ -63,8 +63,12 @@ void MultiVectorParams::Validate() const {
 
 Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Quat& q_ref,
                              const MultiVectorParams& p, bool robust, MultiVectorPart part) {
+  return MultiVectorContribution(o, q_ref.toRotationMatrix(), p, robust, part);
+}
+
+Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Mat3& R,
+                             const MultiVectorParams& p, bool robust, MultiVectorPart part) {
   Mat3 B = Mat3::Zero();
-  const Mat3 R = q_ref.toRotationMatrix();
   auto factor = [&](const Vec3& a, const Vec3& b, double noise) {
     return robust ? RobustFactor((a - R * b).norm() / noise, p.robust_scale) : 1.0;
   };
@@ -121,7 +125,9 @@ MultiVectorObservations MultiVectorMethod::Observe(const PairSample& s) const {
   return o;
 }
 
-Quat MultiVectorMethod::Update(const PairSample& s) {
+Quat MultiVectorMethod::Update(const PairSample& s) { return Update(s, Observe(s)); }
+
+Quat MultiVectorMethod::Update(const PairSample& s, const MultiVectorObservations& o) {
   MultiVectorState& st = state_;
   if (!st.started) {
     st.started = true;
@@ -138,7 +144,6 @@ Quat MultiVectorMethod::Update(const PairSample& s) {
   // Robust weights once the first window has filled (before, the previous estimate is not yet a
   // reference).
   const bool robust = s.t_s - st.t_first_s >= p_.window_time_s;
-  const MultiVectorObservations o = Observe(s);
   const Mat3 R_prev = st.q_E1E2.toRotationMatrix();
   st.B_inertial += MultiVectorContribution(o, st.q_E1E2, p_, robust, MultiVectorPart::kInertial);
   // The field is judged against what the accelerations and the axis say (with the previous
@@ -168,7 +173,7 @@ RfuResult MultiVectorSmooth(const PairData& d, const MultiVectorParams& params,
     const PairSample s{d.t_s[i],  d.q_E1S1[i], d.q_E2S2[i],  d.gyr1[i],   d.gyr2[i],
                        d.acc1[i], d.acc2[i],   d.mag1_uT[i], d.mag2_uT[i]};
     obs[i] = stream.Observe(s);
-    q_ref[i] = stream.Update(s);
+    q_ref[i] = stream.Update(s, obs[i]);
   }
   r.status = stream.status();
   if (n == 0) return r;
@@ -178,9 +183,8 @@ RfuResult MultiVectorSmooth(const PairData& d, const MultiVectorParams& params,
     decay[i] = dt > 0.0 && std::isfinite(dt) ? std::exp(-dt / params.window_time_s) : 1.0;
   }
   // The two-sided window of the per-sample contributions C: forward F_i = d_i F_(i-1) + C_i,
-  // backward G_i = d_(i+1) (G_(i+1) + C_(i+1)); the window at i is F_i + G_i.
-  auto two_sided = [&](const std::vector<Mat3>& c) {
-    std::vector<Mat3> w(n);
+  // backward G_i = d_(i+1) (G_(i+1) + C_(i+1)); the window at i is F_i + G_i. Into `w` (n long).
+  auto two_sided = [&](const std::vector<Mat3>& c, std::vector<Mat3>& w) {
     Mat3 acc = Mat3::Zero();
     for (std::size_t i = 0; i < n; ++i) {
       acc = i == 0 ? c[0] : Mat3(decay[i] * acc + c[i]);
@@ -191,16 +195,16 @@ RfuResult MultiVectorSmooth(const PairData& d, const MultiVectorParams& params,
       if (k + 1 < n) back = decay[k + 1] * (back + c[k + 1]);
       w[k] += back;
     }
-    return w;
   };
-  std::vector<Mat3> c_inertial(n), c_mag(n);
+  std::vector<Mat3> c_inertial(n), c_mag(n), w_inertial(n), w_mag(n), R_ref(n);
   // Two passes: robust weights against the causal estimate, then against the smoothed one.
   for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t i = 0; i < n; ++i) {
+      R_ref[i] = q_ref[i].toRotationMatrix();
       c_inertial[i] =
-          MultiVectorContribution(obs[i], q_ref[i], params, true, MultiVectorPart::kInertial);
+          MultiVectorContribution(obs[i], R_ref[i], params, true, MultiVectorPart::kInertial);
     }
-    const std::vector<Mat3> w_inertial = two_sided(c_inertial);
+    two_sided(c_inertial, w_inertial);
     // Each solve starts from its neighbour's (the windows change little from sample to sample).
     Quat q_inertial = q_ref.front();
     for (std::size_t i = 0; i < n; ++i) {
@@ -208,16 +212,14 @@ RfuResult MultiVectorSmooth(const PairData& d, const MultiVectorParams& params,
         c_mag[i].setZero();
         continue;
       }
-      q_inertial = RotationFromProfile(w_inertial[i] + Hold(q_ref[i].toRotationMatrix(), params),
-                                       q_inertial);
+      q_inertial = RotationFromProfile(w_inertial[i] + Hold(R_ref[i], params), q_inertial);
       c_mag[i] =
           MultiVectorContribution(obs[i], q_inertial, params, true, MultiVectorPart::kMagnetic);
     }
-    const std::vector<Mat3> w_mag = two_sided(c_mag);
+    two_sided(c_mag, w_mag);
     for (std::size_t i = 0; i < n; ++i) {
       const Mat3 B = w_inertial[i] + w_mag[i];
-      q_ref[i] = RotationFromProfile(B + Hold(q_ref[i].toRotationMatrix(), params),
-                                     i > 0 ? q_ref[i - 1] : q_ref[i]);
+      q_ref[i] = RotationFromProfile(B + Hold(R_ref[i], params), i > 0 ? q_ref[i - 1] : q_ref[i]);
     }
   }
   return r;

@@ -81,6 +81,8 @@ class MultiVectorMethod final : public RfuMethod {
   MultiVectorMethod(const RfuContext& context, MultiVectorParams params = {},
                     bool use_magnetometer = true);
   Quat Update(const PairSample& s) override;  // q_E1E2 for this sample
+  // The same with the sample's observations already made (Observe(s)): the smoother keeps them.
+  Quat Update(const PairSample& s, const MultiVectorObservations& o);
   RfuStatus status() const override {
     return state_.degenerate ? RfuStatus::kDegenerate : RfuStatus::kOk;
   }
@@ -104,6 +106,9 @@ enum class MultiVectorPart { kInertial, kMagnetic };  // (acceleration, axis) or
 // The weighted outer products of one sample's observations of `part`, each observation's weight
 // times its robust factor under q_ref (robust false: factor 1).
 Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Quat& q_ref,
+                             const MultiVectorParams& p, bool robust, MultiVectorPart part);
+// The same with q_ref as its rotation matrix (the smoother has it already).
+Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Mat3& R_ref,
                              const MultiVectorParams& p, bool robust, MultiVectorPart part);
 
 // Offline form over a whole series whose accelerations are at the joint centre (see above): q_E1E2
