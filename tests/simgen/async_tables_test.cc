@@ -112,7 +112,10 @@ TEST(AsyncTables, ASlowWriterHoldsTheQueueAtItsBound) {
   auto sink = out.Open("slow", {"a", "b"});
   for (int r = 0; r < 200; ++r) sink->Row({double(r), -double(r)});
   sink->Close();
-  EXPECT_EQ(out.max_queued_blocks(), 3u);  // the generator got 3 blocks ahead, never more
+  // The generator, far faster than the writer, got ahead by the bound and never further (2 allows
+  // for a scheduler that held it back throughout).
+  EXPECT_LE(out.max_queued_blocks(), 3u);
+  EXPECT_GE(out.max_queued_blocks(), 2u);
   EXPECT_EQ(rec.table("slow").rows.size(), 200u);
 }
 

@@ -15,7 +15,8 @@ const GaitCurve& NormativeGaitCurve(std::string_view name) {
 
 // One sincos, then angle addition: cos((k+1) p) = cos(k p) cos p - sin(k p) sin p, sin((k+1) p) =
 // sin(k p) cos p + cos(k p) sin p. The rounding grows by about one unit in the last place per step
-// (tests/simgen/gait_test.cc bounds it against sin and cos of k p); generator version 2.
+// (tests/simgen/streaming_test.cc, GaitCycle, bounds it against sin and cos of k p); generator
+// version 2.
 GaitHarmonics::GaitHarmonics(double phase) {
   const double c1 = std::cos(phase), s1 = std::sin(phase);
   cos_k[0] = c1;

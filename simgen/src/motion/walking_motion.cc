@@ -81,18 +81,17 @@ struct Envelope {
   }
 };
 
-// Sum of w_i sin(omega_i t + psi_i), by angle addition from a grid (generator version 2): with
-// t = T + r, T = k / 16 s the grid point below t, sin(omega t + psi) = sin(omega T + psi) cos(omega
-// r)
-// + cos(omega T + psi) sin(omega r), the grid point's sines and cosines from the C library
-// (computed when t enters its cell, held for the cell) and those of omega r, at most 2 pi f_hi / 16
-// = 0.118 rad, by their Taylor series to the 9th and 10th power (truncation below 2e-18). A value
-// is a function of t alone, whichever instants came before; the cell's cache makes an object serve
-// one thread at a time (one WalkingMotion per recording).
+// Sum of w_i sin(omega_i t + psi_i), by angle addition from a grid (generator version 2). With
+// t = T + r and T = k / 16 s the grid point below t:
+//   sin(omega t + psi) = sin(omega T + psi) cos(omega r) + cos(omega T + psi) sin(omega r).
+// The grid point's sines and cosines come from the C library (computed when t enters its cell, held
+// for the cell); those of omega r, at most 2 pi f_hi / 16 = 0.118 rad, from their Taylor series to
+// the 9th and 10th power (truncation below 2e-18). A value is a function of t alone, whichever
+// instants came before; the cell's cache makes an object serve one thread at a time (one
+// WalkingMotion per recording).
 struct Sines {
-  // A power of 2: k kCellS is exact, and so is t - k kCellS for t >= 0 (Sterbenz) and k <= -2; for
-  // t in
-  // (-1/16, 0) it rounds (by at most 2^-57 s), deterministically.
+  // A power of 2: k kCellS is exact, and so is t - k kCellS for t >= 0 (Sterbenz) and k <= -2;
+  // for t in (-1/16, 0) it rounds (by at most 2^-57 s), deterministically.
   static constexpr double kCellS = 1.0 / 16;
   static constexpr double kMaxArgInCell = 0.12;  // [rad] the Taylor series' range
   std::vector<std::array<double, 4>> terms;      // w, omega, psi, cos(psi)
