@@ -27,6 +27,7 @@ add_library(rfu
   src/methods/yi2021.cc
   src/methods/multi_vector.cc
   src/parallel.cc
+  src/zero_lag_filter.cc
 )
 target_include_directories(rfu PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 find_package(Threads REQUIRED)

@@ -4,7 +4,6 @@ add_library(simgen
   src/core/mujoco_model.cc
   src/core/realism.cc
   src/core/rng.cc
-  src/core/zero_lag_filter.cc
   src/kinds/gimbal.cc
   src/kinds/rig.cc
   src/kinds/rig_model.cc

@@ -125,8 +125,7 @@ void BindJoint(py::module_& m) {
         rfu::JointCenterResult r;
         {
           py::gil_scoped_release release;
-          r = rfu::EstimateJointCenter(a1, g1, rfu::AngularAcceleration(g1, dt_s), a2, g2,
-                                       rfu::AngularAcceleration(g2, dt_s));
+          r = rfu::FitJointCenter(a1, g1, a2, g2, dt_s);
         }
         py::dict d;
         d["r1_S1"] = FromVec3(r.r1_S1);

@@ -8,51 +8,27 @@
 #include <stdexcept>
 #include <string>
 
+#include "rfu/zero_lag_filter.h"
+
 namespace rfu {
 namespace {
-
-template <typename T>
-void Cross(const T* a, const T* b, T* out) {
-  out[0] = a[1] * b[2] - a[2] * b[1];
-  out[1] = a[2] * b[0] - a[0] * b[2];
-  out[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-// |a + dw x r + w x (w x r)| for one sensor; r in the parameters.
-template <typename T>
-T CentreNorm(const Vec3& a, const Vec3& w, const Vec3& dw, const T* r) {
-  const T wt[3] = {T(w.x()), T(w.y()), T(w.z())};
-  const T dwt[3] = {T(dw.x()), T(dw.y()), T(dw.z())};
-  T wr[3], wwr[3], dwr[3];
-  Cross(wt, r, wr);
-  Cross(wt, wr, wwr);
-  Cross(dwt, r, dwr);
-  const T f[3] = {T(a.x()) + dwr[0] + wwr[0], T(a.y()) + dwr[1] + wwr[1],
-                  T(a.z()) + dwr[2] + wwr[2]};
-  // sqrt has an infinite derivative at 0: a tiny floor keeps the Jacobian finite (free fall).
-  return sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2] + T(1e-12));
-}
-
-// One sample's residual: the difference of the two norms. Parameters: r1 (3), r2 (3).
-struct CentreResidual {
-  Vec3 a1, w1, dw1, a2, w2, dw2;
-  template <typename T>
-  bool operator()(const T* const r1, const T* const r2, T* residual) const {
-    residual[0] = CentreNorm(a1, w1, dw1, r1) - CentreNorm(a2, w2, dw2, r2);
-    return true;
-  }
-};
 
 // Every sample's residual in one block, with its analytic Jacobian: f_k = a_k + K_k r_k is
 // linear in r_k (K = [dw]x + [w]x[w]x), so d|f_k|/dr_k = (f_k / |f_k|)^T K_k. The same cost as
 // CentreResidual's blocks (the same Levenberg-Marquardt steps, to rounding), without a block's
 // overhead per sample: the fit's fixed cost (docs/performance.md, "RFU methods").
+//
+// With a loss scale c > 0 each residual r is replaced by sign(r) sqrt(rho(r^2)), rho(s) = c^2
+// log(1 + s / c^2) the Cauchy loss, so that the squares sum to the robust cost; its derivative is
+// rho'(r^2) r / sqrt(rho(r^2)) times r's (Gauss-Newton on the robustified residuals, Ceres'
+// first-order correction; per residual, which a Ceres loss on the block cannot do).
 class CentreResiduals final : public ceres::CostFunction {
  public:
   CentreResiduals(const std::vector<std::size_t>& used, const std::vector<Vec3>& a1,
                   const std::vector<Vec3>& w1, const std::vector<Vec3>& dw1,
                   const std::vector<Vec3>& a2, const std::vector<Vec3>& w2,
-                  const std::vector<Vec3>& dw2) {
+                  const std::vector<Vec3>& dw2, double loss_scale)
+      : c_(loss_scale) {
     a1_.reserve(used.size());
     a2_.reserve(used.size());
     k1_.reserve(used.size());
@@ -75,13 +51,24 @@ class CentreResiduals final : public ceres::CostFunction {
       // The same floor as CentreNorm's (a finite Jacobian in free fall).
       const double n1 = std::sqrt(f1.squaredNorm() + 1e-12),
                    n2 = std::sqrt(f2.squaredNorm() + 1e-12);
-      residuals[k] = n1 - n2;
+      const double r = n1 - n2;
+      double scale = 1.0;  // d(robust residual) / dr
+      if (c_ > 0.0 && r != 0.0) {
+        const double u = r / c_;
+        const double robust = std::copysign(c_ * std::sqrt(std::log1p(u * u)), r);
+        scale = r / (robust * (1.0 + u * u));
+        residuals[k] = robust;
+      } else {
+        residuals[k] = r;
+      }
       if (jacobians != nullptr) {
         if (jacobians[0] != nullptr) {
-          Eigen::Map<Eigen::RowVector3d>(jacobians[0] + 3 * k) = (f1 / n1).transpose() * k1_[k];
+          Eigen::Map<Eigen::RowVector3d>(jacobians[0] + 3 * k) =
+              scale * (f1 / n1).transpose() * k1_[k];
         }
         if (jacobians[1] != nullptr) {
-          Eigen::Map<Eigen::RowVector3d>(jacobians[1] + 3 * k) = -(f2 / n2).transpose() * k2_[k];
+          Eigen::Map<Eigen::RowVector3d>(jacobians[1] + 3 * k) =
+              -scale * (f2 / n2).transpose() * k2_[k];
         }
       }
     }
@@ -101,6 +88,7 @@ class CentreResiduals final : public ceres::CostFunction {
     m(2, 1) += dw.x();
     return m;
   }
+  double c_;  // Cauchy loss scale [m/s^2]; 0: plain residuals
   std::vector<Vec3> a1_, a2_;
   std::vector<Eigen::Matrix3d> k1_, k2_;
 };
@@ -123,6 +111,10 @@ void JointCenterParams::Validate() const {
   if (!(hinge_ratio >= 0.0 && hinge_ratio < 1.0)) {
     throw std::invalid_argument("JointCenterParams.hinge_ratio = " + std::to_string(hinge_ratio) +
                                 ": must be in [0, 1)");
+  }
+  if (!(lowpass_hz >= 0.0) || !std::isfinite(lowpass_hz)) {
+    throw std::invalid_argument("JointCenterParams.lowpass_hz = " + std::to_string(lowpass_hz) +
+                                ": must be >= 0");
   }
   if (!(loss_scale_m_s2 >= 0.0) || !std::isfinite(loss_scale_m_s2)) {
     throw std::invalid_argument("JointCenterParams.loss_scale_m_s2 = " +
@@ -198,23 +190,14 @@ JointCenterResult EstimateJointCenter(const std::vector<Vec3>& a1, const std::ve
   for (std::size_t k = 0; k < m; ++k) used.push_back(usable[k * usable.size() / m]);
 
   double r1[3] = {0, 0, 0}, r2[3] = {0, 0, 0};
-  // Every sample's residual in one block (kept here, for the Jacobian at the solution below).
-  CentreResiduals all(used, a1, w1, dw1, a2, w2, dw2);
-  std::vector<std::unique_ptr<ceres::CostFunction>> per_sample;  // the robust path's blocks
+  // Every sample's residual in one block, under the loss; `plain` for the Jacobian at the
+  // solution below.
+  CentreResiduals robust(used, a1, w1, dw1, a2, w2, dw2, p.loss_scale_m_s2);
+  CentreResiduals plain(used, a1, w1, dw1, a2, w2, dw2, 0.0);
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  if (p.loss_scale_m_s2 > 0.0) {
-    // A robust loss acts on each sample's residual: one block per sample.
-    for (const std::size_t i : used) {
-      per_sample.push_back(std::make_unique<ceres::AutoDiffCostFunction<CentreResidual, 1, 3, 3>>(
-          new CentreResidual{a1[i], w1[i], dw1[i], a2[i], w2[i], dw2[i]}));
-      problem.AddResidualBlock(per_sample.back().get(), new ceres::CauchyLoss(p.loss_scale_m_s2),
-                               r1, r2);
-    }
-  } else {
-    problem.AddResidualBlock(&all, nullptr, r1, r2);
-  }
+  problem.AddResidualBlock(&robust, nullptr, r1, r2);
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = p.max_iterations;
@@ -225,15 +208,15 @@ JointCenterResult EstimateJointCenter(const std::vector<Vec3>& a1, const std::ve
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
 
-  // The Jacobian at the solution (plain residuals): J^T J's eigenvalues are the squared singular
-  // values.
+  // The Jacobian at the solution (plain residuals, as the RMS residual below): J^T J's eigenvalues
+  // are the squared singular values.
   Eigen::Matrix<double, 6, 6> jtj = Eigen::Matrix<double, 6, 6>::Zero();
   double sum_res2 = 0.0, sum_a2 = 0.0;
   {
     std::vector<double> res(used.size()), j1(3 * used.size()), j2(3 * used.size());
     const double* params[2] = {r1, r2};
     double* jac[2] = {j1.data(), j2.data()};
-    all.Evaluate(params, res.data(), jac);
+    plain.Evaluate(params, res.data(), jac);
     for (std::size_t k = 0; k < used.size(); ++k) {
       Eigen::Matrix<double, 6, 1> row;
       row << j1[3 * k], j1[3 * k + 1], j1[3 * k + 2], j2[3 * k], j2[3 * k + 1], j2[3 * k + 2];
@@ -265,6 +248,45 @@ JointCenterResult EstimateJointCenter(const std::vector<Vec3>& a1, const std::ve
       sum_a2 > 0.0 ? out.rms_residual_m_s2 / std::sqrt(sum_a2 / static_cast<double>(used.size()))
                    : 0.0;
   return out;
+}
+
+JointCenterResult FitJointCenter(const std::vector<Vec3>& a1, const std::vector<Vec3>& w1,
+                                 const std::vector<Vec3>& a2, const std::vector<Vec3>& w2,
+                                 double dt_s, const JointCenterParams& p) {
+  p.Validate();
+  const std::size_t n = a1.size();
+  for (const auto* v : {&w1, &a2, &w2}) {
+    if (v->size() != n) {
+      throw std::invalid_argument("FitJointCenter: series of " + std::to_string(n) + " and " +
+                                  std::to_string(v->size()) +
+                                  " samples: both sensors' series must be sampled together");
+    }
+  }
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
+    throw std::invalid_argument("FitJointCenter: dt_s = " + std::to_string(dt_s) + ": must be > 0");
+  }
+  std::vector<Vec3> f1 = a1, g1 = w1, f2 = a2, g2 = w2;
+  const double rate_hz = 1.0 / dt_s;
+  if (p.lowpass_hz > 0.0 && p.lowpass_hz < 0.45 * rate_hz && n >= 2) {
+    std::vector<double> x(n);
+    for (std::vector<Vec3>* v : {&f1, &g1, &f2, &g2}) {
+      for (int c = 0; c < 3; ++c) {
+        // A non-finite sample: the last finite value through the filter, unusable after it.
+        double held = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+          const double value = (*v)[i](c);
+          if (std::isfinite(value)) held = value;
+          x[i] = held;
+        }
+        ZeroLagButterworth(&x, rate_hz, p.lowpass_hz);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (std::isfinite((*v)[i](c))) (*v)[i](c) = x[i];
+        }
+      }
+    }
+  }
+  return EstimateJointCenter(f1, g1, AngularAcceleration(g1, dt_s), f2, g2,
+                             AngularAcceleration(g2, dt_s), p);
 }
 
 }  // namespace rfu

@@ -239,8 +239,7 @@ JointCenterResult PairJointCenter(const PairData& d) {
   d.Validate();
   if (d.t_s.size() < 3) return {};
   const double dt = MeanStep(d);
-  return EstimateJointCenter(d.acc1, d.gyr1, AngularAcceleration(d.gyr1, dt), d.acc2, d.gyr2,
-                             AngularAcceleration(d.gyr2, dt));
+  return FitJointCenter(d.acc1, d.gyr1, d.acc2, d.gyr2, dt);
 }
 
 namespace {
@@ -262,7 +261,7 @@ bool MoveToJointCentre(const PairData& d, std::vector<Vec3>* acc1, std::vector<V
     r1 = *d.r1_S1;
     r2 = *d.r2_S2;
   } else {
-    const JointCenterResult c = EstimateJointCenter(d.acc1, d.gyr1, dw1, d.acc2, d.gyr2, dw2);
+    const JointCenterResult c = FitJointCenter(d.acc1, d.gyr1, d.acc2, d.gyr2, dt);
     if (c.status == JointCenterStatus::kTooFewSamples) return false;
     r1 = c.r1_S1;
     r2 = c.r2_S2;

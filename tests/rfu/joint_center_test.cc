@@ -150,6 +150,52 @@ TEST(JointCenter, RecoversABallJointsCentre) {
   EXPECT_GT(r.observability, 0.02);
 }
 
+// Soft tissue and heel strikes on a ball joint's distal sensor: after an impact every 1.1 s
+// (a 30 m/s^2 spike over two samples), a 15-Hz wobble of the sensor on the segment (3 m/s^2 and
+// 0.3 rad/s, decaying in 0.1 s), neither of which the centre's kinematics contain. The plain fit
+// of the raw signals (Seel 2012 as published) absorbs them into the centre; FitJointCenter's
+// low-pass and Cauchy loss recover the planted centre.
+TEST(JointCenter, FitThroughWobbleAndImpactsRecoversTheCentre) {
+  const Segment s1 = Proximal();
+  const Segment s2 = BallDistal(s1);
+  Recording r = Record(s1, s2, 30.0, 0.01);
+  for (std::size_t k = 0; k < r.t_s.size(); ++k) {
+    const double since = std::fmod(r.t_s[k], 1.1);  // time since the last impact [s]
+    const double decay = std::exp(-since / 0.1);
+    const double s = std::sin(2.0 * rfu::kPi * 15.0 * since);
+    r.a2[k] += decay * s * Vec3(3.0, -2.0, 1.5);
+    r.w2[k] += decay * std::cos(2.0 * rfu::kPi * 15.0 * since) * Vec3(0.3, 0.2, -0.1);
+    if (since < 0.02) r.a2[k] += Vec3(5.0, 3.0, 30.0);
+  }
+  rfu::JointCenterParams plain;
+  plain.lowpass_hz = 0.0;
+  plain.loss_scale_m_s2 = 0.0;
+  const rfu::JointCenterResult raw = rfu::FitJointCenter(r.a1, r.w1, r.a2, r.w2, r.dt_s, plain);
+  const rfu::JointCenterResult fit = rfu::FitJointCenter(r.a1, r.w1, r.a2, r.w2, r.dt_s);
+  const double raw_mm = 1e3 * std::max((raw.r1_S1 - kR1_S1).norm(), (raw.r2_S2 - kR2_S2).norm());
+  const double fit_mm = 1e3 * std::max((fit.r1_S1 - kR1_S1).norm(), (fit.r2_S2 - kR2_S2).norm());
+  std::cout << "centre error: plain fit " << raw_mm << " mm, low-pass and loss " << fit_mm
+            << " mm\n";
+  EXPECT_EQ(fit.status, rfu::JointCenterStatus::kOk) << rfu::ToString(fit.status);
+  EXPECT_LT(fit_mm, 25.0);           // measured 17.4 mm (the spikes' low-frequency part remains)
+  EXPECT_GT(raw_mm, 10.0 * fit_mm);  // measured 1392 mm
+}
+
+// The low-pass and the loss alone, without disturbances, leave the centre where it was.
+TEST(JointCenter, FitOfCleanSignalsIsThePlainFit) {
+  const Segment s1 = Proximal();
+  const Segment s2 = BallDistal(s1);
+  const Recording r = Record(s1, s2, 20.0, 0.01);
+  const rfu::JointCenterResult fit = rfu::FitJointCenter(r.a1, r.w1, r.a2, r.w2, r.dt_s);
+  EXPECT_TRUE(rfutest::VecNear(fit.r1_S1, kR1_S1, 1e-3));
+  EXPECT_TRUE(rfutest::VecNear(fit.r2_S2, kR2_S2, 1e-3));
+  rfu::JointCenterParams bad;
+  bad.lowpass_hz = -1.0;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  EXPECT_THROW(rfu::FitJointCenter(r.a1, r.w1, r.a2, r.w2, 0.0), std::invalid_argument);
+  EXPECT_THROW(rfu::FitJointCenter(r.a1, r.w1, r.a2, {}, r.dt_s), std::invalid_argument);
+}
+
 // A hinge about S1's z (which is S2's z too): the position along the axis is unobservable. The fit
 // says so and returns the axis point nearest both sensors, min |r1 + l z|^2 + |r2 + l z|^2.
 TEST(JointCenter, AHingeGivesTheAxisPointNearestTheSensors) {

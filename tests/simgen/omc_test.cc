@@ -197,7 +197,7 @@ void Response(double f_hz, double fs_hz, double fc_hz, int passes, double* gain,
   const int n = static_cast<int>(40 * fs_hz);
   std::vector<double> x(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = std::sin(2 * kPi * f_hz * i / fs_hz);
-  simgen::ZeroLagButterworth(&x, fs_hz, fc_hz, passes, 6);
+  rfu::ZeroLagButterworth(&x, fs_hz, fc_hz, passes, 6);
   double s = 0, c = 0, ss = 0, cc = 0;
   for (int i = n / 4; i < 3 * n / 4; ++i) {
     const double a = 2 * kPi * f_hz * i / fs_hz;
@@ -213,13 +213,13 @@ void Response(double f_hz, double fs_hz, double fc_hz, int passes, double* gain,
 TEST(OmcFilter, SinusoidsPassWithTheZeroLagButterworthGainAndNoPhase) {
   constexpr double kFs = 100, kFc = 6;
   // The closed form: -3 dB at the cutoff for one and two bidirectional passes.
-  EXPECT_NEAR(simgen::ZeroLagButterworthGain(kFc, kFs, kFc, 1), std::sqrt(0.5), 1e-14);
-  EXPECT_NEAR(simgen::ZeroLagButterworthGain(kFc, kFs, kFc, 2), std::sqrt(0.5), 1e-14);
-  EXPECT_NEAR(simgen::ZeroLagButterworthGain(0, kFs, kFc, 1), 1.0, 1e-15);
+  EXPECT_NEAR(rfu::ZeroLagButterworthGain(kFc, kFs, kFc, 1), std::sqrt(0.5), 1e-14);
+  EXPECT_NEAR(rfu::ZeroLagButterworthGain(kFc, kFs, kFc, 2), std::sqrt(0.5), 1e-14);
+  EXPECT_NEAR(rfu::ZeroLagButterworthGain(0, kFs, kFc, 1), 1.0, 1e-15);
   // Per run of the 2nd-order filter |H|^2 = 1 / (1 + (tan(pi f/fs) / W_p)^4), the whole filter
   // |H|^(2 passes): check the per-pass cutoff against its definition at 1 Hz.
   const double wp = std::tan(kPi * kFc / kFs) / std::pow(std::sqrt(2.0) - 1.0, 0.25);
-  EXPECT_NEAR(simgen::ZeroLagButterworthGain(1, kFs, kFc, 1),
+  EXPECT_NEAR(rfu::ZeroLagButterworthGain(1, kFs, kFc, 1),
               1.0 / (1.0 + std::pow(std::tan(kPi / kFs) / wp, 4)), 1e-15);
   for (int passes : {1, 2}) {
     for (double f : {0.5, 1.0, 3.0, 6.0, 9.0, 15.0, 30.0}) {
@@ -227,7 +227,7 @@ TEST(OmcFilter, SinusoidsPassWithTheZeroLagButterworthGainAndNoPhase) {
       Response(f, kFs, kFc, passes, &g, &quad);
       // The steady state is exact up to the least-squares window's leakage (zero: whole periods
       // up to 1e-12) and rounding.
-      EXPECT_NEAR(g, simgen::ZeroLagButterworthGain(f, kFs, kFc, passes), 1e-9)
+      EXPECT_NEAR(g, rfu::ZeroLagButterworthGain(f, kFs, kFc, passes), 1e-9)
           << f << " Hz, " << passes << " passes";
       EXPECT_NEAR(quad, 0.0, 1e-9) << "zero lag: no quadrature part at " << f << " Hz";
     }
@@ -244,19 +244,19 @@ TEST(OmcFilter, LinesPassUnchangedAndShortSignalsAreLeftAlone) {
   std::vector<double> x(500);
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = 3.0 - 0.01 * static_cast<double>(i);
   const std::vector<double> before = x;
-  simgen::ZeroLagButterworth(&x, 100, 6);
+  rfu::ZeroLagButterworth(&x, 100, 6);
   for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], before[i], 1e-12) << i;
   std::vector<double> one = {5.0};
-  simgen::ZeroLagButterworth(&one, 100, 6);
+  rfu::ZeroLagButterworth(&one, 100, 6);
   EXPECT_EQ(one[0], 5.0);
 }
 
 TEST(OmcFilter, RefusesACutoffAtOrAboveNyquist) {
   std::vector<double> x(10, 1.0);
-  EXPECT_THROW(simgen::ZeroLagButterworth(&x, 100, 50), std::invalid_argument);
-  EXPECT_THROW(simgen::ZeroLagButterworth(&x, 100, 0), std::invalid_argument);
-  EXPECT_THROW(simgen::ZeroLagButterworth(&x, 100, 6, 0), std::invalid_argument);
-  EXPECT_THROW(simgen::ZeroLagButterworth(&x, 100, 6, 1, -1), std::invalid_argument);
+  EXPECT_THROW(rfu::ZeroLagButterworth(&x, 100, 50), std::invalid_argument);
+  EXPECT_THROW(rfu::ZeroLagButterworth(&x, 100, 0), std::invalid_argument);
+  EXPECT_THROW(rfu::ZeroLagButterworth(&x, 100, 6, 0), std::invalid_argument);
+  EXPECT_THROW(rfu::ZeroLagButterworth(&x, 100, 6, 1, -1), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------- anatomical frames
@@ -559,8 +559,8 @@ TEST_F(OmcTrialTest, LongTrialsAreFilteredInWindowsWithTheWholeTrialsValues) {
   const simgen::OmcTrial shorter = simgen::SimulateOmc(p, Spec(model_, 30.0));
   ASSERT_EQ(shorter.angles_deg.size(), 3001u);
   const std::vector<double> last(3, 0.0);
-  const std::size_t margin = simgen::ZeroLagStream(3, 6001, last, p.rate_hz, p.lowpass_hz,
-                                                   p.lowpass_passes, p.reflected_frames)
+  const std::size_t margin = rfu::ZeroLagStream(3, 6001, last, p.rate_hz, p.lowpass_hz,
+                                                p.lowpass_passes, p.reflected_frames)
                                  .margin();
   ASSERT_LT(2 * margin, 3001u);
   double worst = 0;

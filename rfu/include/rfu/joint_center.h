@@ -9,7 +9,9 @@
 // with a the accelerometer's specific force [m/s^2], w the gyroscope's rate [rad/s], dw its
 // derivative [rad/s^2] (AngularAcceleration below) and r_i the centre's position relative to
 // sensor i, in S_i [m]. The norms need no orientation estimate, so magnetic distortion does not
-// enter. r1, r2 are fitted by Levenberg-Marquardt (Ceres, automatic derivatives).
+// enter. r1, r2 are fitted by Levenberg-Marquardt (Ceres, analytic derivatives), each sample's
+// residual under a Cauchy loss; FitJointCenter low-passes the signals first (beyond Seel et al.:
+// on realistic walking both together halved the centre's transfer error, docs/rfu.md).
 //
 // A joint that moves about one axis only (a hinge) leaves the centre's position along that axis
 // unobservable: any point of the axis fits. The fit reports this (status kHingeLike, from the
@@ -29,8 +31,17 @@ struct JointCenterParams {
   // A direction of (r1, r2) whose singular value is below this fraction of the largest is
   // unobservable (a hinge's axis) [-].
   double hinge_ratio = 0.02;
-  // Cauchy loss scale on the residual [m/s^2]; 0: plain least squares.
-  double loss_scale_m_s2 = 0.0;
+  // Cauchy loss scale on each sample's residual [m/s^2]; 0: plain least squares. Soft tissue,
+  // heel-strike transients and the sensors' own sampling instants leave residuals of several m/s^2
+  // in a few samples; a loss of the order of the residual of a rigid pair (0.1-0.5 m/s^2 in
+  // walking) keeps them from pulling the centre (docs/rfu.md, "The joint centre").
+  double loss_scale_m_s2 = 0.5;
+  // FitJointCenter's zero-lag low-pass of the accelerations and rates before the fit [Hz]; 0: none.
+  // The constraint holds at every frequency for rigid segments; walking's kinematics lie below
+  // about 6 Hz (Winter 2009, Biomechanics and Motor Control of Human Movement, 4th ed., section
+  // 3.4.4.3, the cutoff for gait marker data), what lies above is soft-tissue wobble, impacts and
+  // noise, which the angular acceleration's derivative amplifies.
+  double lowpass_hz = 6.0;
   void Validate() const;  // throws std::invalid_argument naming the field and value
 };
 
@@ -65,6 +76,15 @@ JointCenterResult EstimateJointCenter(const std::vector<Vec3>& acc1_S1,
                                       const std::vector<Vec3>& gyr2_S2,
                                       const std::vector<Vec3>& dgyr2_S2,
                                       const JointCenterParams& params = {});
+
+// EstimateJointCenter on raw series sampled every dt_s: both sensors' accelerations and rates
+// low-passed by rfu::ZeroLagButterworth at params.lowpass_hz (one pass, where it is below 0.45 of
+// the sample rate; a non-finite sample stays unusable), then the angular accelerations of the
+// filtered rates (AngularAcceleration). Throws std::invalid_argument for series of different
+// lengths or a dt_s that is not positive.
+JointCenterResult FitJointCenter(const std::vector<Vec3>& acc1_S1, const std::vector<Vec3>& gyr1_S1,
+                                 const std::vector<Vec3>& acc2_S2, const std::vector<Vec3>& gyr2_S2,
+                                 double dt_s, const JointCenterParams& params = {});
 
 // The angular acceleration [rad/s^2] of rates sampled every dt_s, by the 5-point Savitzky-Golay
 // derivative (a quadratic fitted to five samples): dw(k) = (-2 w(k-2) - w(k-1) + w(k+1) +

@@ -530,7 +530,7 @@ OmcSummary StreamOmc(const OmcParams& params, const OmcTrialSpec& spec,
 
   std::vector<double> coords(channels), filtered(channels);
   std::array<double, kOmcNumAngles> truth{};
-  std::optional<ZeroLagStream> lowpass;
+  std::optional<rfu::ZeroLagStream> lowpass;
   if (params.lowpass_hz > 0.0) {
     // The filter's end line needs the last frame first: its block's stream, drawn up to it.
     Rng tail = noise_of_block((n - 1) / kOmcNoiseBlockFrames);

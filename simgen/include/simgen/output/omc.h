@@ -14,7 +14,7 @@
 //             Butterworth run forwards and backwards (4th order, zero lag) at lowpass_hz, the
 //             per-pass cutoff corrected so that the whole filter is -3 dB at lowpass_hz, the line
 //             through the end samples removed before and restored after, reflected_frames
-//             reflected about each end (simgen/core/zero_lag_filter.h: computed in overlapping
+//             reflected about each end (rfu/zero_lag_filter.h: computed in overlapping
 //             windows, the whole-trial values up to rounding)
 //   pose      (R_WB, p_WB)^ = the least-squares rigid fit of the filtered markers to m_k_B
 //             (Soderkvist & Wedin 1993, SVD)
@@ -40,8 +40,8 @@
 #include <vector>
 
 #include "rfu/quat.h"
+#include "rfu/zero_lag_filter.h"
 #include "simgen/core/omc_params.h"
-#include "simgen/core/zero_lag_filter.h"
 #include "simgen/output/table_sink.h"
 
 namespace simgen {
@@ -153,7 +153,7 @@ struct OmcSummary {
   std::array<double, kOmcNumSegments> frame_error_deg{}, max_fit_rms_mm{};
 };
 // Simulates the OMC of one trial, handing each frame to `row` in order as soon as it is fitted:
-// the markers are low-passed in overlapping windows (simgen::ZeroLagStream), so the memory it
+// the markers are low-passed in overlapping windows (rfu::ZeroLagStream), so the memory it
 // needs does not grow with the trial. Throws ModelError (the model lacks a body or joint, naming
 // model_file) or std::invalid_argument (params, duration, no position callback).
 OmcSummary StreamOmc(const OmcParams& params, const OmcTrialSpec& spec,

@@ -1,9 +1,9 @@
-// The zero-lag Butterworth over frames that arrive one at a time (simgen::ZeroLagStream): over
-// long series it gives the whole-series filter's values (simgen::ZeroLagButterworth, whose gain
+// The zero-lag Butterworth over frames that arrive one at a time (rfu::ZeroLagStream): over
+// long series it gives the whole-series filter's values (rfu::ZeroLagButterworth, whose gain
 // and phase omc_test.cc checks against the closed form) up to rounding while holding a bounded
 // window; a series that fits one window gives them bit for bit; bad use is refused.
 
-#include "simgen/core/zero_lag_filter.h"
+#include "rfu/zero_lag_filter.h"
 
 #include <gtest/gtest.h>
 
@@ -46,7 +46,7 @@ Streamed Stream(const std::vector<std::vector<double>>& x, double rate_hz, doubl
   const std::size_t channels = x.size(), n = x.front().size();
   std::vector<double> last(channels), frame(channels);
   for (std::size_t c = 0; c < channels; ++c) last[c] = x[c].back();
-  simgen::ZeroLagStream f(channels, n, last, rate_hz, cutoff_hz, passes, reflected);
+  rfu::ZeroLagStream f(channels, n, last, rate_hz, cutoff_hz, passes, reflected);
   Streamed r;
   r.out.assign(channels, {});
   r.margin = f.margin();
@@ -78,7 +78,7 @@ TEST(ZeroLagStream, LongSeriesGetTheWholeSeriesFilterUpToRoundingInABoundedWindo
     EXPECT_LT(r.block + 2 * r.margin, x.front().size() / 2);
     for (std::size_t c = 0; c < x.size(); ++c) {
       std::vector<double> whole = x[c];
-      simgen::ZeroLagButterworth(&whole, k.rate_hz, k.cutoff_hz, k.passes, k.reflected);
+      rfu::ZeroLagButterworth(&whole, k.rate_hz, k.cutoff_hz, k.passes, k.reflected);
       ASSERT_EQ(r.out[c].size(), whole.size());
       double worst = 0, scale = 0;
       for (std::size_t i = 0; i < whole.size(); ++i) {
@@ -98,7 +98,7 @@ TEST(ZeroLagStream, ASeriesThatFitsOneWindowGetsTheWholeSeriesFilterBitForBit) {
     const Streamed r = Stream(x, 100, 6, 1, 6);
     for (std::size_t c = 0; c < x.size(); ++c) {
       std::vector<double> whole = x[c];
-      simgen::ZeroLagButterworth(&whole, 100, 6, 1, 6);
+      rfu::ZeroLagButterworth(&whole, 100, 6, 1, 6);
       EXPECT_EQ(r.out[c], whole) << n << " samples, channel " << c;
     }
   }
@@ -108,16 +108,16 @@ TEST(ZeroLagStream, ASeriesThatFitsOneWindowGetsTheWholeSeriesFilterBitForBit) {
 }
 
 TEST(ZeroLagStream, RefusesBadParametersAndALastFrameThatIsNotTheOneGiven) {
-  EXPECT_THROW(simgen::ZeroLagStream(2, 10, {0.0, 0.0}, 100, 50), std::invalid_argument);
-  EXPECT_THROW(simgen::ZeroLagStream(2, 10, {0.0, 0.0}, 100, 6, 0), std::invalid_argument);
-  EXPECT_THROW(simgen::ZeroLagStream(2, 10, {0.0, 0.0}, 100, 6, 1, -1), std::invalid_argument);
-  EXPECT_THROW(simgen::ZeroLagStream(2, 10, {0.0}, 100, 6), std::invalid_argument);
-  simgen::ZeroLagStream f(1, 3, {2.0}, 100, 6);
+  EXPECT_THROW(rfu::ZeroLagStream(2, 10, {0.0, 0.0}, 100, 50), std::invalid_argument);
+  EXPECT_THROW(rfu::ZeroLagStream(2, 10, {0.0, 0.0}, 100, 6, 0), std::invalid_argument);
+  EXPECT_THROW(rfu::ZeroLagStream(2, 10, {0.0, 0.0}, 100, 6, 1, -1), std::invalid_argument);
+  EXPECT_THROW(rfu::ZeroLagStream(2, 10, {0.0}, 100, 6), std::invalid_argument);
+  rfu::ZeroLagStream f(1, 3, {2.0}, 100, 6);
   const double a = 1.0, b = 3.0;
   f.Push(&a);
   f.Push(&a);
   EXPECT_THROW(f.Push(&b), std::logic_error);  // the last frame was said to be 2
-  simgen::ZeroLagStream g(1, 1, {1.0}, 100, 6);
+  rfu::ZeroLagStream g(1, 1, {1.0}, 100, 6);
   g.Push(&a);
   EXPECT_THROW(g.Push(&a), std::logic_error);  // more frames than n
 }

@@ -1,12 +1,13 @@
 #pragma once
-// The optical reference's low-pass (docs/omc.md): Visual3D's zero-lag Butterworth over a whole
-// series, and the same filter over many channels that arrive frame by frame, in overlapping
-// windows, so that a trial of any length is filtered in a bounded buffer.
+// Visual3D's zero-lag Butterworth over a whole series (the optical reference's low-pass,
+// docs/omc.md; the joint-centre fit's, rfu/joint_center.h), and the same filter over many channels
+// that arrive frame by frame, in overlapping windows, so that a trial of any length is filtered in
+// a bounded buffer.
 
 #include <cstddef>
 #include <vector>
 
-namespace simgen {
+namespace rfu {
 
 // Zero-lag Butterworth low-pass (Visual3D's Lowpass_Filter): `passes` forward-backward runs of a
 // 2nd-order Butterworth (bilinear transform, prewarped) whose cutoff is chosen so that the whole
@@ -60,4 +61,4 @@ class ZeroLagStream {
   std::vector<double> window_;  // one channel of the window being filtered
 };
 
-}  // namespace simgen
+}  // namespace rfu

@@ -1,13 +1,12 @@
-#include "simgen/core/zero_lag_filter.h"
-
-#include <fmt/format.h>
+#include "rfu/zero_lag_filter.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
-namespace simgen {
+namespace rfu {
 
 namespace {
 
@@ -27,12 +26,13 @@ double PassOmega(double rate_hz, double cutoff_hz, int passes) {
 void CheckFilter(double rate_hz, double cutoff_hz, int passes, int reflected) {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz) || !(cutoff_hz > 0.0) ||
       !(cutoff_hz < rate_hz / 2.0)) {
-    throw std::invalid_argument(fmt::format(
-        "low-pass cutoff {} Hz at {} Hz: must be in (0, rate / 2)", cutoff_hz, rate_hz));
+    throw std::invalid_argument("low-pass cutoff " + std::to_string(cutoff_hz) + " Hz at " +
+                                std::to_string(rate_hz) + " Hz: must be in (0, rate / 2)");
   }
-  if (passes < 1) throw std::invalid_argument(fmt::format("passes = {}: must be >= 1", passes));
+  if (passes < 1)
+    throw std::invalid_argument("passes = " + std::to_string(passes) + ": must be >= 1");
   if (reflected < 0)
-    throw std::invalid_argument(fmt::format("reflected = {}: must be >= 0", reflected));
+    throw std::invalid_argument("reflected = " + std::to_string(reflected) + ": must be >= 0");
 }
 
 // The 2nd-order section of one run (bilinear transform at the per-pass cutoff).
@@ -108,8 +108,8 @@ ZeroLagStream::ZeroLagStream(std::size_t channels, std::size_t n, std::vector<do
     : channels_(channels), n_(n), last_(std::move(last)), passes_(passes) {
   CheckFilter(rate_hz, cutoff_hz, passes, reflected);
   if (last_.size() != channels_) {
-    throw std::invalid_argument(
-        fmt::format("ZeroLagStream: {} last samples for {} channels", last_.size(), channels_));
+    throw std::invalid_argument("ZeroLagStream: " + std::to_string(last_.size()) +
+                                " last samples for " + std::to_string(channels_) + " channels");
   }
   const Biquad f = Section(rate_hz, cutoff_hz, passes);
   b0_ = f.b0, b1_ = f.b1, b2_ = f.b2, a1_ = f.a1, a2_ = f.a2;
@@ -126,7 +126,8 @@ ZeroLagStream::ZeroLagStream(std::size_t channels, std::size_t n, std::vector<do
 
 void ZeroLagStream::Push(const double* frame) {
   if (pushed_ >= n_)
-    throw std::logic_error(fmt::format("ZeroLagStream: frame {} of {}", pushed_ + 1, n_));
+    throw std::logic_error("ZeroLagStream: frame " + std::to_string(pushed_ + 1) + " of " +
+                           std::to_string(n_));
   if (pushed_ == 0) first_.assign(frame, frame + channels_);
   if (pushed_ + 1 == n_ && !std::equal(frame, frame + channels_, last_.begin())) {
     throw std::logic_error("ZeroLagStream: the last frame is not the `last` it was given");
@@ -196,4 +197,4 @@ void ZeroLagStream::FilterBlock() {
   }
 }
 
-}  // namespace simgen
+}  // namespace rfu
