@@ -181,13 +181,14 @@ def test_planted_rfu_correction_recovered():
     assert np.max(qangle(ideal, q_E1E2)) < 1e-7
     none = rfulab.estimate_correction("none", **pair)
     np.testing.assert_array_equal(none["q_E1E2"], np.tile([1.0, 0, 0, 0], (len(pair["t_s"]), 1)))
-    # multi_vector solves Wahba's problem on the pair's vectors (specific force, field, axis) seen in both
-    # frames over a window: exact on exact data, tilt included, once the window has filled (the second half).
+    # multi_vector tracks the correction with a Kalman filter on the pair's vectors (specific force, field)
+    # seen in both frames: on exact data it converges to the planted correction, tilt included, as the
+    # prior's share (identity) decays (the second half: measured 8.8e-5 rad with the default random walk).
     half = len(pair["t_s"]) // 2
     for method in ("multi_vector", "multi_vector_smooth"):
         r = rfulab.estimate_correction(method, **pair, r1_S1=np.zeros(3), r2_S2=np.zeros(3))
         assert r["status"] == "ok"
-        assert np.max(qangle(r["q_E1E2"][half:], q_E1E2)) < 1e-6, method
+        assert np.max(qangle(r["q_E1E2"][half:], q_E1E2)) < 1e-3, method
     # heading (Laidig 2017) corrects the heading alone: a planted heading offset is recovered once it has
     # locked on (the second half).
     q_heading = qaxis([0, 0, 1], math.radians(35))

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <functional>
+#include <iostream>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -226,24 +228,40 @@ TEST(MultiVector, RotationFromProfileNearRankTwoAndFromAHint) {
   }
 }
 
+// A filter told that the correction moves fast (0.2 rad/sqrt(s)) forgets its prior within about
+// a second: for checks that every observation pulls to the exact answer.
+MultiVectorParams Fast() {
+  MultiVectorParams p;
+  p.tilt_walk_rad_sqrt_s = 0.2;
+  p.heading_walk_rad_sqrt_s = 0.2;
+  return p;
+}
+
 TEST(MultiVector, RecoversAPlantedConstantCorrection) {
   const StreamRun r = RunStream(Motion{}, {});
-  // Exact, noise-free inputs: every observation agrees with the planted correction. The first
-  // samples are pulled towards the initial identity by the hold term (weight 1 against about 900
-  // per sample), which decays geometrically.
+  // Exact, noise-free inputs: every observation agrees with the planted correction. The prior
+  // (identity, sigma 0.5 rad) pulls the first estimates back; its share decays as the
+  // observations' information accumulates, exponentially once the random walk lets the oldest go
+  // (with the default walk and the heading's weak information here, over several seconds).
   EXPECT_GT(r.err_deg.front(), 1e-3);
-  EXPECT_LT(r.MaxErrAfter(1.0), 1e-6);
+  EXPECT_LT(r.MaxErrAfter(1.0), 0.5);    // measured 0.22 deg
+  EXPECT_LT(r.MaxErrAfter(20.0), 1e-3);  // measured 1.0e-4 deg
+  EXPECT_LT(RunStream(Motion{}, Fast()).MaxErrAfter(10.0), 1e-6);
 }
 
 TEST(MultiVector, EachVectorAloneSuffices) {
   // The joint-centre acceleration alone (full vectors with horizontal parts) fixes the rotation.
-  EXPECT_LT(RunStream(Motion{}, {}, {false, false}).MaxErrAfter(1.0), 1e-6);
+  EXPECT_LT(RunStream(Motion{}, Fast(), {false, false}).MaxErrAfter(25.0), 1e-5);
   // Gravity alone cannot see the heading: with the field it can.
   Motion vertical;
   vertical.horizontal_acc = false;
-  EXPECT_LT(RunStream(vertical, {}, {true, false}).MaxErrAfter(1.0), 1e-6);
-  // ... or with the hinge axis, which moves in both frames as the segments rotate.
-  EXPECT_LT(RunStream(vertical, {}, {false, true}).MaxErrAfter(1.0), 1e-6);
+  EXPECT_LT(RunStream(vertical, Fast(), {true, false}).MaxErrAfter(10.0), 1e-6);
+  // ... or with the hinge axis (where it is used: axis_noise_rad > 0), which moves in both frames
+  // as the segments rotate.
+  MultiVectorParams with_axis = Fast();
+  with_axis.axis_noise_rad = 0.1;
+  EXPECT_LT(RunStream(vertical, with_axis, {false, true}).MaxErrAfter(10.0), 1e-6);
+  EXPECT_NEAR(RunStream(vertical, {}, {false, true}).MaxErrAfter(20.0), 35.0, 1.0);  // not used
 }
 
 TEST(MultiVector, GravityAloneIsDegenerateAndHoldsTheHeading) {
@@ -257,23 +275,33 @@ TEST(MultiVector, GravityAloneIsDegenerateAndHoldsTheHeading) {
   EXPECT_NEAR(r.err_deg.back(), 20.0, 1e-6);
 }
 
-TEST(MultiVector, TracksAPlantedTimeVaryingCorrectionWithTheWindowsLag) {
-  // A heading that swings by +-10 deg over 10 s and a tilt of +-3 deg over 7 s.
+TEST(MultiVector, TracksAPlantedTimeVaryingCorrection) {
+  // A heading that swings by +-10 deg over 10 s and a tilt of +-3 deg over 7 s, tracked by a filter
+  // told that the correction walks by 0.2 rad/sqrt(s).
   Motion m;
   const double A = DegToRad(10.0), w = 2 * kPi / 10.0, B = DegToRad(3.0), v = 2 * kPi / 7.0;
   m.q_E1E2 = [=](double t) {
     return (Rz(DegToRad(30.0) + A * std::sin(w * t)) * Rx(B * std::sin(v * t))).normalized();
   };
   MultiVectorParams p;
-  p.window_time_s = 0.25;
+  p.tilt_walk_rad_sqrt_s = 0.2;
+  p.heading_walk_rad_sqrt_s = 0.2;
   const StreamRun r = RunStream(m, p);
-  // An exponential window lags a rotation turning at rate r by r * T; the planted correction
-  // turns at most at hypot(A w, B v).
-  const double lag_bound_deg = RadToDeg(std::hypot(A * w, B * v) * p.window_time_s);
-  EXPECT_GT(lag_bound_deg, 1.0);
-  EXPECT_LT(r.MaxErrAfter(2.0), 1.1 * lag_bound_deg);
-  // The two-sided window of the smoother has no lag: its error is the curvature's only (about
-  // T^2 h'' = 0.25 deg for the heading here).
+  // A random-walk Kalman filter lags a rotation turning at rate w by about w T, T = 1 / sqrt(q I)
+  // its time constant, q the walk's variance rate and I the information per second about the
+  // heading, the weakest axis here: 100 Hz x (2^2 + 1.5^2) / 2 m^2/s^4 of horizontal acceleration
+  // x 1 / acc_noise^2. The planted correction turns at most at hypot(A w, B v).
+  const double info_per_s =
+      kRate_hz * 0.5 * (2.0 * 2.0 + 1.5 * 1.5) / (p.acc_noise_m_s2 * p.acc_noise_m_s2);
+  const double T =
+      1.0 / std::sqrt(p.heading_walk_rad_sqrt_s * p.heading_walk_rad_sqrt_s * info_per_s);
+  const double lag_bound_deg = RadToDeg(std::hypot(A * w, B * v) * T);
+  const double causal = r.MaxErrAfter(2.0);
+  std::cout << "time-varying correction: causal " << causal << " deg (bound " << lag_bound_deg
+            << ")";
+  EXPECT_LT(causal, lag_bound_deg);        // measured 1.90 against 3.8 deg
+  EXPECT_GT(causal, 0.1 * lag_bound_deg);  // a lag there is
+  // The smoother fuses the estimates from the past and from the future: it has no lag.
   std::vector<Quat> truth;
   const PairData d = Series(m, 30.0, &truth);
   const std::vector<Quat> smooth = MultiVectorSmooth(d, p).q_E1E2;
@@ -281,7 +309,31 @@ TEST(MultiVector, TracksAPlantedTimeVaryingCorrectionWithTheWindowsLag) {
   double worst = 0.0;
   for (std::size_t i = 200; i + 200 < smooth.size(); ++i)
     worst = std::max(worst, RadToDeg(AngleBetween(smooth[i], truth[i])));
-  EXPECT_LT(worst, 0.3 * lag_bound_deg);
+  std::cout << ", smoother " << worst << " deg\n";
+  EXPECT_LT(worst, 0.3 * causal);
+}
+
+// The flaw the filter replaces: a heading no observation sees (gravity alone, noisy) must not be
+// steered by the noise. 20 s of still segments whose accelerations carry 0.2 m/s^2 of independent
+// noise at each sensor: a Wahba fit of the first second alone turned the heading by 88 deg.
+TEST(MultiVector, NoiseWithoutHeadingInformationLeavesTheHeading) {
+  Motion still;
+  still.horizontal_acc = false;
+  MultiVectorMethod mv({still.j1_S1, still.j2_S2, {}, false}, {}, false);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  double worst = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    Quat truth;
+    PairSample s = SampleAt(still, i / kRate_hz, &truth);
+    s.acc1 += Vec3(noise(rng), noise(rng), noise(rng));
+    s.acc2 += Vec3(noise(rng), noise(rng), noise(rng));
+    const Quat q = mv.Update(s);
+    // The planted heading (35 deg) is unobservable: the estimate stays near identity, 35 deg off.
+    worst = std::max(worst, std::abs(RadToDeg(AngleBetween(q, truth)) - 35.0));
+  }
+  std::cout << "still segments: heading moved by at most " << worst << " deg\n";
+  EXPECT_LT(worst, 5.0);
 }
 
 TEST(MultiVector, RejectsAFieldThatDiffersBetweenTheSensors) {
@@ -299,7 +351,10 @@ TEST(MultiVector, RejectsAFieldThatDiffersBetweenTheSensors) {
     if (r.t[i] >= 10.0 && r.t[i] < 20.0) mag_worst = std::max(mag_worst, r.mag_arc_err_deg[i]);
   EXPECT_GT(mag_worst, 15.0);  // the disturbance matters
   EXPECT_LT(r.MaxErrIn(10.0, 20.0), 1.0);
-  EXPECT_LT(r.MaxErrAfter(21.0), 1e-3);  // back to exact once the field agrees again
+  // Back to exact once the field agrees again, at the filter's pace (measured 1.3e-3 deg after
+  // 1 s, as the heading's small error of the disturbance is forgotten).
+  EXPECT_LT(r.MaxErrAfter(21.0), 0.01);
+  EXPECT_LT(r.MaxErrAfter(29.0), 1e-3);
 }
 
 TEST(MultiVector, OutvotesAFieldTurnedWithoutChangingNormOrDip) {
@@ -310,7 +365,13 @@ TEST(MultiVector, OutvotesAFieldTurnedWithoutChangingNormOrDip) {
   m.turn_rad = DegToRad(30.0);
   m.t0 = 10.0;
   m.t1 = 20.0;
-  const StreamRun r = RunStream(m, {});
+  // Noise-free accelerations given their clean-lab sigma (0.5 m/s^2) and the hinge axis: with the
+  // realistic default (2 m/s^2, no axis) the field, 400 times heavier per sample, drags the
+  // heading along once its robust factor has let it in.
+  MultiVectorParams clean;
+  clean.acc_noise_m_s2 = 0.5;
+  clean.axis_noise_rad = 0.1;
+  const StreamRun r = RunStream(m, clean);
   double mag_worst = 0.0;
   for (std::size_t i = 0; i < r.t.size(); ++i)
     if (r.t[i] >= 10.0 && r.t[i] < 20.0) mag_worst = std::max(mag_worst, r.mag_arc_err_deg[i]);
@@ -323,20 +384,25 @@ TEST(MultiVector, IgnoresTheFieldWithoutTheMagnetometer) {
   m.disturbance_W = Vec3(200.0, -300.0, 100.0);  // garbage at sensor 2 all the time
   m.t0 = 0.0;
   m.t1 = 1e9;
-  EXPECT_LT(RunStream(m, {}, {false, true}).MaxErrAfter(1.0), 1e-6);
+  EXPECT_LT(RunStream(m, Fast(), {false, true}).MaxErrAfter(25.0), 1e-5);
 }
 
 TEST(MultiVector, BothFormsRunThroughTheRegistry) {
   // The pipeline's entry point (registry lookup, joint-centre transfer with the given zero lever
   // arms) recovers the planted correction with either form.
   std::vector<Quat> truth;
-  const PairData d = Series(Motion{}, 10.0, &truth);
+  const PairData d = Series(Motion{}, 30.0, &truth);
+  RfuParams params;
+  params.multi_vector = Fast();
   for (const char* method : {"multi_vector", "multi_vector_smooth"}) {
-    const RfuResult r = EstimateCorrection(method, d);
+    const RfuResult r = EstimateCorrection(method, d, params);
     ASSERT_EQ(r.q_E1E2.size(), truth.size()) << method;
     EXPECT_EQ(r.status, RfuStatus::kOk) << method;
-    for (std::size_t i = 100; i < truth.size(); ++i)
-      ASSERT_LT(AngleBetween(r.q_E1E2[i], truth[i]), 1e-8) << method << " at " << i;
+    // After 10 s (the smoother: 10 s from both ends, where its backward pass still carries its
+    // prior's share, 1e-5 rad 2 s from the end).
+    const bool smooth = std::string(method) == "multi_vector_smooth";
+    for (std::size_t i = 1000; i + (smooth ? 1000 : 0) < truth.size(); ++i)
+      ASSERT_LT(AngleBetween(r.q_E1E2[i], truth[i]), 1e-7) << method << " at " << i;
   }
   EXPECT_TRUE(UsesJointCentre("multi_vector", RfuParams{}));
   EXPECT_FALSE(FindRfuMethod("multi_vector_smooth").causal);
@@ -344,15 +410,18 @@ TEST(MultiVector, BothFormsRunThroughTheRegistry) {
 
 TEST(MultiVector, InvalidParamsNameTheField) {
   MultiVectorParams p;
-  p.window_time_s = 0.0;
+  p.heading_walk_rad_sqrt_s = 0.0;
   try {
     p.Validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("window_time_s"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("heading_walk_rad_sqrt_s"), std::string::npos);
   }
   p = {};
-  p.hold_weight = -1.0;
+  p.axis_noise_rad = -1.0;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  p = {};
+  p.observability_window_s = 0.0;
   EXPECT_THROW(p.Validate(), std::invalid_argument);
 }
 

@@ -86,10 +86,11 @@ TEST(RfuRegistry, ParameterKeysAreUniquePerMethodAndNameTheFlatSweepKeys) {
       {"yi2021", {"yi_window", "yi_interval", "yi_initial_weight", "yi_smoothing_time_s"}},
       {"yi2021_jc", {"yi_window", "yi_interval", "yi_initial_weight", "yi_smoothing_time_s"}}};
   const std::vector<std::string> mv = {
-      "multi_vector_window_time_s",      "multi_vector_acc_noise_m_s2",
-      "multi_vector_mag_noise_rad",      "multi_vector_axis_noise_rad",
-      "multi_vector_mag_norm_tolerance", "multi_vector_mag_dip_tolerance_rad",
-      "multi_vector_robust_scale",       "multi_vector_hold_weight"};
+      "multi_vector_tilt_walk_rad_sqrt_s", "multi_vector_heading_walk_rad_sqrt_s",
+      "multi_vector_initial_std_rad",      "multi_vector_acc_noise_m_s2",
+      "multi_vector_mag_noise_rad",        "multi_vector_axis_noise_rad",
+      "multi_vector_mag_norm_tolerance",   "multi_vector_mag_dip_tolerance_rad",
+      "multi_vector_robust_scale",         "multi_vector_observability_window_s"};
   expected["multi_vector"] = mv;
   expected["multi_vector_smooth"] = mv;
   for (const rfu::RfuMethodInfo& m : rfu::RfuMethods()) EXPECT_EQ(m.param_keys, expected[m.name]);

@@ -12,7 +12,7 @@
 namespace rfu {
 namespace {
 
-// Geman-McClure factor of a residual e (in units of its noise) at scale c: 1 for small residuals,
+// Geman-McClure factor of a residual e (in units of its sigma) at scale c: 1 for small residuals,
 // 1/4 at e = c, falling as (c/e)^4 (a redescending weight: a gross outlier counts for nothing).
 double RobustFactor(double e, double c) {
   const double u = e / c;
@@ -20,74 +20,98 @@ double RobustFactor(double e, double c) {
   return 1.0 / (d * d);
 }
 
-// Whether B spans two directions (its second singular value above 1e-6 of the first, as
-// RotationFromProfile's rank_ok), from the invariants of B^T B without a decomposition: their
-// eigenvalues are the squared singular values, and I2 = (tr^2 - tr(M^2)) / 2 ~ s0^2 s1^2.
-bool SpansTwoDirections(const Mat3& B) {
-  const Mat3 M = B.transpose() * B;
-  const double t = M.trace();
-  const double i2 = 0.5 * (t * t - (M * M).trace());
-  return t > 0.0 && i2 > 1e-12 * t * t;
+// One update of (q, P) by the vector pairs a_k = q b_k + noise (sigma_k, weight w_k before the
+// robust factor): the iterated (Gauss-Newton) minimum of the prior's term x^T P^-1 x / 2, x the
+// small rotation from the prediction q_pred, plus sum w_k |a_k - R(q) b_k|^2 / 2. With u = R b,
+// the residual r = a - u changes by -[u]x d for a small rotation d of q in E1: information
+// |u|^2 I - u u^T, gradient u x r. Iterated (at most kIterations, as an iterated EKF) so that a
+// large first error is not frozen in by information gathered at a wrong linearisation point; the
+// robust factors are fixed at the prediction.
+constexpr int kIterations = 4;
+struct Pair {
+  const Vec3* a;
+  const Vec3* b;
+  double w, sigma;
+};
+void Correct(const Pair* pairs, int count, const MultiVectorParams& p, Quat* q, Mat3* P,
+             Mat3* info) {
+  if (count == 0) return;
+  const Quat q_pred = *q;
+  const Mat3 P_inv = P->inverse();
+  double w[2];
+  {
+    const Mat3 R = q->toRotationMatrix();
+    const double spread = P->trace() / 3.0;  // the prediction's mean variance per axis [rad^2]
+    for (int k = 0; k < count; ++k) {
+      const Pair& o = pairs[k];
+      const Vec3 u = R * *o.b;
+      // The innovation's sigma: the observation's noise and the prediction's spread seen on u.
+      const double e = (*o.a - u).norm() / std::sqrt(o.sigma * o.sigma + spread * u.squaredNorm());
+      w[k] = o.w * RobustFactor(e, p.robust_scale);
+    }
+  }
+  Mat3 J = Mat3::Zero();
+  for (int it = 0; it < kIterations; ++it) {
+    const Mat3 R = q->toRotationMatrix();
+    J.setZero();
+    Vec3 g =
+        -P_inv * RotationVector(methods::SameHemisphere(*q * q_pred.conjugate(), Quat::Identity()));
+    for (int k = 0; k < count; ++k) {
+      const Vec3 u = R * *pairs[k].b;
+      Mat3 H = -u * u.transpose();
+      H.diagonal().array() += u.squaredNorm();
+      J.noalias() += w[k] * H;
+      g.noalias() += w[k] * u.cross(*pairs[k].a - u);
+    }
+    const Vec3 d = (P_inv + J).ldlt().solve(g);
+    if (d.allFinite() && d.squaredNorm() > 0.0) *q = (QuatFromRotationVector(d) * *q).normalized();
+    if (!(d.squaredNorm() > 1e-20)) break;  // converged to rounding
+  }
+  *info += J;
+  const Mat3 P_new = (P_inv + J).inverse();
+  *P = 0.5 * (P_new + P_new.transpose());
 }
 
-// The previous estimate's pseudo-observation (three unit vectors R e_k -> e_k, weight
-// hold_weight): a direction the window does not see stays where it was.
-Mat3 Hold(const Mat3& R_prev, const MultiVectorParams& p) { return p.hold_weight * R_prev; }
-
-void AddPair(const Vec3& a, const Vec3& b, double w, Mat3* B) {
-  B->noalias() += w * a * b.transpose();
+// Whether the information spans every rotation axis (its smallest eigenvalue above 1e-6 of the
+// mean one), from its invariants without a decomposition: det = l1 l2 l3 and tr = l1 + l2 + l3.
+bool ObservesEveryAxis(const Mat3& info) {
+  const double t = info.trace() / 3.0;
+  return t > 0.0 && info.determinant() > 1e-6 * t * t * t;
 }
 
 std::vector<std::string> MultiVectorParamKeys() {
-  return {"multi_vector_window_time_s",      "multi_vector_acc_noise_m_s2",
-          "multi_vector_mag_noise_rad",      "multi_vector_axis_noise_rad",
-          "multi_vector_mag_norm_tolerance", "multi_vector_mag_dip_tolerance_rad",
-          "multi_vector_robust_scale",       "multi_vector_hold_weight"};
+  return {"multi_vector_tilt_walk_rad_sqrt_s", "multi_vector_heading_walk_rad_sqrt_s",
+          "multi_vector_initial_std_rad",      "multi_vector_acc_noise_m_s2",
+          "multi_vector_mag_noise_rad",        "multi_vector_axis_noise_rad",
+          "multi_vector_mag_norm_tolerance",   "multi_vector_mag_dip_tolerance_rad",
+          "multi_vector_robust_scale",         "multi_vector_observability_window_s"};
 }
 
 }  // namespace
 
 void MultiVectorParams::Validate() const {
-  methods::RequirePositive("RfuParams.multi_vector.window_time_s", window_time_s);
+  methods::RequirePositive("RfuParams.multi_vector.tilt_walk_rad_sqrt_s", tilt_walk_rad_sqrt_s);
+  methods::RequirePositive("RfuParams.multi_vector.heading_walk_rad_sqrt_s",
+                           heading_walk_rad_sqrt_s);
+  methods::RequirePositive("RfuParams.multi_vector.initial_std_rad", initial_std_rad);
   methods::RequirePositive("RfuParams.multi_vector.acc_noise_m_s2", acc_noise_m_s2);
   methods::RequirePositive("RfuParams.multi_vector.mag_noise_rad", mag_noise_rad);
-  methods::RequirePositive("RfuParams.multi_vector.axis_noise_rad", axis_noise_rad);
   methods::RequirePositive("RfuParams.multi_vector.mag_norm_tolerance", mag_norm_tolerance);
   methods::RequirePositive("RfuParams.multi_vector.mag_dip_tolerance_rad", mag_dip_tolerance_rad);
   methods::RequirePositive("RfuParams.multi_vector.robust_scale", robust_scale);
-  if (!(hold_weight >= 0.0) || !std::isfinite(hold_weight)) {
-    throw std::invalid_argument(
-        "RfuParams.multi_vector.hold_weight = " + std::to_string(hold_weight) + ": must be >= 0");
+  methods::RequirePositive("RfuParams.multi_vector.observability_window_s", observability_window_s);
+  if (!(axis_noise_rad >= 0.0) || !std::isfinite(axis_noise_rad)) {
+    throw std::invalid_argument("RfuParams.multi_vector.axis_noise_rad = " +
+                                std::to_string(axis_noise_rad) + ": must be >= 0 (0: not used)");
   }
-}
-
-Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Quat& q_ref,
-                             const MultiVectorParams& p, bool robust, MultiVectorPart part) {
-  return MultiVectorContribution(o, q_ref.toRotationMatrix(), p, robust, part);
-}
-
-Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Mat3& R,
-                             const MultiVectorParams& p, bool robust, MultiVectorPart part) {
-  Mat3 B = Mat3::Zero();
-  auto factor = [&](const Vec3& a, const Vec3& b, double noise) {
-    return robust ? RobustFactor((a - R * b).norm() / noise, p.robust_scale) : 1.0;
-  };
-  if (part == MultiVectorPart::kInertial) {
-    if (o.w_acc > 0.0)
-      AddPair(o.a_acc, o.b_acc, o.w_acc * factor(o.a_acc, o.b_acc, p.acc_noise_m_s2), &B);
-    if (o.w_axis > 0.0)
-      AddPair(o.a_axis, o.b_axis, o.w_axis * factor(o.a_axis, o.b_axis, p.axis_noise_rad), &B);
-  } else if (o.w_mag > 0.0) {
-    AddPair(o.a_mag, o.b_mag, o.w_mag * factor(o.a_mag, o.b_mag, p.mag_noise_rad), &B);
-  }
-  return B;
 }
 
 MultiVectorMethod::MultiVectorMethod(const RfuContext& context, MultiVectorParams params,
                                      bool use_magnetometer)
     : j1_S1_(context.j1_S1.normalized()),
       j2_S2_(context.j2_S2.normalized()),
-      use_axis_(context.hinge && j1_S1_.allFinite() && j2_S2_.allFinite()),
+      use_axis_(context.hinge && params.axis_noise_rad > 0.0 && j1_S1_.allFinite() &&
+                j2_S2_.allFinite()),
       use_magnetometer_(use_magnetometer),
       p_(params) {
   p_.Validate();
@@ -132,95 +156,95 @@ Quat MultiVectorMethod::Update(const PairSample& s, const MultiVectorObservation
   if (!st.started) {
     st.started = true;
     st.t_first_s = s.t_s;
+    st.P = Mat3::Identity() * (p_.initial_std_rad * p_.initial_std_rad);
   } else {
     const double dt = s.t_s - st.t_prev_s;
     if (dt > 0.0 && std::isfinite(dt)) {
-      const double decay = std::exp(-dt / p_.window_time_s);
-      st.B_inertial *= decay;
-      st.B_mag *= decay;
+      const double tilt = p_.tilt_walk_rad_sqrt_s * p_.tilt_walk_rad_sqrt_s * dt;
+      st.P(0, 0) += tilt;
+      st.P(1, 1) += tilt;
+      st.P(2, 2) += p_.heading_walk_rad_sqrt_s * p_.heading_walk_rad_sqrt_s * dt;
+      st.info *= std::exp(-dt / p_.observability_window_s);
     }
   }
   st.t_prev_s = s.t_s;
-  // Robust weights once the first window has filled (before, the previous estimate is not yet a
-  // reference).
-  const bool robust = s.t_s - st.t_first_s >= p_.window_time_s;
-  const Mat3 R_prev = st.q_E1E2.toRotationMatrix();
-  st.B_inertial += MultiVectorContribution(o, st.q_E1E2, p_, robust, MultiVectorPart::kInertial);
-  // The field is judged against what the accelerations and the axis say (with the previous
-  // estimate where they do not fix the heading), so that a disturbed field cannot pull the
-  // reference it is judged by.
-  // (Solved only where this sample has a field: the one SVD more per sample.)
-  if (o.w_mag > 0.0) {
-    const Quat q_inertial = RotationFromProfile(st.B_inertial + Hold(R_prev, p_), st.q_E1E2);
-    st.B_mag += MultiVectorContribution(o, q_inertial, p_, robust, MultiVectorPart::kMagnetic);
+  if (!st.filtering) {
+    // The first observability_window_s: a weighted Wahba fit of every observation so far (the
+    // filter's linearisation would freeze in a large first error), the previous estimate held
+    // where they span fewer than two directions. Then the filter starts from it, with the
+    // information the window gathered.
+    auto add = [&](const Vec3& a, const Vec3& b, double w) {
+      if (!(w > 0.0)) return;
+      st.B.noalias() += w * a * b.transpose();
+      st.Bbb.noalias() += w * b * b.transpose();
+    };
+    add(o.a_acc, o.b_acc, o.w_acc);
+    add(o.a_axis, o.b_axis, o.w_axis);
+    add(o.a_mag, o.b_mag, o.w_mag);
+    // The prior (identity, sigma initial_std_rad) as three unit vectors of weight 1 / (2 sigma^2):
+    // their Hessian, 2 w I, is the prior's information.
+    const double hold = 0.5 / (p_.initial_std_rad * p_.initial_std_rad);
+    st.q_E1E2 = RotationFromProfile(st.B + hold * Mat3::Identity(), st.q_E1E2);
+    if (s.t_s - st.t_first_s >= p_.observability_window_s) {
+      const Mat3 R = st.q_E1E2.toRotationMatrix();
+      Mat3 info = -R * st.Bbb * R.transpose();
+      info.diagonal().array() += st.Bbb.trace();
+      st.info = info;
+      st.P = (st.P.inverse() + info).inverse();
+      st.P = 0.5 * (st.P + st.P.transpose()).eval();
+      st.filtering = true;
+    }
+  } else {
+    // The accelerations and the axis first, then the field judged against what they say.
+    Pair inertial[2];
+    int n = 0;
+    if (o.w_acc > 0.0) inertial[n++] = {&o.a_acc, &o.b_acc, o.w_acc, p_.acc_noise_m_s2};
+    if (o.w_axis > 0.0) inertial[n++] = {&o.a_axis, &o.b_axis, o.w_axis, p_.axis_noise_rad};
+    Correct(inertial, n, p_, &st.q_E1E2, &st.P, &st.info);
+    if (o.w_mag > 0.0) {
+      const Pair field{&o.a_mag, &o.b_mag, o.w_mag, p_.mag_noise_rad};
+      Correct(&field, 1, p_, &st.q_E1E2, &st.P, &st.info);
+    }
   }
-  const Mat3 B = st.B_inertial + st.B_mag;
-  if (robust && !SpansTwoDirections(B)) st.degenerate = true;
-  st.q_E1E2 = RotationFromProfile(B + Hold(R_prev, p_), st.q_E1E2);
+  if (s.t_s - st.t_first_s >= p_.observability_window_s && !ObservesEveryAxis(st.info))
+    st.degenerate = true;
   return st.q_E1E2;
 }
 
 RfuResult MultiVectorSmooth(const PairData& d, const MultiVectorParams& params,
                             bool use_magnetometer) {
   d.Validate();
-  MultiVectorMethod stream({d.j1_S1, d.j2_S2, d.together, d.hinge}, params, use_magnetometer);
+  const RfuContext context{d.j1_S1, d.j2_S2, d.together, d.hinge};
+  MultiVectorMethod forward(context, params, use_magnetometer);
+  MultiVectorMethod backward(context, params, use_magnetometer);
   const std::size_t n = d.t_s.size();
   RfuResult r;
-  std::vector<Quat>& q_ref = r.q_E1E2;
-  q_ref.resize(n);
+  r.q_E1E2.resize(n);
   std::vector<MultiVectorObservations> obs(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const PairSample s{d.t_s[i],  d.q_E1S1[i], d.q_E2S2[i],  d.gyr1[i],   d.gyr2[i],
-                       d.acc1[i], d.acc2[i],   d.mag1_uT[i], d.mag2_uT[i]};
-    obs[i] = stream.Observe(s);
-    q_ref[i] = stream.Update(s, obs[i]);
-  }
-  r.status = stream.status();
-  if (n == 0) return r;
-  std::vector<double> decay(n, 0.0);  // decay[i]: from sample i-1 to i
-  for (std::size_t i = 1; i < n; ++i) {
-    const double dt = d.t_s[i] - d.t_s[i - 1];
-    decay[i] = dt > 0.0 && std::isfinite(dt) ? std::exp(-dt / params.window_time_s) : 1.0;
-  }
-  // The two-sided window of the per-sample contributions C: forward F_i = d_i F_(i-1) + C_i,
-  // backward G_i = d_(i+1) (G_(i+1) + C_(i+1)); the window at i is F_i + G_i. Into `w` (n long).
-  auto two_sided = [&](const std::vector<Mat3>& c, std::vector<Mat3>& w) {
-    Mat3 acc = Mat3::Zero();
-    for (std::size_t i = 0; i < n; ++i) {
-      acc = i == 0 ? c[0] : Mat3(decay[i] * acc + c[i]);
-      w[i] = acc;
-    }
-    Mat3 back = Mat3::Zero();
-    for (std::size_t k = n; k-- > 0;) {
-      if (k + 1 < n) back = decay[k + 1] * (back + c[k + 1]);
-      w[k] += back;
-    }
+  std::vector<Mat3> P_forward(n);
+  auto sample = [&](std::size_t i, double t) {
+    return PairSample{t,         d.q_E1S1[i], d.q_E2S2[i],  d.gyr1[i],   d.gyr2[i],
+                      d.acc1[i], d.acc2[i],   d.mag1_uT[i], d.mag2_uT[i]};
   };
-  std::vector<Mat3> c_inertial(n), c_mag(n), w_inertial(n), w_mag(n), R_ref(n);
-  // Two passes: robust weights against the causal estimate, then against the smoothed one.
-  for (int pass = 0; pass < 2; ++pass) {
-    for (std::size_t i = 0; i < n; ++i) {
-      R_ref[i] = q_ref[i].toRotationMatrix();
-      c_inertial[i] =
-          MultiVectorContribution(obs[i], R_ref[i], params, true, MultiVectorPart::kInertial);
-    }
-    two_sided(c_inertial, w_inertial);
-    // Each solve starts from its neighbour's (the windows change little from sample to sample).
-    Quat q_inertial = q_ref.front();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!(obs[i].w_mag > 0.0)) {
-        c_mag[i].setZero();
-        continue;
-      }
-      q_inertial = RotationFromProfile(w_inertial[i] + Hold(R_ref[i], params), q_inertial);
-      c_mag[i] =
-          MultiVectorContribution(obs[i], q_inertial, params, true, MultiVectorPart::kMagnetic);
-    }
-    two_sided(c_mag, w_mag);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Mat3 B = w_inertial[i] + w_mag[i];
-      q_ref[i] = RotationFromProfile(B + Hold(R_ref[i], params), i > 0 ? q_ref[i - 1] : q_ref[i]);
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    const PairSample s = sample(i, d.t_s[i]);
+    obs[i] = forward.Observe(s);
+    r.q_E1E2[i] = forward.Update(s, obs[i]);
+    P_forward[i] = forward.state().P;
+  }
+  r.status = forward.status();
+  // Backwards in time (t -> -t, so that the steps stay positive), each sample's backward estimate
+  // from the samples after it and itself, fused with the forward one by their information:
+  // d = (I_f + I_b)^-1 I_b log(q_b q_f*), q = exp(d) q_f.
+  for (std::size_t k = n; k-- > 0;) {
+    const Quat q_b = backward.Update(sample(k, -d.t_s[k]), obs[k]);
+    const Quat& q_f = r.q_E1E2[k];
+    const Mat3 I_f = P_forward[k].inverse(), I_b = backward.state().P.inverse();
+    const Vec3 d_fb =
+        RotationVector(methods::SameHemisphere(q_b * q_f.conjugate(), Quat::Identity()));
+    const Vec3 step = (I_f + I_b).ldlt().solve(I_b * d_fb);
+    const double angle = step.norm();
+    if (angle > 0.0) r.q_E1E2[k] = (QuatFromRotationVector(step) * q_f).normalized();
   }
   return r;
 }
@@ -229,8 +253,8 @@ RfuMethodInfo MultiVectorMethodInfo() {
   RfuMethodInfo m;
   m.name = "multi_vector";
   m.summary =
-      "rfulab's own: weighted Wahba over a sliding window of every shared vector (joint-centre "
-      "specific force, consistent field, hinge axis), robust weights, causal";
+      "rfulab's own: a Kalman filter on the correction from every shared vector (joint-centre "
+      "specific force, consistent field, optionally the hinge axis), robust weights, causal";
   m.param_keys = MultiVectorParamKeys();
   m.uses_joint_centre = [](const RfuParams&) { return true; };
   m.make = [](const RfuContext& c, const RfuParams& p) -> std::unique_ptr<RfuMethod> {
@@ -243,8 +267,8 @@ RfuMethodInfo MultiVectorSmoothMethodInfo() {
   RfuMethodInfo m = MultiVectorMethodInfo();
   m.name = "multi_vector_smooth";
   m.summary =
-      "rfulab's own: multi_vector with a two-sided window over the whole trial (offline, "
-      "re-weighted once)";
+      "rfulab's own: multi_vector run forwards and backwards over the whole trial, fused by "
+      "information (offline)";
   m.causal = false;  // the stream is multi_vector itself, the causal version
   m.batch = [](const PairData& d, const RfuParams& p) {
     return MultiVectorSmooth(AtJointCentre(d), p.multi_vector, p.use_magnetometer);

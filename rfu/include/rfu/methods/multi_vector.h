@@ -1,28 +1,30 @@
 #pragma once
 // multi_vector: rfulab's own RFU method (beyond the literature; docs/rfu.md). The correction q_E1E2
-// is the rotation that best maps every vector the two sensors share from E2 onto E1 over a sliding
-// (exponentially forgetting) window, a weighted Wahba problem solved at every sample:
+// is tracked by a Kalman filter on the rotation (an error state of three small angles in E1, as a
+// multiplicative EKF), updated at every sample by every vector the two sensors share:
 //
 //   - the specific force at the joint centre (rfu/joint_center.h), full vectors: the joint centre
 //     is one point of both segments, so a1_J(E1) = q_E1E2 a2_J(E2) holds for gravity and movement
-//     accelerations alike; its horizontal part fixes the heading while the segments accelerate;
+//     accelerations alike; its horizontal part tells the heading while the segments accelerate;
 //   - the magnetic field, where it is consistent between the two sensors (norm and dip agree) and
 //     with the current estimate (a homogeneous field: m1(E1) = q_E1E2 m2(E2));
 //   - the joint axis where the joint is a hinge: j1(E1) = q_E1E2 j2(E2) constrains the rotations
-//     perpendicular to the axis.
+//     perpendicular to the axis (off by default: axis_noise_rad 0).
 //
+// Between samples the correction is a random walk (tilt_walk, heading_walk): the covariance P grows
+// by them and shrinks by what the observations tell. A direction the observations do not see (the
+// heading while the segments stand still and the field is rejected) therefore stays where it was
+// and only its uncertainty grows; it is not steered by the noise of vectors that carry no
+// information about it (the flaw of the exponential-window Wahba fit this replaces, December 2026:
+// the hip's heading wandered by up to 180 deg during the calibration postures, docs/rfu.md).
 // Each observation enters with weight 1/sigma^2 times a robust (Geman-McClure) factor of its
-// residual under a reference, so an outlier (a local field disturbance, an impact) counts little:
-// for the accelerations and the axis the previous estimate, for the field the estimate from the
-// accelerations and the axis alone (the previous estimate where they leave the heading open), so
-// that a disturbed field cannot drag the reference it is judged by.
-// The window is exponential with time constant window_time_s: the attitude profile matrix
-// B = sum w a b^T decays by exp(-dt / window_time_s) per step, so each step costs O(1) and the
-// method is causal and streaming. A weak pseudo-observation of the previous estimate keeps the
-// correction defined (held) where the window spans fewer than two directions.
+// innovation, normalised by its noise and the prediction's uncertainty, so an outlier (a local
+// field disturbance, an impact) counts little; the field is judged against the estimate after the
+// accelerations and the axis of the same sample, so that a disturbed field cannot drag the
+// reference it is judged by. Each step costs a few 3x3 products: O(1), causal, streaming.
 //
-// MultiVectorSmooth is the offline (non-causal) form: the same observations with a two-sided
-// window, robust weights re-evaluated against the smoothed estimate (one re-weighting pass).
+// MultiVectorSmooth is the offline (non-causal) form: the same filter run forwards and backwards in
+// time, the two estimates fused per sample by their information (a two-filter smoother).
 //
 // Frames: docs/conventions.md; q_E1E2 maps E2 vectors onto E1 (a_E1 = q_E1E2 a_E2).
 
@@ -34,23 +36,34 @@
 namespace rfu {
 
 struct MultiVectorParams {
-  // Time constant of the exponential window [s]: chosen on the development sweep
-  // study/sweeps/multi_vector.yaml (1, 2, 4, 8 s; docs/rfu.md), where the correction changes within
-  // a stride.
-  double window_time_s = 1.0;
-  // Standard deviation of the difference of the two joint-centre specific forces [m/s^2]: 1 cm of
-  // centre error at 5 rad/s is 0.25 m/s^2, 1 deg of orientation error on gravity 0.17 m/s^2.
-  double acc_noise_m_s2 = 0.5;
+  // Random walk of the correction's tilt (rotations about E1's horizontal axes) and heading (about
+  // its vertical) [rad/sqrt(s)]: 1 deg after 1 s, 7.7 deg after a minute. How fast the filters'
+  // frames drift apart; chosen on the development sets of docs/rfu.md ("multi_vector"), not on the
+  // scenarios judged.
+  double tilt_walk_rad_sqrt_s = 0.0175;
+  double heading_walk_rad_sqrt_s = 0.0175;
+  double initial_std_rad =
+      0.5;  // the correction's standard deviation before the first sample [rad]
+  // Standard deviation of the difference of the two joint-centre specific forces [m/s^2]: soft
+  // tissue, the wobble after heel strike and a centre some centimetres off leave 1-3 m/s^2 in
+  // realistic walking (docs/rfu.md, "multi_vector").
+  double acc_noise_m_s2 = 2.0;
   double mag_noise_rad = 0.05;  // direction noise of a consistent field [rad] (about 3 deg)
-  double axis_noise_rad = 0.1;  // direction error of an identified joint axis [rad] (about 6 deg)
+  // Direction error of an identified joint axis [rad]; 0: the axis is not used (the default: a
+  // realistic knee is not a hinge, and its identified axis was 15 deg off on exact orientations).
+  double axis_noise_rad = 0.0;
   double mag_norm_tolerance = 0.05;  // relative norm difference between the sensors at which the
                                      // field's weight falls to exp(-1/2) [-]
   double mag_dip_tolerance_rad = 0.035;  // dip difference at which it falls to exp(-1/2) [rad]
-  double robust_scale = 3.0;             // scale of the robust weights, in units of each noise [-]
-  double hold_weight = 1.0;    // weight of the previous estimate's pseudo-observation (3 unit
-                               // vectors), relative to one unit-vector observation of sigma 1 rad
-  double hold_fraction = 0.0;  // ... plus this share of the window's weight (|B|) [-]
-  void Validate() const;       // throws std::invalid_argument naming the field and value
+  double robust_scale =
+      3.0;  // scale of the robust weights, in units of each innovation's sigma [-]
+  // Time constant over which the observations' information is summed for the status [s]:
+  // kDegenerate where it spans fewer than two directions (the heading unobserved). Also the length
+  // of the first stretch, a weighted Wahba fit of every observation with the prior as a
+  // pseudo-observation, from which the filter starts (its linearisation would freeze in a large
+  // first error).
+  double observability_window_s = 1.0;
+  void Validate() const;  // throws std::invalid_argument naming the field and value
 };
 
 // The vector pairs of one sample in E1 (a) and E2 (b), with their weights before the robust factor
@@ -66,16 +79,21 @@ struct MultiVectorState {
   bool started = false;
   double t_prev_s = 0.0;
   double t_first_s = 0.0;
-  Mat3 B_inertial = Mat3::Zero();  // the window's attitude profile matrix: accelerations, axis
-  Mat3 B_mag = Mat3::Zero();       // ... and the field
   Quat q_E1E2 = Quat::Identity();
-  bool degenerate = false;  // some sample's window spanned fewer than two directions
+  Mat3 P = Mat3::Zero();     // covariance of the correction's small angles in E1 [rad^2]
+  Mat3 info = Mat3::Zero();  // the observations' information over observability_window_s
+  bool degenerate = false;   // some sample's window left the heading unobserved
+  // The first observability_window_s: a Wahba fit of the attitude profile B = sum w a b^T (Bbb =
+  // sum w b b^T for its information); the filter runs from then on.
+  bool filtering = false;
+  Mat3 B = Mat3::Zero(), Bbb = Mat3::Zero();
 };
 
 // The stream takes accelerations already at the joint centre (PairSample's acc1, acc2;
 // rfu::AtJointCentre). The field is read only with `use_magnetometer` (false for 6D orientations),
-// the joint axis only where the context says the joint is a hinge. Status kDegenerate where the
-// window spanned fewer than two directions after the first window (the correction was held).
+// the joint axis only where the context says the joint is a hinge and axis_noise_rad > 0. Status
+// kDegenerate where the observations of the last observability_window_s spanned fewer than two
+// directions, after the first such window (the heading was held).
 class MultiVectorMethod final : public RfuMethod {
  public:
   MultiVectorMethod(const RfuContext& context, MultiVectorParams params = {},
@@ -99,17 +117,6 @@ class MultiVectorMethod final : public RfuMethod {
   MultiVectorParams p_;
   MultiVectorState state_;
 };
-
-// The observations' two groups: the field is judged against the others' estimate.
-enum class MultiVectorPart { kInertial, kMagnetic };  // (acceleration, axis) or the field
-
-// The weighted outer products of one sample's observations of `part`, each observation's weight
-// times its robust factor under q_ref (robust false: factor 1).
-Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Quat& q_ref,
-                             const MultiVectorParams& p, bool robust, MultiVectorPart part);
-// The same with q_ref as its rotation matrix (the smoother has it already).
-Mat3 MultiVectorContribution(const MultiVectorObservations& o, const Mat3& R_ref,
-                             const MultiVectorParams& p, bool robust, MultiVectorPart part);
 
 // Offline form over a whole series whose accelerations are at the joint centre (see above): q_E1E2
 // at every sample, the status as the stream's.
