@@ -190,14 +190,12 @@ JointCenterResult EstimateJointCenter(const std::vector<Vec3>& a1, const std::ve
   for (std::size_t k = 0; k < m; ++k) used.push_back(usable[k * usable.size() / m]);
 
   double r1[3] = {0, 0, 0}, r2[3] = {0, 0, 0};
-  // Every sample's residual in one block, under the loss; `plain` for the Jacobian at the
+  // Every sample's residual in one block: plain least squares from zero first, then (with a loss
+  // scale) the robust cost from there. The robust cost alone from zero could settle in another
+  // minimum (measured: a knee 28 cm off on ideal signals). `plain` also gives the Jacobian at the
   // solution below.
-  CentreResiduals robust(used, a1, w1, dw1, a2, w2, dw2, p.loss_scale_m_s2);
   CentreResiduals plain(used, a1, w1, dw1, a2, w2, dw2, 0.0);
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(&robust, nullptr, r1, r2);
+  CentreResiduals robust(used, a1, w1, dw1, a2, w2, dw2, p.loss_scale_m_s2);
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = p.max_iterations;
@@ -206,7 +204,14 @@ JointCenterResult EstimateJointCenter(const std::vector<Vec3>& a1, const std::ve
   options.gradient_tolerance = 1e-14;
   options.num_threads = 1;
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  for (CentreResiduals* cost : {&plain, &robust}) {
+    if (cost == &robust && !(p.loss_scale_m_s2 > 0.0)) break;
+    ceres::Problem::Options problem_options;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    problem.AddResidualBlock(cost, nullptr, r1, r2);
+    ceres::Solve(options, &problem, &summary);
+  }
 
   // The Jacobian at the solution (plain residuals, as the RMS residual below): J^T J's eigenvalues
   // are the squared singular values.

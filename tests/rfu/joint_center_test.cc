@@ -177,8 +177,8 @@ TEST(JointCenter, FitThroughWobbleAndImpactsRecoversTheCentre) {
   std::cout << "centre error: plain fit " << raw_mm << " mm, low-pass and loss " << fit_mm
             << " mm\n";
   EXPECT_EQ(fit.status, rfu::JointCenterStatus::kOk) << rfu::ToString(fit.status);
-  EXPECT_LT(fit_mm, 25.0);           // measured 17.4 mm (the spikes' low-frequency part remains)
-  EXPECT_GT(raw_mm, 10.0 * fit_mm);  // measured 1392 mm
+  EXPECT_LT(fit_mm, 25.0);           // measured 17.7 mm (the spikes' low-frequency part remains)
+  EXPECT_GT(raw_mm, 10.0 * fit_mm);  // measured 1851 mm
 }
 
 // The low-pass and the loss alone, without disturbances, leave the centre where it was.

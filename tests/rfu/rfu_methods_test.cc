@@ -189,7 +189,7 @@ TEST_P(RfuMethodsFacing, GravityRecoversATiltWithoutLeverArms) {
   // Not exact since December 2026: the joint-centre fit low-passes the signals first
   // (rfu::FitJointCenter), and a rotating vector low-passed in the sensor frame keeps the norm
   // constraint only to second order, so the fitted centre sits micrometres off the sensors'
-  // (measured 2.0e-4 deg at every facing).
+  // (measured 2.4e-4 deg at every facing).
   EXPECT_LT(MaxErrorDeg(r.q_E1E2, s.ideal), 1e-3);
   // A heading error is invisible to gravity: it stays uncorrected.
   const auto h =
@@ -295,7 +295,7 @@ TEST(RfuMethods, WithoutTheMagnetometerTheFieldIsNeverReadAndTheFusingMethodsSay
     if (method == "fixed_fusion" || method == "yi2021" || method == "yi2021_jc") {
       EXPECT_EQ(a.status, rfu::RfuStatus::kNoMagnetometer) << method;
       // The gravity arc is the tilt (yi2021_jc's to the joint-centre fit's low-pass: measured
-      // 5.7e-3 deg, see GravityRecoversATiltWithoutLeverArms).
+      // 6.8e-3 deg, see GravityRecoversATiltWithoutLeverArms).
       EXPECT_LT(MaxErrorDeg(a.q_E1E2, s.ideal), method == "yi2021_jc" ? 0.01 : 1e-7) << method;
     } else if (method == "multi_vector" || method == "multi_vector_smooth") {
       // Without the field (and no hinge given) only gravity is left: the heading is held.

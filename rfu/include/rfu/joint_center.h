@@ -25,13 +25,17 @@
 namespace rfu {
 
 struct JointCenterParams {
-  int max_samples = 3000;     // use at most this many samples (evenly spread) [-]
+  // Use at most this many samples (evenly spread) [-]: 1500 since December 2026 (3000 before;
+  // on the development set of docs/rfu.md the centres and the methods' errors were the same to
+  // sampling noise, at half the fit's cost).
+  int max_samples = 1500;
   int max_iterations = 200;   // Levenberg-Marquardt iterations [-]
   double min_rate_rad_s = 0;  // skip samples where both |gyr| are below this [rad/s]
   // A direction of (r1, r2) whose singular value is below this fraction of the largest is
   // unobservable (a hinge's axis) [-].
   double hinge_ratio = 0.02;
-  // Cauchy loss scale on each sample's residual [m/s^2]; 0: plain least squares. Soft tissue,
+  // Cauchy loss scale on each sample's residual [m/s^2], refined from the plain least-squares fit;
+  // 0: the plain fit only. Soft tissue,
   // heel-strike transients and the sensors' own sampling instants leave residuals of several m/s^2
   // in a few samples; a loss of the order of the residual of a rigid pair (0.1-0.5 m/s^2 in
   // walking) keeps them from pulling the centre (docs/rfu.md, "The joint centre").

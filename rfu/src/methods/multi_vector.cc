@@ -24,10 +24,12 @@ double RobustFactor(double e, double c) {
 // robust factor): the iterated (Gauss-Newton) minimum of the prior's term x^T P^-1 x / 2, x the
 // small rotation from the prediction q_pred, plus sum w_k |a_k - R(q) b_k|^2 / 2. With u = R b,
 // the residual r = a - u changes by -[u]x d for a small rotation d of q in E1: information
-// |u|^2 I - u u^T, gradient u x r. Iterated (at most kIterations, as an iterated EKF) so that a
-// large first error is not frozen in by information gathered at a wrong linearisation point; the
-// robust factors are fixed at the prediction.
+// |u|^2 I - u u^T, gradient u x r. Iterated (as an iterated EKF, at most kIterations) while the
+// step exceeds kLinear, so that a large error is not frozen in by information gathered at a wrong
+// linearisation point; below it the linearisation's error, of the order of the step squared (1e-6
+// rad), is far below any observation's noise. The robust factors are fixed at the prediction.
 constexpr int kIterations = 4;
+constexpr double kLinear = 1e-3;  // [rad]
 struct Pair {
   const Vec3* a;
   const Vec3* b;
@@ -65,7 +67,7 @@ void Correct(const Pair* pairs, int count, const MultiVectorParams& p, Quat* q, 
     }
     const Vec3 d = (P_inv + J).ldlt().solve(g);
     if (d.allFinite() && d.squaredNorm() > 0.0) *q = (QuatFromRotationVector(d) * *q).normalized();
-    if (!(d.squaredNorm() > 1e-20)) break;  // converged to rounding
+    if (!(d.squaredNorm() > kLinear * kLinear)) break;
   }
   *info += J;
   const Mat3 P_new = (P_inv + J).inverse();
