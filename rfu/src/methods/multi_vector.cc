@@ -171,9 +171,9 @@ Quat MultiVectorMethod::Update(const PairSample& s, const MultiVectorObservation
   }
   st.t_prev_s = s.t_s;
   if (!st.filtering) {
-    // The first observability_window_s: a weighted Wahba fit of every observation so far (the
-    // filter's linearisation would freeze in a large first error), the previous estimate held
-    // where they span fewer than two directions. Then the filter starts from it, with the
+    // The first observability_window_s: a weighted Wahba fit of every observation so far and
+    // the prior (the filter's linearisation would freeze in a large first error); a direction
+    // they do not span stays at the prior's identity. Then the filter starts from it, with the
     // information the window gathered.
     auto add = [&](const Vec3& a, const Vec3& b, double w) {
       if (!(w > 0.0)) return;
