@@ -140,7 +140,9 @@ void BindJoint(py::module_& m) {
       py::arg("acc1_S1"), py::arg("gyr1_S1"), py::arg("acc2_S2"), py::arg("gyr2_S2"),
       py::arg("dt_s"),
       "Joint centre relative to each sensor, r1_S1 and r2_S2 [m], from both sensors' specific "
-      "force (N, 3) [m/s^2] and rate (N, 3) [rad/s] sampled every dt_s [s] (Seel 2012). Returns a "
+      "force (N, 3) [m/s^2] and rate (N, 3) [rad/s] sampled every dt_s [s] (Seel 2012, after a "
+      "6-Hz zero-lag low-pass and with a Cauchy loss: "
+      "rfu::FitJointCenter). Returns a "
       "dict: r1_S1, r2_S2, status (ok, hinge_like, ...), samples_used, rms_residual_m_s2, "
       "relative_residual, observability.");
   m.def(

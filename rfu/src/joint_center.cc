@@ -3,8 +3,9 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
-#include <memory>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -14,9 +15,9 @@ namespace rfu {
 namespace {
 
 // Every sample's residual in one block, with its analytic Jacobian: f_k = a_k + K_k r_k is
-// linear in r_k (K = [dw]x + [w]x[w]x), so d|f_k|/dr_k = (f_k / |f_k|)^T K_k. The same cost as
-// CentreResidual's blocks (the same Levenberg-Marquardt steps, to rounding), without a block's
-// overhead per sample: the fit's fixed cost (docs/performance.md, "RFU methods").
+// linear in r_k (K = [dw]x + [w]x[w]x), so d|f_k|/dr_k = (f_k / |f_k|)^T K_k. One block rather
+// than one per sample: a block's overhead per sample was most of the fit's fixed cost
+// (docs/performance.md, "RFU methods").
 //
 // With a loss scale c > 0 each residual r is replaced by sign(r) sqrt(rho(r^2)), rho(s) = c^2
 // log(1 + s / c^2) the Cauchy loss, so that the squares sum to the robust cost; its derivative is
@@ -48,12 +49,13 @@ class CentreResiduals final : public ceres::CostFunction {
     const Eigen::Map<const Vec3> r1(parameters[0]), r2(parameters[1]);
     for (std::size_t k = 0; k < a1_.size(); ++k) {
       const Vec3 f1 = a1_[k] + k1_[k] * r1, f2 = a2_[k] + k2_[k] * r2;
-      // The same floor as CentreNorm's (a finite Jacobian in free fall).
+      // sqrt has an infinite derivative at 0: a tiny floor keeps the Jacobian finite (free fall).
       const double n1 = std::sqrt(f1.squaredNorm() + 1e-12),
                    n2 = std::sqrt(f2.squaredNorm() + 1e-12);
       const double r = n1 - n2;
       double scale = 1.0;  // d(robust residual) / dr
-      if (c_ > 0.0 && r != 0.0) {
+      // (Below 1e-12 c the loss is the square to rounding, and u^2 could underflow.)
+      if (c_ > 0.0 && std::abs(r) > 1e-12 * c_) {
         const double u = r / c_;
         const double robust = std::copysign(c_ * std::sqrt(std::log1p(u * u)), r);
         scale = r / (robust * (1.0 + u * u));
@@ -273,20 +275,40 @@ JointCenterResult FitJointCenter(const std::vector<Vec3>& a1, const std::vector<
   std::vector<Vec3> f1 = a1, g1 = w1, f2 = a2, g2 = w2;
   const double rate_hz = 1.0 / dt_s;
   if (p.lowpass_hz > 0.0 && p.lowpass_hz < 0.45 * rate_hz && n >= 2) {
+    // A sample where any series is non-finite (a dropped packet): bridged by a straight line for
+    // the filter, then left unusable with the samples within one cutoff period of it, where the
+    // bridge's error rings through the filter.
+    std::vector<bool> bad(n, false);
+    for (std::size_t i = 0; i < n; ++i)
+      bad[i] = !(a1[i].allFinite() && w1[i].allFinite() && a2[i].allFinite() && w2[i].allFinite());
+    const auto margin = static_cast<std::size_t>(std::ceil(rate_hz / p.lowpass_hz));
+    std::vector<bool> drop(n, false);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!bad[i]) continue;
+      for (std::size_t k = i >= margin ? i - margin : 0; k < std::min(n, i + margin + 1); ++k)
+        drop[k] = true;
+    }
     std::vector<double> x(n);
     for (std::vector<Vec3>* v : {&f1, &g1, &f2, &g2}) {
       for (int c = 0; c < 3; ++c) {
-        // A non-finite sample: the last finite value through the filter, unusable after it.
-        double held = 0.0;
+        std::size_t last = n;  // the last finite sample so far (n: none yet)
         for (std::size_t i = 0; i < n; ++i) {
           const double value = (*v)[i](c);
-          if (std::isfinite(value)) held = value;
-          x[i] = held;
+          if (!std::isfinite(value)) continue;
+          x[i] = value;
+          // Bridge the gap since `last` (or fill the leading one with this value).
+          for (std::size_t k = last == n ? 0 : last + 1; k < i; ++k) {
+            x[k] = last == n ? value
+                             : x[last] + (value - x[last]) * static_cast<double>(k - last) /
+                                             static_cast<double>(i - last);
+          }
+          last = i;
         }
+        if (last == n) continue;  // no finite value at all: left as it is (unusable)
+        for (std::size_t k = last + 1; k < n; ++k) x[k] = x[last];  // the trailing gap
         ZeroLagButterworth(&x, rate_hz, p.lowpass_hz);
-        for (std::size_t i = 0; i < n; ++i) {
-          if (std::isfinite((*v)[i](c))) (*v)[i](c) = x[i];
-        }
+        for (std::size_t i = 0; i < n; ++i)
+          (*v)[i](c) = drop[i] ? std::numeric_limits<double>::quiet_NaN() : x[i];
       }
     }
   }

@@ -189,6 +189,21 @@ TEST(JointCenter, FitOfCleanSignalsIsThePlainFit) {
   const rfu::JointCenterResult fit = rfu::FitJointCenter(r.a1, r.w1, r.a2, r.w2, r.dt_s);
   EXPECT_TRUE(rfutest::VecNear(fit.r1_S1, kR1_S1, 1e-3));
   EXPECT_TRUE(rfutest::VecNear(fit.r2_S2, kR2_S2, 1e-3));
+  // A 0.6-s gap of non-finite samples (dropped packets) is left out: bridged for the filter and
+  // unusable with its neighbours, it leaves the planted centre (measured 0.41 mm; holding the last
+  // value through the gap instead put r1 10.9 mm off).
+  Recording gap = r;
+  for (std::size_t k = 700; k < 760; ++k) {
+    gap.a2[k] = Vec3::Constant(std::nan(""));
+    gap.w1[k].x() = std::nan("");
+  }
+  const rfu::JointCenterResult with_gap =
+      rfu::FitJointCenter(gap.a1, gap.w1, gap.a2, gap.w2, gap.dt_s);
+  EXPECT_EQ(with_gap.status, rfu::JointCenterStatus::kOk) << rfu::ToString(with_gap.status);
+  std::cout << "gap: " << 1e3 * (with_gap.r1_S1 - kR1_S1).norm() << " / "
+            << 1e3 * (with_gap.r2_S2 - kR2_S2).norm() << " mm\n";
+  EXPECT_TRUE(rfutest::VecNear(with_gap.r1_S1, kR1_S1, 2e-3));
+  EXPECT_TRUE(rfutest::VecNear(with_gap.r2_S2, kR2_S2, 2e-3));
   rfu::JointCenterParams bad;
   bad.lowpass_hz = -1.0;
   EXPECT_THROW(bad.Validate(), std::invalid_argument);

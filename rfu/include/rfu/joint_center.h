@@ -10,8 +10,8 @@
 // derivative [rad/s^2] (AngularAcceleration below) and r_i the centre's position relative to
 // sensor i, in S_i [m]. The norms need no orientation estimate, so magnetic distortion does not
 // enter. r1, r2 are fitted by Levenberg-Marquardt (Ceres, analytic derivatives), each sample's
-// residual under a Cauchy loss; FitJointCenter low-passes the signals first (beyond Seel et al.:
-// on realistic walking both together halved the centre's transfer error, docs/rfu.md).
+// residual under a Cauchy loss after a plain fit; FitJointCenter low-passes the signals first
+// (beyond Seel et al.: on realistic walking the centre's error fell 2-4 times, docs/rfu.md).
 //
 // A joint that moves about one axis only (a hinge) leaves the centre's position along that axis
 // unobservable: any point of the axis fits. The fit reports this (status kHingeLike, from the
@@ -35,10 +35,10 @@ struct JointCenterParams {
   // unobservable (a hinge's axis) [-].
   double hinge_ratio = 0.02;
   // Cauchy loss scale on each sample's residual [m/s^2], refined from the plain least-squares fit;
-  // 0: the plain fit only. Soft tissue,
-  // heel-strike transients and the sensors' own sampling instants leave residuals of several m/s^2
-  // in a few samples; a loss of the order of the residual of a rigid pair (0.1-0.5 m/s^2 in
-  // walking) keeps them from pulling the centre (docs/rfu.md, "The joint centre").
+  // 0: the plain fit only. Soft tissue, heel-strike transients and the sensors' own sampling
+  // instants leave residuals of several m/s^2 in a few samples; a loss of the order of the
+  // residual of a rigid pair (0.1-0.5 m/s^2 in walking) keeps them from pulling the centre
+  // (docs/rfu.md, "Joint centre estimation").
   double loss_scale_m_s2 = 0.5;
   // FitJointCenter's zero-lag low-pass of the accelerations and rates before the fit [Hz]; 0: none.
   // The constraint holds at every frequency for rigid segments; walking's kinematics lie below
@@ -83,9 +83,10 @@ JointCenterResult EstimateJointCenter(const std::vector<Vec3>& acc1_S1,
 
 // EstimateJointCenter on raw series sampled every dt_s: both sensors' accelerations and rates
 // low-passed by rfu::ZeroLagButterworth at params.lowpass_hz (one pass, where it is below 0.45 of
-// the sample rate; a non-finite sample stays unusable), then the angular accelerations of the
-// filtered rates (AngularAcceleration). Throws std::invalid_argument for series of different
-// lengths or a dt_s that is not positive.
+// the sample rate), then the angular accelerations of the filtered rates (AngularAcceleration). A
+// sample where any series is non-finite is bridged by a straight line for the filter and left
+// unusable, with the samples within one cutoff period of it. Throws std::invalid_argument for
+// series of different lengths or a dt_s that is not positive.
 JointCenterResult FitJointCenter(const std::vector<Vec3>& acc1_S1, const std::vector<Vec3>& gyr1_S1,
                                  const std::vector<Vec3>& acc2_S2, const std::vector<Vec3>& gyr2_S2,
                                  double dt_s, const JointCenterParams& params = {});

@@ -59,12 +59,12 @@ std::vector<std::string> RfuMethodNames();
 // gravity.acc_source is "raw"; yi2021_jc); false for an unknown name.
 bool UsesJointCentre(std::string_view method, const RfuParams& params);
 
-// The pair's joint centre by rfu::EstimateJointCenter on its whole series (the sample period: the
+// The pair's joint centre by rfu::FitJointCenter on its whole series (the sample period: the
 // mean step of t_s; fewer than 3 samples: status kTooFewSamples).
 JointCenterResult PairJointCenter(const PairData& data);
 
 // The pair with both accelerations moved to the joint centre (PairData's r1_S1, r2_S2, else
-// estimated from its data with rfu::EstimateJointCenter; where that finds no centre, the raw
+// estimated from its data with rfu::FitJointCenter; where that finds no centre, the raw
 // accelerations are kept). The sample period is the mean step of t_s.
 PairData AtJointCentre(const PairData& data);
 // Those two accelerations alone (as AtJointCentre's acc1, acc2), for a method that reads the rest

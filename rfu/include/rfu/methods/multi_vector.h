@@ -42,8 +42,8 @@ struct MultiVectorParams {
   // scenarios judged.
   double tilt_walk_rad_sqrt_s = 0.0175;
   double heading_walk_rad_sqrt_s = 0.0175;
-  double initial_std_rad =
-      0.5;  // the correction's standard deviation before the first sample [rad]
+  // The correction's standard deviation before the first sample [rad].
+  double initial_std_rad = 0.5;
   // Standard deviation of the difference of the two joint-centre specific forces [m/s^2]: soft
   // tissue, the wobble after heel strike and a centre some centimetres off leave 1-3 m/s^2 in
   // realistic walking (docs/rfu.md, "multi_vector").
@@ -55,8 +55,8 @@ struct MultiVectorParams {
   double mag_norm_tolerance = 0.05;  // relative norm difference between the sensors at which the
                                      // field's weight falls to exp(-1/2) [-]
   double mag_dip_tolerance_rad = 0.035;  // dip difference at which it falls to exp(-1/2) [rad]
-  double robust_scale =
-      3.0;  // scale of the robust weights, in units of each innovation's sigma [-]
+  // Scale of the robust weights, in units of each innovation's sigma [-].
+  double robust_scale = 3.0;
   // Time constant over which the observations' information is summed for the status [s]:
   // kDegenerate where it spans fewer than two directions (the heading unobserved). Also the length
   // of the first stretch, a weighted Wahba fit of every observation with the prior as a
